@@ -1,0 +1,123 @@
+//! Argument parsing and one file per subcommand.
+
+mod check;
+mod compile;
+mod render;
+
+use clap::{Parser, Subcommand};
+use std::path::{Path, PathBuf};
+
+#[derive(Parser, Debug)]
+#[command(name = "quadray", version, about = "Compile quadric scenes to specialised WGSL and render them")]
+pub struct Args {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Write the scene's specialised WGSL (to stdout without -o).
+    Compile(compile::CompileArgs),
+    /// Render a scene (.ron) or a compiled shader (.wgsl) to PNG.
+    Render(render::RenderArgs),
+    /// Parse, compile and validate a scene; exit 0 or report the error.
+    Check(check::CheckArgs),
+}
+
+/// Scene settings a flag may override.
+#[derive(clap::Args, Debug, Clone, Default)]
+pub struct SceneOverrides {
+    /// Image width in pixels.
+    #[arg(long)]
+    pub width: Option<u32>,
+    /// Image height in pixels.
+    #[arg(long)]
+    pub height: Option<u32>,
+    /// Samples per pixel, a square (1, 4, 9, 16, ...).
+    #[arg(long)]
+    pub samples: Option<u32>,
+    /// Deepest reflected or refracted ray (max_bounces).
+    #[arg(long)]
+    pub bounces: Option<u32>,
+    /// A directory of templates to use instead of the built-in ones.
+    #[arg(long, value_name = "DIR")]
+    pub templates: Option<PathBuf>,
+}
+
+impl SceneOverrides {
+    fn is_empty(&self) -> bool {
+        self.width.is_none() && self.height.is_none() && self.samples.is_none() && self.bounces.is_none()
+    }
+}
+
+/// A failed command: what to print and the exit code.
+pub struct Failure {
+    pub code: u8,
+    pub report: String,
+}
+
+impl Failure {
+    pub fn bad_input(message: impl std::fmt::Display) -> Self {
+        Self { code: 2, report: format!("error: {message}\n") }
+    }
+    pub fn runtime(message: impl std::fmt::Display) -> Self {
+        Self { code: 1, report: format!("error: {message}\n") }
+    }
+}
+
+impl From<quadray::Error> for Failure {
+    fn from(e: quadray::Error) -> Self {
+        Self { code: if e.is_bad_input() { 2 } else { 1 }, report: e.report() }
+    }
+}
+
+pub fn run(args: Args) -> Result<(), Failure> {
+    match args.command {
+        Command::Compile(a) => compile::run(a),
+        Command::Render(a) => render::run(a),
+        Command::Check(a) => check::run(a),
+    }
+}
+
+/// Reads a scene or shader file the user named.
+fn read_input(path: &Path) -> Result<String, Failure> {
+    std::fs::read_to_string(path).map_err(|e| Failure::bad_input(format!("cannot read {}: {e}", path.display())))
+}
+
+/// Refuses an output path whose folder does not exist, before any work.
+fn check_output(path: &Path) -> Result<(), Failure> {
+    let parent = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    if !parent.is_dir() {
+        return Err(Failure::bad_input(format!(
+            "cannot write {}: the folder {} does not exist",
+            path.display(),
+            parent.display()
+        )));
+    }
+    if path.is_dir() {
+        return Err(Failure::bad_input(format!("cannot write {}: it is a folder", path.display())));
+    }
+    Ok(())
+}
+
+/// Parses and compiles a scene file with the flags' overrides.
+fn compile_scene(path: &Path, overrides: &SceneOverrides) -> Result<quadray::Compiled, Failure> {
+    let source = read_input(path)?;
+    let templates = match &overrides.templates {
+        Some(dir) => quadray::codegen::Templates::from_dir(dir).map_err(Failure::bad_input)?,
+        None => quadray::codegen::Templates::builtin(),
+    };
+    let options = quadray::CompileOptions {
+        width: overrides.width,
+        height: overrides.height,
+        samples: overrides.samples,
+        bounces: overrides.bounces,
+        templates,
+        scene_name: path.file_name().map_or_else(|| path.display().to_string(), |n| n.to_string_lossy().into_owned()),
+    };
+    let compiled = quadray::compile_source(&source, &path.display().to_string(), &options)?;
+    for w in &compiled.warnings {
+        eprintln!("warning: {}: {}", w.place, w.message);
+    }
+    Ok(compiled)
+}

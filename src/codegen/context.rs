@@ -1,0 +1,382 @@
+//! What each template receives: decisions made and numbers formatted.
+
+use super::CodegenOptions;
+use super::literal::{comment_text, f32_literal, linear_combination, u32_literal, vec3_literal};
+use crate::ir::{self, Coeffs, Surface};
+use minijinja::Value;
+use serde::Serialize;
+
+/// The sections of a shader in order: (template, subject, context).
+pub(super) type Plan = Vec<(&'static str, Option<String>, Value)>;
+
+#[derive(Serialize)]
+struct QuadricCtx {
+    id: usize,
+    name: String,
+    object: String,
+    shape: usize,
+    kind: &'static str,
+    grad: [String; 3],
+    a: String,
+    linear: bool,
+    value_at_o: String,
+    value_at_p: String,
+    with_value: bool,
+}
+
+#[derive(Serialize)]
+struct CandidateCtx {
+    root: String,
+    quadric: usize,
+    inside: Vec<String>,
+}
+
+#[derive(Serialize)]
+struct ObjectCtx {
+    id: usize,
+    name: String,
+    material: String,
+    quadrics: Vec<usize>,
+    candidates: Vec<CandidateCtx>,
+    with_inside: bool,
+}
+
+#[derive(Serialize)]
+struct NamedCtx {
+    id: usize,
+    name: String,
+}
+
+#[derive(Serialize)]
+struct LightCtx {
+    point: bool,
+    position: String,
+    to_light: String,
+    color: String,
+}
+
+#[derive(Serialize)]
+struct OtherDielectric {
+    id: usize,
+    name: String,
+    ior: String,
+}
+
+#[derive(Serialize)]
+struct OutsideIorCtx {
+    id: usize,
+    name: String,
+    others: Vec<OtherDielectric>,
+}
+
+#[derive(Serialize)]
+struct CaseCtx {
+    labels: String,
+    comment: String,
+    /// The `Surface(...)` constructor arguments.
+    fields: String,
+}
+
+/// Decides every section of the shader.
+pub(super) fn plan(module: &ir::Module, options: &CodegenOptions) -> Plan {
+    let features = module.features();
+    let mut plan: Plan = Vec::new();
+    let names: Vec<String> = module.objects.iter().map(|o| comment_text(&o.name)).collect();
+    let material_names: Vec<String> = module.materials.iter().map(|m| comment_text(&m.name)).collect();
+    let is_dielectric = |o: &ir::Object| module.materials[o.material].ior.is_some();
+    // Objects whose inside test some other dielectric needs.
+    let needs_inside: Vec<bool> =
+        module.objects.iter().map(|o| features.nested_dielectrics && is_dielectric(o)).collect();
+
+    let any_quadratic = module.objects.iter().flat_map(|o| &o.quadrics).any(|q| !q.coeffs.is_linear());
+    plan.push((
+        "prelude.wgsl",
+        None,
+        minijinja::context! {
+            version => env!("CARGO_PKG_VERSION"),
+            scene => comment_text(&options.scene_name),
+            width => u32_literal(module.image.width),
+            height => u32_literal(module.image.height),
+            samples => u32_literal(module.image.samples()),
+            quadratic => any_quadratic,
+        },
+    ));
+
+    // Quadric routines, numbered across the scene.
+    let mut first_quadric = Vec::with_capacity(module.objects.len());
+    let mut next = 0;
+    for (oi, object) in module.objects.iter().enumerate() {
+        first_quadric.push(next);
+        for (si, q) in object.quadrics.iter().enumerate() {
+            let ctx = quadric_ctx(next, &names[oi], si + 1, q, needs_inside[oi]);
+            plan.push(("quadric.wgsl", Some(object.name.clone()), Value::from_serialize(&ctx)));
+            next += 1;
+        }
+    }
+    let all_quadrics: Vec<usize> = (0..next).collect();
+
+    for (oi, object) in module.objects.iter().enumerate() {
+        let ids: Vec<usize> = (0..object.quadrics.len()).map(|i| first_quadric[oi] + i).collect();
+        let mut candidates = Vec::new();
+        for (li, q) in object.quadrics.iter().enumerate() {
+            let others: Vec<String> =
+                (0..object.quadrics.len()).filter(|&j| j != li).map(|j| format!("s{j}")).collect();
+            // A plane's span ends at T_FAR, which is never a hit.
+            let roots: &[&str] = if q.coeffs.is_linear() { &["lo"] } else { &["lo", "hi"] };
+            for root in roots {
+                candidates.push(CandidateCtx {
+                    root: format!("s{li}.{root}"),
+                    quadric: ids[li],
+                    inside: others.clone(),
+                });
+            }
+        }
+        let ctx = ObjectCtx {
+            id: oi,
+            name: names[oi].clone(),
+            material: material_names[object.material].clone(),
+            quadrics: ids,
+            candidates,
+            with_inside: needs_inside[oi],
+        };
+        plan.push(("object.wgsl", Some(object.name.clone()), Value::from_serialize(&ctx)));
+    }
+
+    if !module.objects.is_empty() {
+        let objects: Vec<NamedCtx> =
+            names.iter().enumerate().map(|(id, name)| NamedCtx { id, name: name.clone() }).collect();
+        let casters: Vec<NamedCtx> = module
+            .objects
+            .iter()
+            .enumerate()
+            .filter(|(_, o)| o.shadows)
+            .map(|(id, _)| NamedCtx { id, name: names[id].clone() })
+            .collect();
+        plan.push((
+            "scene.wgsl",
+            None,
+            minijinja::context! {
+                objects => Value::from_serialize(&objects),
+                casters => Value::from_serialize(&casters),
+                quadrics => all_quadrics,
+                shadows => features.shadows,
+            },
+        ));
+    }
+
+    let lights: Vec<LightCtx> = module.lights.iter().map(light_ctx).collect();
+    let cases = surface_cases(module, &names, &material_names, &features);
+    let outside_ior: Vec<OutsideIorCtx> = module
+        .objects
+        .iter()
+        .enumerate()
+        .filter(|(_, o)| features.nested_dielectrics && is_dielectric(o))
+        .map(|(id, _)| OutsideIorCtx {
+            id,
+            name: names[id].clone(),
+            others: module
+                .objects
+                .iter()
+                .enumerate()
+                .rev()
+                .filter(|(j, o)| *j != id && is_dielectric(o))
+                .map(|(j, o)| OtherDielectric {
+                    id: j,
+                    name: names[j].clone(),
+                    ior: f32_literal(module.materials[o.material].ior.unwrap_or(1.0)),
+                })
+                .collect(),
+        })
+        .collect();
+    plan.push((
+        "shading.wgsl",
+        None,
+        minijinja::context! {
+            offset_scale => f32_literal(options.offset_scale),
+            checker => features.checker,
+            stripes => features.stripes,
+            specular => features.specular,
+            dielectric => features.dielectric,
+            mirror => features.mirror,
+            lights => Value::from_serialize(&lights),
+            cases => Value::from_serialize(&cases),
+            outside_ior => Value::from_serialize(&outside_ior),
+        },
+    ));
+
+    let mut local = Vec::new();
+    if module.ambient != glam::DVec3::ZERO {
+        local.push(format!("{} * s.color", vec3_literal(module.ambient)));
+    }
+    if features.shadows {
+        local.push("direct_light(p, n, d, s)".to_string());
+    }
+    let local = if local.is_empty() { "vec3f(0.0)".to_string() } else { local.join(" + ") };
+    let levels = features.trace_levels;
+    for level in 0..levels {
+        let last = level + 1 == levels;
+        plan.push((
+            "trace.wgsl",
+            None,
+            minijinja::context! {
+                level => level,
+                last => last,
+                objects => !module.objects.is_empty(),
+                background => vec3_literal(module.background),
+                local => &local,
+                mirror => features.mirror,
+                dielectric => features.dielectric,
+            },
+        ));
+    }
+
+    let cam = &module.camera;
+    let (w, h) = (module.image.width as f64, module.image.height as f64);
+    let k = module.image.samples_per_axis;
+    plan.push((
+        "entry.wgsl",
+        None,
+        minijinja::context! {
+            x_scale => f32_literal(2.0 / w),
+            y_scale => f32_literal(2.0 / h),
+            forward => vec3_literal(cam.forward),
+            right => vec3_literal(cam.right * (cam.tan_half_fov * w / h)),
+            up => vec3_literal(cam.up * cam.tan_half_fov),
+            eye => vec3_literal(cam.eye),
+            samples_per_axis => k,
+            inv_k => f32_literal(1.0 / k as f64),
+            inv_samples => f32_literal(1.0 / (k * k) as f64),
+            workgroup => options.workgroup,
+        },
+    ));
+    plan
+}
+
+fn quadric_ctx(id: usize, object: &str, shape: usize, q: &ir::Quadric, with_value: bool) -> QuadricCtx {
+    let Coeffs { xx, yy, zz, xy, xz, yz, x, y, z, c } = q.coeffs;
+    let grad = [
+        linear_combination(&[(xx, "p.x"), (xy / 2.0, "p.y"), (xz / 2.0, "p.z"), (x / 2.0, "")]),
+        linear_combination(&[(xy / 2.0, "p.x"), (yy, "p.y"), (yz / 2.0, "p.z"), (y / 2.0, "")]),
+        linear_combination(&[(xz / 2.0, "p.x"), (yz / 2.0, "p.y"), (zz, "p.z"), (z / 2.0, "")]),
+    ];
+    let isotropic = xx == yy && yy == zz && xy == 0.0 && xz == 0.0 && yz == 0.0;
+    let a = if isotropic && xx == 1.0 {
+        "dot(d, d)".to_string()
+    } else if isotropic {
+        format!("{} * dot(d, d)", f32_literal(xx))
+    } else {
+        linear_combination(&[
+            (xx, "d.x * d.x"),
+            (yy, "d.y * d.y"),
+            (zz, "d.z * d.z"),
+            (xy, "d.x * d.y"),
+            (xz, "d.x * d.z"),
+            (yz, "d.y * d.z"),
+        ])
+    };
+    // f(p) = p·(g + l) + c with g = Q p + l.
+    let value = |p: &str| {
+        let l = glam::DVec3::new(x, y, z) / 2.0;
+        let g_plus_l = if l == glam::DVec3::ZERO { "g".to_string() } else { format!("g + {}", vec3_literal(l)) };
+        let dot = format!("dot({g_plus_l}, {p})");
+        linear_combination(&[(1.0, &dot), (c, "")])
+    };
+    QuadricCtx {
+        id,
+        name: format!("q{id}"),
+        object: object.to_string(),
+        shape,
+        kind: q.source,
+        grad,
+        a,
+        linear: q.coeffs.is_linear(),
+        value_at_o: value("o"),
+        value_at_p: value("p"),
+        with_value,
+    }
+}
+
+fn light_ctx(light: &ir::Light) -> LightCtx {
+    match *light {
+        ir::Light::Point { position, color } => LightCtx {
+            point: true,
+            position: vec3_literal(position),
+            to_light: String::new(),
+            color: vec3_literal(color),
+        },
+        ir::Light::Directional { to_light, color } => LightCtx {
+            point: false,
+            position: String::new(),
+            to_light: vec3_literal(to_light),
+            color: vec3_literal(color),
+        },
+    }
+}
+
+/// The colour expression of a material at hit point p.
+fn color_expr(surface: &Surface) -> String {
+    match *surface {
+        Surface::Solid(c) => vec3_literal(c),
+        Surface::Checker { a, b, size } => format!(
+            "checker(p - n_out * {}, {}, {}, {})",
+            f32_literal(size * 1e-3),
+            f32_literal(size),
+            vec3_literal(a),
+            vec3_literal(b)
+        ),
+        Surface::Stripes { a, b, width, axis } => format!(
+            "stripes((p - n_out * {}).{}, {}, {}, {})",
+            f32_literal(width * 1e-3),
+            ["x", "y", "z"][axis],
+            f32_literal(width),
+            vec3_literal(a),
+            vec3_literal(b)
+        ),
+    }
+}
+
+/// One `switch` case per material, or per object for dielectrics whose
+/// outside index depends on the other dielectrics.
+fn surface_cases(
+    module: &ir::Module,
+    names: &[String],
+    material_names: &[String],
+    features: &ir::Features,
+) -> Vec<CaseCtx> {
+    let nested = features.nested_dielectrics;
+    // (material, whether the group is one dielectric object alone, members)
+    let mut groups: Vec<(usize, bool, Vec<usize>)> = Vec::new();
+    for (oi, object) in module.objects.iter().enumerate() {
+        let alone = nested && module.materials[object.material].ior.is_some();
+        let shared = groups.iter_mut().find(|(m, single, _)| !alone && !*single && *m == object.material);
+        match shared {
+            Some((_, _, members)) => members.push(oi),
+            None => groups.push((object.material, alone, vec![oi])),
+        }
+    }
+    groups
+        .into_iter()
+        .map(|(mi, alone, members)| {
+            let m = &module.materials[mi];
+            let labels = members.iter().map(|o| u32_literal(*o as u32 + 1)).collect::<Vec<_>>().join(", ");
+            let objects = members.iter().map(|&o| format!("\"{}\"", names[o])).collect::<Vec<_>>().join(", ");
+            let mut fields = vec![color_expr(&m.surface), f32_literal(m.diffuse)];
+            if features.specular {
+                fields.push(f32_literal(m.specular));
+                fields.push(f32_literal(m.shininess));
+            }
+            if features.mirror {
+                fields.push(f32_literal(m.mirror));
+            }
+            if features.dielectric {
+                fields.push(f32_literal(m.ior.unwrap_or(0.0)));
+                fields.push(if alone { format!("o{}_outside_ior(p)", members[0]) } else { "1.0".to_string() });
+            }
+            CaseCtx {
+                labels,
+                comment: format!("material \"{}\": {objects}", material_names[mi]),
+                fields: fields.join(", "),
+            }
+        })
+        .collect()
+}

@@ -1,0 +1,121 @@
+//! IR -> WGSL. Rust decides what the shader contains and formats every
+//! number ([`literal`]); the templates in templates/ only lay it out.
+//! Each template renders one section, so every generated line can be
+//! traced back to its template and scene object.
+
+mod context;
+pub mod literal;
+mod templates;
+
+pub use templates::{NAMES as TEMPLATE_NAMES, Templates};
+
+use crate::ir;
+use std::ops::Range;
+
+/// Settings of the code generator.
+#[derive(Debug, Clone)]
+pub struct CodegenOptions {
+    pub templates: Templates,
+    /// Name of the scene file, for the header comment.
+    pub scene_name: String,
+    /// Secondary-ray origin offset, relative to max(1, |p|∞).
+    pub offset_scale: f64,
+    pub workgroup: [u32; 2],
+}
+
+impl Default for CodegenOptions {
+    fn default() -> Self {
+        Self {
+            templates: Templates::builtin(),
+            scene_name: "a scene".into(),
+            offset_scale: 1e-4,
+            workgroup: [8, 8],
+        }
+    }
+}
+
+/// Generated WGSL with a map from its lines to where they came from.
+#[derive(Debug, Clone)]
+pub struct Shader {
+    pub wgsl: String,
+    pub sections: Vec<Section>,
+}
+
+/// A run of generated lines rendered by one template.
+#[derive(Debug, Clone)]
+pub struct Section {
+    /// 1-based, end exclusive.
+    pub lines: Range<usize>,
+    pub template: &'static str,
+    /// The scene object or material the section is about, if any.
+    pub subject: Option<String>,
+}
+
+impl Shader {
+    /// The section holding 1-based line `line`.
+    pub fn section_at(&self, line: usize) -> Option<&Section> {
+        self.sections.iter().find(|s| s.lines.contains(&line))
+    }
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum CodegenError {
+    #[error("template {template}: {source}")]
+    Template {
+        template: &'static str,
+        #[source]
+        source: minijinja::Error,
+        /// Whether the template is the user's (from --templates).
+        user: bool,
+    },
+}
+
+/// Generates the scene's WGSL.
+pub fn generate(module: &ir::Module, options: &CodegenOptions) -> Result<Shader, CodegenError> {
+    let env = options.templates.environment().map_err(|source| CodegenError::Template {
+        template: source_name(&source),
+        source,
+        user: options.templates.user,
+    })?;
+    let plan = context::plan(module, options);
+    let mut out =
+        Writer { wgsl: String::new(), lines: 1, sections: Vec::new(), env: &env, user: options.templates.user };
+    for (template, subject, ctx) in plan {
+        out.render(template, subject, ctx)?;
+    }
+    Ok(Shader { wgsl: out.wgsl, sections: out.sections })
+}
+
+fn source_name(err: &minijinja::Error) -> &'static str {
+    let name = err.name().unwrap_or("");
+    TEMPLATE_NAMES.iter().copied().find(|n| *n == name).unwrap_or("templates")
+}
+
+struct Writer<'e> {
+    wgsl: String,
+    /// 1-based number of the line being written.
+    lines: usize,
+    sections: Vec<Section>,
+    env: &'e minijinja::Environment<'static>,
+    user: bool,
+}
+
+impl Writer<'_> {
+    fn render(
+        &mut self,
+        template: &'static str,
+        subject: Option<String>,
+        ctx: minijinja::Value,
+    ) -> Result<(), CodegenError> {
+        let error = |source| CodegenError::Template { template, source, user: self.user };
+        let text = self.env.get_template(template).and_then(|t| t.render(ctx)).map_err(error)?;
+        let first = self.lines;
+        self.wgsl.push_str(&text);
+        if !text.ends_with('\n') {
+            self.wgsl.push('\n');
+        }
+        self.lines += text.trim_end_matches('\n').matches('\n').count() + 1;
+        self.sections.push(Section { lines: first..self.lines, template, subject });
+        Ok(())
+    }
+}

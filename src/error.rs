@@ -1,0 +1,86 @@
+//! The library's error: one variant per stage, each knowing whether the
+//! user's input is to blame.
+
+use crate::{abi, codegen, gpu, lower, scene, validate};
+
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    #[error(transparent)]
+    Parse(#[from] scene::ParseError),
+    #[error(transparent)]
+    Lower(#[from] lower::LowerError),
+    #[error(transparent)]
+    Codegen(#[from] codegen::CodegenError),
+    /// Generated WGSL that naga rejected.
+    #[error("the generated shader is invalid: {}", .error.message)]
+    Generated {
+        error: validate::ValidateError,
+        /// The offending generated line, the template that wrote it and
+        /// the scene object it was about.
+        line: Option<(usize, String)>,
+        template: Option<&'static str>,
+        subject: Option<String>,
+        user_templates: bool,
+    },
+    /// A shader file given to `render` that naga rejected.
+    #[error("{}", .0.message)]
+    ShaderFile(validate::ValidateError),
+    #[error("{error}")]
+    Abi { error: abi::AbiError, user: bool },
+    #[error(transparent)]
+    Gpu(#[from] gpu::GpuError),
+}
+
+impl Error {
+    pub(crate) fn generated(error: validate::ValidateError, shader: &codegen::Shader, user_templates: bool) -> Self {
+        let line = error.line.and_then(|n| shader.wgsl.lines().nth(n - 1).map(|text| (n, text.to_string())));
+        let section = error.line.and_then(|n| shader.section_at(n));
+        Error::Generated {
+            template: section.map(|s| s.template),
+            subject: section.and_then(|s| s.subject.clone()),
+            line,
+            error,
+            user_templates,
+        }
+    }
+
+    /// Whether the input (scene, shader file, user templates) is at fault,
+    /// rather than the compiler or the machine.
+    pub fn is_bad_input(&self) -> bool {
+        match self {
+            Error::Parse(_) | Error::Lower(_) | Error::ShaderFile(_) => true,
+            Error::Codegen(codegen::CodegenError::Template { user, .. }) => *user,
+            Error::Generated { user_templates, .. } => *user_templates,
+            Error::Abi { user, .. } => *user,
+            Error::Gpu(_) => false,
+        }
+    }
+
+    /// The full message for a terminal: diagnostics with the file's lines.
+    pub fn report(&self) -> String {
+        match self {
+            Error::Parse(e) => e.0.rendered.clone(),
+            Error::ShaderFile(e) => e.rendered.clone(),
+            Error::Generated { error, line, template, subject, user_templates } => {
+                let mut out = String::new();
+                if *user_templates {
+                    out.push_str("error: a shader generated with your templates (--templates) is invalid\n");
+                } else {
+                    out.push_str("error: internal compiler error: quadray generated invalid WGSL (please report this)\n");
+                }
+                if let Some((n, text)) = line {
+                    out.push_str(&format!("  generated line {n}: {}\n", text.trim()));
+                }
+                if let Some(t) = template {
+                    out.push_str(&format!("  written by template: {t}\n"));
+                }
+                if let Some(s) = subject {
+                    out.push_str(&format!("  scene object: \"{}\"\n", codegen::literal::comment_text(s)));
+                }
+                out.push_str(&error.rendered);
+                out
+            }
+            other => format!("error: {other}\n"),
+        }
+    }
+}

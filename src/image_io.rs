@@ -1,0 +1,75 @@
+//! Float images to files. Every renderer's output is turned into 8-bit
+//! sRGB here, the same way, and every file is written atomically.
+
+use std::io::Write;
+use std::path::Path;
+
+/// A linear RGBA f32 image, row-major, top row first.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FloatImage {
+    pub width: u32,
+    pub height: u32,
+    pub pixels: Vec<f32>,
+}
+
+impl FloatImage {
+    /// The RGB of pixel (x, y).
+    pub fn rgb(&self, x: u32, y: u32) -> [f32; 3] {
+        let i = ((y * self.width + x) * 4) as usize;
+        [self.pixels[i], self.pixels[i + 1], self.pixels[i + 2]]
+    }
+
+    /// How many channel values are NaN or infinite.
+    pub fn non_finite(&self) -> usize {
+        self.pixels.iter().filter(|v| !v.is_finite()).count()
+    }
+
+    /// Clamped to [0, 1] and sRGB-encoded to 8 bits per channel.
+    pub fn to_srgb8(&self) -> image::RgbaImage {
+        let bytes = self
+            .pixels
+            .chunks_exact(4)
+            .flat_map(|p| [srgb8(p[0]), srgb8(p[1]), srgb8(p[2]), 255])
+            .collect();
+        image::RgbaImage::from_raw(self.width, self.height, bytes).unwrap_or_default()
+    }
+}
+
+/// Linear [0, 1] (clamped; NaN as 0) to an 8-bit sRGB code.
+pub fn srgb8(linear: f32) -> u8 {
+    let v = if linear.is_nan() { 0.0 } else { linear.clamp(0.0, 1.0) as f64 };
+    let encoded = if v <= 0.0031308 { 12.92 * v } else { 1.055 * v.powf(1.0 / 2.4) - 0.055 };
+    (encoded * 255.0).round() as u8
+}
+
+/// Writes `bytes` to a temporary file beside `path`, then renames it into
+/// place: a failed or interrupted write never leaves a truncated file or
+/// replaces a good one.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    let temp = temp_path(path);
+    let result = (|| {
+        let mut file = std::fs::File::create(&temp)?;
+        file.write_all(bytes)?;
+        file.sync_all()?;
+        std::fs::rename(&temp, path)
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_file(&temp);
+    }
+    result
+}
+
+fn temp_path(path: &Path) -> std::path::PathBuf {
+    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    path.with_file_name(format!(".{name}.{}.tmp", std::process::id()))
+}
+
+/// Encodes the image as 8-bit sRGB PNG and writes it atomically.
+pub fn write_png(path: &Path, image: &FloatImage) -> std::io::Result<()> {
+    let mut bytes = Vec::new();
+    image
+        .to_srgb8()
+        .write_to(&mut std::io::Cursor::new(&mut bytes), image::ImageFormat::Png)
+        .map_err(std::io::Error::other)?;
+    write_atomic(path, &bytes)
+}

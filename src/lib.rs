@@ -1,0 +1,115 @@
+//! quadray compiles a scene of quadric objects into one WGSL compute shader
+//! specialised to it, validates it with naga and renders it with wgpu.
+//!
+//! The stages, one module each: [`scene`] (RON -> scene types), [`lower`]
+//! (scene -> [`ir`]), [`codegen`] (IR -> WGSL), [`validate`] (naga),
+//! [`gpu`] (wgpu), [`image_io`] (PNG).
+//!
+//! ```no_run
+//! let source = std::fs::read_to_string("scenes/showcase.ron").unwrap();
+//! let options = quadray::CompileOptions { width: Some(320), height: Some(240), ..Default::default() };
+//! let compiled = quadray::compile_source(&source, "showcase.ron", &options).unwrap();
+//! let gpu = quadray::gpu::Gpu::new(&Default::default()).unwrap();
+//! let image = quadray::render(&gpu, &compiled, Default::default()).unwrap();
+//! quadray::image_io::write_png("showcase.png".as_ref(), &image).unwrap();
+//! ```
+
+pub mod abi;
+pub mod codegen;
+pub mod diagnostic;
+mod error;
+pub mod gpu;
+pub mod image_io;
+pub mod ir;
+pub mod lower;
+pub mod scene;
+pub mod validate;
+
+pub use error::Error;
+
+use codegen::{CodegenOptions, Templates};
+
+/// What to compile, beyond the scene itself. Overrides replace the scene's values.
+#[derive(Debug, Clone)]
+pub struct CompileOptions {
+    pub width: Option<u32>,
+    pub height: Option<u32>,
+    pub samples: Option<u32>,
+    pub bounces: Option<u32>,
+    pub templates: Templates,
+    /// The scene's file name, for the shader's header and diagnostics.
+    pub scene_name: String,
+}
+
+impl Default for CompileOptions {
+    fn default() -> Self {
+        Self {
+            width: None,
+            height: None,
+            samples: None,
+            bounces: None,
+            templates: Templates::builtin(),
+            scene_name: "scene".into(),
+        }
+    }
+}
+
+/// A compiled scene: every stage's output.
+#[derive(Debug)]
+pub struct Compiled {
+    pub ir: ir::Module,
+    pub shader: codegen::Shader,
+    pub validated: validate::Validated,
+    pub abi: abi::Abi,
+    pub warnings: Vec<lower::Warning>,
+}
+
+/// Parses RON source and compiles it.
+pub fn compile_source(source: &str, path: &str, options: &CompileOptions) -> Result<Compiled, Error> {
+    let scene = scene::parse(source, path)?;
+    compile(&scene, options)
+}
+
+/// Compiles a scene to validated WGSL.
+pub fn compile(scene: &scene::Scene, options: &CompileOptions) -> Result<Compiled, Error> {
+    let mut scene = scene.clone();
+    scene.image.width = options.width.unwrap_or(scene.image.width);
+    scene.image.height = options.height.unwrap_or(scene.image.height);
+    scene.image.samples = options.samples.unwrap_or(scene.image.samples);
+    scene.max_bounces = options.bounces.unwrap_or(scene.max_bounces);
+    let warnings = lower::warnings(&scene);
+    let ir = lower::lower(&scene)?;
+    let codegen_options = CodegenOptions {
+        templates: options.templates.clone(),
+        scene_name: options.scene_name.clone(),
+        ..Default::default()
+    };
+    let shader = codegen::generate(&ir, &codegen_options)?;
+    let validated = validate::validate(&shader.wgsl, "generated.wgsl")
+        .map_err(|error| Error::generated(error, &shader, options.templates.user))?;
+    let abi = abi::read(&validated.module).map_err(|error| Error::Abi { error, user: options.templates.user })?;
+    Ok(Compiled { ir, shader, validated, abi, warnings })
+}
+
+/// A shader file (as `compile` wrote it, perhaps edited): validated, ABI read.
+pub fn load_shader(source: &str, path: &str) -> Result<(validate::Validated, abi::Abi), Error> {
+    let validated = validate::validate(source, path).map_err(Error::ShaderFile)?;
+    let abi = abi::read(&validated.module).map_err(|error| Error::Abi { error, user: true })?;
+    Ok((validated, abi))
+}
+
+/// Renders a compiled scene on the GPU.
+pub fn render(gpu: &gpu::Gpu, compiled: &Compiled, settings: gpu::RenderSettings) -> Result<image_io::FloatImage, Error> {
+    render_module(gpu, &compiled.validated.module, &compiled.abi, settings)
+}
+
+/// Renders any validated quadray shader on the GPU.
+pub fn render_module(
+    gpu: &gpu::Gpu,
+    module: &naga::Module,
+    abi: &abi::Abi,
+    settings: gpu::RenderSettings,
+) -> Result<image_io::FloatImage, Error> {
+    let pixels = gpu::render(gpu, module, abi, settings)?;
+    Ok(image_io::FloatImage { width: abi.width, height: abi.height, pixels })
+}
