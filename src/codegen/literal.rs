@@ -92,6 +92,38 @@ mod tests {
         assert_eq!(linear_combination(&[]), "0.0f");
     }
 
+    /// Every literal must parse, through naga, back to the very same f32.
+    #[test]
+    fn literals_round_trip_through_naga() {
+        let mut values: Vec<f32> = vec![0.0, 1.0, -1.0, 0.1, 1.0 / 3.0, f32::MAX, f32::MIN_POSITIVE, 1e-38, 3.0e38];
+        // A deterministic spread over the exponent range and mantissas.
+        let mut bits: u32 = 0x1234_5678;
+        for _ in 0..2000 {
+            bits ^= bits << 13;
+            bits ^= bits >> 17;
+            bits ^= bits << 5;
+            let v = f32::from_bits(bits);
+            if v.is_finite() && (v == 0.0 || v.abs() >= f32::MIN_POSITIVE) {
+                values.push(v);
+            }
+        }
+        let source: String = values
+            .iter()
+            .enumerate()
+            .map(|(i, v)| format!("const c{i}: f32 = {};\n", f32_literal(*v as f64)))
+            .collect();
+        let module = naga::front::wgsl::parse_str(&source).expect("literals parse");
+        for (i, v) in values.iter().enumerate() {
+            let name = format!("c{i}");
+            let (_, constant) = module.constants.iter().find(|(_, c)| c.name.as_deref() == Some(&name)).unwrap();
+            let parsed = match module.global_expressions[constant.init] {
+                naga::Expression::Literal(naga::Literal::F32(x)) => x,
+                ref other => panic!("{name} is {other:?}"),
+            };
+            assert_eq!(parsed.to_bits(), if *v == 0.0 { 0 } else { v.to_bits() }, "{v:?} -> {}", f32_literal(*v as f64));
+        }
+    }
+
     #[test]
     fn comments_cannot_escape() {
         let text = comment_text("a*/b\nc`d{{e}}{%f\u{2028}g é");

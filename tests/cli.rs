@@ -1,0 +1,174 @@
+//! The `quadray` binary: exit codes, files kept on failure, shaders that
+//! round-trip through `compile` and `render`.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn quadray(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_quadray")).args(args).output().expect("run quadray")
+}
+
+fn code(output: &Output) -> i32 {
+    output.status.code().expect("quadray was killed by a signal")
+}
+
+fn stderr(output: &Output) -> String {
+    String::from_utf8_lossy(&output.stderr).into_owned()
+}
+
+fn temp_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("quadray-test-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn root(path: &str) -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(path).display().to_string()
+}
+
+/// Every file in tests/bad/ is refused with exit code 2 (never a panic's
+/// 101) and a diagnostic, snapshotted without colour.
+#[test]
+fn bad_scenes_exit_2_with_a_diagnostic() {
+    insta::glob!("bad", "*.ron", |path| {
+        let output = quadray(&["check", path.to_str().unwrap()]);
+        assert_eq!(code(&output), 2, "{}: {}", path.display(), stderr(&output));
+        let message = stderr(&output).replace(&root(""), "");
+        insta::assert_snapshot!(message);
+    });
+}
+
+#[test]
+fn every_catalogue_scene_checks() {
+    for entry in std::fs::read_dir(root("scenes")).unwrap() {
+        let path = entry.unwrap().path();
+        let output = quadray(&["check", path.to_str().unwrap()]);
+        assert_eq!(code(&output), 0, "{}: {}", path.display(), stderr(&output));
+    }
+}
+
+#[test]
+fn nonsense_flags_and_missing_folders_are_refused_before_work() {
+    let showcase = root("scenes/showcase.ron");
+    assert_eq!(code(&quadray(&["render", &showcase, "-o", "x.png", "--width", "wide"])), 2);
+    let output = quadray(&["render", &showcase, "-o", "/no/such/folder/x.png"]);
+    assert_eq!(code(&output), 2);
+    assert!(stderr(&output).contains("does not exist"), "{}", stderr(&output));
+    assert_eq!(code(&quadray(&["compile", "/no/such/scene.ron"])), 2);
+}
+
+/// A failed compile leaves the previous shader in place.
+#[test]
+fn failed_compile_keeps_the_old_output() {
+    let dir = temp_dir("keep");
+    let out = dir.join("scene.wgsl");
+    std::fs::write(&out, "previous shader").unwrap();
+    let output = quadray(&["compile", &root("tests/bad/negative_radius.ron"), "-o", out.to_str().unwrap()]);
+    assert_eq!(code(&output), 2);
+    assert_eq!(std::fs::read_to_string(&out).unwrap(), "previous shader");
+    let output = quadray(&["compile", &root("scenes/sphere.ron"), "-o", out.to_str().unwrap()]);
+    assert_eq!(code(&output), 0, "{}", stderr(&output));
+    assert!(std::fs::read_to_string(&out).unwrap().contains("fn qr_main"));
+    let leftovers: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name()).collect();
+    assert_eq!(leftovers.len(), 1, "temporary files left behind: {leftovers:?}");
+}
+
+/// `compile` to stdout and to a file write the same bytes.
+#[test]
+fn compile_to_stdout_matches_the_file() {
+    let dir = temp_dir("stdout");
+    let out = dir.join("s.wgsl");
+    let scene = root("scenes/showcase.ron");
+    let printed = quadray(&["compile", &scene]);
+    assert_eq!(code(&printed), 0);
+    assert_eq!(code(&quadray(&["compile", &scene, "-o", out.to_str().unwrap()])), 0);
+    assert_eq!(printed.stdout, std::fs::read(&out).unwrap());
+}
+
+/// Rendering the scene and rendering the shader `compile` wrote for it give
+/// the same PNG, byte for byte; an edited shader renders its edit.
+#[test]
+fn a_compiled_shader_renders_like_its_scene() {
+    if common::gpu().is_none() {
+        return;
+    }
+    let dir = temp_dir("roundtrip");
+    let (shader, from_scene, from_shader, edited) =
+        (dir.join("s.wgsl"), dir.join("a.png"), dir.join("b.png"), dir.join("c.png"));
+    let scene = root("scenes/showcase.ron");
+    let size = ["--width", "160", "--height", "120"];
+    let ok = |o: Output| assert_eq!(code(&o), 0, "{}", stderr(&o));
+    ok(quadray(&[&["compile", &scene, "-o", shader.to_str().unwrap()], &size[..]].concat()));
+    ok(quadray(&[&["render", &scene, "-o", from_scene.to_str().unwrap()], &size[..]].concat()));
+    ok(quadray(&["render", shader.to_str().unwrap(), "-o", from_shader.to_str().unwrap()]));
+    assert_eq!(std::fs::read(&from_scene).unwrap(), std::fs::read(&from_shader).unwrap());
+
+    // Change the background by hand: the picture changes.
+    let text = std::fs::read_to_string(&shader).unwrap();
+    let background = "return vec3f(0.02f, 0.02f, 0.05f);";
+    assert!(text.contains(background));
+    std::fs::write(&shader, text.replace(background, "return vec3f(1.0f, 0.0f, 0.0f);")).unwrap();
+    ok(quadray(&["render", shader.to_str().unwrap(), "-o", edited.to_str().unwrap()]));
+    let top_left = image::open(&edited).unwrap().to_rgba8().get_pixel(0, 0).0;
+    assert_eq!(top_left, [255, 0, 0, 255]);
+}
+
+/// A broken hand-edited shader is the user's error: naga's diagnostic
+/// against the file's own lines, exit 2.
+#[test]
+fn an_invalid_shader_file_is_reported_against_its_lines() {
+    let dir = temp_dir("broken");
+    let shader = dir.join("s.wgsl");
+    let scene = root("scenes/sphere.ron");
+    assert_eq!(code(&quadray(&["compile", &scene, "-o", shader.to_str().unwrap()])), 0);
+    let text = std::fs::read_to_string(&shader).unwrap();
+    let line = text.lines().position(|l| l.contains("fn qr_main")).unwrap() + 1;
+    std::fs::write(&shader, text.replace("fn qr_main", "fn qr_main oops")).unwrap();
+    let output = quadray(&["render", shader.to_str().unwrap(), "-o", dir.join("x.png").to_str().unwrap()]);
+    assert_eq!(code(&output), 2);
+    assert!(stderr(&output).contains(&format!("s.wgsl:{line}:")), "{}", stderr(&output));
+    assert!(!dir.join("x.png").exists());
+    // Valid WGSL without the renderer's constants: which one is missing.
+    std::fs::write(&shader, text.replace("const QR_SAMPLES: u32 = 1u;", "")).unwrap();
+    let output = quadray(&["render", shader.to_str().unwrap(), "-o", dir.join("x.png").to_str().unwrap()]);
+    assert_eq!(code(&output), 2);
+    assert!(stderr(&output).contains("QR_SAMPLES"), "{}", stderr(&output));
+}
+
+/// A user's template that produces invalid WGSL is the user's error (exit
+/// 2) and the report names the template.
+#[test]
+fn user_templates_own_their_errors() {
+    let dir = temp_dir("templates");
+    std::fs::write(dir.join("entry.wgsl"), "fn broken( {\n").unwrap();
+    let output = quadray(&["check", &root("scenes/sphere.ron"), "--templates", dir.to_str().unwrap()]);
+    assert_eq!(code(&output), 2, "{}", stderr(&output));
+    assert!(stderr(&output).contains("entry.wgsl"), "{}", stderr(&output));
+    let output = quadray(&["check", &root("scenes/sphere.ron"), "--templates", "/no/such/dir"]);
+    assert_eq!(code(&output), 2);
+}
+
+/// Names never reach the shader as code: hostile names compile to valid
+/// WGSL and render exactly what plain names render.
+#[test]
+fn hostile_names_change_nothing() {
+    let plain = std::fs::read_to_string(root("scenes/showcase.ron")).unwrap();
+    let hostile = plain
+        .replace("\"lens\"", "\"lens */ } fn x() {\\n `tick` {{ var }} {% if %} ✨ ünïcode\u{2028}\"")
+        .replace("\"red\"", "\"red\\n}\\nfn evil() {\"");
+    assert_ne!(plain, hostile);
+    let options = quadray::CompileOptions { width: Some(160), height: Some(120), ..Default::default() };
+    let a = quadray::compile_source(&plain, "plain.ron", &options).unwrap();
+    let b = quadray::compile_source(&hostile, "hostile.ron", &options).unwrap_or_else(|e| panic!("{}", e.report()));
+    let functions = |c: &quadray::Compiled| -> Vec<Option<String>> {
+        c.validated.module.functions.iter().map(|(_, f)| f.name.clone()).collect()
+    };
+    assert_eq!(functions(&a), functions(&b));
+    assert_eq!(a.shader.wgsl.lines().count(), b.shader.wgsl.lines().count());
+    let Some(gpu) = common::gpu() else { return };
+    let render = |c: &quadray::Compiled| quadray::render(gpu, c, Default::default()).unwrap();
+    assert_eq!(render(&a).pixels, render(&b).pixels);
+}

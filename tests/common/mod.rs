@@ -1,0 +1,89 @@
+//! Shared by the integration tests: one GPU per test binary, and the
+//! camera model of docs/semantics.md written out again independently.
+#![allow(dead_code)]
+
+use quadray::gpu::Gpu;
+use quadray::image_io::FloatImage;
+use std::sync::OnceLock;
+
+/// The GPU, or None with a printed reason. With `CI` set, no adapter is a failure.
+pub fn gpu() -> Option<&'static Gpu> {
+    static GPU: OnceLock<Option<Gpu>> = OnceLock::new();
+    GPU.get_or_init(|| match Gpu::new(&Default::default()) {
+        Ok(gpu) => {
+            eprintln!("GPU tests on {}", gpu.describe());
+            Some(gpu)
+        }
+        Err(e) if std::env::var_os("CI").is_some() => panic!("CI is set but no GPU adapter: {e}"),
+        Err(e) => {
+            eprintln!("skipping GPU test: {e}");
+            None
+        }
+    })
+    .as_ref()
+}
+
+/// Compiles RON and renders it on the GPU with the given tile size.
+pub fn render_tiled(gpu: &Gpu, ron: &str, tile: u32) -> FloatImage {
+    let compiled = quadray::compile_source(ron, "test.ron", &Default::default()).unwrap_or_else(|e| panic!("{}", e.report()));
+    quadray::render(gpu, &compiled, quadray::gpu::RenderSettings { tile }).unwrap()
+}
+
+pub fn render(gpu: &Gpu, ron: &str) -> FloatImage {
+    render_tiled(gpu, ron, 256)
+}
+
+type V = [f64; 3];
+fn sub(a: V, b: V) -> V {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+fn dot(a: V, b: V) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+fn cross(a: V, b: V) -> V {
+    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+}
+fn unit(a: V) -> V {
+    let l = dot(a, a).sqrt();
+    [a[0] / l, a[1] / l, a[2] / l]
+}
+
+/// A pinhole camera as docs/semantics.md defines it.
+pub struct Camera {
+    pub eye: V,
+    pub forward: V,
+    pub right: V,
+    pub up: V,
+    pub tan: f64,
+    pub width: f64,
+    pub height: f64,
+}
+
+impl Camera {
+    pub fn new(eye: V, look_at: V, up: V, fov_y: f64, width: u32, height: u32) -> Self {
+        let forward = unit(sub(look_at, eye));
+        let right = unit(cross(forward, up));
+        let up = cross(right, forward);
+        Self { eye, forward, right, up, tan: (fov_y.to_radians() / 2.0).tan(), width: width as f64, height: height as f64 }
+    }
+
+    /// The direction through image position (x, y) in pixels (pixel centres at +0.5).
+    pub fn ray(&self, x: f64, y: f64) -> V {
+        let u = (x / self.width * 2.0 - 1.0) * self.tan * self.width / self.height;
+        let v = (1.0 - y / self.height * 2.0) * self.tan;
+        unit([
+            self.forward[0] + u * self.right[0] + v * self.up[0],
+            self.forward[1] + u * self.right[1] + v * self.up[1],
+            self.forward[2] + u * self.right[2] + v * self.up[2],
+        ])
+    }
+
+    /// The pixel (fractional) where world point p appears.
+    pub fn project(&self, p: V) -> (f64, f64) {
+        let d = sub(p, self.eye);
+        let z = dot(d, self.forward);
+        let u = dot(d, self.right) / z / (self.tan * self.width / self.height);
+        let v = dot(d, self.up) / z / self.tan;
+        ((u + 1.0) / 2.0 * self.width, (1.0 - v) / 2.0 * self.height)
+    }
+}
