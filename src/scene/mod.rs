@@ -54,6 +54,22 @@ fn default_bounces() -> u32 {
     5
 }
 
+impl Default for Scene {
+    /// An empty scene seen from (0, 0, 5): it renders the background.
+    fn default() -> Self {
+        Self {
+            camera: Camera::default(),
+            image: ImageSettings::default(),
+            max_bounces: default_bounces(),
+            ambient: (0.0, 0.0, 0.0),
+            background: (0.0, 0.0, 0.0),
+            lights: Vec::new(),
+            materials: NamedMap::default(),
+            objects: Vec::new(),
+        }
+    }
+}
+
 /// The pinhole camera.
 ///
 /// ```
@@ -72,6 +88,13 @@ pub struct Camera {
     /// Vertical field of view in degrees, in (0, 180). Default 40.
     #[serde(default = "default_fov")]
     pub fov_y: f64,
+}
+
+impl Default for Camera {
+    /// At (0, 0, 5) looking at the origin.
+    fn default() -> Self {
+        Self { eye: (0.0, 0.0, 5.0), look_at: (0.0, 0.0, 0.0), up: default_up(), fov_y: default_fov() }
+    }
 }
 
 fn default_up() -> Vec3 {
@@ -183,6 +206,21 @@ pub struct Material {
     pub ior: Option<f64>,
 }
 
+impl Default for Material {
+    /// White, fully diffuse, no specular, mirror or dielectric term.
+    fn default() -> Self {
+        Self {
+            color: None,
+            texture: None,
+            diffuse: 1.0,
+            specular: 0.0,
+            shininess: default_shininess(),
+            mirror: 0.0,
+            ior: None,
+        }
+    }
+}
+
 fn one() -> f64 {
     1.0
 }
@@ -246,6 +284,13 @@ pub struct Object {
     /// Whether the object blocks shadow rays. Default true.
     #[serde(default = "yes")]
     pub shadows: bool,
+}
+
+impl Object {
+    /// An object with no transform that casts shadows.
+    pub fn new(name: impl Into<String>, material: impl Into<String>, shape: Vec<Shape>) -> Self {
+        Self { name: name.into(), material: material.into(), shape, transform: Transform::default(), shadows: true }
+    }
 }
 
 fn yes() -> bool {
