@@ -5,7 +5,7 @@ use crate::scene::{Axis, Shape, Transform};
 use glam::{DMat4, DVec3};
 
 fn coeffs(ron: &str) -> Coeffs {
-    let shape: Shape = ron::from_str(ron).unwrap();
+    let shape: Shape = crate::scene::from_str(ron).unwrap();
     shape_coeffs(&shape).unwrap()
 }
 

@@ -7,7 +7,7 @@ mod named;
 mod parse;
 
 pub use named::NamedMap;
-pub use parse::{ParseError, parse};
+pub use parse::{ParseError, from_str, parse};
 
 use serde::Deserialize;
 
@@ -17,7 +17,7 @@ pub type Vec3 = (f64, f64, f64);
 /// The root of a scene file.
 ///
 /// ```
-/// let scene: quadray::scene::Scene = ron::from_str(r#"Scene(
+/// let scene: quadray::scene::Scene = quadray::scene::from_str(r#"Scene(
 ///     camera: (eye: (0.0, 1.0, 5.0), look_at: (0.0, 0.0, 0.0)),
 ///     objects: [(name: "ball", material: "white", shape: [Sphere(center: (0.0, 0.0, 0.0), radius: 1.0)])],
 ///     materials: { "white": () },
@@ -73,7 +73,7 @@ impl Default for Scene {
 /// The pinhole camera.
 ///
 /// ```
-/// let c: quadray::scene::Camera = ron::from_str(
+/// let c: quadray::scene::Camera = quadray::scene::from_str(
 ///     "(eye: (0.0, 1.5, 6.0), look_at: (0.0, 0.8, 0.0), up: (0.0, 1.0, 0.0), fov_y: 40.0)").unwrap();
 /// assert_eq!(c.fov_y, 40.0);
 /// ```
@@ -107,7 +107,7 @@ fn default_fov() -> f64 {
 /// Output size and anti-aliasing.
 ///
 /// ```
-/// let i: quadray::scene::ImageSettings = ron::from_str("(width: 320, samples: 4)").unwrap();
+/// let i: quadray::scene::ImageSettings = quadray::scene::from_str("(width: 320, samples: 4)").unwrap();
 /// assert_eq!((i.width, i.height, i.samples), (320, 480, 4));
 /// ```
 #[derive(Debug, Clone, Copy, Deserialize)]
@@ -143,7 +143,7 @@ fn default_samples() -> u32 {
 /// A light source. No falloff with distance.
 ///
 /// ```
-/// let l: Vec<quadray::scene::Light> = ron::from_str("[
+/// let l: Vec<quadray::scene::Light> = quadray::scene::from_str("[
 ///     Point(position: (-4.0, 6.0, 4.0), color: (1.0, 1.0, 1.0)),
 ///     Directional(direction: (1.0, -1.0, -0.5)),
 /// ]").unwrap();
@@ -174,10 +174,10 @@ fn white() -> Vec3 {
 /// A Phong-Blinn material with optional mirror and dielectric terms.
 ///
 /// ```
-/// let m: quadray::scene::Material = ron::from_str(
+/// let m: quadray::scene::Material = quadray::scene::from_str(
 ///     "(color: (0.9, 0.9, 0.9), diffuse: 0.05, specular: 0.8, shininess: 200.0, mirror: 0.9)").unwrap();
 /// assert_eq!(m.ior, None);
-/// let glass: quadray::scene::Material = ron::from_str("(diffuse: 0.0, ior: Some(1.5))").unwrap();
+/// let glass: quadray::scene::Material = quadray::scene::from_str("(diffuse: 0.0, ior: Some(1.5))").unwrap();
 /// assert_eq!(glass.ior, Some(1.5));
 /// ```
 #[derive(Debug, Clone, Deserialize)]
@@ -231,7 +231,7 @@ fn default_shininess() -> f64 {
 /// Procedural textures.
 ///
 /// ```
-/// let t: quadray::scene::Texture = ron::from_str(
+/// let t: quadray::scene::Texture = quadray::scene::from_str(
 ///     "Stripes(a: (1.0, 1.0, 1.0), b: (0.0, 0.0, 0.0), width: 0.5, axis: X)").unwrap();
 /// assert!(matches!(t, quadray::scene::Texture::Stripes { .. }));
 /// ```
@@ -265,7 +265,7 @@ impl Axis {
 /// A scene object: the intersection of the insides of its shapes.
 ///
 /// ```
-/// let o: quadray::scene::Object = ron::from_str(r#"(name: "pillar", material: "red", shape: [
+/// let o: quadray::scene::Object = quadray::scene::from_str(r#"(name: "pillar", material: "red", shape: [
 ///     Cylinder(axis: Y, center: (2.2, 0.0, -1.0), radius: 0.4),
 ///     Slab(normal: (0.0, 1.0, 0.0), min: 0.0, max: 2.0),
 /// ], shadows: false)"#).unwrap();
@@ -300,7 +300,7 @@ fn yes() -> bool {
 /// Scale, then rotate (degrees about x, then y, then z), then translate.
 ///
 /// ```
-/// let t: quadray::scene::Transform = ron::from_str("(rotate: (0.0, 30.0, 0.0))").unwrap();
+/// let t: quadray::scene::Transform = quadray::scene::from_str("(rotate: (0.0, 30.0, 0.0))").unwrap();
 /// assert_eq!(t.scale, (1.0, 1.0, 1.0));
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
@@ -332,7 +332,7 @@ impl Transform {
 /// One quadric surface; its inside is where f(p) <= 0.
 ///
 /// ```
-/// let s: Vec<quadray::scene::Shape> = ron::from_str("[
+/// let s: Vec<quadray::scene::Shape> = quadray::scene::from_str("[
 ///     Sphere(center: (0.0, 1.0, 0.0), radius: 1.0),
 ///     Ellipsoid(center: (0.0, 0.0, 0.0), radii: (1.0, 2.0, 1.0)),
 ///     Cylinder(axis: Y, center: (0.0, 0.0, 0.0), radius: 0.5),

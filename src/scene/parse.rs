@@ -10,9 +10,7 @@ pub struct ParseError(pub Diagnostic);
 
 /// Parses a scene from RON source; `path` names the file in messages.
 pub fn parse(source: &str, path: &str) -> Result<Scene, ParseError> {
-    // `color: (..)` and `texture: Checker(..)` are optional fields written without `Some`.
-    let options = ron::Options::default().with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME);
-    options.from_str::<Scene>(source).map_err(|err| {
+    from_str::<Scene>(source).map_err(|err| {
         let offset = byte_offset(source, err.position.line, err.position.col);
         ParseError(Diagnostic::at(path, source, offset, format!("{}", err.code)))
     })
@@ -29,4 +27,12 @@ fn byte_offset(source: &str, line: usize, col: usize) -> usize {
         offset += text.len();
     }
     source.len()
+}
+
+/// Parses any part of a scene with the scene format's RON options.
+///
+/// `color: (..)` and `texture: Checker(..)` are optional fields written
+/// without `Some(..)`, so implicit `Some` is on.
+pub fn from_str<'a, T: serde::Deserialize<'a>>(source: &'a str) -> ron::error::SpannedResult<T> {
+    ron::Options::default().with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME).from_str(source)
 }
