@@ -20,9 +20,13 @@ pub mod diagnostic;
 mod error;
 pub mod gpu;
 pub mod image_io;
+pub mod inspect;
 pub mod ir;
 pub mod lower;
+pub mod metrics;
+pub mod reference;
 pub mod scene;
+pub mod translate;
 pub mod validate;
 
 pub use error::Error;

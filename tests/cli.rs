@@ -172,3 +172,35 @@ fn hostile_names_change_nothing() {
     let render = |c: &quadray::Compiled| quadray::render(gpu, c, Default::default()).unwrap();
     assert_eq!(render(&a).pixels, render(&b).pixels);
 }
+
+/// `inspect` reports, as text and JSON, what it compiled, and writes the
+/// shader in every language naga can; the SPIR-V passes spirv-val.
+#[test]
+fn inspect_reports_and_translates() {
+    let dir = temp_dir("inspect");
+    let scene = root("scenes/showcase.ron");
+    let text = quadray(&["inspect", &scene]);
+    assert_eq!(code(&text), 0, "{}", stderr(&text));
+    let text = String::from_utf8(text.stdout).unwrap();
+    for needle in ["\"lens\"", "q1", "Sphere", "trace levels: 6", "left out:", "naga expressions"] {
+        assert!(text.contains(needle), "no {needle} in\n{text}");
+    }
+    let json = quadray(&["inspect", &scene, "--json"]);
+    let report: serde_json::Value = serde_json::from_slice(&json.stdout).expect("valid JSON");
+    assert_eq!(report["objects"].as_array().unwrap().len(), 5);
+    assert_eq!(report["trace_levels"], 6);
+    assert!(report["shader"]["naga_expressions"].as_u64().unwrap() > 100);
+
+    for language in ["wgsl", "spv", "glsl", "msl", "hlsl", "ir"] {
+        let out = dir.join(format!("showcase.{language}"));
+        let output = quadray(&["inspect", &scene, "--emit", language, "-o", out.to_str().unwrap()]);
+        assert_eq!(code(&output), 0, "{language}: {}", stderr(&output));
+        assert!(std::fs::metadata(&out).unwrap().len() > 1000, "{language} output is tiny");
+    }
+    let spv = dir.join("showcase.spv");
+    match Command::new("spirv-val").arg(&spv).output() {
+        Ok(result) => assert!(result.status.success(), "spirv-val: {}", String::from_utf8_lossy(&result.stderr)),
+        Err(_) if std::env::var_os("CI").is_some() => panic!("CI is set but spirv-val is not installed"),
+        Err(_) => eprintln!("spirv-val not installed: SPIR-V not checked"),
+    }
+}

@@ -2,6 +2,7 @@
 
 mod check;
 mod compile;
+mod inspect;
 mod render;
 
 use clap::{Parser, Subcommand};
@@ -22,6 +23,8 @@ pub enum Command {
     Render(render::RenderArgs),
     /// Parse, compile and validate a scene; exit 0 or report the error.
     Check(check::CheckArgs),
+    /// Show what was compiled, or write the shader in another language.
+    Inspect(inspect::InspectArgs),
 }
 
 /// Scene settings a flag may override.
@@ -76,6 +79,7 @@ pub fn run(args: Args) -> Result<(), Failure> {
         Command::Compile(a) => compile::run(a),
         Command::Render(a) => render::run(a),
         Command::Check(a) => check::run(a),
+        Command::Inspect(a) => inspect::run(a),
     }
 }
 

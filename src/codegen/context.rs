@@ -259,20 +259,18 @@ fn quadric_ctx(id: usize, object: &str, shape: usize, q: &ir::Quadric, with_valu
         linear_combination(&[(xy / 2.0, "p.x"), (yy, "p.y"), (yz / 2.0, "p.z"), (y / 2.0, "")]),
         linear_combination(&[(xz / 2.0, "p.x"), (yz / 2.0, "p.y"), (zz, "p.z"), (z / 2.0, "")]),
     ];
-    let isotropic = xx == yy && yy == zz && xy == 0.0 && xz == 0.0 && yz == 0.0;
-    let a = if isotropic && xx == 1.0 {
-        "dot(d, d)".to_string()
-    } else if isotropic {
-        format!("{} * dot(d, d)", f32_literal(xx))
-    } else {
-        linear_combination(&[
+    let a = match q.coeffs.routine() {
+        ir::Routine::Linear => String::new(),
+        ir::Routine::Isotropic if xx == 1.0 => "dot(d, d)".to_string(),
+        ir::Routine::Isotropic => format!("{} * dot(d, d)", f32_literal(xx)),
+        ir::Routine::General => linear_combination(&[
             (xx, "d.x * d.x"),
             (yy, "d.y * d.y"),
             (zz, "d.z * d.z"),
             (xy, "d.x * d.y"),
             (xz, "d.x * d.z"),
             (yz, "d.y * d.z"),
-        ])
+        ]),
     };
     // f(p) = p·(g + l) + c with g = Q p + l.
     let value = |p: &str| {
@@ -289,7 +287,7 @@ fn quadric_ctx(id: usize, object: &str, shape: usize, q: &ir::Quadric, with_valu
         kind: q.source,
         grad,
         a,
-        linear: q.coeffs.is_linear(),
+        linear: q.coeffs.routine() == ir::Routine::Linear,
         value_at_o: value("o"),
         value_at_p: value("p"),
         with_value,

@@ -1,0 +1,73 @@
+use super::{Failure, SceneOverrides, check_output, compile_scene};
+use quadray::translate::{Language, translate};
+use std::path::PathBuf;
+
+#[derive(clap::Args, Debug)]
+pub struct InspectArgs {
+    /// The scene file (.ron).
+    pub scene: PathBuf,
+    /// Print the report as JSON.
+    #[arg(long)]
+    pub json: bool,
+    /// Write the shader in this language instead of the report (ir: the
+    /// compiler's IR, printed; wgsl: the generated source, comments kept).
+    #[arg(long, value_enum)]
+    pub emit: Option<Emit>,
+    /// Where to write; stdout when absent.
+    #[arg(short, long)]
+    pub output: Option<PathBuf>,
+    #[command(flatten)]
+    pub overrides: SceneOverrides,
+}
+
+#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+pub enum Emit {
+    Wgsl,
+    Spv,
+    Glsl,
+    Msl,
+    Hlsl,
+    Ir,
+}
+
+pub fn run(args: InspectArgs) -> Result<(), Failure> {
+    if let Some(out) = &args.output {
+        check_output(out)?;
+    }
+    let compiled = compile_scene(&args.scene, &args.overrides)?;
+    let bytes = match args.emit {
+        None if args.json => {
+            let report = quadray::inspect::report(&compiled, &args.scene.display().to_string());
+            let mut text = serde_json::to_string_pretty(&report).map_err(Failure::runtime)?;
+            text.push('\n');
+            text.into_bytes()
+        }
+        None => quadray::inspect::report(&compiled, &args.scene.display().to_string()).to_string().into_bytes(),
+        Some(Emit::Ir) => format!("{:#?}\n", compiled.ir).into_bytes(),
+        Some(Emit::Wgsl) => compiled.shader.wgsl.clone().into_bytes(),
+        Some(emit) => {
+            let language = match emit {
+                Emit::Spv => Language::Spv,
+                Emit::Glsl => Language::Glsl,
+                Emit::Msl => Language::Msl,
+                _ => Language::Hlsl,
+            };
+            // naga failing to translate a shader it validated is a compiler-side failure.
+            translate(&compiled.validated, language).map_err(Failure::runtime)?
+        }
+    };
+    if matches!(args.emit, Some(Emit::Spv)) && args.output.is_none() {
+        use std::io::IsTerminal;
+        if std::io::stdout().is_terminal() {
+            return Err(Failure::bad_input("SPIR-V is binary: give -o FILE or redirect stdout"));
+        }
+    }
+    match &args.output {
+        Some(out) => quadray::image_io::write_atomic(out, &bytes)
+            .map_err(|e| Failure::runtime(format!("cannot write {}: {e}", out.display()))),
+        None => {
+            use std::io::Write;
+            std::io::stdout().lock().write_all(&bytes).map_err(|e| Failure::runtime(format!("stdout: {e}")))
+        }
+    }
+}

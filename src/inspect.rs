@@ -1,0 +1,241 @@
+//! What a compilation produced, for people (`quadray inspect`) and scripts
+//! (`--json`): objects and their routines, materials and their features,
+//! what was left out and why, and the shader's size.
+
+use crate::Compiled;
+use crate::ir::{self, Light, Surface};
+use serde::Serialize;
+
+#[derive(Debug, Serialize)]
+pub struct Report {
+    pub scene: String,
+    pub image: [u32; 3],
+    pub max_bounces: u32,
+    pub objects: Vec<ObjectReport>,
+    pub materials: Vec<MaterialReport>,
+    pub lights: Vec<String>,
+    /// Depth levels emitted (trace_0 ..).
+    pub trace_levels: u32,
+    pub features_used: Vec<String>,
+    /// (feature, why it was left out).
+    pub features_left_out: Vec<(String, String)>,
+    pub shader: ShaderSize,
+}
+
+#[derive(Debug, Serialize)]
+pub struct ObjectReport {
+    pub name: String,
+    pub material: String,
+    pub casts_shadows: bool,
+    pub quadrics: Vec<QuadricReport>,
+}
+
+#[derive(Debug, Serialize)]
+pub struct QuadricReport {
+    /// The generated function prefix, e.g. `q3`.
+    pub function: String,
+    pub kind: &'static str,
+    pub routine: ir::Routine,
+    /// xx, yy, zz, xy, xz, yz, x, y, z, c in world space.
+    pub coefficients: [f64; 10],
+}
+
+#[derive(Debug, Serialize)]
+pub struct MaterialReport {
+    pub name: String,
+    pub features: Vec<String>,
+}
+
+#[derive(Debug, Serialize)]
+pub struct ShaderSize {
+    pub wgsl_lines: usize,
+    pub functions: usize,
+    pub naga_expressions: usize,
+}
+
+/// Builds the report of a compiled scene.
+pub fn report(compiled: &Compiled, scene: &str) -> Report {
+    let ir = &compiled.ir;
+    let features = ir.features();
+    let mut next = 0;
+    let objects = ir
+        .objects
+        .iter()
+        .map(|o| ObjectReport {
+            name: o.name.clone(),
+            material: ir.materials[o.material].name.clone(),
+            casts_shadows: o.shadows,
+            quadrics: o
+                .quadrics
+                .iter()
+                .map(|q| {
+                    next += 1;
+                    QuadricReport {
+                        function: format!("q{}", next - 1),
+                        kind: q.source,
+                        routine: q.coeffs.routine(),
+                        coefficients: q.coeffs.to_array(),
+                    }
+                })
+                .collect(),
+        })
+        .collect();
+    let materials = ir.materials.iter().map(|m| MaterialReport { name: m.name.clone(), features: material_features(m) }).collect();
+    let lights = ir
+        .lights
+        .iter()
+        .map(|l| match l {
+            Light::Point { position, .. } => format!("point at ({}, {}, {})", position.x, position.y, position.z),
+            Light::Directional { to_light, .. } => {
+                format!("directional from ({:.3}, {:.3}, {:.3})", to_light.x, to_light.y, to_light.z)
+            }
+        })
+        .collect();
+    let (used, left_out) = feature_lists(ir, &features);
+    let module = &compiled.validated.module;
+    let expressions = module.functions.iter().map(|(_, f)| f.expressions.len()).sum::<usize>()
+        + module.entry_points.iter().map(|e| e.function.expressions.len()).sum::<usize>()
+        + module.global_expressions.len();
+    Report {
+        scene: scene.to_string(),
+        image: [ir.image.width, ir.image.height, ir.image.samples()],
+        max_bounces: ir.max_bounces,
+        objects,
+        materials,
+        lights,
+        trace_levels: features.trace_levels,
+        features_used: used,
+        features_left_out: left_out,
+        shader: ShaderSize {
+            wgsl_lines: compiled.shader.wgsl.lines().count(),
+            functions: module.functions.len() + module.entry_points.len(),
+            naga_expressions: expressions,
+        },
+    }
+}
+
+fn material_features(m: &ir::Material) -> Vec<String> {
+    let mut out = vec![match m.surface {
+        Surface::Solid(c) => format!("colour ({}, {}, {})", c.x, c.y, c.z),
+        Surface::Checker { size, .. } => format!("checker texture, size {size}"),
+        Surface::Stripes { width, axis, .. } => format!("stripes along {}, width {width}", ["x", "y", "z"][axis]),
+    }];
+    if m.diffuse > 0.0 {
+        out.push(format!("diffuse {}", m.diffuse));
+    }
+    if m.specular > 0.0 {
+        out.push(format!("specular {} (shininess {})", m.specular, m.shininess));
+    }
+    if m.mirror > 0.0 {
+        out.push(format!("mirror {}", m.mirror));
+    }
+    if let Some(ior) = m.ior {
+        out.push(format!("dielectric, ior {ior} (Fresnel)"));
+    }
+    out
+}
+
+fn feature_lists(ir: &ir::Module, f: &ir::Features) -> (Vec<String>, Vec<(String, String)>) {
+    let reflective = ir.materials.iter().any(|m| m.reflects());
+    let dielectrics = ir.objects.iter().filter(|o| ir.materials[o.material].ior.is_some()).count();
+    let bounce_reason = if reflective { "max_bounces is 0" } else { "no material is a mirror or dielectric" };
+    let entries: Vec<(&str, bool, String)> = vec![
+        ("point lights", f.point_lights, "no point light".into()),
+        ("directional lights", f.directional_lights, "no directional light".into()),
+        ("shadow rays", f.shadows, "the scene has no lights".into()),
+        (
+            "specular term",
+            f.specular,
+            if f.shadows { "no material has specular > 0".into() } else { "no lights".into() },
+        ),
+        ("mirror reflection", f.mirror, if ir.max_bounces == 0 { bounce_reason.into() } else { "no material has mirror > 0".into() }),
+        (
+            "refraction and Fresnel",
+            f.dielectric,
+            if ir.max_bounces == 0 && dielectrics > 0 { bounce_reason.into() } else { "no dielectric material".into() },
+        ),
+        (
+            "ior of enclosing dielectrics",
+            f.nested_dielectrics,
+            format!("{dielectrics} dielectric object(s): the outside is always ior 1"),
+        ),
+        ("checker texture", f.checker, "no material uses it".into()),
+        ("stripes texture", f.stripes, "no material uses it".into()),
+        (
+            "trace levels beyond 0",
+            f.trace_levels > 1,
+            format!("{bounce_reason}: no secondary ray is ever spawned"),
+        ),
+    ];
+    let used = entries.iter().filter(|e| e.1).map(|e| e.0.to_string()).collect();
+    let left = entries.into_iter().filter(|e| !e.1).map(|e| (e.0.to_string(), e.2)).collect();
+    (used, left)
+}
+
+impl std::fmt::Display for Report {
+    fn fmt(&self, out: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let [w, h, s] = self.image;
+        writeln!(out, "{}: {w}×{h}, {s} sample(s), max_bounces {}", self.scene, self.max_bounces)?;
+        writeln!(out, "\nobjects")?;
+        for o in &self.objects {
+            let shadows = if o.casts_shadows { "" } else { ", casts no shadow" };
+            writeln!(out, "  \"{}\" (material \"{}\"{shadows})", o.name, o.material)?;
+            for q in &o.quadrics {
+                writeln!(out, "    {:<4} {:<12} {}", q.function, q.kind, q.routine.describe())?;
+                writeln!(out, "         {}", polynomial(&q.coefficients))?;
+            }
+        }
+        writeln!(out, "\nmaterials")?;
+        for m in &self.materials {
+            writeln!(out, "  \"{}\": {}", m.name, m.features.join(", "))?;
+        }
+        writeln!(out, "\nlights")?;
+        if self.lights.is_empty() {
+            writeln!(out, "  none")?;
+        }
+        for l in &self.lights {
+            writeln!(out, "  {l}")?;
+        }
+        let levels = if self.trace_levels == 1 { "trace_0".to_string() } else { format!("trace_0 .. trace_{}", self.trace_levels - 1) };
+        writeln!(out, "\ntrace levels: {} ({levels})", self.trace_levels)?;
+        writeln!(out, "features used: {}", if self.features_used.is_empty() { "none".into() } else { self.features_used.join(", ") })?;
+        writeln!(out, "left out:")?;
+        for (feature, why) in &self.features_left_out {
+            writeln!(out, "  {feature}: {why}")?;
+        }
+        let size = &self.shader;
+        writeln!(
+            out,
+            "\nshader: {} lines of WGSL, {} functions, {} naga expressions",
+            size.wgsl_lines, size.functions, size.naga_expressions
+        )
+    }
+}
+
+/// The world-space f(p) as a person would write it.
+fn polynomial(c: &[f64; 10]) -> String {
+    const TERMS: [&str; 10] = ["x²", "y²", "z²", "xy", "xz", "yz", "x", "y", "z", ""];
+    let mut out = String::new();
+    for (value, term) in c.iter().zip(TERMS) {
+        if *value == 0.0 {
+            continue;
+        }
+        let magnitude = value.abs();
+        let number = if magnitude == 1.0 && !term.is_empty() { String::new() } else { format!("{}", round(magnitude)) };
+        let sign = if *value < 0.0 { "−" } else { "+" };
+        if out.is_empty() {
+            if *value < 0.0 {
+                out.push('−');
+            }
+        } else {
+            out.push_str(&format!(" {sign} "));
+        }
+        out.push_str(&number);
+        out.push_str(term);
+    }
+    format!("f = {}", if out.is_empty() { "0".into() } else { out })
+}
+
+fn round(v: f64) -> f64 {
+    (v * 1e6).round() / 1e6
+}

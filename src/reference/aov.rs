@@ -1,0 +1,77 @@
+//! Arbitrary output values through each pixel's centre: per-pixel facts of
+//! the primary hit, compared exactly rather than as colours.
+
+use super::intersect::intersect;
+use super::primary_ray;
+use super::shade::light_reaches;
+use crate::ir;
+use rayon::prelude::*;
+
+/// Which value to write per pixel.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Aov {
+    /// Object index + 1; 0 at a miss.
+    Id,
+    /// Distance along the unit primary ray; 0 at a miss.
+    Depth,
+    /// World-space outward unit normal of the hit quadric (3 channels); 0 at a miss.
+    Normal,
+    /// Share of lights that light the hit (N·L > 0 and shadow ray unblocked,
+    /// as in shading); 1 for a hit in a scene without lights; 0 at a miss.
+    Shadow,
+}
+
+impl Aov {
+    pub fn channels(self) -> u32 {
+        if self == Aov::Normal { 3 } else { 1 }
+    }
+}
+
+/// `channels` f32 values per pixel, row-major, top row first.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AovImage {
+    pub width: u32,
+    pub height: u32,
+    pub channels: u32,
+    pub data: Vec<f32>,
+}
+
+/// One AOV through every pixel centre, whatever the scene's sample count.
+pub fn render_aov(module: &ir::Module, aov: Aov) -> AovImage {
+    let (width, height, channels) = (module.image.width, module.image.height, aov.channels());
+    let row_len = width as usize * channels as usize;
+    let mut data = vec![0.0f32; row_len * height as usize];
+    if row_len > 0 {
+        data.par_chunks_mut(row_len).enumerate().for_each(|(py, row)| {
+            for (px, out) in row.chunks_exact_mut(channels as usize).enumerate() {
+                pixel(module, aov, px as u32, py as u32, out);
+            }
+        });
+    }
+    AovImage { width, height, channels, data }
+}
+
+fn pixel(module: &ir::Module, aov: Aov, px: u32, py: u32, out: &mut [f32]) {
+    let ray = primary_ray(&module.camera, &module.image, px, py, 0.5, 0.5);
+    let Some(hit) = intersect(module, &ray, 0.0) else {
+        return; // zeros
+    };
+    match aov {
+        Aov::Id => out[0] = (hit.object + 1) as f32,
+        Aov::Depth => out[0] = hit.t as f32,
+        Aov::Normal => {
+            out.copy_from_slice(&[hit.normal.x as f32, hit.normal.y as f32, hit.normal.z as f32]);
+        }
+        Aov::Shadow => {
+            let lights = &module.lights;
+            out[0] = if lights.is_empty() {
+                1.0
+            } else {
+                let p = ray.at(hit.t);
+                let n = if hit.normal.dot(ray.dir) < 0.0 { hit.normal } else { -hit.normal };
+                let lit = lights.iter().filter(|l| light_reaches(module, l, p, n).is_some()).count();
+                (lit as f64 / lights.len() as f64) as f32
+            };
+        }
+    }
+}

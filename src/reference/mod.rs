@@ -1,0 +1,113 @@
+//! The f64 CPU reference renderer: docs/semantics.md implemented directly
+//! over [`ir::Module`], independently of the WGSL, so the shader's error can
+//! be measured against it. Rows render in parallel (rayon); no ray allocates.
+
+mod aov;
+mod intersect;
+mod shade;
+#[cfg(test)]
+mod tests;
+
+pub use aov::{Aov, AovImage, render_aov};
+pub use intersect::{Hit, Inside, Ray, contains_point, inside_along_ray, intersect, object_hit, occluded};
+pub use shade::{ORIGIN_OFFSET, Tracer, fresnel, offset_origin, outside_ior, surface_color};
+
+use crate::image_io::FloatImage;
+use crate::ir;
+use glam::DVec3;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use rayon::prelude::*;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
+
+/// How to render.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ReferenceOptions {
+    /// Show a progress bar on stderr once a render has run for about a second.
+    pub progress: bool,
+    /// Rays whose accumulated weight (product of mirror and Fresnel factors)
+    /// falls below this are not traced; 0 traces the full Whitted tree.
+    pub min_weight: f64,
+}
+
+impl Default for ReferenceOptions {
+    fn default() -> Self {
+        Self { progress: false, min_weight: 0.0 }
+    }
+}
+
+/// The colour image: linear RGBA f32 (alpha 1), row-major, top row first,
+/// the unclamped average of the k×k samples, as the GPU's output buffer.
+pub fn render(module: &ir::Module, options: &ReferenceOptions) -> FloatImage {
+    let ir::Image { width, height, samples_per_axis } = module.image;
+    let mut pixels = vec![0.0f32; width as usize * height as usize * 4];
+    if width == 0 || height == 0 {
+        return FloatImage { width, height, pixels };
+    }
+    let k = samples_per_axis.max(1);
+    let tracer = Tracer { module, min_weight: options.min_weight };
+    let progress = Progress::new(options.progress, height);
+    pixels.par_chunks_mut(width as usize * 4).enumerate().for_each(|(py, row)| {
+        for (px, out) in row.chunks_exact_mut(4).enumerate() {
+            let mut sum = DVec3::ZERO;
+            for j in 0..k {
+                for i in 0..k {
+                    let (sx, sy) = ((i as f64 + 0.5) / k as f64, (j as f64 + 0.5) / k as f64);
+                    let ray = primary_ray(&module.camera, &module.image, px as u32, py as u32, sx, sy);
+                    sum += tracer.trace(&ray, 0, 1.0);
+                }
+            }
+            let c = sum / f64::from(k * k);
+            out.copy_from_slice(&[c.x as f32, c.y as f32, c.z as f32, 1.0]);
+        }
+        progress.row_done();
+    });
+    progress.finish();
+    FloatImage { width, height, pixels }
+}
+
+/// The primary ray of sample offset (sx, sy) ∈ [0,1)² in pixel (px, py),
+/// py = 0 the top row (§3).
+pub fn primary_ray(camera: &ir::Camera, image: &ir::Image, px: u32, py: u32, sx: f64, sy: f64) -> Ray {
+    let (w, h) = (f64::from(image.width), f64::from(image.height));
+    let u = ((f64::from(px) + sx) / w * 2.0 - 1.0) * camera.tan_half_fov * (w / h);
+    let v = (1.0 - (f64::from(py) + sy) / h * 2.0) * camera.tan_half_fov;
+    let dir = (camera.forward + u * camera.right + v * camera.up).normalize_or(camera.forward);
+    Ray { origin: camera.eye, dir }
+}
+
+/// A row counter that only draws once the render has run for a while, so
+/// quick renders (tests, thumbnails) print nothing.
+struct Progress {
+    bar: Option<ProgressBar>,
+    start: Instant,
+    shown: AtomicBool,
+}
+
+/// Renders shorter than this show no bar.
+const PROGRESS_DELAY: Duration = Duration::from_secs(1);
+
+impl Progress {
+    fn new(enabled: bool, rows: u32) -> Self {
+        let bar = enabled.then(|| {
+            let style = ProgressStyle::with_template("reference {bar:40} {pos}/{len} rows, {elapsed} ({eta} left)")
+                .unwrap_or_else(|_| ProgressStyle::default_bar());
+            ProgressBar::with_draw_target(Some(u64::from(rows)), ProgressDrawTarget::hidden()).with_style(style)
+        });
+        Self { bar, start: Instant::now(), shown: AtomicBool::new(false) }
+    }
+
+    fn row_done(&self) {
+        let Some(bar) = &self.bar else { return };
+        bar.inc(1);
+        if self.start.elapsed() >= PROGRESS_DELAY && !self.shown.swap(true, Ordering::Relaxed) {
+            bar.set_draw_target(ProgressDrawTarget::stderr());
+        }
+    }
+
+    fn finish(&self) {
+        if let Some(bar) = &self.bar {
+            bar.finish_and_clear();
+        }
+    }
+}

@@ -1,0 +1,174 @@
+//! Whitted shading (docs/semantics.md §4–§7), in f64.
+
+use super::intersect::{Ray, contains_point, intersect, occluded};
+use crate::ir::{Light, Material, Module, Surface};
+use glam::DVec3;
+
+/// Secondary rays start this far off the surface, relative to max(1, |p|∞):
+/// the f64 counterpart of the shader's offset against self-intersection
+/// (§8 counts it as an error, not as meaning).
+pub const ORIGIN_OFFSET: f64 = 1e-9;
+
+/// p moved along n by ORIGIN_OFFSET·max(1, |p|∞).
+pub fn offset_origin(p: DVec3, n: DVec3) -> DVec3 {
+    p + n * (ORIGIN_OFFSET * p.abs().max_element().max(1.0))
+}
+
+/// Exact unpolarised Fresnel reflectance for cos θᵢ = `cos_i` (>= 0) going
+/// from index n1 into n2, and cos θₜ; under total internal reflection
+/// (sin²θₜ > 1) the reflectance is 1 and there is no cos θₜ.
+pub fn fresnel(cos_i: f64, n1: f64, n2: f64) -> (f64, Option<f64>) {
+    let cos_i = cos_i.clamp(0.0, 1.0);
+    let eta = n1 / n2;
+    let sin2_t = eta * eta * (1.0 - cos_i * cos_i);
+    if sin2_t > 1.0 || !sin2_t.is_finite() {
+        return (1.0, None);
+    }
+    let cos_t = (1.0 - sin2_t).sqrt();
+    let (ds, dp) = (n1 * cos_i + n2 * cos_t, n1 * cos_t + n2 * cos_i);
+    if ds == 0.0 || dp == 0.0 {
+        return (1.0, Some(cos_t)); // grazing: the limit of both ratios is ±1
+    }
+    let rs = (n1 * cos_i - n2 * cos_t) / ds;
+    let rp = (n1 * cos_t - n2 * cos_i) / dp;
+    (0.5 * (rs * rs + rp * rp), Some(cos_t))
+}
+
+/// The material colour C at p (§5); `n_out` is the unflipped outward normal.
+pub fn surface_color(surface: &Surface, p: DVec3, n_out: DVec3) -> DVec3 {
+    let even = |v: f64| v.rem_euclid(2.0) == 0.0;
+    match *surface {
+        Surface::Solid(c) => c,
+        Surface::Checker { a, b, size } => {
+            let q = p - n_out * (size * 1e-3);
+            let cell = (q / size).floor();
+            if even(cell.x + cell.y + cell.z) { a } else { b }
+        }
+        Surface::Stripes { a, b, width, axis } => {
+            let q = p - n_out * (width * 1e-3);
+            let x = match axis {
+                0 => q.x,
+                1 => q.y,
+                _ => q.z,
+            };
+            if even((x / width).floor()) { a } else { b }
+        }
+    }
+}
+
+/// The ior just outside dielectric object `k` at p (§6): that of the last
+/// other dielectric object, in scene order, whose interior contains p, else 1.
+pub fn outside_ior(module: &Module, k: usize, p: DVec3) -> f64 {
+    let mut ior = 1.0;
+    for (j, object) in module.objects.iter().enumerate() {
+        let other = module.materials.get(object.material).and_then(|m| m.ior);
+        match other {
+            Some(eta) if j != k && contains_point(object, p) => ior = eta,
+            _ => {}
+        }
+    }
+    ior
+}
+
+/// The unit direction toward the light from p and the shadow ray's length.
+pub fn toward_light(light: &Light, p: DVec3) -> (DVec3, f64, DVec3) {
+    match *light {
+        Light::Point { position, color } => {
+            let to = position - p;
+            (to.normalize_or_zero(), to.length(), color)
+        }
+        Light::Directional { to_light, color } => (to_light, f64::INFINITY, color),
+    }
+}
+
+/// Whether the light reaches p with shading normal N: N·L > 0 and the shadow
+/// ray (from p offset along N) is not blocked. Returns L and the light colour.
+pub fn light_reaches(module: &Module, light: &Light, p: DVec3, n: DVec3) -> Option<(DVec3, f64, DVec3)> {
+    let (l, dist, color) = toward_light(light, p);
+    let n_dot_l = n.dot(l);
+    if n_dot_l <= 0.0 {
+        return None;
+    }
+    let shadow = Ray { origin: offset_origin(p, n), dir: l };
+    if occluded(module, &shadow, dist) { None } else { Some((l, n_dot_l, color)) }
+}
+
+/// Recursive Whitted tracer over one module.
+pub struct Tracer<'a> {
+    pub module: &'a Module,
+    /// Children whose path weight falls below this are skipped (0: trace all).
+    pub min_weight: f64,
+}
+
+impl Tracer<'_> {
+    /// trace(ray, depth) of §4; `weight` is the product of the mirror and
+    /// Fresnel factors on the path from the primary ray (1 there).
+    pub fn trace(&self, ray: &Ray, depth: u32, weight: f64) -> DVec3 {
+        let module = self.module;
+        let Some(hit) = intersect(module, ray, 0.0) else {
+            return module.background;
+        };
+        let Some(material) = module.objects.get(hit.object).and_then(|o| module.materials.get(o.material))
+        else {
+            return DVec3::ZERO; // not valid IR: every object names a material
+        };
+        let d = ray.dir;
+        let p = ray.at(hit.t);
+        let n_out = hit.normal;
+        let entering = n_out.dot(d) < 0.0;
+        let n = if entering { n_out } else { -n_out };
+        let color = surface_color(&material.surface, p, n_out);
+        let mut radiance = module.ambient * color + self.direct(material, color, p, n, d);
+
+        if depth >= module.max_bounces {
+            return radiance; // children would have depth > max_bounces
+        }
+        let mut reflect_weight = material.mirror;
+        let mut refracted = None;
+        if let Some(eta) = material.ior {
+            let outside = outside_ior(module, hit.object, p);
+            let (n1, n2) = if entering { (outside, eta) } else { (eta, outside) };
+            let cos_i = -d.dot(n);
+            let (f, cos_t) = fresnel(cos_i, n1, n2);
+            reflect_weight += f;
+            if let Some(cos_t) = cos_t {
+                let ratio = n1 / n2;
+                let dir = (ratio * d + (ratio * cos_i.clamp(0.0, 1.0) - cos_t) * n).normalize_or_zero();
+                refracted = Some((1.0 - f, Ray { origin: offset_origin(p, -n), dir }));
+            }
+        }
+        // Mirror and Fresnel reflection follow the same ray: traced once.
+        if reflect_weight > 0.0 {
+            let dir = (d - 2.0 * d.dot(n) * n).normalize_or_zero();
+            let child = Ray { origin: offset_origin(p, n), dir };
+            radiance += reflect_weight * self.child(&child, depth, weight * reflect_weight);
+        }
+        match refracted {
+            Some((w, child)) if w > 0.0 => radiance += w * self.child(&child, depth, weight * w),
+            _ => {}
+        }
+        radiance
+    }
+
+    fn child(&self, ray: &Ray, depth: u32, weight: f64) -> DVec3 {
+        if self.min_weight > 0.0 && weight < self.min_weight {
+            return DVec3::ZERO;
+        }
+        self.trace(ray, depth + 1, weight)
+    }
+
+    /// Σ over visible lights of light ⊙ (diffuse·C·N·L + specular·(N·H)^shininess).
+    fn direct(&self, material: &Material, color: DVec3, p: DVec3, n: DVec3, d: DVec3) -> DVec3 {
+        let mut sum = DVec3::ZERO;
+        for light in &self.module.lights {
+            let Some((l, n_dot_l, light_color)) = light_reaches(self.module, light, p, n) else {
+                continue;
+            };
+            let n_dot_h = n.dot((l - d).normalize_or_zero());
+            let highlight =
+                if n_dot_h > 0.0 { material.specular * n_dot_h.powf(material.shininess) } else { 0.0 };
+            sum += light_color * (material.diffuse * n_dot_l * color + DVec3::splat(highlight));
+        }
+        sum
+    }
+}
