@@ -7,6 +7,8 @@ use naga::{Expression, Literal, Module, ShaderStage};
 pub const WIDTH: &str = "QR_WIDTH";
 pub const HEIGHT: &str = "QR_HEIGHT";
 pub const SAMPLES: &str = "QR_SAMPLES";
+/// Optional: what the output holds (0 or absent: colour; see [`crate::Aov::code`]).
+pub const AOV: &str = "QR_AOV";
 pub const TILE_BINDING: (u32, u32) = (0, 0);
 pub const OUTPUT_BINDING: (u32, u32) = (0, 1);
 
@@ -18,13 +20,15 @@ pub struct Abi {
     pub samples: u32,
     pub entry_point: String,
     pub workgroup: [u32; 3],
+    /// None: the output is colour.
+    pub aov: Option<crate::Aov>,
 }
 
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum AbiError {
     #[error("the shader lacks the constant `{0}: u32` that the renderer reads")]
     MissingConstant(&'static str),
-    #[error("the constant `{0}` must be a u32 literal between 1 and 16384")]
+    #[error("the constant `{0}` has a value the renderer does not accept (sizes: 1..=16384; QR_AOV: 0..=4)")]
     BadConstant(&'static str),
     #[error("the shader has no compute entry point")]
     NoEntryPoint,
@@ -36,16 +40,20 @@ pub enum AbiError {
 
 /// Reads the ABI of a validated module.
 pub fn read(module: &Module) -> Result<Abi, AbiError> {
+    let find = |name: &'static str| module.constants.iter().find(|(_, c)| c.name.as_deref() == Some(name));
     let constant = |name: &'static str| -> Result<u32, AbiError> {
-        let (_, c) = module
-            .constants
-            .iter()
-            .find(|(_, c)| c.name.as_deref() == Some(name))
-            .ok_or(AbiError::MissingConstant(name))?;
+        let (_, c) = find(name).ok_or(AbiError::MissingConstant(name))?;
         match module.global_expressions[c.init] {
             Expression::Literal(Literal::U32(v)) if (1..=16384 * 16384).contains(&v) => Ok(v),
             _ => Err(AbiError::BadConstant(name)),
         }
+    };
+    let aov = match find(AOV).map(|(_, c)| &module.global_expressions[c.init]) {
+        None | Some(Expression::Literal(Literal::U32(0))) => None,
+        Some(Expression::Literal(Literal::U32(code))) => {
+            Some(crate::Aov::from_code(*code).ok_or(AbiError::BadConstant(AOV))?)
+        }
+        Some(_) => return Err(AbiError::BadConstant(AOV)),
     };
     let width = constant(WIDTH)?;
     let height = constant(HEIGHT)?;
@@ -70,5 +78,5 @@ pub fn read(module: &Module) -> Result<Abi, AbiError> {
             return Err(AbiError::MissingBinding(what, group, binding));
         }
     }
-    Ok(Abi { width, height, samples, entry_point: entry.name.clone(), workgroup: entry.workgroup_size })
+    Ok(Abi { width, height, samples, entry_point: entry.name.clone(), workgroup: entry.workgroup_size, aov })
 }

@@ -31,6 +31,46 @@ pub mod validate;
 
 pub use error::Error;
 
+/// A per-pixel quantity of the primary ray through the pixel centre,
+/// rendered instead of colour.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Aov {
+    /// 0 at a miss, k + 1 where the ray hits object k (scene order).
+    Id,
+    /// Distance along the primary ray; 0 at a miss.
+    Depth,
+    /// World-space outward unit normal of the hit; 0 at a miss.
+    Normal,
+    /// Share of lights that reach the hit (in front of the facing normal,
+    /// not blocked); 0 at a miss, 1 on a hit in a scene without lights.
+    Shadow,
+}
+
+impl Aov {
+    /// The value of the shader's `QR_AOV` constant (0 is colour).
+    pub fn code(self) -> u32 {
+        match self {
+            Aov::Id => 1,
+            Aov::Depth => 2,
+            Aov::Normal => 3,
+            Aov::Shadow => 4,
+        }
+    }
+
+    pub fn from_code(code: u32) -> Option<Self> {
+        [Aov::Id, Aov::Depth, Aov::Normal, Aov::Shadow].into_iter().find(|a| a.code() == code)
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Aov::Id => "id",
+            Aov::Depth => "depth",
+            Aov::Normal => "normal",
+            Aov::Shadow => "shadow",
+        }
+    }
+}
+
 use codegen::{CodegenOptions, Templates};
 
 /// What to compile, beyond the scene itself. Overrides replace the scene's values.
@@ -43,6 +83,8 @@ pub struct CompileOptions {
     pub templates: Templates,
     /// The scene's file name, for the shader's header and diagnostics.
     pub scene_name: String,
+    /// Render this AOV instead of colour.
+    pub aov: Option<Aov>,
 }
 
 impl Default for CompileOptions {
@@ -54,6 +96,7 @@ impl Default for CompileOptions {
             bounces: None,
             templates: Templates::builtin(),
             scene_name: "scene".into(),
+            aov: None,
         }
     }
 }
@@ -86,6 +129,7 @@ pub fn compile(scene: &scene::Scene, options: &CompileOptions) -> Result<Compile
     let codegen_options = CodegenOptions {
         templates: options.templates.clone(),
         scene_name: options.scene_name.clone(),
+        aov: options.aov,
         ..Default::default()
     };
     let shader = codegen::generate(&ir, &codegen_options)?;

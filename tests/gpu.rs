@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{Camera, gpu, render, render_tiled};
+use common::{Camera, gpu, render, render_tiled, scene_files};
 
 /// The silhouette of a sphere has the radius its projection predicts.
 #[test]
@@ -151,16 +151,6 @@ fn glass_shows_what_is_behind_it_flipped() {
     let (left, right) = (at(-1.5 * ball), at(1.5 * ball));
     assert!(left[0] > 0.9 && left[2] < 0.1, "left of the ball is the red wall: {left:?}");
     assert!(right[2] > 0.9 && right[0] < 0.1, "right of the ball is the blue wall: {right:?}");
-}
-
-fn scene_files() -> Vec<std::path::PathBuf> {
-    let mut files: Vec<_> = std::fs::read_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/scenes"))
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "ron"))
-        .collect();
-    files.sort();
-    files
 }
 
 /// No scene of the catalogue produces a NaN or infinity in the float output.

@@ -10,7 +10,7 @@ pub struct CheckArgs {
 }
 
 pub fn run(args: CheckArgs) -> Result<(), Failure> {
-    let compiled = compile_scene(&args.scene, &args.overrides)?;
+    let compiled = compile_scene(&args.scene, &args.overrides, None)?;
     let ir = &compiled.ir;
     let quadrics: usize = ir.objects.iter().map(|o| o.quadrics.len()).sum();
     println!(

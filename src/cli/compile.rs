@@ -17,7 +17,7 @@ pub fn run(args: CompileArgs) -> Result<(), Failure> {
         check_output(out)?;
     }
     // Written only after validation, so a failed compile keeps the old file.
-    let compiled = compile_scene(&args.scene, &args.overrides)?;
+    let compiled = compile_scene(&args.scene, &args.overrides, None)?;
     match &args.output {
         Some(out) => quadray::image_io::write_atomic(out, compiled.shader.wgsl.as_bytes())
             .map_err(|e| Failure::runtime(format!("cannot write {}: {e}", out.display()))),

@@ -34,7 +34,7 @@ pub fn run(args: InspectArgs) -> Result<(), Failure> {
     if let Some(out) = &args.output {
         check_output(out)?;
     }
-    let compiled = compile_scene(&args.scene, &args.overrides)?;
+    let compiled = compile_scene(&args.scene, &args.overrides, None)?;
     let bytes = match args.emit {
         None if args.json => {
             let report = quadray::inspect::report(&compiled, &args.scene.display().to_string());

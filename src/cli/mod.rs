@@ -2,6 +2,7 @@
 
 mod check;
 mod compile;
+mod diff;
 mod inspect;
 mod render;
 
@@ -25,6 +26,8 @@ pub enum Command {
     Check(check::CheckArgs),
     /// Show what was compiled, or write the shader in another language.
     Inspect(inspect::InspectArgs),
+    /// Compare two images: RMSE, PSNR, max difference, id mismatch. Exit 3 past a threshold.
+    Diff(diff::DiffArgs),
 }
 
 /// Scene settings a flag may override.
@@ -80,6 +83,7 @@ pub fn run(args: Args) -> Result<(), Failure> {
         Command::Render(a) => render::run(a),
         Command::Check(a) => check::run(a),
         Command::Inspect(a) => inspect::run(a),
+        Command::Diff(a) => diff::run(a),
     }
 }
 
@@ -105,7 +109,7 @@ fn check_output(path: &Path) -> Result<(), Failure> {
 }
 
 /// Parses and compiles a scene file with the flags' overrides.
-fn compile_scene(path: &Path, overrides: &SceneOverrides) -> Result<quadray::Compiled, Failure> {
+fn compile_scene(path: &Path, overrides: &SceneOverrides, aov: Option<quadray::Aov>) -> Result<quadray::Compiled, Failure> {
     let source = read_input(path)?;
     let templates = match &overrides.templates {
         Some(dir) => quadray::codegen::Templates::from_dir(dir).map_err(Failure::bad_input)?,
@@ -118,6 +122,7 @@ fn compile_scene(path: &Path, overrides: &SceneOverrides) -> Result<quadray::Com
         bounces: overrides.bounces,
         templates,
         scene_name: path.file_name().map_or_else(|| path.display().to_string(), |n| n.to_string_lossy().into_owned()),
+        aov,
     };
     let compiled = quadray::compile_source(&source, &path.display().to_string(), &options)?;
     for w in &compiled.warnings {

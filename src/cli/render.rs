@@ -1,17 +1,25 @@
 use super::{Failure, SceneOverrides, check_output, compile_scene, read_input};
+use quadray::Aov;
 use quadray::gpu::{AdapterChoice, Gpu, RenderSettings};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 #[derive(clap::Args, Debug)]
 pub struct RenderArgs {
     /// A scene (.ron), or a shader `compile` wrote (.wgsl), perhaps edited.
     pub input: PathBuf,
-    /// The PNG to write.
+    /// The image to write: PNG, or OpenEXR for the depth and normal AOVs.
     #[arg(short, long)]
     pub output: PathBuf,
     #[command(flatten)]
     pub overrides: SceneOverrides,
+    /// gpu: a GPU adapter (lavapipe included), failing without one; cpu: the
+    /// f64 reference renderer; auto: the GPU, else the CPU with a notice.
+    #[arg(long, value_enum, default_value_t = Device::Auto)]
+    pub device: Device,
+    /// Write this quantity of the primary ray instead of the colour image.
+    #[arg(long, value_enum)]
+    pub aov: Option<AovArg>,
     /// Use the adapter whose name contains this (see also WGPU_ADAPTER_NAME, WGPU_BACKEND).
     #[arg(long)]
     pub adapter: Option<String>,
@@ -20,44 +28,154 @@ pub struct RenderArgs {
     pub tile: u32,
 }
 
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Device {
+    Auto,
+    Gpu,
+    Cpu,
+}
+
+#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+pub enum AovArg {
+    Id,
+    Depth,
+    Normal,
+    Shadow,
+}
+
+impl From<AovArg> for Aov {
+    fn from(a: AovArg) -> Self {
+        match a {
+            AovArg::Id => Aov::Id,
+            AovArg::Depth => Aov::Depth,
+            AovArg::Normal => Aov::Normal,
+            AovArg::Shadow => Aov::Shadow,
+        }
+    }
+}
+
+/// What a render produced, before it is written.
+enum Rendered {
+    Color(quadray::image_io::FloatImage),
+    Aov { aov: Aov, width: u32, height: u32, values: Vec<f32>, channels: usize },
+}
+
 pub fn run(args: RenderArgs) -> Result<(), Failure> {
     check_output(&args.output)?;
+    let aov = args.aov.map(Aov::from);
     let is_shader = args.input.extension().is_some_and(|e| e.eq_ignore_ascii_case("wgsl"));
     let started = Instant::now();
-    let (module, abi) = if is_shader {
-        if !args.overrides.is_empty() || args.overrides.templates.is_some() {
-            return Err(Failure::bad_input(
-                "--width, --height, --samples, --bounces and --templates apply to scenes; a shader carries its own \
-                 (edit its QR_* constants instead)",
-            ));
-        }
-        let source = read_input(&args.input)?;
-        let (validated, abi) = quadray::load_shader(&source, &args.input.display().to_string())?;
-        (validated.module, abi)
+    let rendered = if is_shader {
+        render_shader_file(&args)?
     } else {
-        let compiled = compile_scene(&args.input, &args.overrides)?;
-        (compiled.validated.module, compiled.abi)
+        let compiled = compile_scene(&args.input, &args.overrides, aov)?;
+        let compiled_in = started.elapsed();
+        match open_gpu(&args)? {
+            Some(gpu) => {
+                let image = quadray::render(&gpu, &compiled, RenderSettings { tile: args.tile })?;
+                report(&args.output, &compiled.abi, &gpu.describe(), compiled_in, started.elapsed() - compiled_in);
+                gpu_output(image, aov)
+            }
+            None => render_on_cpu(&args, aov)?,
+        }
     };
-    let compiled_in = started.elapsed();
-    let gpu = Gpu::new(&AdapterChoice { name: args.adapter.clone() }).map_err(Failure::runtime)?;
-    let started = Instant::now();
-    let image = quadray::render_module(&gpu, &module, &abi, RenderSettings { tile: args.tile })?;
-    let rendered_in = started.elapsed();
-    let bad = image.non_finite();
-    if bad > 0 {
-        eprintln!("warning: {bad} non-finite channel values in the rendered image (written as 0)");
+    write(&args.output, rendered)
+}
+
+/// The GPU, or None when the CPU reference should render instead.
+fn open_gpu(args: &RenderArgs) -> Result<Option<Gpu>, Failure> {
+    if args.device == Device::Cpu {
+        return Ok(None);
     }
-    quadray::image_io::write_png(&args.output, &image)
-        .map_err(|e| Failure::runtime(format!("cannot write {}: {e}", args.output.display())))?;
+    match Gpu::new(&AdapterChoice { name: args.adapter.clone() }) {
+        Ok(gpu) => Ok(Some(gpu)),
+        Err(e) if args.device == Device::Auto => {
+            eprintln!("note: {e}; rendering with the CPU reference renderer instead");
+            Ok(None)
+        }
+        Err(e) => Err(Failure::runtime(e)),
+    }
+}
+
+fn render_shader_file(args: &RenderArgs) -> Result<Rendered, Failure> {
+    if !args.overrides.is_empty() || args.overrides.templates.is_some() || args.aov.is_some() {
+        return Err(Failure::bad_input(
+            "--width, --height, --samples, --bounces, --templates and --aov apply to scenes; a shader carries its \
+             own (edit its QR_* constants instead)",
+        ));
+    }
+    if args.device == Device::Cpu {
+        return Err(Failure::bad_input("a shader file renders on a GPU adapter only; --device cpu needs a scene"));
+    }
+    let started = Instant::now();
+    let source = read_input(&args.input)?;
+    let (validated, abi) = quadray::load_shader(&source, &args.input.display().to_string())?;
+    let gpu = Gpu::new(&AdapterChoice { name: args.adapter.clone() }).map_err(Failure::runtime)?;
+    let compiled_in = started.elapsed();
+    let image = quadray::render_module(&gpu, &validated.module, &abi, RenderSettings { tile: args.tile })?;
+    report(&args.output, &abi, &gpu.describe(), compiled_in, started.elapsed() - compiled_in);
+    Ok(gpu_output(image, abi.aov))
+}
+
+fn render_on_cpu(args: &RenderArgs, aov: Option<Aov>) -> Result<Rendered, Failure> {
+    let compiled = compile_scene(&args.input, &args.overrides, None)?;
+    let started = Instant::now();
+    let ir = &compiled.ir;
+    let rendered = match aov {
+        None => {
+            let options = quadray::reference::ReferenceOptions { progress: true, ..Default::default() };
+            Rendered::Color(quadray::reference::render(ir, &options))
+        }
+        Some(aov) => {
+            let image = quadray::reference::render_aov(ir, aov);
+            let channels = image.channels as usize;
+            Rendered::Aov { aov, width: image.width, height: image.height, values: image.data, channels }
+        }
+    };
     eprintln!(
-        "{}: {}×{}, {} sample(s) on {} (compile {:.2?}, render {:.2?})",
+        "{}: {}×{}, {} sample(s) on the CPU reference renderer ({:.2?})",
         args.output.display(),
+        ir.image.width,
+        ir.image.height,
+        ir.image.samples(),
+        started.elapsed()
+    );
+    Ok(rendered)
+}
+
+fn gpu_output(image: quadray::image_io::FloatImage, aov: Option<Aov>) -> Rendered {
+    match aov {
+        None => Rendered::Color(image),
+        Some(aov) => {
+            let channels = if aov == Aov::Normal { 3 } else { 1 };
+            let values = image.pixels.chunks_exact(4).flat_map(|p| p[..channels].to_vec()).collect();
+            Rendered::Aov { aov, width: image.width, height: image.height, values, channels }
+        }
+    }
+}
+
+fn report(output: &Path, abi: &quadray::abi::Abi, device: &str, compile: std::time::Duration, render: std::time::Duration) {
+    eprintln!(
+        "{}: {}×{}, {} sample(s) on {device} (compile {compile:.2?}, render {render:.2?})",
+        output.display(),
         abi.width,
         abi.height,
-        abi.samples,
-        gpu.describe(),
-        compiled_in,
-        rendered_in
+        abi.samples
     );
-    Ok(())
+}
+
+fn write(path: &Path, rendered: Rendered) -> Result<(), Failure> {
+    let result = match rendered {
+        Rendered::Color(image) => {
+            let bad = image.non_finite();
+            if bad > 0 {
+                eprintln!("warning: {bad} non-finite channel values in the rendered image (written as 0)");
+            }
+            quadray::image_io::write_png(path, &image)
+        }
+        Rendered::Aov { aov, width, height, values, channels } => {
+            quadray::image_io::write_aov(path, aov, width, height, &values, channels)
+        }
+    };
+    result.map_err(|e| Failure::runtime(format!("cannot write {}: {e}", path.display())))
 }

@@ -99,6 +99,7 @@ pub(super) fn plan(module: &ir::Module, options: &CodegenOptions) -> Plan {
             height => u32_literal(module.image.height),
             samples => u32_literal(module.image.samples()),
             quadratic => any_quadratic,
+            aov_code => u32_literal(options.aov.map_or(0, |a| a.code())),
         },
     ));
 
@@ -212,7 +213,8 @@ pub(super) fn plan(module: &ir::Module, options: &CodegenOptions) -> Plan {
         local.push("direct_light(p, n, d, s)".to_string());
     }
     let local = if local.is_empty() { "vec3f(0.0)".to_string() } else { local.join(" + ") };
-    let levels = features.trace_levels;
+    // An AOV shader needs no trace levels.
+    let levels = if options.aov.is_some() { 0 } else { features.trace_levels };
     for level in 0..levels {
         let last = level + 1 == levels;
         plan.push((
@@ -247,6 +249,9 @@ pub(super) fn plan(module: &ir::Module, options: &CodegenOptions) -> Plan {
             inv_k => f32_literal(1.0 / k as f64),
             inv_samples => f32_literal(1.0 / (k * k) as f64),
             workgroup => options.workgroup,
+            aov => options.aov.map(|a| a.name()),
+            objects => !module.objects.is_empty(),
+            lights => module.lights.len(),
         },
     ));
     plan

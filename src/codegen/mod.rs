@@ -21,6 +21,8 @@ pub struct CodegenOptions {
     /// Secondary-ray origin offset, relative to max(1, |p|∞).
     pub offset_scale: f64,
     pub workgroup: [u32; 2],
+    /// Emit a shader that writes this AOV instead of colour.
+    pub aov: Option<crate::Aov>,
 }
 
 impl Default for CodegenOptions {
@@ -30,6 +32,7 @@ impl Default for CodegenOptions {
             scene_name: "a scene".into(),
             offset_scale: 1e-4,
             workgroup: [8, 8],
+            aov: None,
         }
     }
 }

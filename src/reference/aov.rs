@@ -7,24 +7,13 @@ use super::shade::light_reaches;
 use crate::ir;
 use rayon::prelude::*;
 
-/// Which value to write per pixel.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Aov {
-    /// Object index + 1; 0 at a miss.
-    Id,
-    /// Distance along the unit primary ray; 0 at a miss.
-    Depth,
-    /// World-space outward unit normal of the hit quadric (3 channels); 0 at a miss.
-    Normal,
-    /// Share of lights that light the hit (N·L > 0 and shadow ray unblocked,
-    /// as in shading); 1 for a hit in a scene without lights; 0 at a miss.
-    Shadow,
-}
+/// Which value: the crate's [`crate::Aov`], the same one the GPU renders,
+/// so the two can be compared directly. Shadow counts the lights that light
+/// the hit (N·L > 0 and shadow ray unblocked, as in shading).
+pub use crate::Aov;
 
-impl Aov {
-    pub fn channels(self) -> u32 {
-        if self == Aov::Normal { 3 } else { 1 }
-    }
+fn channels(aov: Aov) -> u32 {
+    if aov == Aov::Normal { 3 } else { 1 }
 }
 
 /// `channels` f32 values per pixel, row-major, top row first.
@@ -38,7 +27,7 @@ pub struct AovImage {
 
 /// One AOV through every pixel centre, whatever the scene's sample count.
 pub fn render_aov(module: &ir::Module, aov: Aov) -> AovImage {
-    let (width, height, channels) = (module.image.width, module.image.height, aov.channels());
+    let (width, height, channels) = (module.image.width, module.image.height, channels(aov));
     let row_len = width as usize * channels as usize;
     let mut data = vec![0.0f32; row_len * height as usize];
     if row_len > 0 {

@@ -379,3 +379,52 @@ fn showcase_timing() {
     println!("showcase 640×480 reference render: {elapsed:.2?} on {} threads", rayon::current_num_threads());
     assert_eq!(image.non_finite(), 0);
 }
+
+/// `cargo test --release --lib reference::tests::showcase_against_docs_png -- --ignored --nocapture`
+/// compares with the GPU picture in docs/ and writes target/reference-*.png.
+#[test]
+#[ignore = "writes files; run by hand"]
+fn showcase_against_docs_png() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let ours = render(&load("showcase.ron", 640, 480), &ReferenceOptions::default()).to_srgb8();
+    let gpu = image::open(root.join("docs/showcase.png")).expect("docs/showcase.png").to_rgba8();
+    let c = crate::metrics::compare_rgba8(&ours, &gpu).expect("same size");
+    println!("{c:?}");
+    ours.save(root.join("target/reference-showcase.png")).expect("write");
+    crate::metrics::difference_image(&ours, &gpu).save(root.join("target/reference-diff.png")).expect("write");
+}
+
+mod properties {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn coeffs() -> impl Strategy<Value = Coeffs> {
+        prop::array::uniform10(-2.0f64..2.0).prop_map(|k| Coeffs {
+            xx: k[0], yy: k[1], zz: k[2], xy: k[3], xz: k[4], yz: k[5], x: k[6], y: k[7], z: k[8], c: k[9],
+        })
+    }
+
+    fn unit() -> impl Strategy<Value = DVec3> {
+        prop::array::uniform3(-1.0f64..1.0)
+            .prop_filter("not tiny", |d| DVec3::from(*d).length() > 0.1)
+            .prop_map(|d| DVec3::from(d).normalize())
+    }
+
+    proptest! {
+        /// S agrees with the sign of f(o + t·d) evaluated directly, away from the roots.
+        #[test]
+        fn inside_matches_the_sign_of_f(q in coeffs(), o in prop::array::uniform3(-3.0f64..3.0), d in unit(),
+                                        ts in prop::collection::vec(-10.0f64..10.0, 16)) {
+            let r = ray(DVec3::from(o), d);
+            let s = inside_along_ray(&q, &r);
+            for t in ts {
+                let p = r.at(t);
+                let f = q.eval(p);
+                let scale = q.to_array().iter().map(|k| k.abs()).sum::<f64>() * (1.0 + p.abs().max_element()).powi(2);
+                if f.abs() > 1e-9 * scale {
+                    prop_assert_eq!(s.contains(t), f <= 0.0, "t {} f {} span {:?}", t, f, s);
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,75 @@
+
+// The primary ray through sample offset s of pixel px (docs/semantics.md).
+fn primary_direction(px: vec2u, s: vec2f) -> vec3f {
+    let x = (f32(px.x) + s.x) * {{ x_scale }} - 1.0;
+    let y = 1.0 - (f32(px.y) + s.y) * {{ y_scale }};
+    return normalize({{ forward }} + x * {{ right }} + y * {{ up }});
+}
+
+{% if aov %}
+
+// The {{ aov }} AOV of the primary ray through the pixel centre.
+fn primary_aov(o: vec3f, d: vec3f) -> vec4f {
+{% if not objects %}
+    return vec4f(0.0, 0.0, 0.0, 1.0);
+{% else %}
+    let hit = intersect_scene(o, d);
+    if hit.object == 0u {
+        return vec4f(0.0, 0.0, 0.0, 1.0);
+    }
+{% if aov == "id" %}
+    return vec4f(f32(hit.object), 0.0, 0.0, 1.0);
+{% elif aov == "depth" %}
+    return vec4f(hit.t, 0.0, 0.0, 1.0);
+{% elif aov == "normal" %}
+    return vec4f(normalize(surface_normal(hit.quadric, o + d * hit.t)), 1.0);
+{% else %}
+{% if lights %}
+    // The share of lights that reach the hit: in front of the facing
+    // normal and not blocked.
+    let p = o + d * hit.t;
+    let n_out = normalize(surface_normal(hit.quadric, p));
+    let n = select(n_out, -n_out, dot(n_out, d) > 0.0);
+    let origin = offset_origin(p, n);
+    var reached = 0.0;
+    for (var i = 0u; i < {{ lights }}u; i++) {
+        let light = light_sample(i, p);
+        if dot(n, light.l) > 0.0 && !occluded(origin, light.l, light.dist) {
+            reached += 1.0;
+        }
+    }
+    return vec4f(reached / {{ lights }}.0, 0.0, 0.0, 1.0);
+{% else %}
+    return vec4f(1.0, 0.0, 0.0, 1.0);
+{% endif %}
+{% endif %}
+{% endif %}
+}
+{% endif %}
+
+@compute @workgroup_size({{ workgroup[0] }}, {{ workgroup[1] }}, 1)
+fn qr_main(@builtin(global_invocation_id) gid: vec3u) {
+    if gid.x >= qr_tile.size.x || gid.y >= qr_tile.size.y {
+        return;
+    }
+    let px = qr_tile.origin + gid.xy;
+{% if aov %}
+    textureStore(qr_output, vec2i(gid.xy), primary_aov({{ eye }}, primary_direction(px, vec2f(0.5))));
+}
+{% else %}
+{% if samples_per_axis == 1 %}
+    let color = trace_0({{ eye }}, primary_direction(px, vec2f(0.5)));
+{% else %}
+    // A {{ samples_per_axis }}×{{ samples_per_axis }} grid of samples at ((i + 0.5)/k, (j + 0.5)/k).
+    var sum = vec3f(0.0);
+    for (var j = 0u; j < {{ samples_per_axis }}u; j++) {
+        for (var i = 0u; i < {{ samples_per_axis }}u; i++) {
+            let s = (vec2f(f32(i), f32(j)) + 0.5) * {{ inv_k }};
+            sum += trace_0({{ eye }}, primary_direction(px, s));
+        }
+    }
+    let color = sum * {{ inv_samples }};
+{% endif %}
+    textureStore(qr_output, vec2i(gid.xy), vec4f(color, 1.0));
+}
+{% endif %}

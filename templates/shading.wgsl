@@ -1,0 +1,131 @@
+
+// Secondary rays start just off the surface, by an amount that grows with
+// the hit point's magnitude so it stays above f32 rounding far from the origin.
+fn offset_origin(p: vec3f, n: vec3f) -> vec3f {
+    let m = max(1.0, max(abs(p.x), max(abs(p.y), abs(p.z))));
+    return p + n * ({{ offset_scale }} * m);
+}
+{% if checker %}
+
+// Colour a where floor(x/size) + floor(y/size) + floor(z/size) is even.
+fn checker(p: vec3f, size: f32, a: vec3f, b: vec3f) -> vec3f {
+    let cell = floor(p / size);
+    let s = cell.x + cell.y + cell.z;
+    return select(b, a, s - 2.0 * floor(0.5 * s) == 0.0);
+}
+{% endif %}
+{% if stripes %}
+
+// Colour a where floor(x/width) is even, x the chosen coordinate.
+fn stripes(x: f32, width: f32, a: vec3f, b: vec3f) -> vec3f {
+    let s = floor(x / width);
+    return select(b, a, s - 2.0 * floor(0.5 * s) == 0.0);
+}
+{% endif %}
+
+// What a hit sees of its material.
+struct Surface {
+    color: vec3f,
+    diffuse: f32,
+{% if specular %}
+    specular: f32,
+    shininess: f32,
+{% endif %}
+{% if mirror %}
+    mirror: f32,
+{% endif %}
+{% if dielectric %}
+    // 0 for opaque materials.
+    ior: f32,
+    // The index just outside the object at the hit point.
+    ior_outside: f32,
+{% endif %}
+}
+
+// The material of object `object` (1-based) at p.
+fn surface_at(object: u32, p: vec3f, n_out: vec3f) -> Surface {
+    switch object {
+{% for case in cases %}
+        {{ "default" if loop.last else "case " ~ case.labels }}: { // {{ case.comment }}
+            return Surface({{ case.fields }});
+        }
+{% endfor %}
+    }
+}
+{% if lights %}
+
+// Light i as seen from p: unit direction l toward it, distance, colour.
+struct LightSample {
+    l: vec3f,
+    dist: f32,
+    color: vec3f,
+}
+
+fn light_sample(i: u32, p: vec3f) -> LightSample {
+    switch i {
+{% for light in lights %}
+        {{ "default" if loop.last else "case " ~ loop.index0 ~ "u" }}: { // light {{ loop.index }}: {{ "point" if light.point else "directional" }}
+{% if light.point %}
+            let to_light = {{ light.position }} - p;
+            let dist = length(to_light);
+            return LightSample(to_light / dist, dist, {{ light.color }});
+{% else %}
+            return LightSample({{ light.to_light }}, T_FAR, {{ light.color }});
+{% endif %}
+        }
+{% endfor %}
+    }
+}
+
+// Ambient-free direct light from every light not blocked, Phong-Blinn.
+// One shadow-ray call site, whatever the number of lights: drivers inline
+// every call, so the code must not repeat per light.
+fn direct_light(p: vec3f, n: vec3f, d: vec3f, s: Surface) -> vec3f {
+    let origin = offset_origin(p, n);
+    var sum = vec3f(0.0);
+    for (var i = 0u; i < {{ lights | length }}u; i++) {
+        let light = light_sample(i, p);
+        let n_dot_l = dot(n, light.l);
+        if n_dot_l > 0.0 && !occluded(origin, light.l, light.dist) {
+{% if specular %}
+            let n_dot_h = dot(n, normalize(light.l - d));
+            let highlight = select(0.0, s.specular * pow(max(n_dot_h, 0.0), s.shininess), n_dot_h > 0.0);
+            sum += light.color * (s.diffuse * s.color * n_dot_l + vec3f(highlight));
+{% else %}
+            sum += light.color * (s.diffuse * s.color * n_dot_l);
+{% endif %}
+        }
+    }
+    return sum;
+}
+{% endif %}
+{% if dielectric %}
+
+// Exact unpolarised Fresnel reflectance for a ray d meeting a surface with
+// normal n (facing the ray) from index n1 into n2; 1 under total internal
+// reflection. Returns (F, refracted direction).
+fn fresnel(d: vec3f, n: vec3f, n1: f32, n2: f32) -> vec4f {
+    let cos_i = min(-dot(d, n), 1.0);
+    let eta = n1 / n2;
+    let sin2_t = eta * eta * max(0.0, 1.0 - cos_i * cos_i);
+    if sin2_t >= 1.0 {
+        return vec4f(1.0, 0.0, 0.0, 0.0);
+    }
+    let cos_t = sqrt(1.0 - sin2_t);
+    let rs = (n1 * cos_i - n2 * cos_t) / (n1 * cos_i + n2 * cos_t);
+    let rp = (n1 * cos_t - n2 * cos_i) / (n1 * cos_t + n2 * cos_i);
+    let refracted = eta * d + (eta * cos_i - cos_t) * n;
+    return vec4f(0.5 * (rs * rs + rp * rp), refracted);
+}
+{% endif %}
+{% for m in outside_ior %}
+
+// Index of refraction just outside dielectric object "{{ m.name }}" at p:
+// the last other dielectric (scene order) containing p, else 1.
+fn o{{ m.id }}_outside_ior(p: vec3f) -> f32 {
+{% for other in m.others %}
+    if o{{ other.id }}_inside(p) { return {{ other.ior }}; } // "{{ other.name }}"
+{% endfor %}
+    return 1.0;
+}
+{% endfor %}

@@ -1,0 +1,45 @@
+
+// Rays of depth {{ level }}{% if last %}, the deepest traced{% endif %}.
+fn trace_{{ level }}(o: vec3f, d: vec3f) -> vec3f {
+{% if objects %}
+    let hit = intersect_scene(o, d);
+    if hit.object == 0u {
+        return {{ background }};
+    }
+    let p = o + d * hit.t;
+    let n_out = normalize(surface_normal(hit.quadric, p));
+    let entering = dot(n_out, d) < 0.0;
+    let n = select(-n_out, n_out, entering);
+    let s = surface_at(hit.object, p, n_out);
+    var color = {{ local }};
+{% if not last and dielectric %}
+    // The two branches of the ray tree, reflected and refracted, through
+    // one call site so the inlined code stays linear in depth.
+    var weight = vec2f({{ "s.mirror" if mirror else "0.0" }}, 0.0);
+    var refracted = vec3f(0.0);
+    if s.ior > 0.0 {
+        let n1 = select(s.ior, s.ior_outside, entering);
+        let n2 = select(s.ior_outside, s.ior, entering);
+        let f = fresnel(d, n, n1, n2);
+        weight += vec2f(f.x, 1.0 - f.x);
+        refracted = f.yzw;
+    }
+    let branches = select(1u, 2u, weight.y > 0.0);
+    for (var i = 0u; i < branches; i++) {
+        let w = weight[i];
+        if w > 0.0 {
+            let child_o = offset_origin(p, select(n, -n, i == 1u));
+            let child_d = select(reflect(d, n), refracted, i == 1u);
+            color += w * trace_{{ level + 1 }}(child_o, child_d);
+        }
+    }
+{% elif not last and mirror %}
+    if s.mirror > 0.0 {
+        color += s.mirror * trace_{{ level + 1 }}(offset_origin(p, n), reflect(d, n));
+    }
+{% endif %}
+    return color;
+{% else %}
+    return {{ background }};
+{% endif %}
+}

@@ -1,0 +1,61 @@
+//! Every catalogue scene on the GPU (f32) against the f64 CPU reference:
+//! object ids of the primary hits and the 8-bit colour image must agree.
+//! The thresholds sit just above what the renderers achieve (see
+//! docs/accuracy.md, made by `cargo run --release --example accuracy`).
+
+mod common;
+
+use quadray::{Aov, CompileOptions};
+
+/// Largest share of pixels whose primary-hit object differs.
+const MAX_ID_MISMATCH: f64 = 0.001;
+/// Largest colour RMSE, in [0, 1] units of 8-bit sRGB.
+const MAX_RMSE: f64 = 1.0 / 255.0;
+
+/// Scenes measured above the thresholds before the numerical-stability work:
+/// (scene, id mismatch limit, RMSE limit). docs/accuracy.md lists them.
+/// All three come from the far floor at the horizon (also seen in mirrors),
+/// where f32 hit points pick the neighbouring checker cell.
+const KNOWN_EXCEEDANCES: &[(&str, f64, f64)] = &[
+    ("cylinder.ron", MAX_ID_MISMATCH, 1.3 / 255.0),
+    ("mirrors.ron", MAX_ID_MISMATCH, 2.5 / 255.0),
+    ("transformed.ron", MAX_ID_MISMATCH, 5.0 / 255.0),
+];
+
+#[test]
+fn gpu_agrees_with_the_reference_on_every_scene() {
+    let Some(gpu) = common::gpu() else { return };
+    let mut failures = Vec::new();
+    for path in common::scene_files() {
+        let name = path.file_name().unwrap().to_string_lossy().into_owned();
+        let source = std::fs::read_to_string(&path).unwrap();
+        let options = CompileOptions { width: Some(160), height: Some(120), ..Default::default() };
+        let color = quadray::compile_source(&source, &name, &options).unwrap();
+        let ids = quadray::compile_source(&source, &name, &CompileOptions { aov: Some(Aov::Id), ..options }).unwrap();
+
+        let gpu_color = quadray::render(gpu, &color, Default::default()).unwrap();
+        let gpu_ids: Vec<f32> = quadray::render(gpu, &ids, Default::default()).unwrap().pixels.chunks(4).map(|p| p[0]).collect();
+        let cpu_color = quadray::reference::render(&color.ir, &Default::default());
+        let cpu_ids = quadray::reference::render_aov(&color.ir, Aov::Id).data;
+
+        assert_eq!(gpu_color.non_finite(), 0, "{name}: non-finite values on the GPU");
+        assert_eq!(cpu_color.non_finite(), 0, "{name}: non-finite values in the reference");
+        let mismatch = quadray::metrics::id_mismatch(&gpu_ids, &cpu_ids);
+        let c = quadray::metrics::compare_rgba8(&gpu_color.to_srgb8(), &cpu_color.to_srgb8()).unwrap();
+        eprintln!(
+            "{name:<20} id mismatch {:>7.4}%  RMSE {:.3}/255  max {:>3.0}/255  >1/255 {:>6.3}%",
+            mismatch * 100.0,
+            c.rmse * 255.0,
+            c.max_abs,
+            c.over_one_level * 100.0
+        );
+        let (max_id, max_rmse) = KNOWN_EXCEEDANCES
+            .iter()
+            .find(|(scene, ..)| *scene == name)
+            .map_or((MAX_ID_MISMATCH, MAX_RMSE), |&(_, id, rmse)| (id, rmse));
+        if mismatch > max_id || c.rmse > max_rmse {
+            failures.push(format!("{name}: id mismatch {:.4}%, RMSE {:.3}/255", mismatch * 100.0, c.rmse * 255.0));
+        }
+    }
+    assert!(failures.is_empty(), "above the thresholds:\n{}", failures.join("\n"));
+}
