@@ -35,7 +35,8 @@ pub struct QuadricReport {
     /// The generated function prefix, e.g. `q3`.
     pub function: String,
     pub kind: &'static str,
-    pub routine: ir::Routine,
+    /// The routine the classify pass chose.
+    pub routine: &'static str,
     /// xx, yy, zz, xy, xz, yz, x, y, z, c in world space.
     pub coefficients: [f64; 10],
 }
@@ -61,19 +62,21 @@ pub fn report(compiled: &Compiled, scene: &str) -> Report {
     let objects = ir
         .objects
         .iter()
-        .map(|o| ObjectReport {
+        .zip(&compiled.spec.forms)
+        .map(|(o, forms)| ObjectReport {
             name: o.name.clone(),
             material: ir.materials[o.material].name.clone(),
             casts_shadows: o.shadows,
             quadrics: o
                 .quadrics
                 .iter()
-                .map(|q| {
+                .zip(forms)
+                .map(|(q, form)| {
                     next += 1;
                     QuadricReport {
                         function: format!("q{}", next - 1),
                         kind: q.source,
-                        routine: q.coeffs.routine(),
+                        routine: form.describe(),
                         coefficients: q.coeffs.to_array(),
                     }
                 })
@@ -181,7 +184,7 @@ impl std::fmt::Display for Report {
             let shadows = if o.casts_shadows { "" } else { ", casts no shadow" };
             writeln!(out, "  \"{}\" (material \"{}\"{shadows})", o.name, o.material)?;
             for q in &o.quadrics {
-                writeln!(out, "    {:<4} {:<12} {}", q.function, q.kind, q.routine.describe())?;
+                writeln!(out, "    {:<4} {:<12} {}", q.function, q.kind, q.routine)?;
                 writeln!(out, "         {}", polynomial(&q.coefficients))?;
             }
         }

@@ -214,39 +214,6 @@ impl Coeffs {
     pub fn is_linear(&self) -> bool {
         [self.xx, self.yy, self.zz, self.xy, self.xz, self.yz].iter().all(|v| *v == 0.0)
     }
-
-    /// The intersection routine this quadric's form allows.
-    pub fn routine(&self) -> Routine {
-        if self.is_linear() {
-            Routine::Linear
-        } else if self.xx == self.yy && self.yy == self.zz && self.xy == 0.0 && self.xz == 0.0 && self.yz == 0.0 {
-            Routine::Isotropic
-        } else {
-            Routine::General
-        }
-    }
-}
-
-/// How a quadric is intersected with a ray.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Routine {
-    /// No quadratic terms: one division.
-    Linear,
-    /// Quadratic part s·I (spheres): a = s·dot(d, d).
-    Isotropic,
-    /// The full ten-coefficient form.
-    General,
-}
-
-impl Routine {
-    pub fn describe(self) -> &'static str {
-        match self {
-            Routine::Linear => "linear: one division (plane)",
-            Routine::Isotropic => "quadratic with a = s·dot(d, d) (sphere-like)",
-            Routine::General => "general quadratic (all coefficients)",
-        }
-    }
 }
 
 /// What a scene needs from the shader; codegen emits nothing else.

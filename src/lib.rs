@@ -18,12 +18,14 @@ pub mod abi;
 pub mod codegen;
 pub mod diagnostic;
 mod error;
+pub mod generic;
 pub mod gpu;
 pub mod image_io;
 pub mod inspect;
 pub mod ir;
 pub mod lower;
 pub mod metrics;
+pub mod passes;
 pub mod reference;
 pub mod scene;
 pub mod translate;
@@ -85,6 +87,8 @@ pub struct CompileOptions {
     pub scene_name: String,
     /// Render this AOV instead of colour.
     pub aov: Option<Aov>,
+    /// Specialisation passes; `PassOptions::none()` is `--no-specialize`.
+    pub passes: passes::PassOptions,
 }
 
 impl Default for CompileOptions {
@@ -97,6 +101,7 @@ impl Default for CompileOptions {
             templates: Templates::builtin(),
             scene_name: "scene".into(),
             aov: None,
+            passes: passes::PassOptions::default(),
         }
     }
 }
@@ -105,6 +110,8 @@ impl Default for CompileOptions {
 #[derive(Debug)]
 pub struct Compiled {
     pub ir: ir::Module,
+    /// What the specialisation passes decided.
+    pub spec: passes::Specialization,
     pub shader: codegen::Shader,
     pub validated: validate::Validated,
     pub abi: abi::Abi,
@@ -132,11 +139,12 @@ pub fn compile(scene: &scene::Scene, options: &CompileOptions) -> Result<Compile
         aov: options.aov,
         ..Default::default()
     };
-    let shader = codegen::generate(&ir, &codegen_options)?;
+    let spec = passes::run(&ir, options.passes);
+    let shader = codegen::generate(&ir, &spec, &codegen_options)?;
     let validated = validate::validate(&shader.wgsl, "generated.wgsl")
         .map_err(|error| Error::generated(error, &shader, options.templates.user))?;
     let abi = abi::read(&validated.module).map_err(|error| Error::Abi { error, user: options.templates.user })?;
-    Ok(Compiled { ir, shader, validated, abi, warnings })
+    Ok(Compiled { ir, spec, shader, validated, abi, warnings })
 }
 
 /// A shader file (as `compile` wrote it, perhaps edited): validated, ABI read.

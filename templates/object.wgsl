@@ -1,6 +1,11 @@
 
 // object "{{ name }}": {{ quadrics | length }} quadric{{ "s" if quadrics | length > 1 }}, material "{{ material }}"
 fn o{{ id }}_hit(o: vec3f, d: vec3f) -> Candidate {
+{% if bounds %}
+    if !hits_box(o, d, {{ bounds[0] }}, {{ bounds[1] }}) {
+        return Candidate(T_FAR, 0u);
+    }
+{% endif %}
 {% for q in quadrics %}
     let s{{ loop.index0 }} = q{{ q }}_span(o, d);
 {% endfor %}

@@ -56,6 +56,39 @@ fn span_linear(half_b: f32, c: f32) -> Span {
     let root = -c / (2.0 * half_b);
     return Span(root, T_FAR, half_b > 0.0);
 }
+{% if slab %}
+
+// Inside of the slab |x - m| <= h along the ray, with x - m = x0 + t·nd.
+fn span_slab(nd: f32, x0: f32, h: f32) -> Span {
+    if nd == 0.0 {
+        return Span(-1.0, -1.0, abs(x0) > h);
+    }
+    let t0 = (-h - x0) / nd;
+    let t1 = (h - x0) / nd;
+    return Span(min(t0, t1), max(t0, t1), false);
+}
+{% endif %}
+{% if general %}
+
+// The unspecialised routine: f(p) = pᵀQp + 2·l·p + c, every term computed.
+fn span_general(o: vec3f, d: vec3f, q: mat3x3f, l: vec3f, c: f32) -> Span {
+    let g = q * o + l;
+    return span_quadratic(dot(d, q * d), dot(g, d), dot(g + l, o) + c);
+}
+{% endif %}
+{% if bounds %}
+
+// Whether the ray meets the box [lo, hi] at some t >= 0 (slab test; a zero
+// direction component stands in as a tiny one, so no division by zero).
+fn hits_box(o: vec3f, d: vec3f, lo: vec3f, hi: vec3f) -> bool {
+    let inv = 1.0 / select(d, vec3f(1e-30), abs(d) < vec3f(1e-30));
+    let t0 = (lo - o) * inv;
+    let t1 = (hi - o) * inv;
+    let near = min(t0, t1);
+    let far = max(t0, t1);
+    return min(far.x, min(far.y, far.z)) >= max(0.0, max(near.x, max(near.y, near.z)));
+}
+{% endif %}
 {% if quadratic %}
 
 // Inside of a·t² + 2·half_b·t + c <= 0: between the roots when a > 0, the

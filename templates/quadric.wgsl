@@ -1,5 +1,31 @@
 
-// {{ name }}: shape {{ shape }} of object "{{ object }}" ({{ kind }})
+// {{ name }}: shape {{ shape }} of object "{{ object }}" ({{ kind }}); {{ routine }}
+{% if form == "sphere" %}
+fn q{{ id }}_grad(p: vec3f) -> vec3f {
+    return p - {{ center }};
+}
+
+fn q{{ id }}_span(o: vec3f, d: vec3f) -> Span {
+    let oc = o - {{ center }};
+    return span_quadratic(dot(d, d), dot(oc, d), dot(oc, oc) - {{ radius_sq }});
+}
+{% elif form == "slab" %}
+fn q{{ id }}_grad(p: vec3f) -> vec3f {
+    return {{ normal }} * ({{ offset_p }});
+}
+
+fn q{{ id }}_span(o: vec3f, d: vec3f) -> Span {
+    return span_slab({{ along_d }}, {{ offset_o }}, {{ half }});
+}
+{% elif form == "general" %}
+fn q{{ id }}_grad(p: vec3f) -> vec3f {
+    return {{ matrix }} * p + {{ linear }};
+}
+
+fn q{{ id }}_span(o: vec3f, d: vec3f) -> Span {
+    return span_general(o, d, {{ matrix }}, {{ linear }}, {{ constant }});
+}
+{% else %}
 fn q{{ id }}_grad(p: vec3f) -> vec3f {
     return vec3f({{ grad[0] }}, {{ grad[1] }}, {{ grad[2] }});
 }
@@ -8,13 +34,14 @@ fn q{{ id }}_span(o: vec3f, d: vec3f) -> Span {
     let g = q{{ id }}_grad(o);
     let half_b = dot(g, d);
     let c = {{ value_at_o }};
-{% if linear %}
+{% if form == "plane" %}
     return span_linear(half_b, c);
 {% else %}
     let a = {{ a }};
     return span_quadratic(a, half_b, c);
 {% endif %}
 }
+{% endif %}
 {% if with_value %}
 
 fn q{{ id }}_value(p: vec3f) -> f32 {

@@ -52,7 +52,7 @@ fn surface_at(object: u32, p: vec3f, n_out: vec3f) -> Surface {
 {% endfor %}
     }
 }
-{% if lights %}
+{% if shadows %}
 
 // Light i as seen from p: unit direction l toward it, distance, colour.
 struct LightSample {
@@ -72,6 +72,10 @@ fn light_sample(i: u32, p: vec3f) -> LightSample {
 {% else %}
             return LightSample({{ light.to_light }}, T_FAR, {{ light.color }});
 {% endif %}
+        }
+{% else %}
+        default: { // no lights: never sampled
+            return LightSample(vec3f(0.0, 1.0, 0.0), T_FAR, vec3f(0.0));
         }
 {% endfor %}
     }
@@ -114,7 +118,7 @@ fn fresnel(d: vec3f, n: vec3f, n1: f32, n2: f32) -> vec4f {
     let cos_t = sqrt(1.0 - sin2_t);
     let rs = (n1 * cos_i - n2 * cos_t) / (n1 * cos_i + n2 * cos_t);
     let rp = (n1 * cos_t - n2 * cos_i) / (n1 * cos_t + n2 * cos_i);
-    let refracted = eta * d + (eta * cos_i - cos_t) * n;
+    let refracted = refract(d, n, eta);
     return vec4f(0.5 * (rs * rs + rp * rp), refracted);
 }
 {% endif %}

@@ -48,11 +48,19 @@ pub struct SceneOverrides {
     /// A directory of templates to use instead of the built-in ones.
     #[arg(long, value_name = "DIR")]
     pub templates: Option<PathBuf>,
+    /// Turn the specialisation passes off: the general routine for every
+    /// quadric, no bounding boxes, every feature present.
+    #[arg(long)]
+    pub no_specialize: bool,
 }
 
 impl SceneOverrides {
     fn is_empty(&self) -> bool {
-        self.width.is_none() && self.height.is_none() && self.samples.is_none() && self.bounces.is_none()
+        self.width.is_none()
+            && self.height.is_none()
+            && self.samples.is_none()
+            && self.bounces.is_none()
+            && !self.no_specialize
     }
 }
 
@@ -123,6 +131,11 @@ fn compile_scene(path: &Path, overrides: &SceneOverrides, aov: Option<quadray::A
         templates,
         scene_name: path.file_name().map_or_else(|| path.display().to_string(), |n| n.to_string_lossy().into_owned()),
         aov,
+        passes: if overrides.no_specialize {
+            quadray::passes::PassOptions::none()
+        } else {
+            quadray::passes::PassOptions::default()
+        },
     };
     let compiled = quadray::compile_source(&source, &path.display().to_string(), &options)?;
     for w in &compiled.warnings {

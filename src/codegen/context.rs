@@ -3,25 +3,41 @@
 use super::CodegenOptions;
 use super::literal::{comment_text, f32_literal, linear_combination, u32_literal, vec3_literal};
 use crate::ir::{self, Coeffs, Surface};
+use crate::passes::{Form, Specialization};
 use minijinja::Value;
 use serde::Serialize;
 
 /// The sections of a shader in order: (template, subject, context).
 pub(super) type Plan = Vec<(&'static str, Option<String>, Value)>;
 
-#[derive(Serialize)]
+#[derive(Serialize, Default)]
 struct QuadricCtx {
     id: usize,
     name: String,
     object: String,
     shape: usize,
     kind: &'static str,
+    /// plane, sphere, slab, axis_aligned or general (see passes::Form).
+    form: &'static str,
+    routine: &'static str,
     grad: [String; 3],
     a: String,
-    linear: bool,
     value_at_o: String,
     value_at_p: String,
     with_value: bool,
+    // The sphere form.
+    center: String,
+    radius_sq: String,
+    // The slab form: n·d, n·o − m, n·p − m, h.
+    normal: String,
+    along_d: String,
+    offset_o: String,
+    offset_p: String,
+    half: String,
+    // The unspecialised form.
+    matrix: String,
+    linear: String,
+    constant: String,
 }
 
 #[derive(Serialize)]
@@ -39,6 +55,8 @@ struct ObjectCtx {
     quadrics: Vec<usize>,
     candidates: Vec<CandidateCtx>,
     with_inside: bool,
+    /// [min, max] of the bounding box, when the object has one.
+    bounds: Option<[String; 2]>,
 }
 
 #[derive(Serialize)]
@@ -78,8 +96,8 @@ struct CaseCtx {
 }
 
 /// Decides every section of the shader.
-pub(super) fn plan(module: &ir::Module, options: &CodegenOptions) -> Plan {
-    let features = module.features();
+pub(super) fn plan(module: &ir::Module, spec: &Specialization, options: &CodegenOptions) -> Plan {
+    let features = spec.features;
     let mut plan: Plan = Vec::new();
     let names: Vec<String> = module.objects.iter().map(|o| comment_text(&o.name)).collect();
     let material_names: Vec<String> = module.materials.iter().map(|m| comment_text(&m.name)).collect();
@@ -88,7 +106,8 @@ pub(super) fn plan(module: &ir::Module, options: &CodegenOptions) -> Plan {
     let needs_inside: Vec<bool> =
         module.objects.iter().map(|o| features.nested_dielectrics && is_dielectric(o)).collect();
 
-    let any_quadratic = module.objects.iter().flat_map(|o| &o.quadrics).any(|q| !q.coeffs.is_linear());
+    let forms = || spec.forms.iter().flatten();
+    let any_quadratic = forms().any(|f| !matches!(f, Form::Plane | Form::Slab { .. }));
     plan.push((
         "prelude.wgsl",
         None,
@@ -99,6 +118,9 @@ pub(super) fn plan(module: &ir::Module, options: &CodegenOptions) -> Plan {
             height => u32_literal(module.image.height),
             samples => u32_literal(module.image.samples()),
             quadratic => any_quadratic,
+            slab => forms().any(|f| matches!(f, Form::Slab { .. })),
+            general => forms().any(|f| matches!(f, Form::General)),
+            bounds => spec.bounds.iter().any(Option::is_some),
             aov_code => u32_literal(options.aov.map_or(0, |a| a.code())),
         },
     ));
@@ -109,7 +131,7 @@ pub(super) fn plan(module: &ir::Module, options: &CodegenOptions) -> Plan {
     for (oi, object) in module.objects.iter().enumerate() {
         first_quadric.push(next);
         for (si, q) in object.quadrics.iter().enumerate() {
-            let ctx = quadric_ctx(next, &names[oi], si + 1, q, needs_inside[oi]);
+            let ctx = quadric_ctx(next, &names[oi], si + 1, q, &spec.forms[oi][si], needs_inside[oi]);
             plan.push(("quadric.wgsl", Some(object.name.clone()), Value::from_serialize(&ctx)));
             next += 1;
         }
@@ -119,11 +141,11 @@ pub(super) fn plan(module: &ir::Module, options: &CodegenOptions) -> Plan {
     for (oi, object) in module.objects.iter().enumerate() {
         let ids: Vec<usize> = (0..object.quadrics.len()).map(|i| first_quadric[oi] + i).collect();
         let mut candidates = Vec::new();
-        for (li, q) in object.quadrics.iter().enumerate() {
+        for li in 0..object.quadrics.len() {
             let others: Vec<String> =
                 (0..object.quadrics.len()).filter(|&j| j != li).map(|j| format!("s{j}")).collect();
             // A plane's span ends at T_FAR, which is never a hit.
-            let roots: &[&str] = if q.coeffs.is_linear() { &["lo"] } else { &["lo", "hi"] };
+            let roots: &[&str] = if spec.forms[oi][li] == Form::Plane { &["lo"] } else { &["lo", "hi"] };
             for root in roots {
                 candidates.push(CandidateCtx {
                     root: format!("s{li}.{root}"),
@@ -139,6 +161,9 @@ pub(super) fn plan(module: &ir::Module, options: &CodegenOptions) -> Plan {
             quadrics: ids,
             candidates,
             with_inside: needs_inside[oi],
+            bounds: spec.bounds[oi].map(|b| {
+                [vec3_literal(glam::DVec3::from_array(b.min)), vec3_literal(glam::DVec3::from_array(b.max))]
+            }),
         };
         plan.push(("object.wgsl", Some(object.name.clone()), Value::from_serialize(&ctx)));
     }
@@ -199,6 +224,7 @@ pub(super) fn plan(module: &ir::Module, options: &CodegenOptions) -> Plan {
             specular => features.specular,
             dielectric => features.dielectric,
             mirror => features.mirror,
+            shadows => features.shadows,
             lights => Value::from_serialize(&lights),
             cases => Value::from_serialize(&cases),
             outside_ior => Value::from_serialize(&outside_ior),
@@ -257,46 +283,72 @@ pub(super) fn plan(module: &ir::Module, options: &CodegenOptions) -> Plan {
     plan
 }
 
-fn quadric_ctx(id: usize, object: &str, shape: usize, q: &ir::Quadric, with_value: bool) -> QuadricCtx {
+fn quadric_ctx(id: usize, object: &str, shape: usize, q: &ir::Quadric, form: &Form, with_value: bool) -> QuadricCtx {
     let Coeffs { xx, yy, zz, xy, xz, yz, x, y, z, c } = q.coeffs;
-    let grad = [
-        linear_combination(&[(xx, "p.x"), (xy / 2.0, "p.y"), (xz / 2.0, "p.z"), (x / 2.0, "")]),
-        linear_combination(&[(xy / 2.0, "p.x"), (yy, "p.y"), (yz / 2.0, "p.z"), (y / 2.0, "")]),
-        linear_combination(&[(xz / 2.0, "p.x"), (yz / 2.0, "p.y"), (zz, "p.z"), (z / 2.0, "")]),
-    ];
-    let a = match q.coeffs.routine() {
-        ir::Routine::Linear => String::new(),
-        ir::Routine::Isotropic if xx == 1.0 => "dot(d, d)".to_string(),
-        ir::Routine::Isotropic => format!("{} * dot(d, d)", f32_literal(xx)),
-        ir::Routine::General => linear_combination(&[
-            (xx, "d.x * d.x"),
-            (yy, "d.y * d.y"),
-            (zz, "d.z * d.z"),
-            (xy, "d.x * d.y"),
-            (xz, "d.x * d.z"),
-            (yz, "d.y * d.z"),
-        ]),
-    };
+    let l = glam::DVec3::new(x, y, z) / 2.0;
     // f(p) = p·(g + l) + c with g = Q p + l.
     let value = |p: &str| {
-        let l = glam::DVec3::new(x, y, z) / 2.0;
         let g_plus_l = if l == glam::DVec3::ZERO { "g".to_string() } else { format!("g + {}", vec3_literal(l)) };
         let dot = format!("dot({g_plus_l}, {p})");
         linear_combination(&[(1.0, &dot), (c, "")])
     };
-    QuadricCtx {
+    let mut ctx = QuadricCtx {
         id,
         name: format!("q{id}"),
         object: object.to_string(),
         shape,
         kind: q.source,
-        grad,
-        a,
-        linear: q.coeffs.routine() == ir::Routine::Linear,
+        routine: form.describe(),
         value_at_o: value("o"),
         value_at_p: value("p"),
         with_value,
+        ..Default::default()
+    };
+    match *form {
+        Form::Sphere { center, radius_sq, .. } => {
+            ctx.form = "sphere";
+            ctx.center = vec3_literal(glam::DVec3::from_array(center));
+            ctx.radius_sq = f32_literal(radius_sq);
+        }
+        Form::Slab { normal, middle, half } => {
+            ctx.form = "slab";
+            let n = glam::DVec3::from_array(normal);
+            let along = |v: &str| {
+                let (x, y, z) = (format!("{v}.x"), format!("{v}.y"), format!("{v}.z"));
+                linear_combination(&[(n.x, &x), (n.y, &y), (n.z, &z), (-middle, "")])
+            };
+            ctx.normal = vec3_literal(n);
+            ctx.along_d = linear_combination(&[(n.x, "d.x"), (n.y, "d.y"), (n.z, "d.z")]);
+            ctx.offset_o = along("o");
+            ctx.offset_p = along("p");
+            ctx.half = f32_literal(half);
+        }
+        Form::General => {
+            ctx.form = "general";
+            let m = q.coeffs.to_matrix();
+            let cols: Vec<String> = (0..3).map(|i| vec3_literal(m.col(i).truncate())).collect();
+            ctx.matrix = format!("mat3x3f({})", cols.join(", "));
+            ctx.linear = vec3_literal(l);
+            ctx.constant = f32_literal(c);
+        }
+        Form::Plane | Form::AxisAligned => {
+            ctx.form = if *form == Form::Plane { "plane" } else { "axis_aligned" };
+            ctx.grad = [
+                linear_combination(&[(xx, "p.x"), (xy / 2.0, "p.y"), (xz / 2.0, "p.z"), (l.x, "")]),
+                linear_combination(&[(xy / 2.0, "p.x"), (yy, "p.y"), (yz / 2.0, "p.z"), (l.y, "")]),
+                linear_combination(&[(xz / 2.0, "p.x"), (yz / 2.0, "p.y"), (zz, "p.z"), (l.z, "")]),
+            ];
+            ctx.a = linear_combination(&[
+                (xx, "d.x * d.x"),
+                (yy, "d.y * d.y"),
+                (zz, "d.z * d.z"),
+                (xy, "d.x * d.y"),
+                (xz, "d.x * d.z"),
+                (yz, "d.y * d.z"),
+            ]);
+        }
     }
+    ctx
 }
 
 fn light_ctx(light: &ir::Light) -> LightCtx {

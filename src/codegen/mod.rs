@@ -10,6 +10,7 @@ mod templates;
 pub use templates::{NAMES as TEMPLATE_NAMES, Templates};
 
 use crate::ir;
+use crate::passes::Specialization;
 use std::ops::Range;
 
 /// Settings of the code generator.
@@ -73,14 +74,14 @@ pub enum CodegenError {
     },
 }
 
-/// Generates the scene's WGSL.
-pub fn generate(module: &ir::Module, options: &CodegenOptions) -> Result<Shader, CodegenError> {
+/// Generates the scene's WGSL, following the passes' decisions.
+pub fn generate(module: &ir::Module, spec: &Specialization, options: &CodegenOptions) -> Result<Shader, CodegenError> {
     let env = options.templates.environment().map_err(|source| CodegenError::Template {
         template: source_name(&source),
         source,
         user: options.templates.user,
     })?;
-    let plan = context::plan(module, options);
+    let plan = context::plan(module, spec, options);
     let mut out =
         Writer { wgsl: String::new(), lines: 1, sections: Vec::new(), env: &env, user: options.templates.user };
     for (template, subject, ctx) in plan {

@@ -3,7 +3,9 @@
 
 mod device;
 mod dispatch;
+mod generic;
 mod readback;
 
 pub use device::{AdapterChoice, Gpu, GpuError};
 pub use dispatch::{RenderSettings, render};
+pub use generic::{GenericPipeline, GenericScene, PreparedShader};

@@ -1,0 +1,499 @@
+// quadray's generic baseline renderer: one hand-written, scene-independent
+// compute shader. Where quadray's compiler bakes a scene into its shader,
+// this one reads the scene from buffers and loops over it at run time:
+// quadrics, objects, materials and lights in read-only storage buffers, the
+// camera, image and counts in a uniform header. It traverses the same Whitted
+// ray tree as the generated shader (docs/semantics.md), with a fixed-size
+// stack of weighted rays instead of one unrolled function per depth level.
+//
+// The math is the generated shader's (templates/*.wgsl): spans with the
+// inside convention, roots without cancellation, candidates = roots inside
+// every other quadric of the object, the same shading, Fresnel, textures,
+// outside-ior rule and secondary-ray offsets. The Rust side is
+// src/generic/mod.rs (packing, layouts checked against this file through
+// naga) and src/gpu/generic.rs (dispatch).
+//
+// ABI shared with generated shaders: the tile uniform qr_tile at group 0
+// binding 0, the rgba32float output qr_output at group 0 binding 1 (one texel
+// per pixel of the tile, the unclamped linear average of the samples), the
+// compute entry point qr_main. The scene lives at bindings 2..=6.
+
+struct QrTile {
+    origin: vec2u,
+    size: vec2u,
+}
+
+@group(0) @binding(0) var<uniform> qr_tile: QrTile;
+@group(0) @binding(1) var qr_output: texture_storage_2d<rgba32float, write>;
+
+// Camera, image and scene-wide values. right and up are pre-scaled:
+// right·tan(fov/2)·W/H and up·tan(fov/2); x_scale = 2/W, y_scale = 2/H.
+struct Header {
+    eye: vec3f,
+    width: u32,
+    forward: vec3f,
+    height: u32,
+    right: vec3f,
+    samples_per_axis: u32,
+    up: vec3f,
+    max_bounces: u32,
+    ambient: vec3f,
+    object_count: u32,
+    background: vec3f,
+    light_count: u32,
+    x_scale: f32,
+    y_scale: f32,
+    inv_k: f32,
+    inv_samples: f32,
+    // Secondary-ray origin offset, relative to max(1, |p|∞).
+    offset_scale: f32,
+}
+
+// A quadric as its symmetric 4×4 matrix A = [[Q, l], [lᵀ, c]], by rows:
+// r0..r2 = (row i of Q, l_i), r3 = (l, c). Then Q p + l = (r_i · (p, 1))_i,
+// which is ∇f/2, and f(p) = (Q p + l + l)·p + c.
+struct Quadric {
+    r0: vec4f,
+    r1: vec4f,
+    r2: vec4f,
+    r3: vec4f,
+}
+
+// An object: the intersection of quadrics first .. first + count.
+struct Object {
+    first: u32,
+    count: u32,
+    material: u32,
+    // 1 when the object blocks shadow rays.
+    shadows: u32,
+}
+
+const PATTERN_SOLID: u32 = 0u;
+const PATTERN_CHECKER: u32 = 1u;
+const PATTERN_STRIPES: u32 = 2u;
+
+struct Material {
+    // The colour (solid), or colour a of the pattern.
+    color_a: vec3f,
+    pattern: u32,
+    color_b: vec3f,
+    // Checker size or stripe width.
+    scale: f32,
+    diffuse: f32,
+    specular: f32,
+    shininess: f32,
+    mirror: f32,
+    // 0 for opaque materials.
+    ior: f32,
+    // How far against the outward normal the pattern is evaluated: scale·1e-3.
+    epsilon: f32,
+    // Stripes: 0 x, 1 y, 2 z.
+    axis: u32,
+}
+
+const LIGHT_POINT: u32 = 0u;
+const LIGHT_DIRECTIONAL: u32 = 1u;
+
+struct Light {
+    // Point: the position. Directional: the unit vector toward the light.
+    position: vec3f,
+    kind: u32,
+    color: vec3f,
+}
+
+@group(0) @binding(2) var<uniform> header: Header;
+@group(0) @binding(3) var<storage, read> quadrics: array<Quadric>;
+@group(0) @binding(4) var<storage, read> objects: array<Object>;
+@group(0) @binding(5) var<storage, read> materials: array<Material>;
+@group(0) @binding(6) var<storage, read> lights: array<Light>;
+
+const T_FAR: f32 = 1e30f;
+
+// The spans of an object's first SPAN_CACHE quadrics are computed once per
+// ray and kept; those of later quadrics (objects of more shapes) are
+// recomputed where a candidate needs them.
+const SPAN_CACHE: u32 = 8u;
+
+// Pending rays of the ray tree. A ray with two children continues with the
+// heavier one and pushes the other, so the stack holds at most one ray per
+// depth level 1..=max_bounces, with depths strictly increasing: 32 entries
+// suffice for every scene quadray accepts (max_bounces <= 32). Were it ever
+// full, the lighter child would be dropped (its contribution lost).
+const STACK_SIZE: u32 = 32u;
+
+// The part of a ray inside one quadric: [lo, hi], or everything but
+// (lo, hi) when `outside` is set. lo = hi = -1 encodes all or nothing.
+struct Span {
+    lo: f32,
+    hi: f32,
+    outside: bool,
+}
+
+// The nearest boundary crossing of one object, and the quadric crossed.
+struct Candidate {
+    t: f32,
+    quadric: u32,
+}
+
+// The nearest hit of a ray; object is 1-based, 0 for a miss.
+struct Hit {
+    t: f32,
+    object: u32,
+    quadric: u32,
+}
+
+fn in_span(s: Span, t: f32) -> bool {
+    return (t >= s.lo && t <= s.hi) != s.outside;
+}
+
+// Inside of 2·half_b·t + c <= 0, a half-line (or all / nothing).
+fn span_linear(half_b: f32, c: f32) -> Span {
+    if half_b == 0.0 {
+        return Span(-1.0, -1.0, c <= 0.0);
+    }
+    let root = -c / (2.0 * half_b);
+    return Span(root, T_FAR, half_b > 0.0);
+}
+
+// Inside of a·t² + 2·half_b·t + c <= 0: between the roots when a > 0, the
+// two pieces outside them when a < 0. Roots in the form without
+// cancellation: q = -(half_b + sign(half_b)·sqrt(disc)), t = q/a and c/q.
+fn span_quadratic(a: f32, half_b: f32, c: f32) -> Span {
+    if a == 0.0 {
+        return span_linear(half_b, c);
+    }
+    let disc = half_b * half_b - a * c;
+    if disc < 0.0 {
+        return Span(-1.0, -1.0, a < 0.0);
+    }
+    let q = -(half_b + select(-1.0, 1.0, half_b >= 0.0) * sqrt(disc));
+    let t0 = q / a;
+    let t1 = select(c / q, 0.0, q == 0.0);
+    return Span(min(t0, t1), max(t0, t1), a < 0.0);
+}
+
+// Q p + l = ∇f(p)/2, the outward (unnormalised) normal.
+fn quadric_grad(q: Quadric, p: vec3f) -> vec3f {
+    let ph = vec4f(p, 1.0);
+    return vec3f(dot(q.r0, ph), dot(q.r1, ph), dot(q.r2, ph));
+}
+
+fn quadric_value(q: Quadric, p: vec3f) -> f32 {
+    let g = quadric_grad(q, p);
+    return dot(g + q.r3.xyz, p) + q.r3.w;
+}
+
+// f(o + t d) = a t² + 2 half_b t + c with a = dᵀQd, half_b = (Q o + l)·d,
+// c = f(o). A plane has Q = 0, so a is exactly 0 and the span is linear.
+fn quadric_span(q: Quadric, o: vec3f, d: vec3f) -> Span {
+    let g = quadric_grad(q, o);
+    let half_b = dot(g, d);
+    let c = dot(g + q.r3.xyz, o) + q.r3.w;
+    let qd = vec3f(dot(q.r0.xyz, d), dot(q.r1.xyz, d), dot(q.r2.xyz, d));
+    let a = dot(qd, d);
+    return span_quadratic(a, half_b, c);
+}
+
+// The nearest boundary crossing of `obj` closer than t_best: the smallest
+// root t > 0 of one of its quadrics that lies inside every other one.
+// Returns t_best when there is none.
+fn object_hit(obj: Object, o: vec3f, d: vec3f, t_best: f32) -> Candidate {
+    var spans: array<Span, SPAN_CACHE>;
+    let cached = min(obj.count, SPAN_CACHE);
+    for (var j = 0u; j < cached; j++) {
+        spans[j] = quadric_span(quadrics[obj.first + j], o, d);
+    }
+    var best = Candidate(t_best, 0u);
+    for (var i = 0u; i < obj.count; i++) {
+        var si: Span;
+        if i < SPAN_CACHE {
+            si = spans[i];
+        } else {
+            si = quadric_span(quadrics[obj.first + i], o, d);
+        }
+        for (var r = 0u; r < 2u; r++) {
+            let t = select(si.lo, si.hi, r == 1u);
+            if t > 0.0 && t < best.t {
+                var inside = true;
+                for (var j = 0u; j < obj.count; j++) {
+                    if j == i {
+                        continue;
+                    }
+                    var sj: Span;
+                    if j < SPAN_CACHE {
+                        sj = spans[j];
+                    } else {
+                        sj = quadric_span(quadrics[obj.first + j], o, d);
+                    }
+                    if !in_span(sj, t) {
+                        inside = false;
+                        break;
+                    }
+                }
+                if inside {
+                    best = Candidate(t, obj.first + i);
+                }
+            }
+        }
+    }
+    return best;
+}
+
+// The nearest hit over every object. Each object only looks for crossings
+// nearer than the best so far.
+fn intersect_scene(o: vec3f, d: vec3f) -> Hit {
+    var hit = Hit(T_FAR, 0u, 0u);
+    for (var k = 0u; k < header.object_count; k++) {
+        let c = object_hit(objects[k], o, d, hit.t);
+        if c.t < hit.t {
+            hit = Hit(c.t, k + 1u, c.quadric);
+        }
+    }
+    return hit;
+}
+
+// Whether any shadow-casting object lies on the ray before t_max.
+fn occluded(o: vec3f, d: vec3f, t_max: f32) -> bool {
+    for (var k = 0u; k < header.object_count; k++) {
+        let obj = objects[k];
+        if obj.shadows != 0u && object_hit(obj, o, d, t_max).t < t_max {
+            return true;
+        }
+    }
+    return false;
+}
+
+fn object_inside(obj: Object, p: vec3f) -> bool {
+    for (var j = 0u; j < obj.count; j++) {
+        if quadric_value(quadrics[obj.first + j], p) > 0.0 {
+            return false;
+        }
+    }
+    return true;
+}
+
+// Index of refraction just outside dielectric object k at p: the last other
+// dielectric (scene order) containing p, else 1.
+fn outside_ior(k: u32, p: vec3f) -> f32 {
+    for (var j = header.object_count; j > 0u; j--) {
+        let other = j - 1u;
+        if other == k {
+            continue;
+        }
+        let obj = objects[other];
+        let ior = materials[obj.material].ior;
+        if ior > 0.0 && object_inside(obj, p) {
+            return ior;
+        }
+    }
+    return 1.0;
+}
+
+// Secondary rays start just off the surface, by an amount that grows with
+// the hit point's magnitude so it stays above f32 rounding far from the origin.
+fn offset_origin(p: vec3f, n: vec3f) -> vec3f {
+    let m = max(1.0, max(abs(p.x), max(abs(p.y), abs(p.z))));
+    return p + n * (header.offset_scale * m);
+}
+
+// Colour a where floor(x/size) + floor(y/size) + floor(z/size) is even.
+fn checker(p: vec3f, size: f32, a: vec3f, b: vec3f) -> vec3f {
+    let cell = floor(p / size);
+    let s = cell.x + cell.y + cell.z;
+    return select(b, a, s - 2.0 * floor(0.5 * s) == 0.0);
+}
+
+// Colour a where floor(x/width) is even, x the chosen coordinate.
+fn stripes(x: f32, width: f32, a: vec3f, b: vec3f) -> vec3f {
+    let s = floor(x / width);
+    return select(b, a, s - 2.0 * floor(0.5 * s) == 0.0);
+}
+
+// What a hit sees of its material.
+struct Surface {
+    color: vec3f,
+    diffuse: f32,
+    specular: f32,
+    shininess: f32,
+    mirror: f32,
+    // 0 for opaque materials.
+    ior: f32,
+    // The index just outside the object at the hit point.
+    ior_outside: f32,
+}
+
+// The material of object k (0-based) at p; the outside index only when the
+// hit spawns rays (`bounce`), the only time it is read.
+fn surface_at(k: u32, p: vec3f, n_out: vec3f, bounce: bool) -> Surface {
+    let m = materials[objects[k].material];
+    var color = m.color_a;
+    if m.pattern == PATTERN_CHECKER {
+        color = checker(p - n_out * m.epsilon, m.scale, m.color_a, m.color_b);
+    } else if m.pattern == PATTERN_STRIPES {
+        let q = p - n_out * m.epsilon;
+        color = stripes(q[m.axis], m.scale, m.color_a, m.color_b);
+    }
+    var ior_outside = 1.0;
+    if bounce && m.ior > 0.0 {
+        ior_outside = outside_ior(k, p);
+    }
+    return Surface(color, m.diffuse, m.specular, m.shininess, m.mirror, m.ior, ior_outside);
+}
+
+// Light i as seen from p: unit direction l toward it, distance, colour.
+struct LightSample {
+    l: vec3f,
+    dist: f32,
+    color: vec3f,
+}
+
+fn light_sample(i: u32, p: vec3f) -> LightSample {
+    let light = lights[i];
+    if light.kind == LIGHT_POINT {
+        let to_light = light.position - p;
+        let dist = length(to_light);
+        return LightSample(to_light / dist, dist, light.color);
+    }
+    return LightSample(light.position, T_FAR, light.color);
+}
+
+// Ambient-free direct light from every light not blocked, Phong-Blinn.
+fn direct_light(p: vec3f, n: vec3f, d: vec3f, s: Surface) -> vec3f {
+    let origin = offset_origin(p, n);
+    var sum = vec3f(0.0);
+    for (var i = 0u; i < header.light_count; i++) {
+        let light = light_sample(i, p);
+        let n_dot_l = dot(n, light.l);
+        if n_dot_l > 0.0 && !occluded(origin, light.l, light.dist) {
+            var highlight = 0.0;
+            if s.specular > 0.0 {
+                let n_dot_h = dot(n, normalize(light.l - d));
+                highlight = select(0.0, s.specular * pow(max(n_dot_h, 0.0), s.shininess), n_dot_h > 0.0);
+            }
+            sum += light.color * (s.diffuse * s.color * n_dot_l + vec3f(highlight));
+        }
+    }
+    return sum;
+}
+
+// Exact unpolarised Fresnel reflectance for a ray d meeting a surface with
+// normal n (facing the ray) from index n1 into n2; 1 under total internal
+// reflection. Returns (F, refracted direction).
+fn fresnel(d: vec3f, n: vec3f, n1: f32, n2: f32) -> vec4f {
+    let cos_i = min(-dot(d, n), 1.0);
+    let eta = n1 / n2;
+    let sin2_t = eta * eta * max(0.0, 1.0 - cos_i * cos_i);
+    if sin2_t >= 1.0 {
+        return vec4f(1.0, 0.0, 0.0, 0.0);
+    }
+    let cos_t = sqrt(1.0 - sin2_t);
+    let rs = (n1 * cos_i - n2 * cos_t) / (n1 * cos_i + n2 * cos_t);
+    let rp = (n1 * cos_t - n2 * cos_i) / (n1 * cos_t + n2 * cos_i);
+    let refracted = eta * d + (eta * cos_i - cos_t) * n;
+    return vec4f(0.5 * (rs * rs + rp * rp), refracted);
+}
+
+// A ray of the tree with the product of the weights on its path from the
+// primary ray; it contributes weight · (its local shading).
+struct Ray {
+    o: vec3f,
+    weight: f32,
+    d: vec3f,
+    depth: u32,
+}
+
+// The radiance of a primary ray: the ray tree walked depth-first.
+fn trace(eye: vec3f, dir: vec3f) -> vec3f {
+    var stack: array<Ray, STACK_SIZE>;
+    var top = 0u;
+    var ray = Ray(eye, 1.0, dir, 0u);
+    var total = vec3f(0.0);
+    loop {
+        let hit = intersect_scene(ray.o, ray.d);
+        var more = false;
+        if hit.object == 0u {
+            total += ray.weight * header.background;
+        } else {
+            let p = ray.o + ray.d * hit.t;
+            let n_out = normalize(quadric_grad(quadrics[hit.quadric], p));
+            let entering = dot(n_out, ray.d) < 0.0;
+            let n = select(-n_out, n_out, entering);
+            let bounce = ray.depth < header.max_bounces;
+            let s = surface_at(hit.object - 1u, p, n_out, bounce);
+            var color = header.ambient * s.color;
+            if header.light_count > 0u {
+                color += direct_light(p, n, ray.d, s);
+            }
+            total += ray.weight * color;
+            if bounce {
+                // Weights of the reflected and refracted children.
+                var w = vec2f(s.mirror, 0.0);
+                var refracted = vec3f(0.0);
+                if s.ior > 0.0 {
+                    let n1 = select(s.ior, s.ior_outside, entering);
+                    let n2 = select(s.ior_outside, s.ior, entering);
+                    let f = fresnel(ray.d, n, n1, n2);
+                    w += vec2f(f.x, 1.0 - f.x);
+                    refracted = f.yzw;
+                }
+                let depth = ray.depth + 1u;
+                let reflect_ray = Ray(offset_origin(p, n), ray.weight * w.x, reflect(ray.d, n), depth);
+                let refract_ray = Ray(offset_origin(p, -n), ray.weight * w.y, refracted, depth);
+                if w.x > 0.0 && w.y > 0.0 {
+                    // Continue with the heavier child, keep the other for later.
+                    var lighter = refract_ray;
+                    ray = reflect_ray;
+                    if w.y > w.x {
+                        lighter = reflect_ray;
+                        ray = refract_ray;
+                    }
+                    if top < STACK_SIZE {
+                        stack[top] = lighter;
+                        top++;
+                    }
+                    more = true;
+                } else if w.x > 0.0 {
+                    ray = reflect_ray;
+                    more = true;
+                } else if w.y > 0.0 {
+                    ray = refract_ray;
+                    more = true;
+                }
+            }
+        }
+        if !more {
+            if top == 0u {
+                break;
+            }
+            top--;
+            ray = stack[top];
+        }
+    }
+    return total;
+}
+
+// The primary ray through sample offset s of pixel px (docs/semantics.md).
+fn primary_direction(px: vec2u, s: vec2f) -> vec3f {
+    let x = (f32(px.x) + s.x) * header.x_scale - 1.0;
+    let y = 1.0 - (f32(px.y) + s.y) * header.y_scale;
+    return normalize(header.forward + x * header.right + y * header.up);
+}
+
+@compute @workgroup_size(8, 8, 1)
+fn qr_main(@builtin(global_invocation_id) gid: vec3u) {
+    if gid.x >= qr_tile.size.x || gid.y >= qr_tile.size.y {
+        return;
+    }
+    let px = qr_tile.origin + gid.xy;
+    // A k×k grid of samples at ((i + 0.5)/k, (j + 0.5)/k); for k = 1 the
+    // pixel centre, and the sum times 1 is the sample itself.
+    let k = header.samples_per_axis;
+    var sum = vec3f(0.0);
+    for (var j = 0u; j < k; j++) {
+        for (var i = 0u; i < k; i++) {
+            let s = (vec2f(f32(i), f32(j)) + 0.5) * header.inv_k;
+            sum += trace(header.eye, primary_direction(px, s));
+        }
+    }
+    textureStore(qr_output, vec2i(gid.xy), vec4f(sum * header.inv_samples, 1.0));
+}

@@ -1,0 +1,486 @@
+//! The generic baseline renderer: what one would write without quadray.
+//!
+//! One hand-written, scene-independent WGSL compute shader
+//! ([`GENERIC_WGSL`], `src/generic/generic.wgsl`) reads the scene from
+//! buffers and loops over its objects at run time, walking the Whitted ray
+//! tree with a fixed-size stack of weighted rays instead of unrolled depth
+//! levels. It computes the same picture as the compiled shader (same
+//! intersection math, shading, offsets, camera and output ABI), so the two
+//! can be compared for accuracy and speed; `tests/generic.rs` and
+//! `examples/generic_vs_compiled.rs` do.
+//!
+//! This module packs the IR into the shader's buffer layouts: `#[repr(C)]`
+//! [`bytemuck::Pod`] structs with explicit padding, whose offsets a unit
+//! test checks against the layouts naga computes for the WGSL structs.
+//! The wgpu side is [`crate::gpu::GenericPipeline`].
+
+use crate::gpu::{GenericPipeline, GenericScene, GpuError, RenderSettings};
+use crate::image_io::FloatImage;
+use crate::ir::{self, Light, Surface};
+use crate::validate::{ValidateError, Validated};
+use bytemuck::{Pod, Zeroable};
+use std::sync::OnceLock;
+
+/// The generic shader's source.
+pub const GENERIC_WGSL: &str = include_str!("generic.wgsl");
+
+/// Entries of the shader's stack of pending rays (`STACK_SIZE` in the WGSL).
+/// A ray with two children continues with the heavier and pushes the other,
+/// so the stack holds at most one ray per depth 1..=max_bounces: this is
+/// enough for [`crate::lower::MAX_BOUNCES`]. Were it exceeded, the lighter
+/// child of a dielectric hit would be dropped.
+pub const STACK_SIZE: u32 = 32;
+
+/// The uniform header (WGSL `Header`, group 0 binding 2). 128 bytes.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+pub struct Header {
+    /// offset 0
+    pub eye: [f32; 3],
+    /// offset 12
+    pub width: u32,
+    /// offset 16: unit vector toward look_at.
+    pub forward: [f32; 3],
+    /// offset 28
+    pub height: u32,
+    /// offset 32: right · tan(fov/2) · W/H.
+    pub right: [f32; 3],
+    /// offset 44: k of the k×k sample grid.
+    pub samples_per_axis: u32,
+    /// offset 48: up · tan(fov/2).
+    pub up: [f32; 3],
+    /// offset 60
+    pub max_bounces: u32,
+    /// offset 64
+    pub ambient: [f32; 3],
+    /// offset 76
+    pub object_count: u32,
+    /// offset 80
+    pub background: [f32; 3],
+    /// offset 92
+    pub light_count: u32,
+    /// offset 96: 2/W.
+    pub x_scale: f32,
+    /// offset 100: 2/H.
+    pub y_scale: f32,
+    /// offset 104: 1/k.
+    pub inv_k: f32,
+    /// offset 108: 1/k².
+    pub inv_samples: f32,
+    /// offset 112: secondary-ray origin offset relative to max(1, |p|∞).
+    pub offset_scale: f32,
+    /// offset 116..128: the WGSL struct's size rounds up to its 16-byte alignment.
+    pub _pad: [u32; 3],
+}
+
+/// A quadric as the rows of its symmetric matrix A = [[Q, l], [lᵀ, c]]
+/// (WGSL `Quadric`, storage binding 3). 64 bytes.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+pub struct GpuQuadric {
+    /// offset 0: (xx, xy/2, xz/2, x/2)
+    pub r0: [f32; 4],
+    /// offset 16: (xy/2, yy, yz/2, y/2)
+    pub r1: [f32; 4],
+    /// offset 32: (xz/2, yz/2, zz, z/2)
+    pub r2: [f32; 4],
+    /// offset 48: (x/2, y/2, z/2, c)
+    pub r3: [f32; 4],
+}
+
+/// An object (WGSL `Object`, storage binding 4). 16 bytes.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+pub struct GpuObject {
+    /// offset 0: index of its first quadric.
+    pub first: u32,
+    /// offset 4: number of quadrics (at least 1).
+    pub count: u32,
+    /// offset 8: index into the materials.
+    pub material: u32,
+    /// offset 12: 1 when it blocks shadow rays.
+    pub shadows: u32,
+}
+
+/// `GpuMaterial::pattern` values.
+pub const PATTERN_SOLID: u32 = 0;
+pub const PATTERN_CHECKER: u32 = 1;
+pub const PATTERN_STRIPES: u32 = 2;
+
+/// A material (WGSL `Material`, storage binding 5). 64 bytes.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+pub struct GpuMaterial {
+    /// offset 0: the colour, or colour a of the pattern.
+    pub color_a: [f32; 3],
+    /// offset 12: PATTERN_*.
+    pub pattern: u32,
+    /// offset 16: colour b of the pattern.
+    pub color_b: [f32; 3],
+    /// offset 28: checker size or stripe width.
+    pub scale: f32,
+    /// offset 32
+    pub diffuse: f32,
+    /// offset 36
+    pub specular: f32,
+    /// offset 40
+    pub shininess: f32,
+    /// offset 44
+    pub mirror: f32,
+    /// offset 48: 0 for opaque materials.
+    pub ior: f32,
+    /// offset 52: scale · 1e-3, how far inside the pattern is evaluated.
+    pub epsilon: f32,
+    /// offset 56: stripes axis, 0 x, 1 y, 2 z.
+    pub axis: u32,
+    /// offset 60..64: the WGSL struct's size rounds up to its 16-byte alignment.
+    pub _pad: u32,
+}
+
+/// `GpuLight::kind` values.
+pub const LIGHT_POINT: u32 = 0;
+pub const LIGHT_DIRECTIONAL: u32 = 1;
+
+/// A light (WGSL `Light`, storage binding 6). 32 bytes.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+pub struct GpuLight {
+    /// offset 0: point: position; directional: unit vector toward the light.
+    pub position: [f32; 3],
+    /// offset 12: LIGHT_*.
+    pub kind: u32,
+    /// offset 16
+    pub color: [f32; 3],
+    /// offset 28..32: the WGSL struct's size rounds up to its 16-byte alignment.
+    pub _pad: u32,
+}
+
+const _: () = {
+    assert!(size_of::<Header>() == 128);
+    assert!(size_of::<GpuQuadric>() == 64);
+    assert!(size_of::<GpuObject>() == 16);
+    assert!(size_of::<GpuMaterial>() == 64);
+    assert!(size_of::<GpuLight>() == 32);
+};
+
+/// A scene packed for the generic shader. The arrays are never empty: an
+/// empty one holds a single zeroed entry (a binding must not be empty),
+/// which the counts in the header keep the shader from reading.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Packed {
+    pub header: Header,
+    pub quadrics: Vec<GpuQuadric>,
+    pub objects: Vec<GpuObject>,
+    pub materials: Vec<GpuMaterial>,
+    pub lights: Vec<GpuLight>,
+}
+
+impl Packed {
+    /// The buffers' bytes, as the dispatch takes them.
+    pub fn scene(&self) -> GenericScene<'_> {
+        GenericScene {
+            width: self.header.width,
+            height: self.header.height,
+            header: bytemuck::bytes_of(&self.header),
+            quadrics: bytemuck::cast_slice(&self.quadrics),
+            objects: bytemuck::cast_slice(&self.objects),
+            materials: bytemuck::cast_slice(&self.materials),
+            lights: bytemuck::cast_slice(&self.lights),
+        }
+    }
+}
+
+fn v3(v: glam::DVec3) -> [f32; 3] {
+    [v.x as f32, v.y as f32, v.z as f32]
+}
+
+fn non_empty<T: Zeroable>(mut v: Vec<T>) -> Vec<T> {
+    if v.is_empty() {
+        v.push(T::zeroed());
+    }
+    v
+}
+
+/// Packs a lowered scene. Every number is rounded from f64 to f32 once, from
+/// the same f64 value the code generator formats as a literal.
+pub fn pack(module: &ir::Module) -> Packed {
+    let cam = &module.camera;
+    let (w, h) = (module.image.width as f64, module.image.height as f64);
+    let k = module.image.samples_per_axis;
+    let header = Header {
+        eye: v3(cam.eye),
+        width: module.image.width,
+        forward: v3(cam.forward),
+        height: module.image.height,
+        right: v3(cam.right * (cam.tan_half_fov * w / h)),
+        samples_per_axis: k,
+        up: v3(cam.up * cam.tan_half_fov),
+        max_bounces: module.max_bounces,
+        ambient: v3(module.ambient),
+        object_count: module.objects.len() as u32,
+        background: v3(module.background),
+        light_count: module.lights.len() as u32,
+        x_scale: (2.0 / w) as f32,
+        y_scale: (2.0 / h) as f32,
+        inv_k: (1.0 / k as f64) as f32,
+        inv_samples: (1.0 / (k * k) as f64) as f32,
+        offset_scale: crate::codegen::CodegenOptions::default().offset_scale as f32,
+        _pad: [0; 3],
+    };
+
+    let mut quadrics = Vec::new();
+    let mut objects = Vec::with_capacity(module.objects.len());
+    for object in &module.objects {
+        objects.push(GpuObject {
+            first: quadrics.len() as u32,
+            count: object.quadrics.len() as u32,
+            material: object.material as u32,
+            shadows: u32::from(object.shadows),
+        });
+        quadrics.extend(object.quadrics.iter().map(|q| pack_quadric(&q.coeffs)));
+    }
+    let materials = module.materials.iter().map(pack_material).collect();
+    let lights = module
+        .lights
+        .iter()
+        .map(|light| match *light {
+            Light::Point { position, color } => {
+                GpuLight { position: v3(position), kind: LIGHT_POINT, color: v3(color), _pad: 0 }
+            }
+            Light::Directional { to_light, color } => {
+                GpuLight { position: v3(to_light), kind: LIGHT_DIRECTIONAL, color: v3(color), _pad: 0 }
+            }
+        })
+        .collect();
+    Packed {
+        header,
+        quadrics: non_empty(quadrics),
+        objects: non_empty(objects),
+        materials: non_empty(materials),
+        lights: non_empty(lights),
+    }
+}
+
+fn pack_quadric(q: &ir::Coeffs) -> GpuQuadric {
+    let m = q.to_matrix();
+    // Symmetric, so rows and columns agree; the halves are taken in f64 as
+    // the code generator does.
+    let row = |i: usize| {
+        let c = m.row(i);
+        [c.x as f32, c.y as f32, c.z as f32, c.w as f32]
+    };
+    GpuQuadric { r0: row(0), r1: row(1), r2: row(2), r3: row(3) }
+}
+
+fn pack_material(m: &ir::Material) -> GpuMaterial {
+    let (color_a, pattern, color_b, scale, axis) = match m.surface {
+        Surface::Solid(c) => (c, PATTERN_SOLID, glam::DVec3::ZERO, 0.0, 0),
+        Surface::Checker { a, b, size } => (a, PATTERN_CHECKER, b, size, 0),
+        Surface::Stripes { a, b, width, axis } => (a, PATTERN_STRIPES, b, width, axis as u32),
+    };
+    GpuMaterial {
+        color_a: v3(color_a),
+        pattern,
+        color_b: v3(color_b),
+        scale: scale as f32,
+        diffuse: m.diffuse as f32,
+        specular: m.specular as f32,
+        shininess: m.shininess as f32,
+        mirror: m.mirror as f32,
+        ior: m.ior.unwrap_or(0.0) as f32,
+        epsilon: (scale * 1e-3) as f32,
+        axis,
+        _pad: 0,
+    }
+}
+
+/// Parses and validates [`GENERIC_WGSL`] with naga.
+pub fn validate_generic() -> Result<Validated, ValidateError> {
+    crate::validate::validate(GENERIC_WGSL, "src/generic/generic.wgsl")
+}
+
+/// The validated generic module, parsed once per process.
+pub fn generic_module() -> Result<&'static naga::Module, ValidateError> {
+    static MODULE: OnceLock<Result<naga::Module, ValidateError>> = OnceLock::new();
+    MODULE.get_or_init(|| validate_generic().map(|v| v.module)).as_ref().map_err(Clone::clone)
+}
+
+/// Renders a lowered scene with the generic shader: the same picture as
+/// [`crate::render`] of the compiled scene, up to f32 rounding. Creates
+/// the pipeline on every call; to render repeatedly, create a
+/// [`GenericPipeline`] once.
+pub fn render_generic(
+    gpu: &crate::gpu::Gpu,
+    module: &ir::Module,
+    settings: RenderSettings,
+) -> Result<FloatImage, crate::Error> {
+    let naga_module = generic_module()
+        .map_err(|e| GpuError::Pipeline(format!("the built-in generic shader is invalid: {}", e.rendered)))?;
+    let pipeline = GenericPipeline::new(gpu, naga_module)?;
+    let packed = pack(module);
+    let pixels = pipeline.render(gpu, &packed.scene(), settings)?;
+    Ok(FloatImage { width: module.image.width, height: module.image.height, pixels })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::mem::offset_of;
+
+    #[test]
+    fn the_generic_shader_validates() {
+        let validated = validate_generic().unwrap_or_else(|e| panic!("{}", e.rendered));
+        let entry = &validated.module.entry_points;
+        assert_eq!(entry.len(), 1);
+        assert_eq!(entry[0].name, "qr_main");
+    }
+
+    #[test]
+    fn the_stack_size_matches_the_shader_and_the_bounce_limit() {
+        assert!(GENERIC_WGSL.contains(&format!("const STACK_SIZE: u32 = {STACK_SIZE}u;")));
+        assert!(STACK_SIZE >= crate::lower::MAX_BOUNCES);
+    }
+
+    /// The Rust layouts match what naga computes for the WGSL structs.
+    #[test]
+    fn rust_layouts_match_the_wgsl_structs() {
+        let module = validate_generic().unwrap().module;
+        let layout = |name: &str| -> (Vec<(String, u32)>, u32) {
+            let ty = module.types.iter().find(|(_, t)| t.name.as_deref() == Some(name)).unwrap().1;
+            match &ty.inner {
+                naga::TypeInner::Struct { members, span } => {
+                    (members.iter().map(|m| (m.name.clone().unwrap(), m.offset)).collect(), *span)
+                }
+                other => panic!("{name} is {other:?}"),
+            }
+        };
+        let check = |name: &str, size: usize, offsets: &[(&str, usize)]| {
+            let (members, span) = layout(name);
+            assert_eq!(span as usize, size, "size of {name}");
+            assert_eq!(members.len(), offsets.len(), "members of {name}");
+            for ((wgsl_name, wgsl_offset), (rust_name, rust_offset)) in members.iter().zip(offsets) {
+                assert_eq!(wgsl_name, rust_name, "{name}");
+                assert_eq!(*wgsl_offset as usize, *rust_offset, "{name}.{wgsl_name}");
+            }
+        };
+        check(
+            "Header",
+            size_of::<Header>(),
+            &[
+                ("eye", offset_of!(Header, eye)),
+                ("width", offset_of!(Header, width)),
+                ("forward", offset_of!(Header, forward)),
+                ("height", offset_of!(Header, height)),
+                ("right", offset_of!(Header, right)),
+                ("samples_per_axis", offset_of!(Header, samples_per_axis)),
+                ("up", offset_of!(Header, up)),
+                ("max_bounces", offset_of!(Header, max_bounces)),
+                ("ambient", offset_of!(Header, ambient)),
+                ("object_count", offset_of!(Header, object_count)),
+                ("background", offset_of!(Header, background)),
+                ("light_count", offset_of!(Header, light_count)),
+                ("x_scale", offset_of!(Header, x_scale)),
+                ("y_scale", offset_of!(Header, y_scale)),
+                ("inv_k", offset_of!(Header, inv_k)),
+                ("inv_samples", offset_of!(Header, inv_samples)),
+                ("offset_scale", offset_of!(Header, offset_scale)),
+            ],
+        );
+        check(
+            "Quadric",
+            size_of::<GpuQuadric>(),
+            &[
+                ("r0", offset_of!(GpuQuadric, r0)),
+                ("r1", offset_of!(GpuQuadric, r1)),
+                ("r2", offset_of!(GpuQuadric, r2)),
+                ("r3", offset_of!(GpuQuadric, r3)),
+            ],
+        );
+        check(
+            "Object",
+            size_of::<GpuObject>(),
+            &[
+                ("first", offset_of!(GpuObject, first)),
+                ("count", offset_of!(GpuObject, count)),
+                ("material", offset_of!(GpuObject, material)),
+                ("shadows", offset_of!(GpuObject, shadows)),
+            ],
+        );
+        check(
+            "Material",
+            size_of::<GpuMaterial>(),
+            &[
+                ("color_a", offset_of!(GpuMaterial, color_a)),
+                ("pattern", offset_of!(GpuMaterial, pattern)),
+                ("color_b", offset_of!(GpuMaterial, color_b)),
+                ("scale", offset_of!(GpuMaterial, scale)),
+                ("diffuse", offset_of!(GpuMaterial, diffuse)),
+                ("specular", offset_of!(GpuMaterial, specular)),
+                ("shininess", offset_of!(GpuMaterial, shininess)),
+                ("mirror", offset_of!(GpuMaterial, mirror)),
+                ("ior", offset_of!(GpuMaterial, ior)),
+                ("epsilon", offset_of!(GpuMaterial, epsilon)),
+                ("axis", offset_of!(GpuMaterial, axis)),
+            ],
+        );
+        check(
+            "Light",
+            size_of::<GpuLight>(),
+            &[
+                ("position", offset_of!(GpuLight, position)),
+                ("kind", offset_of!(GpuLight, kind)),
+                ("color", offset_of!(GpuLight, color)),
+            ],
+        );
+    }
+
+    #[test]
+    fn constants_match_the_shader() {
+        for (name, value) in [
+            ("PATTERN_SOLID", PATTERN_SOLID),
+            ("PATTERN_CHECKER", PATTERN_CHECKER),
+            ("PATTERN_STRIPES", PATTERN_STRIPES),
+            ("LIGHT_POINT", LIGHT_POINT),
+            ("LIGHT_DIRECTIONAL", LIGHT_DIRECTIONAL),
+        ] {
+            assert!(GENERIC_WGSL.contains(&format!("const {name}: u32 = {value}u;")), "{name}");
+        }
+    }
+
+    #[test]
+    fn packing_keeps_order_counts_and_coefficients() {
+        let source = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/showcase.ron")).unwrap();
+        let compiled = crate::compile_source(&source, "showcase.ron", &Default::default()).unwrap();
+        let packed = pack(&compiled.ir);
+        let ir = &compiled.ir;
+        assert_eq!(packed.header.object_count as usize, ir.objects.len());
+        assert_eq!(packed.header.light_count as usize, ir.lights.len());
+        assert_eq!(packed.objects.len(), ir.objects.len());
+        assert_eq!(packed.quadrics.len(), ir.objects.iter().map(|o| o.quadrics.len()).sum::<usize>());
+        // The hourglass's cone: y² coefficient -tan²(25°), y linear term 2·tan²(25°)·1.
+        let cone = &packed.quadrics[packed.objects[3].first as usize];
+        let c = ir.objects[3].quadrics[0].coeffs;
+        assert_eq!(cone.r1[1], c.yy as f32);
+        assert_eq!(cone.r1[3], (c.y / 2.0) as f32);
+        assert_eq!(cone.r3[1], (c.y / 2.0) as f32);
+        assert_eq!(cone.r3[3], c.c as f32);
+        // Symmetric.
+        assert_eq!(cone.r0[2], cone.r2[0]);
+        let floor = &packed.materials[packed.objects[0].material as usize];
+        assert_eq!(floor.pattern, PATTERN_CHECKER);
+        assert_eq!(floor.epsilon, 1e-3f32);
+        let glass = packed.materials.iter().find(|m| m.ior > 0.0).unwrap();
+        assert_eq!(glass.ior, 1.5);
+    }
+
+    #[test]
+    fn empty_scenes_pack_one_zeroed_entry_per_array() {
+        let source = "Scene(camera: (eye: (0.0, 0.0, 5.0), look_at: (0.0, 0.0, 0.0)))";
+        let ir = crate::lower::lower(&crate::scene::parse(source, "empty.ron").unwrap()).unwrap();
+        let packed = pack(&ir);
+        assert_eq!(packed.header.object_count, 0);
+        assert_eq!(packed.header.light_count, 0);
+        assert_eq!(packed.quadrics, vec![GpuQuadric::zeroed()]);
+        assert_eq!(packed.lights, vec![GpuLight::zeroed()]);
+    }
+}

@@ -1,0 +1,68 @@
+//! Specialisation passes over the IR. Each is a named function that
+//! decides something about the shader and logs what it did; codegen only
+//! follows the decisions. Each can be switched off for measurement, and
+//! [`PassOptions::none`] gives the unspecialised form: the general routine
+//! for every quadric, no bounds, every feature present.
+
+mod bounds;
+mod classify;
+mod prune;
+
+pub use bounds::Aabb;
+pub use classify::Form;
+
+use crate::ir;
+
+/// Which passes run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct PassOptions {
+    /// Pick the cheapest exact intersection routine per quadric.
+    pub classify: bool,
+    /// Test a bounding box before the quadrics of bounded objects.
+    pub bounds: bool,
+    /// Leave out features, lights kinds, textures and trace levels the scene does not use.
+    pub prune: bool,
+}
+
+impl Default for PassOptions {
+    fn default() -> Self {
+        Self { classify: true, bounds: true, prune: true }
+    }
+}
+
+impl PassOptions {
+    /// The unspecialised form.
+    pub fn none() -> Self {
+        Self { classify: false, bounds: false, prune: false }
+    }
+}
+
+/// What the passes decided.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Specialization {
+    /// Per object, per quadric: the routine that intersects it.
+    pub forms: Vec<Vec<Form>>,
+    /// Per object: a world-space box containing its interior, if tested.
+    pub bounds: Vec<Option<Aabb>>,
+    /// The features the shader contains.
+    pub features: ir::Features,
+    /// What each pass did, for `inspect`.
+    pub log: Vec<PassEntry>,
+}
+
+/// One line of a pass's log.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct PassEntry {
+    pub pass: &'static str,
+    pub subject: String,
+    pub decision: String,
+}
+
+/// Runs the enabled passes.
+pub fn run(module: &ir::Module, options: PassOptions) -> Specialization {
+    let mut log = Vec::new();
+    let forms = classify::classify(module, options.classify, &mut log);
+    let bounds = bounds::bound(module, options.bounds, &mut log);
+    let features = prune::prune(module, options.prune, &mut log);
+    Specialization { forms, bounds, features, log }
+}

@@ -1,0 +1,83 @@
+//! The generic baseline shader (`quadray::generic`) against the compiled
+//! one: every catalogue scene at 160×120 must give the same 8-bit picture
+//! within the accuracy thresholds. Both are f32 renderers of the same math,
+//! so they differ only by rounding (constant folding, operation order).
+
+mod common;
+
+use quadray::CompileOptions;
+
+/// Largest colour RMSE, in [0, 1] units of 8-bit sRGB.
+const MAX_RMSE: f64 = 1.0 / 255.0;
+
+/// Scenes measured above MAX_RMSE: (scene, RMSE limit). None so far.
+const KNOWN_EXCEEDANCES: &[(&str, f64)] = &[];
+
+#[test]
+fn generic_agrees_with_the_compiled_shader_on_every_scene() {
+    let Some(gpu) = common::gpu() else { return };
+    let mut failures = Vec::new();
+    for path in common::scene_files() {
+        let name = path.file_name().unwrap().to_string_lossy().into_owned();
+        let source = std::fs::read_to_string(&path).unwrap();
+        let options = CompileOptions { width: Some(160), height: Some(120), ..Default::default() };
+        let compiled = quadray::compile_source(&source, &name, &options).unwrap_or_else(|e| panic!("{}", e.report()));
+
+        let ours = quadray::render(gpu, &compiled, Default::default()).unwrap();
+        let generic = quadray::generic::render_generic(gpu, &compiled.ir, Default::default()).unwrap();
+
+        assert_eq!((generic.width, generic.height), (160, 120), "{name}");
+        assert_eq!(generic.non_finite(), 0, "{name}: non-finite values from the generic shader");
+        assert_eq!(ours.non_finite(), 0, "{name}: non-finite values from the compiled shader");
+        let c = quadray::metrics::compare_rgba8(&ours.to_srgb8(), &generic.to_srgb8()).unwrap();
+        let linear_max = ours.pixels.iter().zip(&generic.pixels).map(|(a, b)| (a - b).abs()).fold(0.0f32, f32::max);
+        eprintln!(
+            "{name:<20} RMSE {:.3}/255  max {:>3.0}/255  >1/255 {:>6.3}%  max linear diff {:.2e}",
+            c.rmse * 255.0,
+            c.max_abs,
+            c.over_one_level * 100.0,
+            linear_max
+        );
+        let max_rmse =
+            KNOWN_EXCEEDANCES.iter().find(|(scene, _)| *scene == name).map_or(MAX_RMSE, |&(_, rmse)| rmse);
+        if c.rmse > max_rmse {
+            failures.push(format!("{name}: RMSE {:.3}/255", c.rmse * 255.0));
+        }
+    }
+    assert!(failures.is_empty(), "above the thresholds:\n{}", failures.join("\n"));
+}
+
+/// Tiles smaller than the image, and not dividing it, give the same image.
+#[test]
+fn generic_tiles_do_not_change_the_picture() {
+    let Some(gpu) = common::gpu() else { return };
+    let source = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/showcase.ron")).unwrap();
+    let options = CompileOptions { width: Some(100), height: Some(70), ..Default::default() };
+    let compiled = quadray::compile_source(&source, "showcase.ron", &options).unwrap();
+    let whole = quadray::generic::render_generic(gpu, &compiled.ir, Default::default()).unwrap();
+    let tiled = quadray::generic::render_generic(gpu, &compiled.ir, quadray::gpu::RenderSettings { tile: 24 }).unwrap();
+    assert_eq!(whole, tiled);
+}
+
+/// Several samples per pixel and no bounces: the sample grid and the depth
+/// rule follow the scene, not the shader.
+#[test]
+fn generic_follows_samples_and_bounces() {
+    let Some(gpu) = common::gpu() else { return };
+    let source = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/glass.ron")).unwrap();
+    for (samples, bounces) in [(4, 0), (9, 2), (1, 32)] {
+        let options = CompileOptions {
+            width: Some(64),
+            height: Some(48),
+            samples: Some(samples),
+            bounces: Some(bounces),
+            ..Default::default()
+        };
+        let compiled = quadray::compile_source(&source, "glass.ron", &options).unwrap();
+        let ours = quadray::render(gpu, &compiled, Default::default()).unwrap();
+        let generic = quadray::generic::render_generic(gpu, &compiled.ir, Default::default()).unwrap();
+        let c = quadray::metrics::compare_rgba8(&ours.to_srgb8(), &generic.to_srgb8()).unwrap();
+        eprintln!("glass.ron samples {samples} bounces {bounces}: RMSE {:.3}/255 max {:.0}/255", c.rmse * 255.0, c.max_abs);
+        assert!(c.rmse <= MAX_RMSE, "samples {samples}, bounces {bounces}: RMSE {:.3}/255", c.rmse * 255.0);
+    }
+}
