@@ -19,7 +19,11 @@ pub struct Report {
     pub features_used: Vec<String>,
     /// (feature, why it was left out).
     pub features_left_out: Vec<(String, String)>,
+    /// What each specialisation pass decided.
+    pub passes: Vec<crate::passes::PassEntry>,
     pub shader: ShaderSize,
+    /// The same scene with the passes off (`--no-specialize`).
+    pub unspecialized: Option<ShaderSize>,
 }
 
 #[derive(Debug, Serialize)]
@@ -52,10 +56,30 @@ pub struct ShaderSize {
     pub wgsl_lines: usize,
     pub functions: usize,
     pub naga_expressions: usize,
+    /// Words of the SPIR-V naga writes for it.
+    pub spirv_words: usize,
 }
 
-/// Builds the report of a compiled scene.
-pub fn report(compiled: &Compiled, scene: &str) -> Report {
+impl ShaderSize {
+    /// Measures a compiled shader.
+    pub fn of(compiled: &Compiled) -> Self {
+        let module = &compiled.validated.module;
+        let expressions = module.functions.iter().map(|(_, f)| f.expressions.len()).sum::<usize>()
+            + module.entry_points.iter().map(|e| e.function.expressions.len()).sum::<usize>()
+            + module.global_expressions.len();
+        let spirv = crate::translate::translate(&compiled.validated, crate::translate::Language::Spv);
+        Self {
+            wgsl_lines: compiled.shader.wgsl.lines().count(),
+            functions: module.functions.len() + module.entry_points.len(),
+            naga_expressions: expressions,
+            spirv_words: spirv.map_or(0, |bytes| bytes.len() / 4),
+        }
+    }
+}
+
+/// Builds the report of a compiled scene; `unspecialized` is the same scene
+/// compiled with the passes off, for the size comparison.
+pub fn report(compiled: &Compiled, unspecialized: Option<&Compiled>, scene: &str) -> Report {
     let ir = &compiled.ir;
     let features = ir.features();
     let mut next = 0;
@@ -95,10 +119,6 @@ pub fn report(compiled: &Compiled, scene: &str) -> Report {
         })
         .collect();
     let (used, left_out) = feature_lists(ir, &features);
-    let module = &compiled.validated.module;
-    let expressions = module.functions.iter().map(|(_, f)| f.expressions.len()).sum::<usize>()
-        + module.entry_points.iter().map(|e| e.function.expressions.len()).sum::<usize>()
-        + module.global_expressions.len();
     Report {
         scene: scene.to_string(),
         image: [ir.image.width, ir.image.height, ir.image.samples()],
@@ -109,11 +129,9 @@ pub fn report(compiled: &Compiled, scene: &str) -> Report {
         trace_levels: features.trace_levels,
         features_used: used,
         features_left_out: left_out,
-        shader: ShaderSize {
-            wgsl_lines: compiled.shader.wgsl.lines().count(),
-            functions: module.functions.len() + module.entry_points.len(),
-            naga_expressions: expressions,
-        },
+        passes: compiled.spec.log.clone(),
+        shader: ShaderSize::of(compiled),
+        unspecialized: unspecialized.map(ShaderSize::of),
     }
 }
 
@@ -206,12 +224,24 @@ impl std::fmt::Display for Report {
         for (feature, why) in &self.features_left_out {
             writeln!(out, "  {feature}: {why}")?;
         }
-        let size = &self.shader;
-        writeln!(
-            out,
-            "\nshader: {} lines of WGSL, {} functions, {} naga expressions",
-            size.wgsl_lines, size.functions, size.naga_expressions
-        )
+        writeln!(out, "\npasses")?;
+        if self.passes.is_empty() {
+            writeln!(out, "  none (--no-specialize)")?;
+        }
+        for entry in &self.passes {
+            writeln!(out, "  {:<9} {:<28} {}", entry.pass, entry.subject, entry.decision)?;
+        }
+        let line = |size: &ShaderSize| {
+            format!(
+                "{} lines of WGSL, {} functions, {} naga expressions, {} SPIR-V words",
+                size.wgsl_lines, size.functions, size.naga_expressions, size.spirv_words
+            )
+        };
+        writeln!(out, "\nshader:        {}", line(&self.shader))?;
+        match &self.unspecialized {
+            Some(general) => writeln!(out, "unspecialised: {}", line(general)),
+            None => Ok(()),
+        }
     }
 }
 

@@ -35,14 +35,19 @@ pub fn run(args: InspectArgs) -> Result<(), Failure> {
         check_output(out)?;
     }
     let compiled = compile_scene(&args.scene, &args.overrides, None)?;
+    let report = || -> Result<quadray::inspect::Report, Failure> {
+        let general = SceneOverrides { no_specialize: true, ..args.overrides.clone() };
+        let unspecialized = (!args.overrides.no_specialize).then(|| compile_scene(&args.scene, &general, None)).transpose()?;
+        Ok(quadray::inspect::report(&compiled, unspecialized.as_ref(), &args.scene.display().to_string()))
+    };
     let bytes = match args.emit {
         None if args.json => {
-            let report = quadray::inspect::report(&compiled, &args.scene.display().to_string());
+            let report = report()?;
             let mut text = serde_json::to_string_pretty(&report).map_err(Failure::runtime)?;
             text.push('\n');
             text.into_bytes()
         }
-        None => quadray::inspect::report(&compiled, &args.scene.display().to_string()).to_string().into_bytes(),
+        None => report()?.to_string().into_bytes(),
         Some(Emit::Ir) => format!("{:#?}\n", compiled.ir).into_bytes(),
         Some(Emit::Wgsl) => compiled.shader.wgsl.clone().into_bytes(),
         Some(emit) => {
