@@ -1,44 +1,87 @@
 //! The interface every quadray shader exposes, read from a naga module
 //! (never by searching the text), so hand-edited shaders render too.
+//!
+//! The renderer relies on the constants and bindings named here, and on
+//! exactly one compute entry point.
 
 use naga::{Expression, Literal, Module, ShaderStage};
 
-/// The constant names and bindings the renderer relies on.
+/// Name of the `u32` constant holding the image width in pixels (1..=16384).
 pub const WIDTH: &str = "QR_WIDTH";
+/// Name of the `u32` constant holding the image height in pixels (1..=16384).
 pub const HEIGHT: &str = "QR_HEIGHT";
+/// Name of the `u32` constant holding the samples per pixel.
 pub const SAMPLES: &str = "QR_SAMPLES";
 /// Optional: what the output holds (0 or absent: colour; see [`crate::Aov::code`]).
 pub const AOV: &str = "QR_AOV";
+/// (group, binding) of the tile uniform: the tile's origin and size in
+/// pixels, as two `vec2u` (`qr_tile`).
 pub const TILE_BINDING: (u32, u32) = (0, 0);
+/// (group, binding) of the `rgba32float` storage texture the shader writes,
+/// one texel per pixel of the tile (`qr_output`).
 pub const OUTPUT_BINDING: (u32, u32) = (0, 1);
 
 /// What a shader says about the image it renders.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Abi {
+    /// Image width in pixels, from [`WIDTH`].
     pub width: u32,
+    /// Image height in pixels, from [`HEIGHT`].
     pub height: u32,
+    /// Samples per pixel, from [`SAMPLES`].
     pub samples: u32,
+    /// Name of the one compute entry point.
     pub entry_point: String,
+    /// Its `@workgroup_size`; x and y set how many workgroups cover a tile.
     pub workgroup: [u32; 3],
     /// None: the output is colour.
     pub aov: Option<crate::Aov>,
 }
 
+/// Why a module is not a shader the renderer can run.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum AbiError {
+    /// A required constant is absent.
     #[error("the shader lacks the constant `{0}: u32` that the renderer reads")]
     MissingConstant(&'static str),
+    /// A constant is not a `u32` literal in the accepted range.
     #[error("the constant `{0}` has a value the renderer does not accept (sizes: 1..=16384; QR_AOV: 0..=4)")]
     BadConstant(&'static str),
+    /// The module has no compute entry point.
     #[error("the shader has no compute entry point")]
     NoEntryPoint,
+    /// The module has this many compute entry points, more than one.
     #[error("the shader has {0} compute entry points; the renderer needs exactly one")]
     SeveralEntryPoints(usize),
+    /// No global is bound at a required binding: (what, group, binding).
     #[error("the shader lacks the {0} binding at group {1}, binding {2}")]
     MissingBinding(&'static str, u32, u32),
 }
 
 /// Reads the ABI of a validated module.
+///
+/// ```
+/// let wgsl = "
+///     const QR_WIDTH: u32 = 4u;
+///     const QR_HEIGHT: u32 = 2u;
+///     const QR_SAMPLES: u32 = 1u;
+///     struct QrTile { origin: vec2u, size: vec2u }
+///     @group(0) @binding(0) var<uniform> qr_tile: QrTile;
+///     @group(0) @binding(1) var qr_output: texture_storage_2d<rgba32float, write>;
+///     @compute @workgroup_size(8, 8, 1)
+///     fn qr_main(@builtin(global_invocation_id) gid: vec3u) {
+///         if gid.x >= qr_tile.size.x || gid.y >= qr_tile.size.y {
+///             return;
+///         }
+///         textureStore(qr_output, gid.xy, vec4f(1.0));
+///     }
+/// ";
+/// let validated = quadray::validate::validate(wgsl, "tiny.wgsl").unwrap();
+/// let abi = quadray::abi::read(&validated.module).unwrap();
+/// assert_eq!((abi.width, abi.height, abi.samples), (4, 2, 1));
+/// assert_eq!((abi.entry_point.as_str(), abi.workgroup), ("qr_main", [8, 8, 1]));
+/// assert_eq!(abi.aov, None); // no QR_AOV: colour
+/// ```
 pub fn read(module: &Module) -> Result<Abi, AbiError> {
     let find = |name: &'static str| module.constants.iter().find(|(_, c)| c.name.as_deref() == Some(name));
     let constant = |name: &'static str| -> Result<u32, AbiError> {

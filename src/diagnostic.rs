@@ -8,10 +8,13 @@ use std::ops::Range;
 /// A message about a place in a text file (a scene or a shader).
 #[derive(Debug, Clone)]
 pub struct Diagnostic {
+    /// The file, as named in the rendered text.
     pub path: String,
+    /// The headline, without location.
     pub message: String,
-    /// 1-based line and column of the spot, when known.
+    /// 1-based line of the spot, when known.
     pub line: Option<usize>,
+    /// 1-based column (in characters) of the spot, when known.
     pub column: Option<usize>,
     /// The file annotated with the spot underlined (no colour).
     pub rendered: String,
@@ -20,18 +23,23 @@ pub struct Diagnostic {
 /// Whether a diagnostic stops the compile.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Severity {
+    /// The input is refused.
     Error,
+    /// The input compiles, but probably not as meant.
     Warning,
 }
 
 /// A byte range of the file with a short text printed under it (may be empty).
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Label {
+    /// Bytes of the file; clamped to it and to character boundaries.
     pub range: Range<usize>,
+    /// Printed under the range.
     pub text: String,
 }
 
 impl Label {
+    /// A label over `range` reading `text`.
     pub fn new(range: Range<usize>, text: impl Into<String>) -> Self {
         Self { range, text: text.into() }
     }

@@ -1,14 +1,23 @@
 //! The library's error: one variant per stage, each knowing whether the
 //! user's input is to blame.
 
-use crate::{abi, codegen, gpu, lower, scene, validate};
+use crate::{abi, codegen, diagnostic, gpu, lower, scene, validate};
 
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
+    /// A scene file that is not RON, or not a scene.
     #[error(transparent)]
     Parse(#[from] scene::ParseError),
-    #[error(transparent)]
-    Lower(#[from] lower::LowerError),
+    /// A scene value lowering refused.
+    #[error("{error}")]
+    Lower {
+        /// What and where, as a path into the scene.
+        error: lower::LowerError,
+        /// The error pointed into the file, when the scene came from source
+        /// text (`compile_source`; see `Error::locate`), and the value was
+        /// written there rather than set by an option.
+        diagnostic: Option<diagnostic::Diagnostic>,
+    },
     #[error(transparent)]
     Codegen(#[from] codegen::CodegenError),
     /// Generated WGSL that naga rejected.
@@ -31,7 +40,33 @@ pub enum Error {
     Gpu(#[from] gpu::GpuError),
 }
 
+impl From<lower::LowerError> for Error {
+    fn from(error: lower::LowerError) -> Self {
+        Error::Lower { error, diagnostic: None }
+    }
+}
+
 impl Error {
+    /// Points a lowering error into `source`, the text of the file `path`,
+    /// unless the value came from an override in `options` and not the file.
+    pub(crate) fn locate(self, source: &str, path: &str, options: &crate::CompileOptions) -> Self {
+        match self {
+            Error::Lower { error, diagnostic: None } => {
+                let overridden = [
+                    (["image", "width"].as_slice(), options.width.is_some()),
+                    (&["image", "height"], options.height.is_some()),
+                    (&["image", "samples"], options.samples.is_some()),
+                    (&["max_bounces"], options.bounces.is_some()),
+                ];
+                let from_option =
+                    overridden.iter().any(|(p, set)| *set && error.at.path == scene::ValuePath::fields(p));
+                let diagnostic = (!from_option).then(|| lower::locate(source, path, &error));
+                Error::Lower { error, diagnostic }
+            }
+            other => other,
+        }
+    }
+
     pub(crate) fn generated(error: validate::ValidateError, shader: &codegen::Shader, user_templates: bool) -> Self {
         let line = error.line.and_then(|n| shader.wgsl.lines().nth(n - 1).map(|text| (n, text.to_string())));
         let section = error.line.and_then(|n| shader.section_at(n));
@@ -48,7 +83,7 @@ impl Error {
     /// rather than the compiler or the machine.
     pub fn is_bad_input(&self) -> bool {
         match self {
-            Error::Parse(_) | Error::Lower(_) | Error::ShaderFile(_) => true,
+            Error::Parse(_) | Error::Lower { .. } | Error::ShaderFile(_) => true,
             Error::Codegen(codegen::CodegenError::Template { user, .. }) => *user,
             Error::Generated { user_templates, .. } => *user_templates,
             Error::Abi { user, .. } => *user,
@@ -60,6 +95,7 @@ impl Error {
     pub fn report(&self) -> String {
         match self {
             Error::Parse(e) => e.0.rendered.clone(),
+            Error::Lower { diagnostic: Some(d), .. } => d.rendered.clone(),
             Error::ShaderFile(e) => e.rendered.clone(),
             Error::Generated { error, line, template, subject, user_templates } => {
                 let mut out = String::new();

@@ -7,13 +7,16 @@ use std::path::Path;
 /// A linear RGBA f32 image, row-major, top row first.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FloatImage {
+    /// Pixels per row.
     pub width: u32,
+    /// Rows of pixels.
     pub height: u32,
+    /// width × height × 4 values: R, G, B, A per pixel.
     pub pixels: Vec<f32>,
 }
 
 impl FloatImage {
-    /// The RGB of pixel (x, y).
+    /// The RGB of pixel (x, y): column x, row y from the top.
     pub fn rgb(&self, x: u32, y: u32) -> [f32; 3] {
         let i = ((y * self.width + x) * 4) as usize;
         [self.pixels[i], self.pixels[i + 1], self.pixels[i + 2]]
@@ -35,7 +38,13 @@ impl FloatImage {
     }
 }
 
-/// Linear [0, 1] (clamped; NaN as 0) to an 8-bit sRGB code.
+/// Linear [0, 1] (clamped; NaN as 0) to an 8-bit sRGB code (§9).
+///
+/// ```
+/// use quadray::image_io::srgb8;
+/// assert_eq!((srgb8(0.0), srgb8(0.5), srgb8(1.0)), (0, 188, 255));
+/// assert_eq!((srgb8(-1.0), srgb8(2.0), srgb8(f32::NAN)), (0, 255, 0));
+/// ```
 pub fn srgb8(linear: f32) -> u8 {
     let v = if linear.is_nan() { 0.0 } else { linear.clamp(0.0, 1.0) as f64 };
     let encoded = if v <= 0.0031308 { 12.92 * v } else { 1.055 * v.powf(1.0 / 2.4) - 0.055 };

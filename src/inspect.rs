@@ -6,38 +6,54 @@ use crate::Compiled;
 use crate::ir::{self, Light, Surface};
 use serde::Serialize;
 
+/// What `quadray inspect` prints (`Display`) or writes as JSON (`Serialize`).
 #[derive(Debug, Serialize)]
 pub struct Report {
+    /// The scene's name, as given to [`report`].
     pub scene: String,
+    /// [width, height, samples per pixel].
     pub image: [u32; 3],
+    /// The scene's `max_bounces`, after any override.
     pub max_bounces: u32,
+    /// The objects, in scene order.
     pub objects: Vec<ObjectReport>,
+    /// The materials some object uses, in file order.
     pub materials: Vec<MaterialReport>,
+    /// One description per light, e.g. `point at (1, 2, 3)`.
     pub lights: Vec<String>,
     /// Depth levels emitted (trace_0 ..).
     pub trace_levels: u32,
+    /// The features the scene uses, by name.
     pub features_used: Vec<String>,
     /// (feature, why it was left out).
     pub features_left_out: Vec<(String, String)>,
     /// What each specialisation pass decided.
     pub passes: Vec<crate::passes::PassEntry>,
+    /// Size of the shader that was compiled.
     pub shader: ShaderSize,
     /// The same scene with the passes off (`--no-specialize`).
     pub unspecialized: Option<ShaderSize>,
 }
 
+/// One object of the report.
 #[derive(Debug, Serialize)]
 pub struct ObjectReport {
+    /// The object's name in the scene.
     pub name: String,
+    /// The name of its material.
     pub material: String,
+    /// Whether it blocks shadow rays.
     pub casts_shadows: bool,
+    /// Its quadrics, one per shape, in order.
     pub quadrics: Vec<QuadricReport>,
 }
 
+/// One quadric of an object.
 #[derive(Debug, Serialize)]
 pub struct QuadricReport {
     /// The generated function prefix, e.g. `q3`.
     pub function: String,
+    /// The scene shape it came from (`Sphere`, `Slab`, ...).
     pub kind: &'static str,
     /// The routine the classify pass chose.
     pub routine: &'static str,
@@ -45,18 +61,26 @@ pub struct QuadricReport {
     pub coefficients: [f64; 10],
 }
 
+/// One material of the report.
 #[derive(Debug, Serialize)]
 pub struct MaterialReport {
+    /// Its name in the scene.
     pub name: String,
+    /// Its colour or texture, then each term it uses, in words
+    /// (e.g. `mirror 0.5`).
     pub features: Vec<String>,
 }
 
+/// How big a compiled shader is, by several measures.
 #[derive(Debug, Serialize)]
 pub struct ShaderSize {
+    /// Lines of WGSL text.
     pub wgsl_lines: usize,
+    /// Functions, entry points included.
     pub functions: usize,
+    /// Expressions in naga's IR: in functions, entry points and globals.
     pub naga_expressions: usize,
-    /// Words of the SPIR-V naga writes for it.
+    /// Words of the SPIR-V naga writes for it; 0 when naga cannot write it.
     pub spirv_words: usize,
 }
 

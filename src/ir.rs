@@ -8,22 +8,44 @@
 use glam::{DMat4, DVec3, DVec4};
 
 /// A lowered scene.
+///
+/// ```
+/// let source = r#"Scene(
+///     camera: (eye: (0.0, 0.0, 5.0), look_at: (0.0, 0.0, 0.0)),
+///     materials: { "white": (), "unused": (mirror: 0.5) },
+///     objects: [(name: "ball", material: "white", shape: [Sphere(center: (0.0, 0.0, 0.0), radius: 1.0)])],
+/// )"#;
+/// let scene = quadray::scene::parse(source, "ball.ron").unwrap();
+/// let module = quadray::lower::lower(&scene).unwrap();
+/// assert_eq!(module.materials.len(), 1); // "unused" is dropped
+/// let sphere = &module.objects[0].quadrics[0];
+/// assert_eq!(sphere.source, "Sphere");
+/// assert_eq!(sphere.coeffs.eval(glam::DVec3::ZERO), -1.0); // inside
+/// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct Module {
+    /// Where the picture is taken from.
     pub camera: Camera,
+    /// Image size and sample grid.
     pub image: Image,
+    /// Deepest reflected or refracted ray traced; the primary ray is depth 0 (§7).
     pub max_bounces: u32,
+    /// Linear RGB ambient light, multiplied by each hit's surface colour.
     pub ambient: DVec3,
+    /// Linear RGB radiance of a ray that hits nothing.
     pub background: DVec3,
+    /// The lights, in scene order.
     pub lights: Vec<Light>,
     /// Only materials some object uses, in file order.
     pub materials: Vec<Material>,
+    /// The objects, in scene order (object k has id k + 1 in the id AOV).
     pub objects: Vec<Object>,
 }
 
 /// The pinhole camera as an orthonormal frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Camera {
+    /// World-space position of the pinhole, where every primary ray starts.
     pub eye: DVec3,
     /// Unit vector toward `look_at`.
     pub forward: DVec3,
@@ -35,35 +57,59 @@ pub struct Camera {
     pub tan_half_fov: f64,
 }
 
+/// Output size and the per-pixel sample grid (§3).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Image {
+    /// Pixels per row.
     pub width: u32,
+    /// Rows of pixels.
     pub height: u32,
-    /// k of the k×k sample grid.
+    /// k of the k×k sample grid; at least 1.
     pub samples_per_axis: u32,
 }
 
 impl Image {
+    /// Samples per pixel: k².
     pub fn samples(&self) -> u32 {
         self.samples_per_axis * self.samples_per_axis
     }
 }
 
+/// A light source in world space; its light does not fall off with distance.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Light {
-    Point { position: DVec3, color: DVec3 },
-    /// `to_light` is the unit vector −normalize(direction).
-    Directional { to_light: DVec3, color: DVec3 },
+    /// Light from a point; shadow rays toward it end at the point.
+    Point {
+        /// World-space position.
+        position: DVec3,
+        /// Linear RGB intensity.
+        color: DVec3,
+    },
+    /// Light from infinitely far away, arriving along one direction.
+    Directional {
+        /// Unit vector toward the light: −normalize(direction).
+        to_light: DVec3,
+        /// Linear RGB intensity.
+        color: DVec3,
+    },
 }
 
+/// A material with its defaults filled in and its ranges checked (§4).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Material {
+    /// Its name in the scene's `materials` map.
     pub name: String,
+    /// Where the surface colour C comes from.
     pub surface: Surface,
+    /// Weight of the diffuse term (C·N·L), >= 0.
     pub diffuse: f64,
+    /// Weight of the highlight (N·H)^shininess, >= 0; not tinted by C.
     pub specular: f64,
+    /// Exponent of the highlight, >= 0.
     pub shininess: f64,
+    /// Weight of the mirror reflection, in [0, 1]; not tinted by C.
     pub mirror: f64,
+    /// Index of refraction (> 0) when the material is a dielectric.
     pub ior: Option<f64>,
 }
 
@@ -77,21 +123,44 @@ impl Material {
 /// Where a material's colour comes from.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Surface {
+    /// One linear RGB colour everywhere.
     Solid(DVec3),
-    Checker { a: DVec3, b: DVec3, size: f64 },
-    Stripes { a: DVec3, b: DVec3, width: f64, axis: usize },
+    /// A 3D checkerboard of world-space cubes (§5).
+    Checker {
+        /// Colour where ⌊x/size⌋ + ⌊y/size⌋ + ⌊z/size⌋ is even.
+        a: DVec3,
+        /// Colour where that sum is odd.
+        b: DVec3,
+        /// Side of a cube, > 0, in world units.
+        size: f64,
+    },
+    /// World-space layers across one axis (§5).
+    Stripes {
+        /// Colour where ⌊q_axis/width⌋ is even.
+        a: DVec3,
+        /// Colour where it is odd.
+        b: DVec3,
+        /// Thickness of a layer, > 0, in world units.
+        width: f64,
+        /// 0, 1 or 2 for x, y or z.
+        axis: usize,
+    },
 }
 
+/// A solid: the points inside all of its quadrics (§2).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Object {
+    /// Its name in the scene; no two objects share one.
     pub name: String,
     /// Index into `Module::materials`.
     pub material: usize,
     /// Never empty.
     pub quadrics: Vec<Quadric>,
+    /// Whether the object blocks shadow rays.
     pub shadows: bool,
 }
 
+/// One surface of an object, after its shape's and object's transforms.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Quadric {
     /// The scene shape it came from (`Sphere`, `Slab`, ...).
@@ -101,17 +170,47 @@ pub struct Quadric {
 }
 
 /// f(p) = xx·x² + yy·y² + zz·z² + xy·xy + xz·xz + yz·yz + x·x + y·y + z·z + c.
+///
+/// The inside is f(p) <= 0, the surface f(p) = 0 (§1).
+///
+/// ```
+/// use glam::{DMat4, DVec3};
+/// use quadray::ir::Coeffs;
+///
+/// // The unit sphere x² + y² + z² − 1, built from squares.
+/// let mut sphere = Coeffs { c: -1.0, ..Default::default() };
+/// for axis in [DVec3::X, DVec3::Y, DVec3::Z] {
+///     sphere.add_square(1.0, axis, 0.0);
+/// }
+/// assert!(sphere.eval(DVec3::ZERO) < 0.0);
+/// assert_eq!(sphere.eval(DVec3::Y), 0.0);
+///
+/// // Moved to x = 2: the shape moves, not the space.
+/// let moved = sphere.transformed(&DMat4::from_translation(DVec3::new(2.0, 0.0, 0.0)));
+/// assert!(moved.eval(DVec3::new(3.0, 0.0, 0.0)).abs() < 1e-12);
+/// assert_eq!(moved.half_gradient(DVec3::new(3.0, 0.0, 0.0)), DVec3::X);
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Coeffs {
+    /// Coefficient of x².
     pub xx: f64,
+    /// Coefficient of y².
     pub yy: f64,
+    /// Coefficient of z².
     pub zz: f64,
+    /// Coefficient of x·y (twice the matrix entry A₀₁).
     pub xy: f64,
+    /// Coefficient of x·z (twice A₀₂).
     pub xz: f64,
+    /// Coefficient of y·z (twice A₁₂).
     pub yz: f64,
+    /// Coefficient of x (twice A₀₃).
     pub x: f64,
+    /// Coefficient of y (twice A₁₃).
     pub y: f64,
+    /// Coefficient of z (twice A₂₃).
     pub z: f64,
+    /// Constant term.
     pub c: f64,
 }
 
@@ -178,6 +277,7 @@ impl Coeffs {
         Self::from_matrix(&(inv.transpose() * self.to_matrix() * inv))
     }
 
+    /// f(p): <= 0 inside, 0 on the surface.
     pub fn eval(&self, p: DVec3) -> f64 {
         let Self { xx, yy, zz, xy, xz, yz, x, y, z, c } = *self;
         xx * p.x * p.x
@@ -219,16 +319,24 @@ impl Coeffs {
 /// What a scene needs from the shader; codegen emits nothing else.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct Features {
+    /// Some light is a point light.
     pub point_lights: bool,
+    /// Some light is directional.
     pub directional_lights: bool,
     /// Some light exists, so shadow rays are traced.
     pub shadows: bool,
+    /// Some light exists and some material has specular > 0.
     pub specular: bool,
+    /// Some material has mirror > 0 and max_bounces > 0.
     pub mirror: bool,
+    /// Some material has an ior and max_bounces > 0.
     pub dielectric: bool,
-    /// More than one dielectric: the ior outside a surface depends on position.
+    /// More than one dielectric object (and max_bounces > 0): the ior
+    /// outside a surface depends on position (§6).
     pub nested_dielectrics: bool,
+    /// Some material has a checker texture.
     pub checker: bool,
+    /// Some material has a stripes texture.
     pub stripes: bool,
     /// Number of trace levels emitted: 1 + max_bounces when rays bounce, else 1.
     pub trace_levels: u32,

@@ -14,6 +14,8 @@
 //! quadray::image_io::write_png("showcase.png".as_ref(), &image).unwrap();
 //! ```
 
+#![warn(missing_docs)]
+
 pub mod abi;
 pub mod codegen;
 pub mod diagnostic;
@@ -121,7 +123,7 @@ pub struct Compiled {
 /// Parses RON source and compiles it.
 pub fn compile_source(source: &str, path: &str, options: &CompileOptions) -> Result<Compiled, Error> {
     let scene = scene::parse(source, path)?;
-    compile(&scene, options)
+    compile(&scene, options).map_err(|e| e.locate(source, path, options))
 }
 
 /// Compiles a scene to validated WGSL.

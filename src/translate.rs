@@ -5,21 +5,30 @@ use crate::validate::Validated;
 /// A target of `inspect --emit`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Language {
+    /// WGSL as naga writes it back, with explicit types.
     Wgsl,
+    /// SPIR-V binary.
     Spv,
+    /// Desktop GLSL 4.50, compute stage.
     Glsl,
+    /// Metal Shading Language.
     Msl,
+    /// HLSL.
     Hlsl,
 }
 
+/// naga's back end could not write the module in the language.
 #[derive(Debug, thiserror::Error)]
 #[error("naga cannot write {language:?}: {message}")]
 pub struct TranslateError {
+    /// The language asked for.
     pub language: Language,
+    /// naga's error message.
     pub message: String,
 }
 
 /// Translates `validated`; SPIR-V comes back as little-endian bytes.
+/// GLSL is written for the module's first entry point.
 pub fn translate(validated: &Validated, language: Language) -> Result<Vec<u8>, TranslateError> {
     let fail = |message: String| TranslateError { language, message };
     let (module, info) = (&validated.module, &validated.info);

@@ -6,7 +6,9 @@ use naga::valid::{Capabilities, ValidationFlags, Validator};
 /// A naga module that passed validation, with its analysis.
 #[derive(Debug)]
 pub struct Validated {
+    /// The parsed module, the one wgpu runs.
     pub module: naga::Module,
+    /// naga's analysis of it, which its back ends need.
     pub info: naga::valid::ModuleInfo,
 }
 
@@ -14,6 +16,7 @@ pub struct Validated {
 #[derive(Debug, Clone, thiserror::Error)]
 #[error("{message}")]
 pub struct ValidateError {
+    /// naga's one-line message.
     pub message: String,
     /// naga's diagnostic, with the offending lines of the file (no colour).
     pub rendered: String,
@@ -24,6 +27,13 @@ pub struct ValidateError {
 }
 
 /// Parses and validates WGSL; `path` names the file in diagnostics.
+///
+/// ```
+/// let error = quadray::validate::validate("fn f() -> f32 { return 1u; }", "bad.wgsl").unwrap_err();
+/// assert!(error.parsed); // it parses; the return type is wrong
+/// assert_eq!(error.line, Some(1));
+/// assert!(quadray::validate::validate("fn f() -> f32 { return 1.0; }", "good.wgsl").is_ok());
+/// ```
 pub fn validate(source: &str, path: &str) -> Result<Validated, ValidateError> {
     let module = naga::front::wgsl::parse_str(source).map_err(|e| ValidateError {
         message: e.message().to_string(),

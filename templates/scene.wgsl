@@ -20,6 +20,8 @@ fn surface_normal(id: u32, p: vec3f) -> vec3f {
 {% else %}
         case {{ q }}u: { return q{{ q }}_grad(p); }
 {% endif %}
+{% else %}
+        default: { return vec3f(0.0, 1.0, 0.0); } // no objects: never called
 {% endfor %}
     }
 }

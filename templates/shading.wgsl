@@ -49,6 +49,10 @@ fn surface_at(object: u32, p: vec3f, n_out: vec3f) -> Surface {
         {{ "default" if loop.last else "case " ~ case.labels }}: { // {{ case.comment }}
             return Surface({{ case.fields }});
         }
+{% else %}
+        default: { // no objects: never called
+            return Surface({{ empty_surface }});
+        }
 {% endfor %}
     }
 }

@@ -139,7 +139,7 @@ fn compile_scene(path: &Path, overrides: &SceneOverrides, aov: Option<quadray::A
     };
     let compiled = quadray::compile_source(&source, &path.display().to_string(), &options)?;
     for w in &compiled.warnings {
-        eprintln!("warning: {}: {}", w.place, w.message);
+        eprint!("{}", w.render(&source, &path.display().to_string()));
     }
     Ok(compiled)
 }

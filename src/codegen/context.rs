@@ -168,7 +168,7 @@ pub(super) fn plan(module: &ir::Module, spec: &Specialization, options: &Codegen
         plan.push(("object.wgsl", Some(object.name.clone()), Value::from_serialize(&ctx)));
     }
 
-    if !module.objects.is_empty() {
+    {
         let objects: Vec<NamedCtx> =
             names.iter().enumerate().map(|(id, name)| NamedCtx { id, name: name.clone() }).collect();
         let casters: Vec<NamedCtx> = module
@@ -227,6 +227,7 @@ pub(super) fn plan(module: &ir::Module, spec: &Specialization, options: &Codegen
             shadows => features.shadows,
             lights => Value::from_serialize(&lights),
             cases => Value::from_serialize(&cases),
+            empty_surface => empty_surface(&features),
             outside_ior => Value::from_serialize(&outside_ior),
         },
     ));
@@ -366,6 +367,14 @@ fn light_ctx(light: &ir::Light) -> LightCtx {
             color: vec3_literal(color),
         },
     }
+}
+
+/// `Surface(...)` arguments for a scene with no objects.
+fn empty_surface(features: &ir::Features) -> String {
+    let mut fields = vec!["vec3f(0.0)".to_string(), "0.0".to_string()];
+    let count = 2 * usize::from(features.specular) + usize::from(features.mirror) + 2 * usize::from(features.dielectric);
+    fields.extend(std::iter::repeat_n("0.0".to_string(), count));
+    fields.join(", ")
 }
 
 /// The colour expression of a material at hit point p.

@@ -5,6 +5,13 @@
 /// Rust's `Debug` for f32 prints the shortest digits that round-trip; the
 /// `f` suffix makes WGSL parse them as f32 directly, with no detour through
 /// an abstract (f64) value that could round twice.
+///
+/// ```
+/// use quadray::codegen::literal::f32_literal;
+/// assert_eq!(f32_literal(2.0), "2.0f");
+/// assert_eq!(f32_literal(0.1), "0.1f");
+/// assert_eq!(f32_literal(-0.0), "0.0f");
+/// ```
 pub fn f32_literal(x: f64) -> String {
     let v = x as f32;
     let v = if v == 0.0 { 0.0 } else { v }; // no "-0.0"
@@ -28,6 +35,12 @@ pub fn vec3_literal(v: glam::DVec3) -> String {
 
 /// A sum of `coefficient · factor` terms, zero terms left out and unit
 /// coefficients written without a multiply. An empty factor is a constant.
+///
+/// ```
+/// use quadray::codegen::literal::linear_combination;
+/// assert_eq!(linear_combination(&[(1.0, "p.x"), (-2.0, "p.y"), (0.0, "p.z"), (0.5, "")]), "p.x - 2.0f * p.y + 0.5f");
+/// assert_eq!(linear_combination(&[]), "0.0f");
+/// ```
 pub fn linear_combination(terms: &[(f64, &str)]) -> String {
     let mut out = String::new();
     for &(coefficient, factor) in terms {

@@ -16,11 +16,13 @@ use std::ops::Range;
 /// Settings of the code generator.
 #[derive(Debug, Clone)]
 pub struct CodegenOptions {
+    /// The templates to render.
     pub templates: Templates,
     /// Name of the scene file, for the header comment.
     pub scene_name: String,
     /// Secondary-ray origin offset, relative to max(1, |p|∞).
     pub offset_scale: f64,
+    /// Workgroup size in x and y (z is 1).
     pub workgroup: [u32; 2],
     /// Emit a shader that writes this AOV instead of colour.
     pub aov: Option<crate::Aov>,
@@ -41,7 +43,9 @@ impl Default for CodegenOptions {
 /// Generated WGSL with a map from its lines to where they came from.
 #[derive(Debug, Clone)]
 pub struct Shader {
+    /// The WGSL source.
     pub wgsl: String,
+    /// Its sections in order; together they cover every line.
     pub sections: Vec<Section>,
 }
 
@@ -50,6 +54,7 @@ pub struct Shader {
 pub struct Section {
     /// 1-based, end exclusive.
     pub lines: Range<usize>,
+    /// The template that rendered it, one of [`TEMPLATE_NAMES`].
     pub template: &'static str,
     /// The scene object or material the section is about, if any.
     pub subject: Option<String>,
@@ -62,11 +67,15 @@ impl Shader {
     }
 }
 
+/// Why code generation failed.
 #[derive(Debug, thiserror::Error)]
 pub enum CodegenError {
+    /// A template failed to load or to render.
     #[error("template {template}: {source}")]
     Template {
+        /// The template's name (`templates` when the error names none).
         template: &'static str,
+        /// minijinja's error.
         #[source]
         source: minijinja::Error,
         /// Whether the template is the user's (from --templates).
@@ -75,6 +84,21 @@ pub enum CodegenError {
 }
 
 /// Generates the scene's WGSL, following the passes' decisions.
+///
+/// ```
+/// use quadray::codegen::{CodegenOptions, generate};
+/// let source = r#"Scene(
+///     camera: (eye: (0.0, 0.0, 5.0), look_at: (0.0, 0.0, 0.0)),
+///     materials: { "white": () },
+///     objects: [(name: "ball", material: "white", shape: [Sphere(center: (0.0, 0.0, 0.0), radius: 1.0)])],
+/// )"#;
+/// let module = quadray::lower::lower(&quadray::scene::parse(source, "ball.ron").unwrap()).unwrap();
+/// let spec = quadray::passes::run(&module, Default::default());
+/// let shader = generate(&module, &spec, &CodegenOptions::default()).unwrap();
+/// assert!(shader.wgsl.contains("const QR_WIDTH: u32 = 640u;"));
+/// // Every line belongs to the section of the template that wrote it.
+/// assert_eq!(shader.section_at(1).unwrap().template, "prelude.wgsl");
+/// ```
 pub fn generate(module: &ir::Module, spec: &Specialization, options: &CodegenOptions) -> Result<Shader, CodegenError> {
     let env = options.templates.environment().map_err(|source| CodegenError::Template {
         template: source_name(&source),

@@ -55,6 +55,7 @@ impl Templates {
         Ok(templates)
     }
 
+    /// The source of template `name`, if it is one of [`NAMES`].
     pub fn source(&self, name: &str) -> Option<&str> {
         self.sources.iter().find(|(n, _)| *n == name).map(|(_, s)| s.as_str())
     }

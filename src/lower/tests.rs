@@ -1,6 +1,7 @@
 //! The math of lowering, against values worked out by hand.
 
 use super::*;
+use crate::ir::Coeffs;
 use crate::scene::{Axis, Shape, Transform};
 use glam::{DMat4, DVec3};
 
@@ -74,9 +75,8 @@ fn raw_and_matrix_forms_agree() {
     );
     assert_eq!(raw, matrix);
     // A non-symmetric matrix is symmetrised.
-    let lopsided = coeffs(
-        "Matrix([[1.0, 0.5, 0.0, 0.0], [0.0, 0.0, 0.0, -1.0], [0.0, 0.0, -1.0, 0.0], [0.0, 0.0, 0.0, 0.25]])",
-    );
+    let lopsided =
+        coeffs("Matrix([[1.0, 0.5, 0.0, 0.0], [0.0, 0.0, 0.0, -1.0], [0.0, 0.0, -1.0, 0.0], [0.0, 0.0, 0.0, 0.25]])");
     assert_eq!(raw, lopsided);
 }
 
@@ -120,9 +120,48 @@ fn along_ray_matches_evaluation() {
 #[test]
 fn bad_values_name_the_field() {
     let shape = Shape::Sphere { center: (0.0, 0.0, 0.0), radius: -1.0, transform: Default::default() };
-    assert_eq!(shape_coeffs(&shape).unwrap_err().0, "radius");
+    assert_eq!(shape_coeffs(&shape).unwrap_err().place, "radius");
     let cone = Shape::Cone { axis: Axis::X, apex: (0.0, 0.0, 0.0), half_angle: 90.0, transform: Default::default() };
-    assert_eq!(shape_coeffs(&cone).unwrap_err().0, "half_angle");
+    assert_eq!(shape_coeffs(&cone).unwrap_err().place, "half_angle");
     let flat = Transform { scale: (1.0, 0.0, 1.0), ..Default::default() };
-    assert!(transform_matrix(&flat).unwrap_err().contains("singular"));
+    assert!(transform_matrix(&flat).unwrap_err().message.contains("singular"));
+}
+
+/// No false alarms: the catalogue's objects all draw something (a rotated
+/// box of slabs once passed for empty: rank-one forms whose minors round to
+/// tiny non-zeros looked positive definite).
+#[test]
+fn catalogue_scenes_have_no_warnings() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        let scene = crate::scene::parse(&std::fs::read_to_string(&path).unwrap(), "scene.ron").unwrap();
+        assert_eq!(warnings(&scene), Vec::new(), "{}", path.display());
+    }
+}
+
+/// Errors carry the path to the value, so `locate` can find its text.
+#[test]
+fn errors_carry_the_path_to_the_value() {
+    use crate::scene::Step::{Field, Index};
+    let scene: Scene = crate::scene::from_str(
+        r#"Scene(camera: (eye: (0.0, 0.0, 5.0), look_at: (0.0, 0.0, 0.0)), materials: { "w": () },
+           objects: [(name: "a", material: "w", shape: [Sphere(center: (0.0, 0.0, 0.0), radius: 1.0)]),
+                     (name: "b", material: "w", shape: [Plane(normal: (0.0, 1.0, 0.0), offset: 0.0),
+                                                        Sphere(center: (0.0, inf, 0.0), radius: 1.0)])])"#,
+    )
+    .unwrap();
+    let error = lower(&scene).unwrap_err();
+    assert_eq!(error.place, r#"object "b", shape 2 (Sphere), center"#);
+    let path = vec![Field("objects"), Index(1), Field("shape"), Index(1), Field("center"), Index(1)];
+    assert_eq!(error.at.path.0, path);
+    assert_eq!(error.at.path.to_string(), "objects[1].shape[1].center[1]");
+}
+
+/// An empty scene is valid: it renders the background.
+#[test]
+fn an_empty_scene_lowers() {
+    let module = lower(&Scene::default()).unwrap();
+    assert!(module.objects.is_empty());
+    assert!(warnings(&Scene::default()).is_empty());
 }

@@ -14,7 +14,9 @@ use crate::ir;
 /// An axis-aligned box; `min <= max` on every axis.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Aabb {
+    /// The corner with the smallest x, y and z, in world space.
     pub min: [f64; 3],
+    /// The corner with the largest x, y and z, in world space.
     pub max: [f64; 3],
 }
 

@@ -11,9 +11,23 @@ pub enum Form {
     /// No quadratic terms: a half-space, one division.
     Plane,
     /// s·(|p − c|² − r²): the geometric sphere form.
-    Sphere { center: [f64; 3], radius_sq: f64, scale: f64 },
+    Sphere {
+        /// c, in world space.
+        center: [f64; 3],
+        /// r², > 0.
+        radius_sq: f64,
+        /// s, the common coefficient of x², y² and z², > 0.
+        scale: f64,
+    },
     /// s·((n·p − m)² − h²), s > 0: the interval between two planes.
-    Slab { normal: [f64; 3], middle: f64, half: f64 },
+    Slab {
+        /// n, a unit vector.
+        normal: [f64; 3],
+        /// m: the value of n·p on the middle plane.
+        middle: f64,
+        /// h >= 0: half the distance between the two planes.
+        half: f64,
+    },
     /// No cross terms: the axis-aligned quadratic (zero terms folded).
     AxisAligned,
     /// The full ten-coefficient form.
@@ -21,6 +35,7 @@ pub enum Form {
 }
 
 impl Form {
+    /// The routine in words, for `inspect` and the pass log.
     pub fn describe(&self) -> &'static str {
         match self {
             Form::Plane => "plane: one division",

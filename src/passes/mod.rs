@@ -20,7 +20,7 @@ pub struct PassOptions {
     pub classify: bool,
     /// Test a bounding box before the quadrics of bounded objects.
     pub bounds: bool,
-    /// Leave out features, lights kinds, textures and trace levels the scene does not use.
+    /// Leave out features, light kinds, textures and trace levels the scene does not use.
     pub prune: bool,
 }
 
@@ -53,12 +53,18 @@ pub struct Specialization {
 /// One line of a pass's log.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct PassEntry {
+    /// The pass's name: `classify`, `bounds` or `prune`.
     pub pass: &'static str,
+    /// What it decided about: a quadric, an object or a feature.
     pub subject: String,
+    /// The decision, in words.
     pub decision: String,
 }
 
 /// Runs the enabled passes.
+///
+/// A pass that is off still gives its unspecialised decision (the general
+/// routine, no box, every feature) and logs nothing.
 pub fn run(module: &ir::Module, options: PassOptions) -> Specialization {
     let mut log = Vec::new();
     let forms = classify::classify(module, options.classify, &mut log);

@@ -8,8 +8,8 @@ use crate::ir;
 use rayon::prelude::*;
 
 /// Which value: the crate's [`crate::Aov`], the same one the GPU renders,
-/// so the two can be compared directly. Shadow counts the lights that light
-/// the hit (N·L > 0 and shadow ray unblocked, as in shading).
+/// so the two can be compared directly. Shadow is the share of lights that
+/// light the hit (N·L > 0 and shadow ray unblocked, as in shading).
 pub use crate::Aov;
 
 fn channels(aov: Aov) -> u32 {
@@ -19,9 +19,13 @@ fn channels(aov: Aov) -> u32 {
 /// `channels` f32 values per pixel, row-major, top row first.
 #[derive(Debug, Clone, PartialEq)]
 pub struct AovImage {
+    /// Pixels per row.
     pub width: u32,
+    /// Rows of pixels.
     pub height: u32,
+    /// Values per pixel: 3 for the normal, else 1.
     pub channels: u32,
+    /// width × height × channels values; 0 where the primary ray misses.
     pub data: Vec<f32>,
 }
 

@@ -6,11 +6,14 @@ use glam::DVec3;
 /// r(t) = origin + t·dir; `dir` is a unit vector for every ray the renderer makes.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Ray {
+    /// Start point, in world space.
     pub origin: DVec3,
+    /// Direction, in world space.
     pub dir: DVec3,
 }
 
 impl Ray {
+    /// The point at parameter t: origin + t·dir.
     pub fn at(&self, t: f64) -> DVec3 {
         self.origin + t * self.dir
     }
@@ -19,6 +22,7 @@ impl Ray {
 /// The nearest hit of a ray in the scene.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Hit {
+    /// Ray parameter of the hit: its distance along a unit-direction ray.
     pub t: f64,
     /// Index into `Module::objects`.
     pub object: usize,
@@ -32,7 +36,9 @@ pub struct Hit {
 /// Every set it can be is listed, so no caller can assume "between the roots".
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Inside {
+    /// No t: the ray never enters.
     Nothing,
+    /// Every t: the ray never leaves.
     All,
     /// t₁ <= t <= t₂.
     Between(f64, f64),

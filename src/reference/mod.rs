@@ -38,6 +38,22 @@ impl Default for ReferenceOptions {
 
 /// The colour image: linear RGBA f32 (alpha 1), row-major, top row first,
 /// the unclamped average of the k×k samples, as the GPU's output buffer.
+///
+/// ```
+/// use quadray::reference::{ReferenceOptions, render};
+/// let source = r#"Scene(
+///     camera: (eye: (0.0, 0.0, 5.0), look_at: (0.0, 0.0, 0.0)),
+///     image: (width: 8, height: 8),
+///     ambient: (0.5, 0.5, 0.5),
+///     background: (0.0, 0.0, 1.0),
+///     materials: { "white": () },
+///     objects: [(name: "ball", material: "white", shape: [Sphere(center: (0.0, 0.0, 0.0), radius: 1.0)])],
+/// )"#;
+/// let module = quadray::lower::lower(&quadray::scene::parse(source, "ball.ron").unwrap()).unwrap();
+/// let image = render(&module, &ReferenceOptions::default());
+/// assert_eq!(image.rgb(4, 4), [0.5, 0.5, 0.5]); // the ball: ambient only, no lights
+/// assert_eq!(image.rgb(0, 0), [0.0, 0.0, 1.0]); // the background
+/// ```
 pub fn render(module: &ir::Module, options: &ReferenceOptions) -> FloatImage {
     let ir::Image { width, height, samples_per_axis } = module.image;
     let mut pixels = vec![0.0f32; width as usize * height as usize * 4];

@@ -70,7 +70,8 @@ pub fn outside_ior(module: &Module, k: usize, p: DVec3) -> f64 {
     ior
 }
 
-/// The unit direction toward the light from p and the shadow ray's length.
+/// (L, distance, light colour): L the unit direction from p toward the
+/// light, and the length of its shadow ray (infinite for a directional light).
 pub fn toward_light(light: &Light, p: DVec3) -> (DVec3, f64, DVec3) {
     match *light {
         Light::Point { position, color } => {
@@ -82,7 +83,7 @@ pub fn toward_light(light: &Light, p: DVec3) -> (DVec3, f64, DVec3) {
 }
 
 /// Whether the light reaches p with shading normal N: N·L > 0 and the shadow
-/// ray (from p offset along N) is not blocked. Returns L and the light colour.
+/// ray (from p offset along N) is not blocked. Returns (L, N·L, light colour).
 pub fn light_reaches(module: &Module, light: &Light, p: DVec3, n: DVec3) -> Option<(DVec3, f64, DVec3)> {
     let (l, dist, color) = toward_light(light, p);
     let n_dot_l = n.dot(l);
@@ -95,6 +96,7 @@ pub fn light_reaches(module: &Module, light: &Light, p: DVec3, n: DVec3) -> Opti
 
 /// Recursive Whitted tracer over one module.
 pub struct Tracer<'a> {
+    /// The scene to trace.
     pub module: &'a Module,
     /// Children whose path weight falls below this are skipped (0: trace all).
     pub min_weight: f64,

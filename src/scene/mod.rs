@@ -3,11 +3,15 @@
 //! Every type rejects unknown fields, and every optional field has a
 //! documented default. Each type's doc shows the RON that builds it.
 
+mod explain;
 mod named;
 mod parse;
+pub mod spans;
+pub mod suggest;
 
 pub use named::NamedMap;
 pub use parse::{ParseError, from_str, parse};
+pub use spans::{Step, ValuePath};
 
 use serde::Deserialize;
 
@@ -28,6 +32,7 @@ pub type Vec3 = (f64, f64, f64);
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Scene {
+    /// Where the picture is taken from.
     pub camera: Camera,
     /// Default: 640×480, 1 sample.
     #[serde(default)]
@@ -41,11 +46,13 @@ pub struct Scene {
     /// Colour of rays that hit nothing. Default (0, 0, 0).
     #[serde(default)]
     pub background: Vec3,
+    /// Default: none (only ambient light).
     #[serde(default)]
     pub lights: Vec<Light>,
     /// Materials by name, in file order. Duplicate names are an error.
     #[serde(default)]
     pub materials: NamedMap<Material>,
+    /// Default: none; an empty scene renders the background.
     #[serde(default)]
     pub objects: Vec<Object>,
 }
@@ -80,7 +87,9 @@ impl Default for Scene {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Camera {
+    /// The pinhole's position.
     pub eye: Vec3,
+    /// The point at the centre of the picture.
     pub look_at: Vec3,
     /// Default (0, 1, 0).
     #[serde(default = "default_up")]
@@ -152,7 +161,9 @@ fn default_samples() -> u32 {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub enum Light {
+    /// Light from one point, in every direction.
     Point {
+        /// Where the light is.
         position: Vec3,
         /// Default (1, 1, 1).
         #[serde(default = "white")]
@@ -160,6 +171,7 @@ pub enum Light {
     },
     /// Light travelling along `direction` (it comes from −direction).
     Directional {
+        /// The way the light travels; must not be zero.
         direction: Vec3,
         /// Default (1, 1, 1).
         #[serde(default = "white")]
@@ -239,20 +251,40 @@ fn default_shininess() -> f64 {
 #[serde(deny_unknown_fields)]
 pub enum Texture {
     /// `a` where floor(x/size)+floor(y/size)+floor(z/size) is even, else `b`.
-    Checker { a: Vec3, b: Vec3, size: f64 },
+    Checker {
+        /// Colour of the even cells.
+        a: Vec3,
+        /// Colour of the odd cells.
+        b: Vec3,
+        /// Side of a cell, > 0.
+        size: f64,
+    },
     /// `a` where floor(p[axis]/width) is even, else `b`.
-    Stripes { a: Vec3, b: Vec3, width: f64, axis: Axis },
+    Stripes {
+        /// Colour of the even stripes.
+        a: Vec3,
+        /// Colour of the odd stripes.
+        b: Vec3,
+        /// Width of a stripe, > 0.
+        width: f64,
+        /// The axis the stripes change along.
+        axis: Axis,
+    },
 }
 
 /// A coordinate axis.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
 pub enum Axis {
+    #[allow(missing_docs)]
     X,
+    #[allow(missing_docs)]
     Y,
+    #[allow(missing_docs)]
     Z,
 }
 
 impl Axis {
+    /// 0, 1 or 2: the coordinate's index.
     pub fn index(self) -> usize {
         match self {
             Axis::X => 0,
@@ -274,9 +306,11 @@ impl Axis {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Object {
+    /// Unique among the objects; names the object in messages and shader comments.
     pub name: String,
     /// Name of an entry of `materials`.
     pub material: String,
+    /// At least one; the object is the intersection of their insides.
     pub shape: Vec<Shape>,
     /// Applied to every shape, after the shape's own transform. Default: identity.
     #[serde(default)]
@@ -324,6 +358,7 @@ impl Default for Transform {
 }
 
 impl Transform {
+    /// True for the default transform, which changes nothing.
     pub fn is_identity(&self) -> bool {
         *self == Transform::default()
     }
@@ -349,13 +384,18 @@ impl Transform {
 /// ```
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
+// The fields are the parameters of the README's table of shapes, one name
+// each; a line of documentation per field would only repeat it.
+#[allow(missing_docs)]
 pub enum Shape {
+    /// |p − center| <= radius.
     Sphere {
         center: Vec3,
         radius: f64,
         #[serde(default)]
         transform: Transform,
     },
+    /// Σ((p − center)ᵢ / radiiᵢ)² <= 1.
     Ellipsoid {
         center: Vec3,
         radii: Vec3,

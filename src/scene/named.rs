@@ -7,6 +7,10 @@ use serde::de::{Deserialize, Deserializer, MapAccess, Visitor};
 use std::fmt;
 use std::marker::PhantomData;
 
+/// The start of the error for a repeated name; `explain` recognises it to
+/// point at both entries.
+pub(super) const DUPLICATE: &str = "duplicate name";
+
 /// Named entries in the order they were written.
 #[derive(Debug, Clone)]
 pub struct NamedMap<T>(pub Vec<(String, T)>);
@@ -18,18 +22,23 @@ impl<T> Default for NamedMap<T> {
 }
 
 impl<T> NamedMap<T> {
+    /// (name, value) pairs in file order.
     pub fn iter(&self) -> impl Iterator<Item = (&str, &T)> {
         self.0.iter().map(|(k, v)| (k.as_str(), v))
     }
+    /// How many entries.
     pub fn len(&self) -> usize {
         self.0.len()
     }
+    /// Whether there are no entries.
     pub fn is_empty(&self) -> bool {
         self.0.is_empty()
     }
+    /// The index of the entry called `name`: its place in the file and in the IR.
     pub fn position(&self, name: &str) -> Option<usize> {
         self.0.iter().position(|(k, _)| k == name)
     }
+    /// Appends an entry; the caller keeps names unique (only parsing checks).
     pub fn insert(&mut self, name: impl Into<String>, value: T) {
         self.0.push((name.into(), value));
     }
@@ -47,7 +56,7 @@ impl<'de, T: Deserialize<'de>> Deserialize<'de> for NamedMap<T> {
                 let mut entries: Vec<(String, T)> = Vec::new();
                 while let Some(key) = map.next_key::<String>()? {
                     if entries.iter().any(|(k, _)| *k == key) {
-                        return Err(serde::de::Error::custom(format!("duplicate name \"{key}\"")));
+                        return Err(serde::de::Error::custom(format!("{DUPLICATE} \"{key}\"")));
                     }
                     let value = map.next_value()?;
                     entries.push((key, value));

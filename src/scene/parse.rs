@@ -12,7 +12,7 @@ pub struct ParseError(pub Diagnostic);
 pub fn parse(source: &str, path: &str) -> Result<Scene, ParseError> {
     from_str::<Scene>(source).map_err(|err| {
         let offset = byte_offset(source, err.position.line, err.position.col);
-        ParseError(Diagnostic::at(path, source, offset, format!("{}", err.code)))
+        ParseError(super::explain::explain(source, path, &err.code, offset))
     })
 }
 

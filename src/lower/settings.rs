@@ -1,0 +1,98 @@
+//! Camera, image, lights and materials: checked and converted to the IR.
+
+use super::check::{color, direction, non_negative, number, positive, vector};
+use super::place::Place;
+use super::{LowerError, MAX_IMAGE_SIDE, MAX_SAMPLES};
+use crate::ir;
+use crate::scene;
+use glam::DVec3;
+
+pub(super) fn camera(camera: &scene::Camera) -> Result<ir::Camera, LowerError> {
+    let at = |field| Place::root().field("camera").field(field);
+    let eye = vector(&at("eye"), camera.eye)?;
+    let look_at = vector(&at("look_at"), camera.look_at)?;
+    let forward = (look_at - eye)
+        .try_normalize()
+        .ok_or_else(|| at("look_at").error("look_at must differ from eye").also(&at("eye"), "the same point"))?;
+    let up = direction(&at("up"), camera.up)?;
+    let right = forward.cross(up);
+    if right.length() < 1e-9 {
+        return Err(at("up")
+            .error("up is parallel to the view direction (from eye to look_at)")
+            .also(&at("look_at"), "the view direction ends here"));
+    }
+    let right = right.normalize();
+    let fov = number(&at("fov_y"), camera.fov_y)?;
+    if !(fov > 0.0 && fov < 180.0) {
+        return Err(at("fov_y").error(format!("{fov} is outside (0, 180) degrees")));
+    }
+    Ok(ir::Camera { eye, forward, right, up: right.cross(forward), tan_half_fov: (fov.to_radians() / 2.0).tan() })
+}
+
+pub(super) fn image(image: &scene::ImageSettings) -> Result<ir::Image, LowerError> {
+    let at = |field| Place::root().field("image").field(field);
+    for (field, value) in [("width", image.width), ("height", image.height)] {
+        if value == 0 || value > MAX_IMAGE_SIDE {
+            return Err(at(field).error(format!("{value} is outside 1..={MAX_IMAGE_SIDE}")));
+        }
+    }
+    // Checked in u64: the square of the root of u32::MAX's neighbours overflows u32.
+    let k = (image.samples as f64).sqrt().round() as u64;
+    if image.samples == 0 || k * k != image.samples as u64 || image.samples > MAX_SAMPLES {
+        return Err(at("samples")
+            .error(format!("{} is not a square k² in 1..={MAX_SAMPLES} (1, 4, 9, 16, ...)", image.samples)));
+    }
+    Ok(ir::Image { width: image.width, height: image.height, samples_per_axis: k as u32 })
+}
+
+pub(super) fn light(index: usize, light: &scene::Light) -> Result<ir::Light, LowerError> {
+    let place = Place::root().item("lights", index, format!("light {}", index + 1));
+    Ok(match light {
+        scene::Light::Point { position, color: c } => ir::Light::Point {
+            position: vector(&place.field("position"), *position)?,
+            color: color(&place.field("color"), *c)?,
+        },
+        scene::Light::Directional { direction: d, color: c } => ir::Light::Directional {
+            to_light: -direction(&place.field("direction"), *d)?,
+            color: color(&place.field("color"), *c)?,
+        },
+    })
+}
+
+pub(super) fn material(index: usize, name: &str, m: &scene::Material) -> Result<ir::Material, LowerError> {
+    let place = Place::root().item("materials", index, format!("material \"{name}\""));
+    let at = |field| place.field(field);
+    let texture = at("texture");
+    let surface = match (&m.color, &m.texture) {
+        (Some(_), Some(_)) => {
+            return Err(texture.error("give either color or texture, not both").also(&at("color"), "color given here"));
+        }
+        (Some(c), None) => ir::Surface::Solid(color(&at("color"), *c)?),
+        (None, None) => ir::Surface::Solid(DVec3::ONE),
+        (None, Some(scene::Texture::Checker { a, b, size })) => ir::Surface::Checker {
+            a: color(&texture.field("a"), *a)?,
+            b: color(&texture.field("b"), *b)?,
+            size: positive(&texture.field("size"), *size)?,
+        },
+        (None, Some(scene::Texture::Stripes { a, b, width, axis })) => ir::Surface::Stripes {
+            a: color(&texture.field("a"), *a)?,
+            b: color(&texture.field("b"), *b)?,
+            width: positive(&texture.field("width"), *width)?,
+            axis: axis.index(),
+        },
+    };
+    let mirror = non_negative(&at("mirror"), m.mirror)?;
+    if mirror > 1.0 {
+        return Err(at("mirror").error(format!("{mirror} is outside 0..1")));
+    }
+    let ior = m.ior.map(|v| positive(&at("ior"), v)).transpose()?;
+    Ok(ir::Material {
+        name: name.to_string(),
+        surface,
+        diffuse: non_negative(&at("diffuse"), m.diffuse)?,
+        specular: non_negative(&at("specular"), m.specular)?,
+        shininess: non_negative(&at("shininess"), m.shininess)?,
+        mirror,
+        ior,
+    })
+}

@@ -1,0 +1,377 @@
+//! Bad input through the library: every file in tests/bad/ is an error the
+//! user is blamed for, with a report that points into the file; warnings
+//! point into the file too; valid random scenes compile; mangled files
+//! never panic.
+
+use proptest::prelude::*;
+use quadray::scene::{self, Axis, Light, Material, NamedMap, Object, Scene, Shape, Texture, Transform};
+
+/// Every file in tests/bad/: `compile_source` fails, the input is to blame,
+/// and the report (no colour) is snapshotted.
+#[test]
+fn every_bad_scene_is_reported_against_its_text() {
+    insta::glob!("bad", "*.ron", |path| {
+        let source = std::fs::read_to_string(path).unwrap();
+        let name = format!("tests/bad/{}", path.file_name().unwrap().to_string_lossy());
+        let err = match quadray::compile_source(&source, &name, &Default::default()) {
+            Ok(_) => panic!("{name} compiled"),
+            Err(err) => err,
+        };
+        assert!(err.is_bad_input(), "{name}: not blamed on the input: {}", err.report());
+        let report = err.report();
+        assert!(report.contains(&name), "{name}: the report does not point into the file:\n{report}");
+        insta::assert_snapshot!(report);
+    });
+}
+
+/// Warnings do not stop the compile and point at what they are about.
+#[test]
+fn warnings_point_into_the_file() {
+    let cases = [
+        (
+            "unused_material",
+            r#"Scene(
+    camera: (eye: (0.0, 1.0, 5.0), look_at: (0.0, 0.0, 0.0)),
+    materials: { "white": (), "spare": (color: (1.0, 0.0, 0.0)) },
+    objects: [(name: "ball", material: "white", shape: [Sphere(center: (0.0, 0.0, 0.0), radius: 1.0)])],
+)"#,
+        ),
+        (
+            "disjoint_shapes",
+            r#"Scene(
+    camera: (eye: (0.0, 1.0, 5.0), look_at: (0.0, 0.0, 0.0)),
+    materials: { "white": () },
+    objects: [(name: "lens", material: "white", shape: [
+        Sphere(center: (0.0, 0.0, 0.0), radius: 1.0),
+        Slab(normal: (0.0, 1.0, 0.0), min: 2.0, max: 3.0),
+    ])],
+)"#,
+        ),
+        (
+            "positive_constant",
+            r#"Scene(
+    camera: (eye: (0.0, 1.0, 5.0), look_at: (0.0, 0.0, 0.0)),
+    materials: { "white": () },
+    objects: [(name: "nothing", material: "white", shape: [Quadric(c: 1.0)])],
+)"#,
+        ),
+    ];
+    let mut all = String::new();
+    for (name, source) in cases {
+        let path = format!("{name}.ron");
+        let compiled = quadray::compile_source(source, &path, &Default::default())
+            .unwrap_or_else(|e| panic!("{name}: {}", e.report()));
+        assert_eq!(compiled.warnings.len(), 1, "{name}: {:?}", compiled.warnings);
+        let rendered = compiled.warnings[0].render(source, &path);
+        assert!(rendered.starts_with("warning: ") && rendered.contains(&path), "{rendered}");
+        all.push_str(&rendered);
+        all.push('\n');
+    }
+    insta::assert_snapshot!(all);
+}
+
+/// A value a flag set is not in the file: its error does not point there.
+#[test]
+fn overridden_values_are_not_pointed_at_in_the_file() {
+    let source = std::fs::read_to_string("scenes/sphere.ron").unwrap();
+    let options = quadray::CompileOptions { samples: Some(3), ..Default::default() };
+    let err = quadray::compile_source(&source, "sphere.ron", &options).expect_err("3 samples is refused");
+    assert!(err.is_bad_input());
+    assert_eq!(err.report(), "error: image.samples: 3 is not a square k² in 1..=256 (1, 4, 9, 16, ...)\n");
+}
+
+/// An empty scene is valid: it renders the background.
+#[test]
+
+fn an_empty_scene_compiles() {
+    let source = "Scene(camera: (eye: (0.0, 1.0, 5.0), look_at: (0.0, 0.0, 0.0)))";
+    if let Err(e) = quadray::compile_source(source, "empty.ron", &Default::default()) {
+        panic!("{}", e.report());
+    }
+}
+
+// ---- Random valid scenes compile ----------------------------------------
+
+fn number(lo: f64, hi: f64) -> impl Strategy<Value = f64> {
+    lo..hi
+}
+
+fn vec3(lo: f64, hi: f64) -> impl Strategy<Value = scene::Vec3> {
+    (number(lo, hi), number(lo, hi), number(lo, hi))
+}
+
+/// A vector at least `min` long in some component, so never zero.
+fn direction() -> impl Strategy<Value = scene::Vec3> {
+    (vec3(-1.0, 1.0), 0..3usize, prop::bool::ANY).prop_map(|(mut v, axis, negative)| {
+        let big = if negative { -1.0 } else { 1.0 };
+        match axis {
+            0 => v.0 = big,
+            1 => v.1 = big,
+            _ => v.2 = big,
+        }
+        v
+    })
+}
+
+fn color() -> impl Strategy<Value = scene::Vec3> {
+    vec3(0.0, 1.0)
+}
+
+fn axis() -> impl Strategy<Value = Axis> {
+    prop_oneof![Just(Axis::X), Just(Axis::Y), Just(Axis::Z)]
+}
+
+/// Scales of either sign, never near zero.
+fn scale() -> impl Strategy<Value = f64> {
+    (number(0.3, 3.0), prop::bool::ANY).prop_map(|(s, negative)| if negative { -s } else { s })
+}
+
+fn transform() -> impl Strategy<Value = Transform> {
+    (vec3(-3.0, 3.0), vec3(-180.0, 180.0), (scale(), scale(), scale()))
+        .prop_map(|(translate, rotate, scale)| Transform { translate, rotate, scale })
+}
+
+fn shape() -> impl Strategy<Value = Shape> {
+    let p = || vec3(-2.0, 2.0);
+    prop_oneof![
+        (p(), number(0.1, 2.0), transform()).prop_map(|(center, radius, transform)| Shape::Sphere {
+            center,
+            radius,
+            transform
+        }),
+        (p(), vec3(0.1, 2.0), transform()).prop_map(|(center, radii, transform)| Shape::Ellipsoid {
+            center,
+            radii,
+            transform
+        }),
+        (axis(), p(), number(0.1, 2.0), transform()).prop_map(|(axis, center, radius, transform)| Shape::Cylinder {
+            axis,
+            center,
+            radius,
+            transform
+        }),
+        (axis(), p(), number(1.0, 89.0), transform()).prop_map(|(axis, apex, half_angle, transform)| Shape::Cone {
+            axis,
+            apex,
+            half_angle,
+            transform
+        }),
+        (axis(), p(), number(0.05, 2.0), transform()).prop_map(|(axis, vertex, focal, transform)| Shape::Paraboloid {
+            axis,
+            vertex,
+            focal,
+            transform
+        }),
+        (axis(), p(), vec3(0.1, 2.0), 1..=2u8, transform()).prop_map(|(axis, center, radii, sheets, transform)| {
+            Shape::Hyperboloid { axis, center, radii, sheets, transform }
+        }),
+        (direction(), number(-2.0, 2.0), transform()).prop_map(|(normal, offset, transform)| Shape::Plane {
+            normal,
+            offset,
+            transform
+        }),
+        (direction(), number(-2.0, 0.0), number(0.1, 2.0), transform())
+            .prop_map(|(normal, min, width, transform)| Shape::Slab { normal, min, max: min + width, transform }),
+        (vec3(0.5, 2.0), vec3(-1.0, 1.0), vec3(-1.0, 1.0), number(-2.0, 0.0), transform()).prop_map(
+            |((xx, yy, zz), (xy, xz, yz), (x, y, z), c, transform)| Shape::Quadric {
+                xx,
+                yy,
+                zz,
+                xy,
+                xz,
+                yz,
+                x,
+                y,
+                z,
+                c,
+                transform
+            }
+        ),
+        prop::collection::vec(prop::collection::vec(number(-1.0, 1.0), 4), 4).prop_map(|mut rows| {
+            rows[0][0] = 1.0; // never all zero
+            Shape::Matrix(rows)
+        }),
+    ]
+}
+
+fn material() -> impl Strategy<Value = Material> {
+    let texture = prop_oneof![
+        (color(), color(), number(0.1, 2.0)).prop_map(|(a, b, size)| Texture::Checker { a, b, size }),
+        (color(), color(), number(0.1, 2.0), axis()).prop_map(|(a, b, width, axis)| Texture::Stripes {
+            a,
+            b,
+            width,
+            axis
+        }),
+    ];
+    let surface =
+        prop_oneof![Just((None, None)), color().prop_map(|c| (Some(c), None)), texture.prop_map(|t| (None, Some(t)))];
+    (
+        surface,
+        number(0.0, 1.0),
+        number(0.0, 1.0),
+        number(0.0, 300.0),
+        number(0.0, 1.0),
+        prop::option::of(number(1.0, 2.5)),
+    )
+        .prop_map(|((color, texture), diffuse, specular, shininess, mirror, ior)| Material {
+            color,
+            texture,
+            diffuse,
+            specular,
+            shininess,
+            mirror,
+            ior,
+        })
+}
+
+fn light() -> impl Strategy<Value = Light> {
+    prop_oneof![
+        (vec3(-5.0, 5.0), color()).prop_map(|(position, color)| Light::Point { position, color }),
+        (direction(), color()).prop_map(|(direction, color)| Light::Directional { direction, color }),
+    ]
+}
+
+fn valid_scene() -> impl Strategy<Value = Scene> {
+    let objects = prop::collection::vec((prop::collection::vec(shape(), 1..4), transform(), prop::bool::ANY), 1..4);
+    (
+        vec3(-2.0, 2.0),
+        number(10.0, 90.0),
+        prop::collection::vec(material(), 1..4),
+        prop::collection::vec(light(), 0..3),
+        objects,
+        0..6u32,
+        color(),
+    )
+        .prop_map(|(look_at, fov_y, materials, lights, objects, max_bounces, ambient)| {
+            let names: Vec<String> = (0..materials.len()).map(|i| format!("m{i}")).collect();
+            Scene {
+                // The view runs along −z, never along the up axis y.
+                camera: scene::Camera { eye: (look_at.0, look_at.1, 8.0), look_at, up: (0.0, 1.0, 0.0), fov_y },
+                image: scene::ImageSettings { width: 64, height: 48, samples: 4 },
+                max_bounces,
+                ambient,
+                background: (0.1, 0.1, 0.1),
+                lights,
+                materials: NamedMap(names.iter().cloned().zip(materials).collect()),
+                objects: objects
+                    .into_iter()
+                    .enumerate()
+                    .map(|(i, (shape, transform, shadows))| Object {
+                        name: format!("o{i}"),
+                        material: names[i % names.len()].clone(),
+                        shape,
+                        transform,
+                        shadows,
+                    })
+                    .collect(),
+            }
+        })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 64, failure_persistence: None, ..ProptestConfig::default() })]
+
+    /// compile() validates the WGSL with naga, so Ok means valid WGSL. An
+    /// object warned to be empty must have no point inside among many samples.
+    #[test]
+    fn random_valid_scenes_compile(scene in valid_scene()) {
+        let compiled = match quadray::compile(&scene, &Default::default()) {
+            Ok(compiled) => compiled,
+            Err(e) => return Err(TestCaseError::fail(e.report())),
+        };
+        for w in &compiled.warnings {
+            if let [scene::Step::Field("objects"), scene::Step::Index(i), ..] = w.at.path.0[..] {
+                let object = &compiled.ir.objects[i];
+                if let Some(p) = inside_sample(object) {
+                    return Err(TestCaseError::fail(format!("{}: {}, yet {p} is inside", w.place, w.message)));
+                }
+            }
+        }
+    }
+}
+
+/// A sampled point inside every quadric of `object`, if one is found.
+fn inside_sample(object: &quadray::ir::Object) -> Option<glam::DVec3> {
+    let mut state = 0x2545_f491_4f6c_dd1du64;
+    let mut next = move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 11) as f64 / (1u64 << 53) as f64 * 40.0 - 20.0
+    };
+    (0..20_000)
+        .map(|_| glam::DVec3::new(next(), next(), next()))
+        .find(|p| object.quadrics.iter().all(|q| q.coeffs.eval(*p) <= 0.0))
+}
+
+// ---- Mangled files never panic ------------------------------------------
+
+#[derive(Debug, Clone)]
+enum Edit {
+    Flip(usize, u8),
+    Insert(usize, u8),
+    Delete(usize),
+    /// Replaces the number around the `n`-th digit with an awkward one.
+    Number(usize, &'static str),
+}
+
+/// Numbers that parse but that lowering must refuse or handle.
+const AWKWARD: [&str; 9] = ["NaN", "inf", "-inf", "-1.0", "0.0", "1e300", "1e-40", "4294967295", "-0.0"];
+
+fn edits() -> impl Strategy<Value = Vec<Edit>> {
+    let edit = prop_oneof![
+        (any::<usize>(), 1..=255u8).prop_map(|(at, bits)| Edit::Flip(at, bits)),
+        (any::<usize>(), prop_oneof![any::<u8>(), prop::sample::select(b"()[]{},:\"-.0123456789eE/*".to_vec())])
+            .prop_map(|(at, byte)| Edit::Insert(at, byte)),
+        any::<usize>().prop_map(Edit::Delete),
+        (any::<usize>(), prop::sample::select(AWKWARD.to_vec())).prop_map(|(n, text)| Edit::Number(n, text)),
+    ];
+    prop::collection::vec(edit, 1..6)
+}
+
+fn apply(mut bytes: Vec<u8>, edits: &[Edit]) -> Vec<u8> {
+    for edit in edits {
+        match *edit {
+            Edit::Flip(at, bits) if !bytes.is_empty() => {
+                let n = bytes.len();
+                bytes[at % n] ^= bits;
+            }
+            Edit::Insert(at, byte) => bytes.insert(at % (bytes.len() + 1), byte),
+            Edit::Delete(at) if !bytes.is_empty() => {
+                let n = bytes.len();
+                bytes.remove(at % n);
+            }
+            Edit::Number(n, text) => {
+                let digits: Vec<usize> = (0..bytes.len()).filter(|&i| bytes[i].is_ascii_digit()).collect();
+                if let Some(&at) = digits.get(n % digits.len().max(1)) {
+                    let numeric = |b: u8| b.is_ascii_digit() || b == b'.' || b == b'-' || b == b'e';
+                    let start = (0..at).rev().take_while(|&i| numeric(bytes[i])).last().unwrap_or(at);
+                    let end = (at..bytes.len()).find(|&i| !numeric(bytes[i])).unwrap_or(bytes.len());
+                    bytes.splice(start..end, text.bytes());
+                }
+            }
+            _ => {}
+        }
+    }
+    bytes
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 256, failure_persistence: None, ..ProptestConfig::default() })]
+
+    /// Whatever the bytes, parsing and compiling return (Ok or Err) and the
+    /// report renders; nothing panics.
+    #[test]
+    fn mangled_showcase_never_panics(edits in edits()) {
+        let showcase = include_bytes!("../scenes/showcase.ron").to_vec();
+        let source = String::from_utf8_lossy(&apply(showcase, &edits)).into_owned();
+        if let Err(e) = quadray::compile_source(&source, "showcase.ron", &Default::default()) {
+            let _ = e.report();
+        } else if let Ok(scene) = scene::parse(&source, "showcase.ron") {
+            for w in quadray::lower::warnings(&scene) {
+                let _ = w.render(&source, "showcase.ron");
+            }
+        }
+    }
+}
