@@ -91,6 +91,8 @@ pub struct CompileOptions {
     pub aov: Option<Aov>,
     /// Specialisation passes; `PassOptions::none()` is `--no-specialize`.
     pub passes: passes::PassOptions,
+    /// Root solving, ray offsets and the tracing frame.
+    pub numerics: codegen::Numerics,
 }
 
 impl Default for CompileOptions {
@@ -104,6 +106,7 @@ impl Default for CompileOptions {
             scene_name: "scene".into(),
             aov: None,
             passes: passes::PassOptions::default(),
+            numerics: codegen::Numerics::default(),
         }
     }
 }
@@ -112,7 +115,7 @@ impl Default for CompileOptions {
 #[derive(Debug)]
 pub struct Compiled {
     pub ir: ir::Module,
-    /// What the specialisation passes decided.
+    /// What the specialisation passes decided (in the tracing frame).
     pub spec: passes::Specialization,
     pub shader: codegen::Shader,
     pub validated: validate::Validated,
@@ -135,14 +138,21 @@ pub fn compile(scene: &scene::Scene, options: &CompileOptions) -> Result<Compile
     scene.max_bounces = options.bounces.unwrap_or(scene.max_bounces);
     let warnings = lower::warnings(&scene);
     let ir = lower::lower(&scene)?;
+    // The shader traces in its own frame; the IR kept stays in world space.
+    let (traced, frame_origin) = match options.numerics.frame {
+        codegen::Frame::Camera => passes::camera_centred(&ir),
+        codegen::Frame::World => (ir.clone(), glam::DVec3::ZERO),
+    };
     let codegen_options = CodegenOptions {
         templates: options.templates.clone(),
         scene_name: options.scene_name.clone(),
         aov: options.aov,
+        numerics: options.numerics,
+        frame_origin,
         ..Default::default()
     };
-    let spec = passes::run(&ir, options.passes);
-    let shader = codegen::generate(&ir, &spec, &codegen_options)?;
+    let spec = passes::run(&traced, options.passes);
+    let shader = codegen::generate(&traced, &spec, &codegen_options)?;
     let validated = validate::validate(&shader.wgsl, "generated.wgsl")
         .map_err(|error| Error::generated(error, &shader, options.templates.user))?;
     let abi = abi::read(&validated.module).map_err(|error| Error::Abi { error, user: options.templates.user })?;

@@ -91,6 +91,23 @@ fn hits_box(o: vec3f, d: vec3f, lo: vec3f, hi: vec3f) -> bool {
 {% endif %}
 {% if quadratic %}
 
+{% if naive_roots %}
+// Inside of a·t² + 2·half_b·t + c <= 0: between the roots when a > 0, the
+// two pieces outside them when a < 0; the textbook (−b ± √(b² − 4ac)) / 2a.
+fn span_quadratic(a: f32, half_b: f32, c: f32) -> Span {
+    if a == 0.0 {
+        return span_linear(half_b, c);
+    }
+    let b = 2.0 * half_b;
+    let disc = b * b - 4.0 * a * c;
+    if disc < 0.0 {
+        return Span(-1.0, -1.0, a < 0.0);
+    }
+    let t0 = (-b - sqrt(disc)) / (2.0 * a);
+    let t1 = (-b + sqrt(disc)) / (2.0 * a);
+    return Span(min(t0, t1), max(t0, t1), a < 0.0);
+}
+{% else %}
 // Inside of a·t² + 2·half_b·t + c <= 0: between the roots when a > 0, the
 // two pieces outside them when a < 0. Roots in the form without
 // cancellation: q = -(half_b + sign(half_b)·sqrt(disc)), t = q/a and c/q.
@@ -102,9 +119,30 @@ fn span_quadratic(a: f32, half_b: f32, c: f32) -> Span {
     if disc < 0.0 {
         return Span(-1.0, -1.0, a < 0.0);
     }
+    return span_roots(a, half_b, c, disc);
+}
+
+fn span_roots(a: f32, half_b: f32, c: f32, disc: f32) -> Span {
     let q = -(half_b + select(-1.0, 1.0, half_b >= 0.0) * sqrt(disc));
     let t0 = q / a;
     let t1 = select(c / q, 0.0, q == 0.0);
     return Span(min(t0, t1), max(t0, t1), a < 0.0);
 }
+{% if spheres %}
+
+// A sphere |oc + t·d|² <= r², oc the origin relative to the centre. The
+// discriminant comes from the ray's distance to the centre (Hearn–Baker),
+// which keeps precision for rays that pass far from the sphere.
+fn span_sphere(oc: vec3f, d: vec3f, r2: f32) -> Span {
+    let a = dot(d, d);
+    let half_b = dot(oc, d);
+    let perp = oc - (half_b / a) * d;
+    let disc = a * (r2 - dot(perp, perp));
+    if disc < 0.0 {
+        return Span(-1.0, -1.0, false);
+    }
+    return span_roots(a, half_b, dot(oc, oc) - r2, disc);
+}
+{% endif %}
+{% endif %}
 {% endif %}

@@ -7,7 +7,11 @@ fn q{{ id }}_grad(p: vec3f) -> vec3f {
 
 fn q{{ id }}_span(o: vec3f, d: vec3f) -> Span {
     let oc = o - {{ center }};
+{% if naive_roots %}
     return span_quadratic(dot(d, d), dot(oc, d), dot(oc, oc) - {{ radius_sq }});
+{% else %}
+    return span_sphere(oc, d, {{ radius_sq }});
+{% endif %}
 }
 {% elif form == "slab" %}
 fn q{{ id }}_grad(p: vec3f) -> vec3f {

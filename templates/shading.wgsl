@@ -1,10 +1,17 @@
 
+{% if scaled_offset %}
 // Secondary rays start just off the surface, by an amount that grows with
 // the hit point's magnitude so it stays above f32 rounding far from the origin.
 fn offset_origin(p: vec3f, n: vec3f) -> vec3f {
     let m = max(1.0, max(abs(p.x), max(abs(p.y), abs(p.z))));
-    return p + n * ({{ offset_scale }} * m);
+    return p + n * ({{ scaled_offset_value }} * m);
 }
+{% else %}
+// Secondary rays start a fixed 1e-3 off the surface (the naive form).
+fn offset_origin(p: vec3f, n: vec3f) -> vec3f {
+    return p + n * {{ fixed_offset_value }};
+}
+{% endif %}
 {% if checker %}
 
 // Colour a where floor(x/size) + floor(y/size) + floor(z/size) is even.

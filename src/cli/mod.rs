@@ -52,15 +52,36 @@ pub struct SceneOverrides {
     /// quadric, no bounding boxes, every feature present.
     #[arg(long)]
     pub no_specialize: bool,
+    /// Solve roots with the textbook (−b ± √disc) / 2a instead of the stable form.
+    #[arg(long)]
+    pub naive_roots: bool,
+    /// Offset secondary rays by a fixed 1e-3 instead of an amount scaled to the hit point.
+    #[arg(long)]
+    pub fixed_offset: bool,
+    /// Trace in world coordinates instead of the camera-centred frame.
+    #[arg(long)]
+    pub world_frame: bool,
 }
 
 impl SceneOverrides {
+    fn numerics(&self) -> quadray::codegen::Numerics {
+        use quadray::codegen::{Frame, Numerics, Offset, Roots};
+        Numerics {
+            roots: if self.naive_roots { Roots::Naive } else { Roots::Stable },
+            offset: if self.fixed_offset { Offset::Fixed } else { Offset::Scaled },
+            frame: if self.world_frame { Frame::World } else { Frame::Camera },
+        }
+    }
+
     fn is_empty(&self) -> bool {
         self.width.is_none()
             && self.height.is_none()
             && self.samples.is_none()
             && self.bounces.is_none()
             && !self.no_specialize
+            && !self.naive_roots
+            && !self.fixed_offset
+            && !self.world_frame
     }
 }
 
@@ -136,6 +157,7 @@ fn compile_scene(path: &Path, overrides: &SceneOverrides, aov: Option<quadray::A
         } else {
             quadray::passes::PassOptions::default()
         },
+        numerics: overrides.numerics(),
     };
     let compiled = quadray::compile_source(&source, &path.display().to_string(), &options)?;
     for w in &compiled.warnings {

@@ -118,6 +118,8 @@ pub(super) fn plan(module: &ir::Module, spec: &Specialization, options: &Codegen
             height => u32_literal(module.image.height),
             samples => u32_literal(module.image.samples()),
             quadratic => any_quadratic,
+            naive_roots => options.numerics.roots == super::Roots::Naive,
+            spheres => forms().any(|f| matches!(f, Form::Sphere { .. })),
             slab => forms().any(|f| matches!(f, Form::Slab { .. })),
             general => forms().any(|f| matches!(f, Form::General)),
             bounds => spec.bounds.iter().any(Option::is_some),
@@ -132,7 +134,8 @@ pub(super) fn plan(module: &ir::Module, spec: &Specialization, options: &Codegen
         first_quadric.push(next);
         for (si, q) in object.quadrics.iter().enumerate() {
             let ctx = quadric_ctx(next, &names[oi], si + 1, q, &spec.forms[oi][si], needs_inside[oi]);
-            plan.push(("quadric.wgsl", Some(object.name.clone()), Value::from_serialize(&ctx)));
+            let ctx = minijinja::context! { naive_roots => options.numerics.roots == super::Roots::Naive, ..Value::from_serialize(&ctx) };
+            plan.push(("quadric.wgsl", Some(object.name.clone()), ctx));
             next += 1;
         }
     }
@@ -191,7 +194,7 @@ pub(super) fn plan(module: &ir::Module, spec: &Specialization, options: &Codegen
     }
 
     let lights: Vec<LightCtx> = module.lights.iter().map(light_ctx).collect();
-    let cases = surface_cases(module, &names, &material_names, &features);
+    let cases = surface_cases(module, &names, &material_names, &features, options.frame_origin);
     let outside_ior: Vec<OutsideIorCtx> = module
         .objects
         .iter()
@@ -218,7 +221,9 @@ pub(super) fn plan(module: &ir::Module, spec: &Specialization, options: &Codegen
         "shading.wgsl",
         None,
         minijinja::context! {
-            offset_scale => f32_literal(options.offset_scale),
+            scaled_offset => options.numerics.offset == super::Offset::Scaled,
+            scaled_offset_value => f32_literal(super::SCALED_OFFSET),
+            fixed_offset_value => f32_literal(super::FIXED_OFFSET),
             checker => features.checker,
             stripes => features.stripes,
             specular => features.specular,
@@ -378,18 +383,20 @@ fn empty_surface(features: &ir::Features) -> String {
 }
 
 /// The colour expression of a material at hit point p.
-fn color_expr(surface: &Surface) -> String {
+fn color_expr(surface: &Surface, origin: glam::DVec3) -> String {
+    // Textures live in world space: p plus the tracing frame's origin.
+    let p = if origin == glam::DVec3::ZERO { "p".to_string() } else { format!("(p + {})", vec3_literal(origin)) };
     match *surface {
         Surface::Solid(c) => vec3_literal(c),
         Surface::Checker { a, b, size } => format!(
-            "checker(p - n_out * {}, {}, {}, {})",
+            "checker({p} - n_out * {}, {}, {}, {})",
             f32_literal(size * 1e-3),
             f32_literal(size),
             vec3_literal(a),
             vec3_literal(b)
         ),
         Surface::Stripes { a, b, width, axis } => format!(
-            "stripes((p - n_out * {}).{}, {}, {}, {})",
+            "stripes(({p} - n_out * {}).{}, {}, {}, {})",
             f32_literal(width * 1e-3),
             ["x", "y", "z"][axis],
             f32_literal(width),
@@ -406,6 +413,7 @@ fn surface_cases(
     names: &[String],
     material_names: &[String],
     features: &ir::Features,
+    origin: glam::DVec3,
 ) -> Vec<CaseCtx> {
     let nested = features.nested_dielectrics;
     // (material, whether the group is one dielectric object alone, members)
@@ -424,7 +432,7 @@ fn surface_cases(
             let m = &module.materials[mi];
             let labels = members.iter().map(|o| u32_literal(*o as u32 + 1)).collect::<Vec<_>>().join(", ");
             let objects = members.iter().map(|&o| format!("\"{}\"", names[o])).collect::<Vec<_>>().join(", ");
-            let mut fields = vec![color_expr(&m.surface), f32_literal(m.diffuse)];
+            let mut fields = vec![color_expr(&m.surface, origin), f32_literal(m.diffuse)];
             if features.specular {
                 fields.push(f32_literal(m.specular));
                 fields.push(f32_literal(m.shininess));

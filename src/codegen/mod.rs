@@ -13,6 +13,61 @@ use crate::ir;
 use crate::passes::Specialization;
 use std::ops::Range;
 
+/// Secondary-ray origin offset of [`Offset::Scaled`], relative to max(1, |p|∞).
+pub const SCALED_OFFSET: f64 = 1e-5;
+/// Secondary-ray origin offset of [`Offset::Fixed`], in world units.
+pub const FIXED_OFFSET: f64 = 1e-3;
+
+/// The numerical methods of the generated shader, each switchable so its
+/// effect on accuracy can be measured against the naive form.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Numerics {
+    /// How a quadric's roots are solved.
+    pub roots: Roots,
+    /// How far secondary rays start from the surface.
+    pub offset: Offset,
+    /// The frame the shader traces in.
+    pub frame: Frame,
+}
+
+impl Numerics {
+    /// The textbook form: (−b ± √(b² − 4ac)) / 2a, a fixed 1e-3 offset, world space.
+    pub fn naive() -> Self {
+        Self { roots: Roots::Naive, offset: Offset::Fixed, frame: Frame::World }
+    }
+}
+
+/// Root solving.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Roots {
+    /// q = −(b' + sign(b')·√disc), t = q/a and c/q; spheres form the
+    /// discriminant from the ray's distance to the centre (Hearn–Baker).
+    #[default]
+    Stable,
+    /// The textbook (−b ± √(b² − 4ac)) / 2a.
+    Naive,
+}
+
+/// Secondary-ray origin offsets.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Offset {
+    /// 1e-4 · max(1, |p|∞): grows with the hit point's magnitude.
+    #[default]
+    Scaled,
+    /// A fixed 1e-3 world units.
+    Fixed,
+}
+
+/// The tracing frame.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Frame {
+    /// Every quadric moved (in f64, at compile time) so the eye is the origin.
+    #[default]
+    Camera,
+    /// World coordinates as written.
+    World,
+}
+
 /// Settings of the code generator.
 #[derive(Debug, Clone)]
 pub struct CodegenOptions {
@@ -20,8 +75,11 @@ pub struct CodegenOptions {
     pub templates: Templates,
     /// Name of the scene file, for the header comment.
     pub scene_name: String,
-    /// Secondary-ray origin offset, relative to max(1, |p|∞).
-    pub offset_scale: f64,
+    /// The numerical methods.
+    pub numerics: Numerics,
+    /// Where the tracing frame's origin lies in world space (textures are
+    /// evaluated in world space).
+    pub frame_origin: glam::DVec3,
     /// Workgroup size in x and y (z is 1).
     pub workgroup: [u32; 2],
     /// Emit a shader that writes this AOV instead of colour.
@@ -33,7 +91,8 @@ impl Default for CodegenOptions {
         Self {
             templates: Templates::builtin(),
             scene_name: "a scene".into(),
-            offset_scale: 1e-4,
+            numerics: Numerics::default(),
+            frame_origin: glam::DVec3::ZERO,
             workgroup: [8, 8],
             aov: None,
         }

@@ -194,10 +194,40 @@ fn quadric_span(q: Quadric, o: vec3f, d: vec3f) -> Span {
     return span_quadratic(a, half_b, c);
 }
 
+// Whether t lies inside every quadric of obj but its i-th: the spans of the
+// first SPAN_CACHE quadrics come from `spans`, later ones are recomputed.
+fn inside_others(spans: ptr<function, array<Span, SPAN_CACHE>>, obj: Object, i: u32, t: f32, o: vec3f, d: vec3f) -> bool {
+    for (var j = 0u; j < obj.count; j++) {
+        if j != i {
+            var sj: Span;
+            if j < SPAN_CACHE {
+                sj = (*spans)[j];
+            } else {
+                sj = quadric_span(quadrics[obj.first + j], o, d);
+            }
+            if !in_span(sj, t) {
+                return false;
+            }
+        }
+    }
+    return true;
+}
+
 // The nearest boundary crossing of `obj` closer than t_best: the smallest
 // root t > 0 of one of its quadrics that lies inside every other one.
 // Returns t_best when there is none.
 fn object_hit(obj: Object, o: vec3f, d: vec3f, t_best: f32) -> Candidate {
+    if obj.count == 1u {
+        // One quadric: its nearer root in range (lo <= hi), nothing else to test.
+        let s = quadric_span(quadrics[obj.first], o, d);
+        if s.lo > 0.0 && s.lo < t_best {
+            return Candidate(s.lo, obj.first);
+        }
+        if s.hi > 0.0 && s.hi < t_best {
+            return Candidate(s.hi, obj.first);
+        }
+        return Candidate(t_best, 0u);
+    }
     var spans: array<Span, SPAN_CACHE>;
     let cached = min(obj.count, SPAN_CACHE);
     for (var j = 0u; j < cached; j++) {
@@ -211,29 +241,11 @@ fn object_hit(obj: Object, o: vec3f, d: vec3f, t_best: f32) -> Candidate {
         } else {
             si = quadric_span(quadrics[obj.first + i], o, d);
         }
-        for (var r = 0u; r < 2u; r++) {
-            let t = select(si.lo, si.hi, r == 1u);
-            if t > 0.0 && t < best.t {
-                var inside = true;
-                for (var j = 0u; j < obj.count; j++) {
-                    if j == i {
-                        continue;
-                    }
-                    var sj: Span;
-                    if j < SPAN_CACHE {
-                        sj = spans[j];
-                    } else {
-                        sj = quadric_span(quadrics[obj.first + j], o, d);
-                    }
-                    if !in_span(sj, t) {
-                        inside = false;
-                        break;
-                    }
-                }
-                if inside {
-                    best = Candidate(t, obj.first + i);
-                }
-            }
+        if si.lo > 0.0 && si.lo < best.t && inside_others(&spans, obj, i, si.lo, o, d) {
+            best = Candidate(si.lo, obj.first + i);
+        }
+        if si.hi > 0.0 && si.hi < best.t && inside_others(&spans, obj, i, si.hi, o, d) {
+            best = Candidate(si.hi, obj.first + i);
         }
     }
     return best;

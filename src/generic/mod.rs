@@ -224,7 +224,7 @@ pub fn pack(module: &ir::Module) -> Packed {
         y_scale: (2.0 / h) as f32,
         inv_k: (1.0 / k as f64) as f32,
         inv_samples: (1.0 / (k * k) as f64) as f32,
-        offset_scale: crate::codegen::CodegenOptions::default().offset_scale as f32,
+        offset_scale: crate::codegen::SCALED_OFFSET as f32,
         _pad: [0; 3],
     };
 

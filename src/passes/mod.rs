@@ -6,10 +6,12 @@
 
 mod bounds;
 mod classify;
+mod frame;
 mod prune;
 
 pub use bounds::Aabb;
 pub use classify::Form;
+pub use frame::camera_centred;
 
 use crate::ir;
 
