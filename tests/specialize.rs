@@ -142,7 +142,10 @@ fn every_scene_keeps_its_features_and_the_general_form_has_all() {
     }
 }
 
-/// Each pass alone, and all of them, give the image of the unspecialised form.
+/// Each pass alone, and all of them, give the image of the unspecialised
+/// form within the accuracy threshold, or a picture closer to the f64
+/// reference than it (the slab and sphere routines are better conditioned
+/// than the general form, e.g. for the thin mirrors of mirrors.ron).
 #[test]
 fn passes_do_not_change_the_picture() {
     let Some(gpu) = common::gpu() else { return };
@@ -152,14 +155,25 @@ fn passes_do_not_change_the_picture() {
         ("bounds", PassOptions { bounds: true, ..PassOptions::none() }),
         ("prune", PassOptions { prune: true, ..PassOptions::none() }),
     ];
+    let rmse = |a: &quadray::image_io::FloatImage, b: &quadray::image_io::FloatImage| {
+        quadray::metrics::compare_rgba8(&a.to_srgb8(), &b.to_srgb8()).unwrap().rmse
+    };
     for path in common::scene_files() {
         let name = path.file_name().unwrap().to_string_lossy().into_owned();
-        let reference = quadray::render(gpu, &compile(&name, PassOptions::none()), Default::default()).unwrap();
+        let general = compile(&name, PassOptions::none());
+        let truth = quadray::reference::render(&general.ir, &Default::default());
+        let unspecialised = quadray::render(gpu, &general, Default::default()).unwrap();
+        let general_error = rmse(&unspecialised, &truth);
         for (pass, options) in each {
             let image = quadray::render(gpu, &compile(&name, options), Default::default()).unwrap();
-            let c = quadray::metrics::compare_rgba8(&image.to_srgb8(), &reference.to_srgb8()).unwrap();
-            eprintln!("{name:<20} {pass:<9} RMSE {:.3}/255 against --no-specialize", c.rmse * 255.0);
-            assert!(c.rmse <= 1.0 / 255.0, "{name} with {pass}: RMSE {:.3}/255", c.rmse * 255.0);
+            let (apart, error) = (rmse(&image, &unspecialised), rmse(&image, &truth));
+            eprintln!(
+                "{name:<20} {pass:<9} RMSE {:.3}/255 against --no-specialize; against the reference {:.3}/255 (unspecialised {:.3}/255)",
+                apart * 255.0,
+                error * 255.0,
+                general_error * 255.0
+            );
+            assert!(apart <= 1.0 / 255.0 || error <= general_error, "{name} with {pass}: RMSE {:.3}/255", apart * 255.0);
         }
     }
 }
