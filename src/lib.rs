@@ -17,6 +17,7 @@
 #![warn(missing_docs)]
 
 pub mod abi;
+pub mod bench;
 pub mod codegen;
 pub mod diagnostic;
 mod error;

@@ -204,3 +204,32 @@ fn inspect_reports_and_translates() {
         Err(_) => eprintln!("spirv-val not installed: SPIR-V not checked"),
     }
 }
+
+/// `bench --quick` on a tiny scene writes one CSV row per setting of the
+/// sweep, under the machine header, and a plot that is a valid PNG.
+#[test]
+fn bench_writes_rows_and_a_plot() {
+    if common::gpu().is_none() {
+        return;
+    }
+    let dir = temp_dir("bench");
+    let scene = root("tests/scenes/tiny.ron");
+    let output = quadray(&["bench", &scene, "--quick", "--width", "32", "--height", "24", "-o", dir.to_str().unwrap()]);
+    assert_eq!(code(&output), 0, "{}", stderr(&output));
+    let csv = std::fs::read_to_string(dir.join("bench.csv")).unwrap();
+    assert!(csv.starts_with("# adapter: "), "no machine header:\n{csv}");
+    let lines: Vec<&str> = csv.lines().filter(|l| !l.starts_with('#')).collect();
+    assert_eq!(lines[0], quadray::bench::CSV_HEADER);
+    let settings = quadray::bench::sweep(true);
+    assert_eq!(lines.len() - 1, settings.len(), "one row per setting:\n{csv}");
+    for (line, setting) in lines[1..].iter().zip(&settings) {
+        let fields: Vec<&str> = line.split(',').collect();
+        assert_eq!(fields.len(), lines[0].split(',').count(), "{line}");
+        assert_eq!(fields[1], setting.label);
+        let median: f64 = fields[7].parse().unwrap();
+        assert!(median > 0.0, "no time measured: {line}");
+    }
+    assert!(!dir.join("bench.csv.partial").exists());
+    let plot = image::open(dir.join("bench.png")).expect("the plot is a PNG");
+    assert!(plot.width() >= 800 && plot.height() >= 600);
+}

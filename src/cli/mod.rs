@@ -1,5 +1,6 @@
 //! Argument parsing and one file per subcommand.
 
+mod bench;
 mod check;
 mod compile;
 mod diff;
@@ -28,6 +29,9 @@ pub enum Command {
     Inspect(inspect::InspectArgs),
     /// Compare two images: RMSE, PSNR, max difference, id mismatch. Exit 3 past a threshold.
     Diff(diff::DiffArgs),
+    /// Run time against error: sweep the settings, time each on the GPU,
+    /// compare each with a converged reference; table, CSV and plot.
+    Bench(bench::BenchArgs),
 }
 
 /// Scene settings a flag may override.
@@ -113,6 +117,7 @@ pub fn run(args: Args) -> Result<(), Failure> {
         Command::Check(a) => check::run(a),
         Command::Inspect(a) => inspect::run(a),
         Command::Diff(a) => diff::run(a),
+        Command::Bench(a) => bench::run(a),
     }
 }
 

@@ -102,9 +102,11 @@ pub struct GpuObject {
     pub shadows: u32,
 }
 
-/// `GpuMaterial::pattern` values.
+/// `GpuMaterial::pattern`: a solid colour.
 pub const PATTERN_SOLID: u32 = 0;
+/// `GpuMaterial::pattern`: `Checker`.
 pub const PATTERN_CHECKER: u32 = 1;
+/// `GpuMaterial::pattern`: `Stripes`.
 pub const PATTERN_STRIPES: u32 = 2;
 
 /// A material (WGSL `Material`, storage binding 5). 64 bytes.
@@ -137,8 +139,9 @@ pub struct GpuMaterial {
     pub _pad: u32,
 }
 
-/// `GpuLight::kind` values.
+/// `GpuLight::kind`: a point light.
 pub const LIGHT_POINT: u32 = 0;
+/// `GpuLight::kind`: a directional light.
 pub const LIGHT_DIRECTIONAL: u32 = 1;
 
 /// A light (WGSL `Light`, storage binding 6). 32 bytes.
@@ -168,10 +171,15 @@ const _: () = {
 /// which the counts in the header keep the shader from reading.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Packed {
+    /// The uniform header, binding 2.
     pub header: Header,
+    /// Every object's quadrics, in scene order, binding 3.
     pub quadrics: Vec<GpuQuadric>,
+    /// Binding 4.
     pub objects: Vec<GpuObject>,
+    /// Binding 5.
     pub materials: Vec<GpuMaterial>,
+    /// Binding 6.
     pub lights: Vec<GpuLight>,
 }
 
@@ -314,12 +322,15 @@ pub fn render_generic(
     module: &ir::Module,
     settings: RenderSettings,
 ) -> Result<FloatImage, crate::Error> {
-    let naga_module = generic_module()
-        .map_err(|e| GpuError::Pipeline(format!("the built-in generic shader is invalid: {}", e.rendered)))?;
+    let naga_module = generic_module().map_err(invalid)?;
     let pipeline = GenericPipeline::new(gpu, naga_module)?;
     let packed = pack(module);
     let pixels = pipeline.render(gpu, &packed.scene(), settings)?;
     Ok(FloatImage { width: module.image.width, height: module.image.height, pixels })
+}
+
+fn invalid(e: ValidateError) -> GpuError {
+    GpuError::Pipeline(format!("the built-in generic shader is invalid: {}", e.rendered))
 }
 
 #[cfg(test)]

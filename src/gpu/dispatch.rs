@@ -1,7 +1,9 @@
 //! Pipeline creation and tiled dispatch of a quadray shader.
 
 use super::readback::read_texture;
+use super::timing::{TileTimer, TimeSource};
 use super::{Gpu, GpuError};
+use std::time::Instant;
 use crate::abi::Abi;
 use std::borrow::Cow;
 
@@ -21,10 +23,35 @@ impl Default for RenderSettings {
 
 /// Renders a validated module: the full image as linear RGBA f32, row-major.
 pub fn render(gpu: &Gpu, module: &naga::Module, abi: &Abi, settings: RenderSettings) -> Result<Vec<f32>, GpuError> {
+    let pipeline = create_pipeline(gpu, module, abi)?;
+    let frame = run_tiles(gpu, &pipeline, abi.workgroup, abi.width, abi.height, settings, &[], None)?;
+    Ok(frame.pixels)
+}
+
+/// One rendered frame and the device time it took.
+pub struct Frame {
+    /// Linear RGBA f32, row-major, top row first.
+    pub pixels: Vec<f32>,
+    /// Sum over tiles of the device time of their compute passes, in ns,
+    /// when timestamps were written.
+    pub device_ns: Option<f64>,
+}
+
+/// The tile loop every renderer shares: bindings 0 (tile uniform) and 1
+/// (the tile's rgba32float texture) plus `extra`; one dispatch and one
+/// read-back per tile, each checked for errors before the next.
+pub(crate) fn run_tiles(
+    gpu: &Gpu,
+    pipeline: &wgpu::ComputePipeline,
+    workgroup: [u32; 3],
+    width: u32,
+    height: u32,
+    settings: RenderSettings,
+    extra: &[wgpu::BindGroupEntry],
+    timer: Option<&TileTimer>,
+) -> Result<Frame, GpuError> {
     let device = &gpu.device;
     let tile = settings.tile.clamp(1, gpu.limits.max_texture_dimension_2d);
-    let pipeline = create_pipeline(gpu, module, abi)?;
-
     let tile_uniform = device.create_buffer(&wgpu::BufferDescriptor {
         label: Some("qr_tile"),
         size: 16,
@@ -33,7 +60,7 @@ pub fn render(gpu: &Gpu, module: &naga::Module, abi: &Abi, settings: RenderSetti
     });
     let output = device.create_texture(&wgpu::TextureDescriptor {
         label: Some("qr_output"),
-        size: wgpu::Extent3d { width: tile.min(abi.width), height: tile.min(abi.height), depth_or_array_layers: 1 },
+        size: wgpu::Extent3d { width: tile.min(width), height: tile.min(height), depth_or_array_layers: 1 },
         mip_level_count: 1,
         sample_count: 1,
         dimension: wgpu::TextureDimension::D2,
@@ -42,46 +69,145 @@ pub fn render(gpu: &Gpu, module: &naga::Module, abi: &Abi, settings: RenderSetti
         view_formats: &[],
     });
     let view = output.create_view(&wgpu::TextureViewDescriptor::default());
+    let mut entries = vec![
+        wgpu::BindGroupEntry { binding: 0, resource: tile_uniform.as_entire_binding() },
+        wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::TextureView(&view) },
+    ];
+    entries.extend(extra.iter().cloned());
+    let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
     let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: Some("quadray"),
         layout: &pipeline.get_bind_group_layout(0),
-        entries: &[
-            wgpu::BindGroupEntry { binding: 0, resource: tile_uniform.as_entire_binding() },
-            wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::TextureView(&view) },
-        ],
+        entries: &entries,
     });
+    if let Some(error) = pollster::block_on(scope.pop()) {
+        return Err(GpuError::Pipeline(error.to_string()));
+    }
 
-    let (width, height) = (abi.width as usize, abi.height as usize);
-    let mut image = vec![0.0f32; width * height * 4];
-    for y in (0..abi.height).step_by(tile as usize) {
-        for x in (0..abi.width).step_by(tile as usize) {
-            let (w, h) = (tile.min(abi.width - x), tile.min(abi.height - y));
+    let (w_px, h_px) = (width as usize, height as usize);
+    let mut pixels = vec![0.0f32; w_px * h_px * 4];
+    let mut device_ns = timer.map(|_| 0.0);
+    for y in (0..height).step_by(tile as usize) {
+        for x in (0..width).step_by(tile as usize) {
+            let (w, h) = (tile.min(width - x), tile.min(height - y));
             let fail = |reason: String| GpuError::Tile { x, y, w, h, reason };
             gpu.queue.write_buffer(&tile_uniform, 0, bytemuck::cast_slice(&[x, y, w, h]));
             let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
             let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("tile") });
             {
-                let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("tile"), timestamp_writes: None });
-                pass.set_pipeline(&pipeline);
+                let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                    label: Some("tile"),
+                    timestamp_writes: timer.map(TileTimer::pass_writes),
+                });
+                pass.set_pipeline(pipeline);
                 pass.set_bind_group(0, &bind_group, &[]);
-                pass.dispatch_workgroups(w.div_ceil(abi.workgroup[0]), h.div_ceil(abi.workgroup[1]), 1);
+                pass.dispatch_workgroups(w.div_ceil(workgroup[0]), h.div_ceil(workgroup[1]), 1);
+            }
+            if let Some(timer) = timer {
+                timer.resolve(&mut encoder);
             }
             gpu.queue.submit([encoder.finish()]);
             if let Some(error) = pollster::block_on(scope.pop()) {
                 return Err(fail(error.to_string()));
             }
             let texels = read_texture(gpu, &output, w, h).map_err(fail)?;
+            if let (Some(timer), Some(total)) = (timer, device_ns.as_mut()) {
+                *total += timer.read_ns(gpu).map_err(fail)?;
+            }
             if let Some(failure) = gpu.take_failure() {
                 return Err(fail(failure));
             }
             for row in 0..h as usize {
                 let src = &texels[row * w as usize * 4..(row + 1) * w as usize * 4];
-                let start = ((y as usize + row) * width + x as usize) * 4;
-                image[start..start + src.len()].copy_from_slice(src);
+                let start = ((y as usize + row) * w_px + x as usize) * 4;
+                pixels[start..start + src.len()].copy_from_slice(src);
             }
         }
     }
-    Ok(image)
+    Ok(Frame { pixels, device_ns })
+}
+
+/// Per-frame times of repeated renders, after warm-up frames.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct Timing {
+    /// Seconds per measured frame, in order.
+    pub frames: Vec<f64>,
+    pub source: TimeSource,
+    /// Seconds to create the pipeline and run one 1×1 dispatch (drivers
+    /// may compile lazily, on first use).
+    pub pipeline_seconds: f64,
+}
+
+impl Timing {
+    /// The median frame time in seconds.
+    pub fn median(&self) -> f64 {
+        let mut sorted = self.frames.clone();
+        sorted.sort_by(f64::total_cmp);
+        match sorted.len() {
+            0 => f64::NAN,
+            n if n % 2 == 1 => sorted[n / 2],
+            n => 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]),
+        }
+    }
+
+    /// (min, max) frame time in seconds.
+    pub fn spread(&self) -> (f64, f64) {
+        let min = self.frames.iter().copied().fold(f64::INFINITY, f64::min);
+        let max = self.frames.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        (min, max)
+    }
+}
+
+/// Times a renderer given as a pipeline plus its extra bindings: `warmup`
+/// frames, then `runs` measured ones, with timestamps where the device has them.
+pub(crate) fn time_tiles(
+    gpu: &Gpu,
+    pipeline: &wgpu::ComputePipeline,
+    workgroup: [u32; 3],
+    (width, height): (u32, u32),
+    settings: RenderSettings,
+    extra: &[wgpu::BindGroupEntry],
+    (warmup, runs): (usize, usize),
+    pipeline_seconds: f64,
+) -> Result<TimedRender, GpuError> {
+    let timer = TileTimer::new(gpu);
+    let source = if timer.is_some() { TimeSource::Timestamps } else { TimeSource::SubmitToCompletion };
+    let mut frames = Vec::with_capacity(runs);
+    let mut pixels = Vec::new();
+    for i in 0..warmup + runs.max(1) {
+        let started = Instant::now();
+        let frame = run_tiles(gpu, pipeline, workgroup, width, height, settings, extra, timer.as_ref())?;
+        let seconds = frame.device_ns.map_or_else(|| started.elapsed().as_secs_f64(), |ns| ns * 1e-9);
+        if i >= warmup {
+            frames.push(seconds);
+        }
+        pixels = frame.pixels;
+    }
+    Ok(TimedRender { timing: Timing { frames, source, pipeline_seconds }, pixels })
+}
+
+/// Frame times and the last frame's image.
+pub struct TimedRender {
+    pub timing: Timing,
+    /// Linear RGBA f32 of the last frame.
+    pub pixels: Vec<f32>,
+}
+
+/// Times a quadray shader: pipeline creation (with a 1×1 dispatch), then
+/// `warmup` + `runs` frames.
+pub fn time_render(
+    gpu: &Gpu,
+    module: &naga::Module,
+    abi: &Abi,
+    settings: RenderSettings,
+    warmup: usize,
+    runs: usize,
+) -> Result<TimedRender, GpuError> {
+    let started = Instant::now();
+    let pipeline = create_pipeline(gpu, module, abi)?;
+    run_tiles(gpu, &pipeline, abi.workgroup, 1, 1, settings, &[], None)?;
+    let pipeline_seconds = started.elapsed().as_secs_f64();
+    time_tiles(gpu, &pipeline, abi.workgroup, (abi.width, abi.height), settings, &[], (warmup, runs), pipeline_seconds)
 }
 
 /// Creates the compute pipeline from the already validated module.

@@ -1,15 +1,10 @@
-//! Dispatch of the generic baseline shader (`crate::generic`), and of a
-//! compiled shader whose pipeline is created once and rendered many times,
-//! so the two can be timed without pipeline creation.
-//!
-//! Both share one tile loop, the same as [`super::render`]'s: the tile
-//! uniform at binding 0, the rgba32float tile texture at binding 1, one
-//! dispatch and one read-back per tile. The generic shader adds its scene
-//! buffers at bindings 2..=6.
+//! Dispatch of the generic baseline shader (`crate::generic`): the same
+//! tile loop as [`super::render`] (`dispatch::run_tiles`: tile uniform at
+//! binding 0, the tile's rgba32float texture at binding 1, one dispatch and
+//! one read-back per tile), plus the scene's buffers at bindings 2..=6.
 
-use super::dispatch::create_pipeline;
-use super::readback::read_texture;
-use super::{Gpu, GpuError, RenderSettings};
+use super::dispatch::{create_pipeline, run_tiles, time_tiles};
+use super::{Gpu, GpuError, RenderSettings, TimedRender};
 use crate::abi::Abi;
 use wgpu::util::DeviceExt;
 
@@ -17,14 +12,19 @@ use wgpu::util::DeviceExt;
 /// `crate::generic::Packed::scene`). No slice may be empty.
 #[derive(Debug, Clone, Copy)]
 pub struct GenericScene<'a> {
+    /// Image width in pixels, as in the header.
     pub width: u32,
+    /// Image height in pixels, as in the header.
     pub height: u32,
     /// The uniform header, binding 2.
     pub header: &'a [u8],
-    /// Read-only storage, bindings 3..=6.
+    /// Read-only storage, binding 3.
     pub quadrics: &'a [u8],
+    /// Read-only storage, binding 4.
     pub objects: &'a [u8],
+    /// Read-only storage, binding 5.
     pub materials: &'a [u8],
+    /// Read-only storage, binding 6.
     pub lights: &'a [u8],
 }
 
@@ -32,6 +32,33 @@ pub struct GenericScene<'a> {
 pub struct GenericPipeline {
     pipeline: wgpu::ComputePipeline,
     workgroup: [u32; 3],
+}
+
+/// The scene's buffers on the device, in binding order 2..=6.
+struct SceneBuffers([wgpu::Buffer; 5]);
+
+impl SceneBuffers {
+    fn new(gpu: &Gpu, scene: &GenericScene<'_>) -> Self {
+        let buffer = |label: &str, contents: &[u8], usage: wgpu::BufferUsages| {
+            gpu.device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some(label), contents, usage })
+        };
+        let storage = wgpu::BufferUsages::STORAGE;
+        Self([
+            buffer("generic header", scene.header, wgpu::BufferUsages::UNIFORM),
+            buffer("generic quadrics", scene.quadrics, storage),
+            buffer("generic objects", scene.objects, storage),
+            buffer("generic materials", scene.materials, storage),
+            buffer("generic lights", scene.lights, storage),
+        ])
+    }
+
+    fn entries(&self) -> Vec<wgpu::BindGroupEntry<'_>> {
+        self.0
+            .iter()
+            .enumerate()
+            .map(|(i, b)| wgpu::BindGroupEntry { binding: 2 + i as u32, resource: b.as_entire_binding() })
+            .collect()
+    }
 }
 
 impl GenericPipeline {
@@ -58,119 +85,34 @@ impl GenericPipeline {
 
     /// Renders a packed scene: the full image as linear RGBA f32, row-major.
     pub fn render(&self, gpu: &Gpu, scene: &GenericScene<'_>, settings: RenderSettings) -> Result<Vec<f32>, GpuError> {
-        let device = &gpu.device;
-        let buffer = |label: &str, contents: &[u8], usage: wgpu::BufferUsages| {
-            device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some(label), contents, usage })
-        };
-        let storage = wgpu::BufferUsages::STORAGE;
-        let buffers = [
-            buffer("generic header", scene.header, wgpu::BufferUsages::UNIFORM),
-            buffer("generic quadrics", scene.quadrics, storage),
-            buffer("generic objects", scene.objects, storage),
-            buffer("generic materials", scene.materials, storage),
-            buffer("generic lights", scene.lights, storage),
-        ];
-        let entries: Vec<wgpu::BindGroupEntry> = buffers
-            .iter()
-            .enumerate()
-            .map(|(i, b)| wgpu::BindGroupEntry { binding: 2 + i as u32, resource: b.as_entire_binding() })
-            .collect();
-        render_tiles(gpu, &self.pipeline, self.workgroup, scene.width, scene.height, settings, &entries)
-    }
-}
-
-/// A compiled (or any validated quadray) shader whose pipeline is created
-/// once: [`super::render`] without the pipeline creation on every call.
-pub struct PreparedShader {
-    pipeline: wgpu::ComputePipeline,
-    abi: Abi,
-}
-
-impl PreparedShader {
-    pub fn new(gpu: &Gpu, module: &naga::Module, abi: &Abi) -> Result<Self, GpuError> {
-        Ok(Self { pipeline: create_pipeline(gpu, module, abi)?, abi: abi.clone() })
+        let buffers = SceneBuffers::new(gpu, scene);
+        let frame =
+            run_tiles(gpu, &self.pipeline, self.workgroup, scene.width, scene.height, settings, &buffers.entries(), None)?;
+        Ok(frame.pixels)
     }
 
-    /// Renders the image the shader's ABI describes, as [`super::render`] does.
-    pub fn render(&self, gpu: &Gpu, settings: RenderSettings) -> Result<Vec<f32>, GpuError> {
-        render_tiles(gpu, &self.pipeline, self.abi.workgroup, self.abi.width, self.abi.height, settings, &[])
+    /// `warmup` frames, then `runs` timed ones (GPU timestamps where the
+    /// device has them), as [`super::time_render`] times a compiled shader.
+    /// The scene is uploaded once, before them.
+    pub fn time(
+        &self,
+        gpu: &Gpu,
+        scene: &GenericScene<'_>,
+        settings: RenderSettings,
+        warmup: usize,
+        runs: usize,
+        pipeline_seconds: f64,
+    ) -> Result<TimedRender, GpuError> {
+        let buffers = SceneBuffers::new(gpu, scene);
+        time_tiles(
+            gpu,
+            &self.pipeline,
+            self.workgroup,
+            (scene.width, scene.height),
+            settings,
+            &buffers.entries(),
+            (warmup, runs),
+            pipeline_seconds,
+        )
     }
-}
-
-/// The tile loop: bindings 0 (tile uniform) and 1 (tile texture) plus `extra`.
-fn render_tiles(
-    gpu: &Gpu,
-    pipeline: &wgpu::ComputePipeline,
-    workgroup: [u32; 3],
-    width: u32,
-    height: u32,
-    settings: RenderSettings,
-    extra: &[wgpu::BindGroupEntry],
-) -> Result<Vec<f32>, GpuError> {
-    let device = &gpu.device;
-    let tile = settings.tile.clamp(1, gpu.limits.max_texture_dimension_2d);
-    let tile_uniform = device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some("qr_tile"),
-        size: 16,
-        usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-        mapped_at_creation: false,
-    });
-    let output = device.create_texture(&wgpu::TextureDescriptor {
-        label: Some("qr_output"),
-        size: wgpu::Extent3d { width: tile.min(width), height: tile.min(height), depth_or_array_layers: 1 },
-        mip_level_count: 1,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
-        format: wgpu::TextureFormat::Rgba32Float,
-        usage: wgpu::TextureUsages::STORAGE_BINDING | wgpu::TextureUsages::COPY_SRC,
-        view_formats: &[],
-    });
-    let view = output.create_view(&wgpu::TextureViewDescriptor::default());
-    let mut entries = vec![
-        wgpu::BindGroupEntry { binding: 0, resource: tile_uniform.as_entire_binding() },
-        wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::TextureView(&view) },
-    ];
-    entries.extend(extra.iter().cloned());
-    let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
-    let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-        label: Some("quadray"),
-        layout: &pipeline.get_bind_group_layout(0),
-        entries: &entries,
-    });
-    if let Some(error) = pollster::block_on(scope.pop()) {
-        return Err(GpuError::Pipeline(error.to_string()));
-    }
-
-    let (w_px, h_px) = (width as usize, height as usize);
-    let mut image = vec![0.0f32; w_px * h_px * 4];
-    for y in (0..height).step_by(tile as usize) {
-        for x in (0..width).step_by(tile as usize) {
-            let (w, h) = (tile.min(width - x), tile.min(height - y));
-            let fail = |reason: String| GpuError::Tile { x, y, w, h, reason };
-            gpu.queue.write_buffer(&tile_uniform, 0, bytemuck::cast_slice(&[x, y, w, h]));
-            let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
-            let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("tile") });
-            {
-                let mut pass =
-                    encoder.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("tile"), timestamp_writes: None });
-                pass.set_pipeline(pipeline);
-                pass.set_bind_group(0, &bind_group, &[]);
-                pass.dispatch_workgroups(w.div_ceil(workgroup[0]), h.div_ceil(workgroup[1]), 1);
-            }
-            gpu.queue.submit([encoder.finish()]);
-            if let Some(error) = pollster::block_on(scope.pop()) {
-                return Err(fail(error.to_string()));
-            }
-            let texels = read_texture(gpu, &output, w, h).map_err(fail)?;
-            if let Some(failure) = gpu.take_failure() {
-                return Err(fail(failure));
-            }
-            for row in 0..h as usize {
-                let src = &texels[row * w as usize * 4..(row + 1) * w as usize * 4];
-                let start = ((y as usize + row) * w_px + x as usize) * 4;
-                image[start..start + src.len()].copy_from_slice(src);
-            }
-        }
-    }
-    Ok(image)
 }

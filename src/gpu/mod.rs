@@ -5,7 +5,9 @@ mod device;
 mod dispatch;
 mod generic;
 mod readback;
+mod timing;
 
 pub use device::{AdapterChoice, Gpu, GpuError};
-pub use dispatch::{RenderSettings, render};
-pub use generic::{GenericPipeline, GenericScene, PreparedShader};
+pub use dispatch::{Frame, RenderSettings, TimedRender, Timing, render, time_render};
+pub use timing::TimeSource;
+pub use generic::{GenericPipeline, GenericScene};

@@ -15,7 +15,7 @@ pub enum TimeSource {
 
 /// Writes a timestamp at the start and end of each tile's compute pass and
 /// sums the differences.
-pub(super) struct TileTimer {
+pub(crate) struct TileTimer {
     query_set: wgpu::QuerySet,
     resolve: wgpu::Buffer,
     readback: wgpu::Buffer,

@@ -1,0 +1,232 @@
+//! Run time against error: a sweep of the settings that trade one for the
+//! other, each timed on the GPU and compared with a converged f64 reference.
+//!
+//! One factor varies at a time from the scene's own settings (every variant
+//! is a new pipeline, seconds each on lavapipe), so a sweep is a list of
+//! [`Setting`]s, each run by [`measure`].
+
+mod plot;
+mod reference_cache;
+
+pub use plot::plot;
+pub use reference_cache::{ConvergedReference, converged_reference};
+
+use crate::codegen::{Frame, Numerics, Offset, Roots};
+use crate::gpu::{Gpu, RenderSettings};
+use crate::passes::PassOptions;
+use crate::{Aov, CompileOptions, Error};
+use std::time::Instant;
+
+/// Which renderer a setting runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Renderer {
+    /// The specialised shader.
+    Compiled,
+    /// The compiled shader with the passes off (`--no-specialize`).
+    Unspecialized,
+    /// The scene-independent shader reading storage buffers (`--generic`).
+    Generic,
+}
+
+/// One point of the sweep.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Setting {
+    /// The factor varied and its value, e.g. `samples=4`.
+    pub label: String,
+    pub renderer: Renderer,
+    pub bounces: Option<u32>,
+    pub samples: Option<u32>,
+    pub numerics: Numerics,
+}
+
+impl Setting {
+    fn base(label: &str) -> Self {
+        Self { label: label.into(), renderer: Renderer::Compiled, bounces: None, samples: None, numerics: Numerics::default() }
+    }
+}
+
+/// The settings measured for a scene: one factor at a time from the base.
+pub fn sweep(quick: bool) -> Vec<Setting> {
+    let mut out = vec![Setting::base("base")];
+    let bounces: &[u32] = if quick { &[0, 2] } else { &[0, 1, 2, 3, 4, 5, 6, 7, 8] };
+    for &b in bounces {
+        out.push(Setting { bounces: Some(b), ..Setting::base(&format!("max_bounces={b}")) });
+    }
+    let samples: &[u32] = if quick { &[4] } else { &[4, 9, 16] };
+    for &s in samples {
+        out.push(Setting { samples: Some(s), ..Setting::base(&format!("samples={s}")) });
+    }
+    out.push(Setting { renderer: Renderer::Unspecialized, ..Setting::base("--no-specialize") });
+    out.push(Setting { renderer: Renderer::Generic, ..Setting::base("--generic") });
+    let variants = [
+        ("naive roots", Numerics { roots: Roots::Naive, ..Default::default() }),
+        ("fixed offset", Numerics { offset: Offset::Fixed, ..Default::default() }),
+        ("world frame", Numerics { frame: Frame::World, ..Default::default() }),
+        ("all naive", Numerics::naive()),
+    ];
+    for (label, numerics) in variants {
+        out.push(Setting { numerics, ..Setting::base(label) });
+    }
+    out
+}
+
+/// Sizes and repetitions of a bench run.
+#[derive(Debug, Clone, Copy)]
+pub struct BenchOptions {
+    pub width: u32,
+    pub height: u32,
+    /// Measured frames per setting (after the warm-up frames).
+    pub runs: usize,
+    pub warmup: usize,
+}
+
+/// One measured setting: a row of the table and the CSV.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct Row {
+    pub scene: String,
+    pub setting: String,
+    pub renderer: Renderer,
+    pub width: u32,
+    pub height: u32,
+    pub samples: u32,
+    pub max_bounces: u32,
+    /// Median GPU seconds per frame and the (min, max) spread.
+    pub gpu_median_s: f64,
+    pub gpu_min_s: f64,
+    pub gpu_max_s: f64,
+    pub time_source: crate::gpu::TimeSource,
+    /// Scene → WGSL (parse, lower, passes, codegen), seconds.
+    pub codegen_s: f64,
+    /// naga parse and validation, seconds.
+    pub validate_s: f64,
+    /// Pipeline creation plus a 1×1 dispatch, seconds.
+    pub pipeline_s: f64,
+    /// Against the converged reference, on 8-bit sRGB.
+    pub rmse: f64,
+    pub psnr: f64,
+    /// Share of pixels whose primary hit differs from the reference's.
+    pub id_mismatch: f64,
+    pub non_finite: usize,
+}
+
+/// Measures one setting of one scene.
+pub fn measure(
+    gpu: &Gpu,
+    scene_name: &str,
+    source: &str,
+    setting: &Setting,
+    options: BenchOptions,
+    reference: &ConvergedReference,
+) -> Result<Row, Error> {
+    let compile_options = CompileOptions {
+        width: Some(options.width),
+        height: Some(options.height),
+        samples: setting.samples,
+        bounces: setting.bounces,
+        scene_name: scene_name.to_string(),
+        passes: if setting.renderer == Renderer::Unspecialized { PassOptions::none() } else { PassOptions::default() },
+        numerics: setting.numerics,
+        ..Default::default()
+    };
+    let started = Instant::now();
+    let compiled = crate::compile_source(source, scene_name, &compile_options)?;
+    let compile_s = started.elapsed().as_secs_f64();
+    let started = Instant::now();
+    let _ = crate::validate::validate(&compiled.shader.wgsl, scene_name);
+    let validate_s = started.elapsed().as_secs_f64();
+    let settings = RenderSettings::default();
+    let timed = match setting.renderer {
+        Renderer::Generic => time_generic(gpu, &compiled.ir, settings, options)?,
+        _ => crate::gpu::time_render(gpu, &compiled.validated.module, &compiled.abi, settings, options.warmup, options.runs)?,
+    };
+    let (timing, pixels) = (timed.timing, timed.pixels);
+    let image = crate::image_io::FloatImage { width: options.width, height: options.height, pixels };
+    let comparison = crate::metrics::compare_rgba8(&image.to_srgb8(), &reference.image.to_srgb8())
+        .map_err(|e| Error::Gpu(crate::gpu::GpuError::Pipeline(e)))?;
+    // The primary hits of this setting's numerics, through the GPU's id AOV.
+    let ids = crate::compile_source(source, scene_name, &CompileOptions { aov: Some(Aov::Id), ..compile_options })?;
+    let id_image = crate::render(gpu, &ids, settings)?;
+    let gpu_ids: Vec<f32> = id_image.pixels.chunks_exact(4).map(|p| p[0]).collect();
+    let (min, max) = timing.spread();
+    Ok(Row {
+        scene: scene_name.to_string(),
+        setting: setting.label.clone(),
+        renderer: setting.renderer,
+        width: options.width,
+        height: options.height,
+        samples: compiled.ir.image.samples(),
+        max_bounces: compiled.ir.max_bounces,
+        gpu_median_s: timing.median(),
+        gpu_min_s: min,
+        gpu_max_s: max,
+        time_source: timing.source,
+        codegen_s: (compile_s - validate_s).max(0.0),
+        validate_s,
+        pipeline_s: timing.pipeline_seconds,
+        rmse: comparison.rmse,
+        psnr: comparison.psnr,
+        id_mismatch: crate::metrics::id_mismatch(&gpu_ids, &reference.ids),
+        non_finite: image.non_finite(),
+    })
+}
+
+/// Times the generic shader on the scene, pipeline creation (with a 1×1
+/// dispatch) included in `pipeline_seconds` as for compiled shaders.
+pub fn time_generic(
+    gpu: &Gpu,
+    ir: &crate::ir::Module,
+    settings: RenderSettings,
+    options: BenchOptions,
+) -> Result<crate::gpu::TimedRender, Error> {
+    let started = Instant::now();
+    let module = crate::generic::generic_module()
+        .map_err(|e| Error::Gpu(crate::gpu::GpuError::Pipeline(format!("the generic shader is invalid: {}", e.message))))?;
+    let pipeline = crate::gpu::GenericPipeline::new(gpu, module)?;
+    let packed = crate::generic::pack(ir);
+    let one_pixel = crate::gpu::GenericScene { width: 1, height: 1, ..packed.scene() };
+    pipeline.render(gpu, &one_pixel, settings)?;
+    let pipeline_seconds = started.elapsed().as_secs_f64();
+    Ok(pipeline.time(gpu, &packed.scene(), settings, options.warmup, options.runs, pipeline_seconds)?)
+}
+
+/// The CSV header, in [`Row`] field order.
+pub const CSV_HEADER: &str = "scene,setting,renderer,width,height,samples,max_bounces,gpu_median_s,gpu_min_s,gpu_max_s,time_source,codegen_s,validate_s,pipeline_s,rmse,psnr,id_mismatch,non_finite";
+
+impl Row {
+    /// The row as a CSV line (no newline).
+    pub fn csv(&self) -> String {
+        let renderer = match self.renderer {
+            Renderer::Compiled => "compiled",
+            Renderer::Unspecialized => "unspecialized",
+            Renderer::Generic => "generic",
+        };
+        let source = match self.time_source {
+            crate::gpu::TimeSource::Timestamps => "timestamps",
+            crate::gpu::TimeSource::SubmitToCompletion => "submit_to_completion",
+        };
+        format!(
+            "{},{},{renderer},{},{},{},{},{:.6e},{:.6e},{:.6e},{source},{:.6e},{:.6e},{:.6e},{:.6e},{:.3},{:.6e},{}",
+            csv_field(&self.scene),
+            csv_field(&self.setting),
+            self.width,
+            self.height,
+            self.samples,
+            self.max_bounces,
+            self.gpu_median_s,
+            self.gpu_min_s,
+            self.gpu_max_s,
+            self.codegen_s,
+            self.validate_s,
+            self.pipeline_s,
+            self.rmse,
+            self.psnr,
+            self.id_mismatch,
+            self.non_finite
+        )
+    }
+}
+
+fn csv_field(text: &str) -> String {
+    if text.contains([',', '"', '\n']) { format!("\"{}\"", text.replace('"', "\"\"")) } else { text.to_string() }
+}

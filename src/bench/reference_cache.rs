@@ -1,0 +1,53 @@
+//! The converged reference a bench measures error against: the f64 CPU
+//! render at 12 bounces and 16 samples, rays whose weight falls below 1e-4
+//! not traced. Cached on disk, keyed by the scene's text, the image size and
+//! the quadray version, so it is computed once.
+
+use crate::image_io::FloatImage;
+use crate::{Aov, Error};
+use std::hash::{Hash, Hasher};
+use std::path::Path;
+
+/// Bounces, samples and weight cut-off of the converged reference.
+pub const REFERENCE_BOUNCES: u32 = 12;
+pub const REFERENCE_SAMPLES: u32 = 16;
+pub const REFERENCE_MIN_WEIGHT: f64 = 1e-4;
+
+/// The converged colour image and the primary-hit ids.
+pub struct ConvergedReference {
+    pub image: FloatImage,
+    pub ids: Vec<f32>,
+    /// Whether it came from the cache.
+    pub cached: bool,
+}
+
+/// Loads the converged reference from `cache_dir`, or renders and stores it.
+pub fn converged_reference(source: &str, name: &str, width: u32, height: u32, cache_dir: &Path) -> Result<ConvergedReference, Error> {
+    // DefaultHasher::new() has fixed keys: the same text hashes the same way
+    // in every run of one build; the version in the key covers the rest.
+    let mut hasher = std::collections::hash_map::DefaultHasher::new();
+    (source, width, height, env!("CARGO_PKG_VERSION"), REFERENCE_BOUNCES, REFERENCE_SAMPLES).hash(&mut hasher);
+    let path = cache_dir.join(format!("reference-{:016x}.f32", hasher.finish()));
+    let count = (width * height) as usize;
+    if let Ok(bytes) = std::fs::read(&path) {
+        if bytes.len() == count * 5 * 4 {
+            let floats: Vec<f32> = bytes.chunks_exact(4).map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]])).collect();
+            let (pixels, ids) = floats.split_at(count * 4);
+            let image = FloatImage { width, height, pixels: pixels.to_vec() };
+            return Ok(ConvergedReference { image, ids: ids.to_vec(), cached: true });
+        }
+    }
+    let mut scene = crate::scene::parse(source, name)?;
+    scene.image.width = width;
+    scene.image.height = height;
+    scene.image.samples = REFERENCE_SAMPLES;
+    scene.max_bounces = REFERENCE_BOUNCES;
+    let ir = crate::lower::lower(&scene).map_err(|error| Error::Lower { error, diagnostic: None })?;
+    let reference = crate::reference::ReferenceOptions { progress: false, min_weight: REFERENCE_MIN_WEIGHT };
+    let image = crate::reference::render(&ir, &reference);
+    let ids = crate::reference::render_aov(&ir, Aov::Id).data;
+    let bytes: Vec<u8> = image.pixels.iter().chain(&ids).flat_map(|v| v.to_le_bytes()).collect();
+    let _ = std::fs::create_dir_all(cache_dir);
+    let _ = crate::image_io::write_atomic(&path, &bytes);
+    Ok(ConvergedReference { image, ids, cached: false })
+}

@@ -1,0 +1,177 @@
+use super::{Failure, read_input};
+use quadray::bench::{BenchOptions, CSV_HEADER, Row, converged_reference, measure, plot, sweep};
+use quadray::gpu::{AdapterChoice, Gpu};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+#[derive(clap::Args, Debug)]
+pub struct BenchArgs {
+    /// Scenes to measure (default: every scene in scenes/).
+    pub scenes: Vec<PathBuf>,
+    /// Fewer settings and a smaller image: a minute or so per scene on lavapipe.
+    #[arg(long)]
+    pub quick: bool,
+    /// Where bench.csv, bench.md and bench.png go (default bench-out/).
+    #[arg(short, long, default_value = "bench-out")]
+    pub output: PathBuf,
+    /// Image width (default 320, or 160 with --quick).
+    #[arg(long)]
+    pub width: Option<u32>,
+    /// Image height (default 240, or 120 with --quick).
+    #[arg(long)]
+    pub height: Option<u32>,
+    /// Measured frames per setting, after 2 warm-up frames.
+    #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u64).range(1..=1000))]
+    pub runs: u64,
+    /// Use the adapter whose name contains this.
+    #[arg(long)]
+    pub adapter: Option<String>,
+}
+
+pub fn run(args: BenchArgs) -> Result<(), Failure> {
+    let scenes = if args.scenes.is_empty() { catalogue()? } else { args.scenes.clone() };
+    let sources = scenes.iter().map(|p| Ok((p.clone(), read_input(p)?))).collect::<Result<Vec<_>, Failure>>()?;
+    std::fs::create_dir_all(&args.output)
+        .map_err(|e| Failure::bad_input(format!("cannot create {}: {e}", args.output.display())))?;
+    let (width, height) = if args.quick { (160, 120) } else { (320, 240) };
+    let options = BenchOptions {
+        width: args.width.unwrap_or(width),
+        height: args.height.unwrap_or(height),
+        runs: args.runs as usize,
+        warmup: 2,
+    };
+    let gpu = Gpu::new(&AdapterChoice { name: args.adapter.clone() }).map_err(Failure::runtime)?;
+    let header = header(&gpu, options);
+    let settings = sweep(args.quick);
+
+    // Rows go to .partial files as they finish; only a complete run
+    // replaces the previous bench.csv.
+    let csv_path = args.output.join("bench.csv");
+    let partial = args.output.join("bench.csv.partial");
+    let mut csv = std::fs::File::create(&partial).map_err(|e| Failure::runtime(format!("{}: {e}", partial.display())))?;
+    let io = |e: std::io::Error| Failure::runtime(format!("{}: {e}", partial.display()));
+    for line in header.lines() {
+        writeln!(csv, "# {line}").map_err(io)?;
+    }
+    writeln!(csv, "{CSV_HEADER}").map_err(io)?;
+
+    let bar = indicatif::ProgressBar::new((sources.len() * (settings.len() + 1)) as u64);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{bar:30} {pos}/{len} {elapsed_precise} {msg}")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    let cache = args.output.join("cache");
+    let mut rows = Vec::new();
+    for (path, source) in &sources {
+        let name = path.file_name().map_or_else(|| path.display().to_string(), |n| n.to_string_lossy().into_owned());
+        bar.set_message(format!("{name}: converged reference"));
+        let reference = converged_reference(source, &name, options.width, options.height, &cache)?;
+        bar.inc(1);
+        for setting in &settings {
+            bar.set_message(format!("{name}: {}", setting.label));
+            let row = measure(&gpu, &name, source, setting, options, &reference)?;
+            writeln!(csv, "{}", row.csv()).map_err(io)?;
+            csv.flush().map_err(io)?;
+            rows.push(row);
+            bar.inc(1);
+        }
+    }
+    bar.finish_and_clear();
+    drop(csv);
+    std::fs::rename(&partial, &csv_path).map_err(|e| Failure::runtime(format!("{}: {e}", csv_path.display())))?;
+
+    let table = markdown(&header, &rows);
+    print!("{table}");
+    write(&args.output.join("bench.md"), table.as_bytes())?;
+    let title = format!("quadray bench, {}×{} on {}", options.width, options.height, gpu.info.name);
+    let png = plot(&rows, &title).map_err(Failure::runtime)?;
+    write(&args.output.join("bench.png"), &png)?;
+    eprintln!("wrote {}, bench.md and bench.png in {}", csv_path.display(), args.output.display());
+    Ok(())
+}
+
+fn write(path: &Path, bytes: &[u8]) -> Result<(), Failure> {
+    quadray::image_io::write_atomic(path, bytes).map_err(|e| Failure::runtime(format!("cannot write {}: {e}", path.display())))
+}
+
+fn catalogue() -> Result<Vec<PathBuf>, Failure> {
+    let entries = std::fs::read_dir("scenes").map_err(|e| Failure::bad_input(format!("scenes/: {e} (name scenes to bench)")))?;
+    let mut scenes: Vec<PathBuf> = entries
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|e| e == "ron"))
+        .collect();
+    scenes.sort();
+    Ok(scenes)
+}
+
+/// What every output starts with, so results from two machines are never confused.
+fn header(gpu: &Gpu, options: BenchOptions) -> String {
+    let revision = std::process::Command::new("git")
+        .args(["rev-parse", "--short", "HEAD"])
+        .output()
+        .ok()
+        .filter(|o| o.status.success())
+        .map_or("unknown".to_string(), |o| String::from_utf8_lossy(&o.stdout).trim().to_string());
+    let cpus = std::thread::available_parallelism().map_or(0, |n| n.get());
+    format!(
+        "adapter: {} ({:?}, {:?}), driver: {} {}\nCPUs: {cpus}\nquadray {} (git {revision})\ndate: {}\n\
+         image: {}×{}; GPU time: median of {} frames after {} warm-up frames\n\
+         error: against the f64 CPU reference at 12 bounces and 16 samples, rays below weight 1e-4 not traced\n",
+        gpu.info.name,
+        gpu.info.backend,
+        gpu.info.device_type,
+        gpu.info.driver,
+        gpu.info.driver_info,
+        env!("CARGO_PKG_VERSION"),
+        utc_now(),
+        options.width,
+        options.height,
+        options.runs,
+        options.warmup
+    )
+}
+
+/// The current UTC time as YYYY-MM-DD HH:MM:SS.
+fn utc_now() -> String {
+    let secs = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.as_secs()) as i64;
+    let (days, rest) = (secs.div_euclid(86400), secs.rem_euclid(86400));
+    // Civil date from days since 1970-01-01 (Howard Hinnant's algorithm).
+    let z = days + 719468;
+    let era = z.div_euclid(146097);
+    let doe = z - era * 146097;
+    let yoe = (doe - doe / 1460 + doe / 36524 - doe / 146096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let day = doy - (153 * mp + 2) / 5 + 1;
+    let month = if mp < 10 { mp + 3 } else { mp - 9 };
+    let year = yoe + era * 400 + i64::from(month <= 2);
+    format!("{year:04}-{month:02}-{day:02} {:02}:{:02}:{:02} UTC", rest / 3600, rest % 3600 / 60, rest % 60)
+}
+
+fn markdown(header: &str, rows: &[Row]) -> String {
+    let mut out = String::new();
+    for line in header.lines() {
+        out.push_str(&format!("{line}  \n"));
+    }
+    out.push_str("\n| scene | setting | GPU ms (median) | spread ms | vs base | codegen ms | naga ms | pipeline ms | RMSE (1/255) | PSNR dB | id mismatch |\n");
+    out.push_str("|---|---|---|---|---|---|---|---|---|---|---|\n");
+    for row in rows {
+        let base = rows.iter().find(|r| r.scene == row.scene && r.setting == "base").map_or(f64::NAN, |b| b.gpu_median_s);
+        out.push_str(&format!(
+            "| {} | {} | {:.2} | {:.2}–{:.2} | {:.2}× | {:.2} | {:.2} | {:.0} | {:.3} | {:.1} | {:.3}% |\n",
+            row.scene,
+            row.setting,
+            row.gpu_median_s * 1e3,
+            row.gpu_min_s * 1e3,
+            row.gpu_max_s * 1e3,
+            row.gpu_median_s / base,
+            row.codegen_s * 1e3,
+            row.validate_s * 1e3,
+            row.pipeline_s * 1e3,
+            row.rmse * 255.0,
+            row.psnr,
+            row.id_mismatch * 100.0
+        ));
+    }
+    out
+}
