@@ -1,17 +1,21 @@
 //! Per-frame time of the compiled (scene-specialised) shader against the
 //! generic baseline shader (`quadray::generic`), side by side in one process
-//! on one adapter. Pipelines are created first and not timed; each renderer
-//! gets one warm-up render, then five timed renders, interleaved, and the
-//! median is reported. A third row is the compiled shader without the
-//! specialisation passes (`--no-specialize`).
+//! on one adapter. Pipeline creation is timed apart; each renderer then gets
+//! one warm-up frame and five timed frames, and the median is reported. A
+//! frame's time is the GPU time of its tile dispatches (timestamp queries;
+//! wall time from submit to completion where the adapter has none). A third
+//! row is the compiled shader without the specialisation passes
+//! (`--no-specialize`), the compiled form closest to the generic shader's math.
 //!
 //! `cargo run --release --example generic_vs_compiled -- [SCENE.ron] [WIDTH HEIGHT]`
 //! (default: scenes/showcase.ron at 1280×960)
 
 use quadray::CompileOptions;
-use quadray::gpu::{GenericPipeline, PreparedShader, RenderSettings};
-use std::time::{Duration, Instant};
+use quadray::gpu::{GenericPipeline, GenericScene, RenderSettings, TimedRender};
+use quadray::image_io::FloatImage;
+use std::time::Instant;
 
+const WARMUP: usize = 1;
 const RUNS: usize = 5;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -33,58 +37,41 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     .map_err(|e| e.report())?;
     let settings = RenderSettings::default();
     println!("adapter: {}", gpu.describe());
-    println!("scene: {scene}, {width}×{height}, {} samples, {} bounces, tile {}", compiled.abi.samples, compiled.ir.max_bounces, settings.tile);
+    println!(
+        "scene: {scene}, {width}×{height}, {} samples, {} bounces, tile {}, {WARMUP} warm-up + {RUNS} timed frames each",
+        compiled.abi.samples, compiled.ir.max_bounces, settings.tile
+    );
 
-    // Pipelines (not timed in the per-frame figures).
-    let started = Instant::now();
-    let specialised = PreparedShader::new(&gpu, &compiled.validated.module, &compiled.abi)?;
-    let specialised_setup = started.elapsed();
-    let started = Instant::now();
-    let unspecialised = PreparedShader::new(&gpu, &plain.validated.module, &plain.abi)?;
-    let unspecialised_setup = started.elapsed();
-    let started = Instant::now();
-    let generic = GenericPipeline::new(&gpu, quadray::generic::generic_module().map_err(|e| e.rendered.clone())?)?;
-    let generic_setup = started.elapsed();
+    let mut rows: Vec<(&str, TimedRender)> = Vec::new();
+    for (label, c) in [("compiled", &compiled), ("compiled --no-specialize", &plain)] {
+        rows.push((label, quadray::gpu::time_render(&gpu, &c.validated.module, &c.abi, settings, WARMUP, RUNS)?));
+    }
+    // The generic shader: pipeline creation plus a 1×1 dispatch, as time_render counts it.
+    let module = quadray::generic::generic_module().map_err(|e| e.rendered.clone())?;
     let packed = quadray::generic::pack(&compiled.ir);
+    let started = Instant::now();
+    let generic = GenericPipeline::new(&gpu, module)?;
+    generic.render(&gpu, &GenericScene { width: 1, height: 1, ..packed.scene() }, settings)?;
+    let pipeline_seconds = started.elapsed().as_secs_f64();
+    rows.push(("generic", generic.time(&gpu, &packed.scene(), settings, WARMUP, RUNS, pipeline_seconds)?));
 
-    type Render<'a> = Box<dyn Fn() -> Result<Vec<f32>, quadray::gpu::GpuError> + 'a>;
-    let renderers: [(&str, Duration, Render); 3] = [
-        ("compiled", specialised_setup, Box::new(|| specialised.render(&gpu, settings))),
-        ("compiled --no-specialize", unspecialised_setup, Box::new(|| unspecialised.render(&gpu, settings))),
-        ("generic", generic_setup, Box::new(|| generic.render(&gpu, &packed.scene(), settings))),
-    ];
-    let mut images = Vec::new();
-    for (_, _, render) in &renderers {
-        images.push(render()?); // warm-up
-    }
-    let mut times = vec![Vec::with_capacity(RUNS); renderers.len()];
-    for _ in 0..RUNS {
-        for (i, (_, _, render)) in renderers.iter().enumerate() {
-            let started = Instant::now();
-            render()?;
-            times[i].push(started.elapsed());
-        }
-    }
-    let medians: Vec<Duration> = times
-        .iter_mut()
-        .map(|t| {
-            t.sort();
-            t[RUNS / 2]
-        })
-        .collect();
-    let to_image = |pixels: &Vec<f32>| quadray::image_io::FloatImage { width, height, pixels: pixels.clone() };
-    let reference = to_image(&images[0]).to_srgb8();
-    println!("\n| renderer | pipeline creation | per frame (median of {RUNS}) | min .. max | vs compiled | RMSE vs compiled (1/255) |");
+    let image = |r: &TimedRender| FloatImage { width, height, pixels: r.pixels.clone() }.to_srgb8();
+    let base = rows[0].1.timing.median();
+    let reference = image(&rows[0].1);
+    println!("time source: {:?}\n", rows[0].1.timing.source);
+    println!("| renderer | pipeline creation | per frame, median of {RUNS} | min .. max | / compiled | RMSE vs compiled (1/255) |");
     println!("|---|---|---|---|---|---|");
-    for (i, (label, setup, _)) in renderers.iter().enumerate() {
-        let c = quadray::metrics::compare_rgba8(&reference, &to_image(&images[i]).to_srgb8())?;
+    for (label, r) in &rows {
+        let t = &r.timing;
+        let (min, max) = t.spread();
+        let c = quadray::metrics::compare_rgba8(&reference, &image(r))?;
         println!(
             "| {label} | {:.0} ms | {:.1} ms | {:.1} .. {:.1} ms | {:.2}× | {:.3} |",
-            setup.as_secs_f64() * 1e3,
-            medians[i].as_secs_f64() * 1e3,
-            times[i][0].as_secs_f64() * 1e3,
-            times[i][RUNS - 1].as_secs_f64() * 1e3,
-            medians[i].as_secs_f64() / medians[0].as_secs_f64(),
+            t.pipeline_seconds * 1e3,
+            t.median() * 1e3,
+            min * 1e3,
+            max * 1e3,
+            t.median() / base,
             c.rmse * 255.0
         );
     }

@@ -4,6 +4,7 @@
 use crate::{abi, codegen, diagnostic, gpu, lower, scene, validate};
 
 #[derive(Debug, thiserror::Error)]
+/// Why compiling or rendering failed; [`Error::is_bad_input`] tells whose fault it is.
 pub enum Error {
     /// A scene file that is not RON, or not a scene.
     #[error(transparent)]
@@ -19,24 +20,36 @@ pub enum Error {
         diagnostic: Option<diagnostic::Diagnostic>,
     },
     #[error(transparent)]
+    /// A template failed to render.
     Codegen(#[from] codegen::CodegenError),
     /// Generated WGSL that naga rejected.
     #[error("the generated shader is invalid: {}", .error.message)]
     Generated {
+        /// naga's diagnostic.
         error: validate::ValidateError,
         /// The offending generated line, the template that wrote it and
         /// the scene object it was about.
         line: Option<(usize, String)>,
+        /// The template that wrote the line.
         template: Option<&'static str>,
+        /// The scene object the line is about.
         subject: Option<String>,
+        /// Whether the templates were the user's (`--templates`).
         user_templates: bool,
     },
     /// A shader file given to `render` that naga rejected.
     #[error("{}", .0.message)]
     ShaderFile(validate::ValidateError),
     #[error("{error}")]
-    Abi { error: abi::AbiError, user: bool },
+    /// A shader without the interface the renderer needs.
+    Abi {
+        /// What is missing or wrong.
+        error: abi::AbiError,
+        /// Whether the shader came from the user.
+        user: bool,
+    },
     #[error(transparent)]
+    /// The device failed.
     Gpu(#[from] gpu::GpuError),
 }
 

@@ -62,10 +62,12 @@ impl Aov {
         }
     }
 
+    /// The AOV a `QR_AOV` value names; None for colour (0) or unknown codes.
     pub fn from_code(code: u32) -> Option<Self> {
         [Aov::Id, Aov::Depth, Aov::Normal, Aov::Shadow].into_iter().find(|a| a.code() == code)
     }
 
+    /// The name used by `--aov` and in shader comments.
     pub fn name(self) -> &'static str {
         match self {
             Aov::Id => "id",
@@ -81,10 +83,15 @@ use codegen::{CodegenOptions, Templates};
 /// What to compile, beyond the scene itself. Overrides replace the scene's values.
 #[derive(Debug, Clone)]
 pub struct CompileOptions {
+    /// Replaces `image.width`.
     pub width: Option<u32>,
+    /// Replaces `image.height`.
     pub height: Option<u32>,
+    /// Replaces `image.samples` (a square).
     pub samples: Option<u32>,
+    /// Replaces `max_bounces`.
     pub bounces: Option<u32>,
+    /// The templates the shader is laid out with.
     pub templates: Templates,
     /// The scene's file name, for the shader's header and diagnostics.
     pub scene_name: String,
@@ -112,16 +119,37 @@ impl Default for CompileOptions {
     }
 }
 
+/// Above this estimated size the unrolled shader takes a driver too long to
+/// compile (on lavapipe, a size of 1,800 took 24 s to create the pipeline,
+/// growing faster than linearly), and `render` falls back to the generic
+/// shader. The size counts every quadric routine a driver inlines: the
+/// nearest-hit search and the shadow test at every trace level.
+pub const UNROLLED_LIMIT: usize = 1200;
+
 /// A compiled scene: every stage's output.
 #[derive(Debug)]
 pub struct Compiled {
+    /// The lowered scene, in world space (what the reference renders).
     pub ir: ir::Module,
     /// What the specialisation passes decided (in the tracing frame).
     pub spec: passes::Specialization,
+    /// The generated WGSL and where each line came from.
     pub shader: codegen::Shader,
+    /// The naga module the GPU runs.
     pub validated: validate::Validated,
+    /// The shader's interface, read back from the module.
     pub abi: abi::Abi,
+    /// Remarks about the scene that did not stop compilation.
     pub warnings: Vec<lower::Warning>,
+}
+
+impl Compiled {
+    /// Quadric routines inlined across the trace levels (see [`UNROLLED_LIMIT`]).
+    pub fn unrolled_size(&self) -> usize {
+        let quadrics: usize = self.ir.objects.iter().map(|o| o.quadrics.len()).sum();
+        let per_level = if self.spec.features.shadows { 2 } else { 1 };
+        quadrics * per_level * self.spec.features.trace_levels as usize
+    }
 }
 
 /// Parses RON source and compiles it.

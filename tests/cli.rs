@@ -233,3 +233,30 @@ fn bench_writes_rows_and_a_plot() {
     let plot = image::open(dir.join("bench.png")).expect("the plot is a PNG");
     assert!(plot.width() >= 800 && plot.height() >= 600);
 }
+
+/// A render killed at any moment leaves the previous picture intact (or,
+/// had it finished, a complete new one): files are renamed into place.
+#[test]
+fn a_killed_render_leaves_the_old_file_intact() {
+    if common::gpu().is_none() {
+        return;
+    }
+    let dir = temp_dir("killed");
+    let out = dir.join("picture.png");
+    let scene = root("scenes/showcase.ron");
+    for delay_ms in [50u64, 300, 700, 1200] {
+        std::fs::write(&out, b"the previous picture").unwrap();
+        let mut child = Command::new(env!("CARGO_BIN_EXE_quadray"))
+            .args(["render", &scene, "-o", out.to_str().unwrap(), "--width", "800", "--height", "600"])
+            .stderr(std::process::Stdio::null())
+            .spawn()
+            .unwrap();
+        std::thread::sleep(std::time::Duration::from_millis(delay_ms));
+        let _ = child.kill();
+        let _ = child.wait();
+        let bytes = std::fs::read(&out).unwrap();
+        let intact = bytes == b"the previous picture";
+        let complete = image::load_from_memory(&bytes).is_ok_and(|i| i.width() == 800 && i.height() == 600);
+        assert!(intact || complete, "killed after {delay_ms} ms: the output is neither the old file nor a whole new one");
+    }
+}

@@ -10,8 +10,19 @@ use quadray::CompileOptions;
 /// Largest colour RMSE, in [0, 1] units of 8-bit sRGB.
 const MAX_RMSE: f64 = 1.0 / 255.0;
 
-/// Scenes measured above MAX_RMSE: (scene, RMSE limit). None so far.
-const KNOWN_EXCEEDANCES: &[(&str, f64)] = &[];
+/// Scenes measured above MAX_RMSE: (scene, RMSE limit), the limit just
+/// above what lavapipe gives.
+///
+/// mirrors.ron (measured 9.14/255, 1.9% of pixels over one level): deep in
+/// the chain of reflections between the two thin mirror boxes, seen near the
+/// horizon. The generic shader intersects every quadric in the general
+/// form, and a thin slab far from the eye, (n·p − a)(n·p − b), loses its hit
+/// to f32 cancellation there; the compiled shader's slab routine (the
+/// classify pass) keeps it (compiled against the f64 reference: 0.01/255).
+/// The compiled shader without its passes (`--no-specialize`) has the same
+/// weakness (2.5/255 against the reference), and a different rounding of the
+/// same form gives different wrong pixels: generic against it, 8.9/255.
+const KNOWN_EXCEEDANCES: &[(&str, f64)] = &[("mirrors.ron", 9.5 / 255.0)];
 
 #[test]
 fn generic_agrees_with_the_compiled_shader_on_every_scene() {
@@ -59,13 +70,16 @@ fn generic_tiles_do_not_change_the_picture() {
     assert_eq!(whole, tiled);
 }
 
-/// Several samples per pixel and no bounces: the sample grid and the depth
-/// rule follow the scene, not the shader.
+/// Sample grids and depth limits follow the scene, not the shader: glass
+/// with several samples and few bounces, the showcase at the deepest limit.
+/// (lavapipe ends any invocation's loops after 65535 iterations in all, so
+/// the generic shader's deep glass ray trees, thousands of rays per pixel at
+/// 30 bounces, are cut short there; these settings stay well below that.)
 #[test]
 fn generic_follows_samples_and_bounces() {
     let Some(gpu) = common::gpu() else { return };
-    let source = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/glass.ron")).unwrap();
-    for (samples, bounces) in [(4, 0), (9, 2), (1, 32)] {
+    for (scene, samples, bounces) in [("glass.ron", 4, 0), ("glass.ron", 9, 2), ("showcase.ron", 1, 32)] {
+        let source = std::fs::read_to_string(format!("{}/scenes/{scene}", env!("CARGO_MANIFEST_DIR"))).unwrap();
         let options = CompileOptions {
             width: Some(64),
             height: Some(48),
@@ -73,11 +87,11 @@ fn generic_follows_samples_and_bounces() {
             bounces: Some(bounces),
             ..Default::default()
         };
-        let compiled = quadray::compile_source(&source, "glass.ron", &options).unwrap();
+        let compiled = quadray::compile_source(&source, scene, &options).unwrap();
         let ours = quadray::render(gpu, &compiled, Default::default()).unwrap();
         let generic = quadray::generic::render_generic(gpu, &compiled.ir, Default::default()).unwrap();
         let c = quadray::metrics::compare_rgba8(&ours.to_srgb8(), &generic.to_srgb8()).unwrap();
-        eprintln!("glass.ron samples {samples} bounces {bounces}: RMSE {:.3}/255 max {:.0}/255", c.rmse * 255.0, c.max_abs);
-        assert!(c.rmse <= MAX_RMSE, "samples {samples}, bounces {bounces}: RMSE {:.3}/255", c.rmse * 255.0);
+        eprintln!("{scene} samples {samples} bounces {bounces}: RMSE {:.3}/255 max {:.0}/255", c.rmse * 255.0, c.max_abs);
+        assert!(c.rmse <= MAX_RMSE, "{scene}, samples {samples}, bounces {bounces}: RMSE {:.3}/255", c.rmse * 255.0);
     }
 }

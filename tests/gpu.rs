@@ -182,3 +182,26 @@ fn tile_size_does_not_change_the_image() {
     assert_eq!(a.pixels.len(), 160 * 120 * 4);
     assert!(a.pixels == b.pixels && a.pixels == whole.pixels, "tiled renders differ");
 }
+
+/// The largest image the compiler accepts renders in tiles within the
+/// adapter's limits. Heavy: run by .ci/run in release (`-- --ignored`).
+#[test]
+#[ignore = "renders 16384×16384: run in release with --ignored"]
+fn the_largest_image_renders() {
+    let Some(gpu) = gpu() else { return };
+    let side = quadray::lower::MAX_IMAGE_SIDE;
+    let source = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/scenes/tiny.ron")).unwrap();
+    let options = quadray::CompileOptions { width: Some(side), height: Some(side), bounces: Some(0), ..Default::default() };
+    let compiled = quadray::compile_source(&source, "tiny.ron", &options).unwrap();
+    let image = quadray::render(gpu, &compiled, quadray::gpu::RenderSettings { tile: 1024 }).unwrap();
+    assert_eq!((image.width, image.height), (side, side));
+    assert_eq!(image.non_finite(), 0);
+    // The camera looks at the ball's centre: the middle pixel is the ball, the
+    // top row is sky (black background), the bottom row is floor.
+    let camera = Camera::new([0.0, 1.0, 4.0], [0.0, 0.5, 0.0], [0.0, 1.0, 0.0], 40.0, side, side);
+    let (cx, cy) = camera.project([0.0, 0.5, 0.0]);
+    let centre = image.rgb(cx as u32, cy as u32);
+    assert!(centre.iter().any(|v| *v > 0.05), "the ball is missing at the centre: {centre:?}");
+    assert_eq!(image.rgb(side / 2, 0), [0.0, 0.0, 0.0]);
+    assert!(image.rgb(side / 2, side - 1)[0] > 0.05, "the floor is missing at the bottom");
+}

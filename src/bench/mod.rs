@@ -34,9 +34,13 @@ pub enum Renderer {
 pub struct Setting {
     /// The factor varied and its value, e.g. `samples=4`.
     pub label: String,
+    /// Which renderer runs it.
     pub renderer: Renderer,
+    /// Replaces the scene's max_bounces.
     pub bounces: Option<u32>,
+    /// Replaces the scene's samples.
     pub samples: Option<u32>,
+    /// Root solving, offsets and frame.
     pub numerics: Numerics,
 }
 
@@ -74,27 +78,40 @@ pub fn sweep(quick: bool) -> Vec<Setting> {
 /// Sizes and repetitions of a bench run.
 #[derive(Debug, Clone, Copy)]
 pub struct BenchOptions {
+    /// Image width in pixels.
     pub width: u32,
+    /// Image height in pixels.
     pub height: u32,
     /// Measured frames per setting (after the warm-up frames).
     pub runs: usize,
+    /// Frames rendered before measuring.
     pub warmup: usize,
 }
 
 /// One measured setting: a row of the table and the CSV.
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct Row {
+    /// The scene file's name.
     pub scene: String,
+    /// The setting's label.
     pub setting: String,
+    /// Which renderer ran.
     pub renderer: Renderer,
+    /// Image width in pixels.
     pub width: u32,
+    /// Image height in pixels.
     pub height: u32,
+    /// Samples per pixel used.
     pub samples: u32,
+    /// max_bounces used.
     pub max_bounces: u32,
     /// Median GPU seconds per frame and the (min, max) spread.
     pub gpu_median_s: f64,
+    /// Fastest measured frame, seconds.
     pub gpu_min_s: f64,
+    /// Slowest measured frame, seconds.
     pub gpu_max_s: f64,
+    /// How the frames were timed.
     pub time_source: crate::gpu::TimeSource,
     /// Scene → WGSL (parse, lower, passes, codegen), seconds.
     pub codegen_s: f64,
@@ -104,9 +121,11 @@ pub struct Row {
     pub pipeline_s: f64,
     /// Against the converged reference, on 8-bit sRGB.
     pub rmse: f64,
+    /// Peak signal-to-noise ratio, dB.
     pub psnr: f64,
     /// Share of pixels whose primary hit differs from the reference's.
     pub id_mismatch: f64,
+    /// NaN or infinite channel values in the float output.
     pub non_finite: usize,
 }
 

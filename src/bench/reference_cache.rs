@@ -8,14 +8,18 @@ use crate::{Aov, Error};
 use std::hash::{Hash, Hasher};
 use std::path::Path;
 
-/// Bounces, samples and weight cut-off of the converged reference.
+/// Bounces of the converged reference.
 pub const REFERENCE_BOUNCES: u32 = 12;
+/// Samples per pixel of the converged reference.
 pub const REFERENCE_SAMPLES: u32 = 16;
+/// Rays whose weight falls below this are not traced.
 pub const REFERENCE_MIN_WEIGHT: f64 = 1e-4;
 
 /// The converged colour image and the primary-hit ids.
 pub struct ConvergedReference {
+    /// The converged colour image.
     pub image: FloatImage,
+    /// Object id + 1 of each pixel centre's primary hit, 0 for a miss.
     pub ids: Vec<f32>,
     /// Whether it came from the cache.
     pub cached: bool,

@@ -26,6 +26,10 @@ pub struct RenderArgs {
     /// Side of the square tiles dispatched one at a time.
     #[arg(long, default_value_t = 256, value_parser = clap::value_parser!(u32).range(1..=16384))]
     pub tile: u32,
+    /// Render with the generic, scene-independent shader that reads the
+    /// scene from storage buffers (the baseline the compiled shader beats).
+    #[arg(long, conflicts_with = "aov")]
+    pub generic: bool,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -70,7 +74,21 @@ pub fn run(args: RenderArgs) -> Result<(), Failure> {
     } else {
         let compiled = compile_scene(&args.input, &args.overrides, aov)?;
         let compiled_in = started.elapsed();
+        let oversized = compiled.unrolled_size() > quadray::UNROLLED_LIMIT && compiled.abi.aov.is_none();
+        if oversized && !args.generic {
+            eprintln!(
+                "note: the unrolled shader is too large for drivers to compile quickly (size {} > {}); \
+                 rendering with the generic shader instead",
+                compiled.unrolled_size(),
+                quadray::UNROLLED_LIMIT
+            );
+        }
         match open_gpu(&args)? {
+            Some(gpu) if args.generic || oversized => {
+                let image = quadray::generic::render_generic(&gpu, &compiled.ir, RenderSettings { tile: args.tile })?;
+                report(&args.output, &compiled.abi, &format!("{} (generic shader)", gpu.describe()), compiled_in, started.elapsed() - compiled_in);
+                gpu_output(image, None)
+            }
             Some(gpu) => {
                 let image = quadray::render(&gpu, &compiled, RenderSettings { tile: args.tile })?;
                 report(&args.output, &compiled.abi, &gpu.describe(), compiled_in, started.elapsed() - compiled_in);
@@ -98,10 +116,10 @@ fn open_gpu(args: &RenderArgs) -> Result<Option<Gpu>, Failure> {
 }
 
 fn render_shader_file(args: &RenderArgs) -> Result<Rendered, Failure> {
-    if !args.overrides.is_empty() || args.overrides.templates.is_some() || args.aov.is_some() {
+    if !args.overrides.is_empty() || args.overrides.templates.is_some() || args.aov.is_some() || args.generic {
         return Err(Failure::bad_input(
-            "--width, --height, --samples, --bounces, --templates and --aov apply to scenes; a shader carries its \
-             own (edit its QR_* constants instead)",
+            "--width, --height, --samples, --bounces, --templates, --aov and --generic apply to scenes; a shader \
+             carries its own settings (edit its QR_* constants instead)",
         ));
     }
     if args.device == Device::Cpu {

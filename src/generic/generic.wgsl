@@ -6,9 +6,11 @@
 // ray tree as the generated shader (docs/semantics.md), with a fixed-size
 // stack of weighted rays instead of one unrolled function per depth level.
 //
-// The math is the generated shader's (templates/*.wgsl): spans with the
-// inside convention, roots without cancellation, candidates = roots inside
-// every other quadric of the object, the same shading, Fresnel, textures,
+// The math is the generated shader's (templates/*.wgsl) with its default
+// numerics and without the specialisation passes (`--no-specialize`): the
+// general routine for every quadric, spans with the inside convention, roots
+// without cancellation, candidates = roots inside every other quadric of the
+// object, the camera-centred frame, the same shading, Fresnel, textures,
 // outside-ior rule and secondary-ray offsets. The Rust side is
 // src/generic/mod.rs (packing, layouts checked against this file through
 // naga) and src/gpu/generic.rs (dispatch).
@@ -45,6 +47,10 @@ struct Header {
     y_scale: f32,
     inv_k: f32,
     inv_samples: f32,
+    // The tracing frame's origin in world space: the scene is traced with
+    // the eye at the origin (quadrics and lights moved on the host, in f64),
+    // textures are evaluated at world positions p + origin.
+    origin: vec3f,
     // Secondary-ray origin offset, relative to max(1, |p|∞).
     offset_scale: f32,
 }
@@ -339,11 +345,13 @@ struct Surface {
 fn surface_at(k: u32, p: vec3f, n_out: vec3f, bounce: bool) -> Surface {
     let m = materials[objects[k].material];
     var color = m.color_a;
-    if m.pattern == PATTERN_CHECKER {
-        color = checker(p - n_out * m.epsilon, m.scale, m.color_a, m.color_b);
-    } else if m.pattern == PATTERN_STRIPES {
-        let q = p - n_out * m.epsilon;
-        color = stripes(q[m.axis], m.scale, m.color_a, m.color_b);
+    if m.pattern != PATTERN_SOLID {
+        let q = (p + header.origin) - n_out * m.epsilon;
+        if m.pattern == PATTERN_CHECKER {
+            color = checker(q, m.scale, m.color_a, m.color_b);
+        } else {
+            color = stripes(q[m.axis], m.scale, m.color_a, m.color_b);
+        }
     }
     var ior_outside = 1.0;
     if bounce && m.ior > 0.0 {

@@ -14,6 +14,7 @@
 //! test checks against the layouts naga computes for the WGSL structs.
 //! The wgpu side is [`crate::gpu::GenericPipeline`].
 
+use crate::codegen::Frame;
 use crate::gpu::{GenericPipeline, GenericScene, GpuError, RenderSettings};
 use crate::image_io::FloatImage;
 use crate::ir::{self, Light, Surface};
@@ -67,10 +68,11 @@ pub struct Header {
     pub inv_k: f32,
     /// offset 108: 1/k².
     pub inv_samples: f32,
-    /// offset 112: secondary-ray origin offset relative to max(1, |p|∞).
+    /// offset 112: where the tracing frame's origin (the eye) lies in world
+    /// space; textures are evaluated at p + origin.
+    pub origin: [f32; 3],
+    /// offset 124: secondary-ray origin offset relative to max(1, |p|∞).
     pub offset_scale: f32,
-    /// offset 116..128: the WGSL struct's size rounds up to its 16-byte alignment.
-    pub _pad: [u32; 3],
 }
 
 /// A quadric as the rows of its symmetric matrix A = [[Q, l], [lᵀ, c]]
@@ -209,9 +211,27 @@ fn non_empty<T: Zeroable>(mut v: Vec<T>) -> Vec<T> {
     v
 }
 
-/// Packs a lowered scene. Every number is rounded from f64 to f32 once, from
-/// the same f64 value the code generator formats as a literal.
-pub fn pack(module: &ir::Module) -> Packed {
+/// Packs a lowered (world-space) scene with the compiled shader's default
+/// numerics: see [`pack_in_frame`].
+pub fn pack(world: &ir::Module) -> Packed {
+    pack_in_frame(world, Frame::default())
+}
+
+/// Packs a lowered (world-space) scene to be traced in `frame`, as the
+/// compiled shader of that [`Frame`] traces it: [`Frame::Camera`] moves the
+/// quadrics and point lights (in f64, by [`crate::passes::camera_centred`])
+/// so the eye is the origin, and textures are looked up at p + the frame's
+/// origin. Secondary rays start [`crate::codegen::SCALED_OFFSET`]·max(1,
+/// |p|∞) off the surface, in the frame traced, and roots are solved in the
+/// stable form (the compiled shader's default offsets and roots). Every
+/// number is rounded from f64 to f32 once, from the same f64 value the code
+/// generator formats as a literal.
+pub fn pack_in_frame(world: &ir::Module, frame: Frame) -> Packed {
+    let (traced, origin) = match frame {
+        Frame::Camera => crate::passes::camera_centred(world),
+        Frame::World => (world.clone(), glam::DVec3::ZERO),
+    };
+    let module = &traced;
     let cam = &module.camera;
     let (w, h) = (module.image.width as f64, module.image.height as f64);
     let k = module.image.samples_per_axis;
@@ -232,8 +252,8 @@ pub fn pack(module: &ir::Module) -> Packed {
         y_scale: (2.0 / h) as f32,
         inv_k: (1.0 / k as f64) as f32,
         inv_samples: (1.0 / (k * k) as f64) as f32,
+        origin: v3(origin),
         offset_scale: crate::codegen::SCALED_OFFSET as f32,
-        _pad: [0; 3],
     };
 
     let mut quadrics = Vec::new();
@@ -394,6 +414,7 @@ mod tests {
                 ("y_scale", offset_of!(Header, y_scale)),
                 ("inv_k", offset_of!(Header, inv_k)),
                 ("inv_samples", offset_of!(Header, inv_samples)),
+                ("origin", offset_of!(Header, origin)),
                 ("offset_scale", offset_of!(Header, offset_scale)),
             ],
         );
@@ -463,7 +484,11 @@ mod tests {
         let source = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/showcase.ron")).unwrap();
         let compiled = crate::compile_source(&source, "showcase.ron", &Default::default()).unwrap();
         let packed = pack(&compiled.ir);
-        let ir = &compiled.ir;
+        // Traced with the eye at the origin.
+        let (traced, eye) = crate::passes::camera_centred(&compiled.ir);
+        assert_eq!(packed.header.eye, [0.0; 3]);
+        assert_eq!(packed.header.origin, v3(eye));
+        let ir = &traced;
         assert_eq!(packed.header.object_count as usize, ir.objects.len());
         assert_eq!(packed.header.light_count as usize, ir.lights.len());
         assert_eq!(packed.objects.len(), ir.objects.len());

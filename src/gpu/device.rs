@@ -12,27 +12,56 @@ pub struct AdapterChoice {
 }
 
 #[derive(Debug, Clone, thiserror::Error)]
+/// What went wrong on the device side; never the scene's fault.
 pub enum GpuError {
     #[error(
         "no GPU adapter found{detail}. On a machine without a GPU, install Mesa's software Vulkan driver \
          (Debian/Ubuntu: apt-get install mesa-vulkan-drivers libvulkan1)"
     )]
-    NoAdapter { detail: String },
+    /// No adapter, or none matching the requested name.
+    NoAdapter {
+        /// Which adapters exist, when a name was asked for.
+        detail: String,
+    },
     #[error("cannot open a device on {adapter}: {reason}")]
-    Device { adapter: String, reason: String },
+    /// The adapter refused to open a device.
+    Device {
+        /// The adapter's name.
+        adapter: String,
+        /// wgpu's reason.
+        reason: String,
+    },
     #[error("the GPU rejected the shader or pipeline: {0}")]
+    /// Shader module or pipeline creation failed.
     Pipeline(String),
     #[error("rendering tile at ({x}, {y}) of size {w}×{h} failed: {reason}")]
-    Tile { x: u32, y: u32, w: u32, h: u32, reason: String },
+    /// A tile's dispatch or read-back failed.
+    Tile {
+        /// Left column of the tile.
+        x: u32,
+        /// Top row of the tile.
+        y: u32,
+        /// Tile width.
+        w: u32,
+        /// Tile height.
+        h: u32,
+        /// wgpu's reason.
+        reason: String,
+    },
     #[error("the GPU device was lost: {0}")]
+    /// The device was lost.
     Lost(String),
 }
 
 /// An open device and what it is.
 pub struct Gpu {
+    /// The open device.
     pub device: wgpu::Device,
+    /// Its queue.
     pub queue: wgpu::Queue,
+    /// The adapter's name, backend, type and driver.
     pub info: wgpu::AdapterInfo,
+    /// The adapter's limits (tiles are sized within them).
     pub limits: wgpu::Limits,
     /// Errors no scope caught, and device loss; checked after each submit.
     pub(super) failure: Arc<Mutex<Option<String>>>,
@@ -84,6 +113,7 @@ impl Gpu {
         format!("{} ({:?}, {:?}, driver {})", self.info.name, self.info.backend, self.info.device_type, self.info.driver_info)
     }
 
+    /// Whether the device writes timestamp queries (used to time frames).
     pub fn has_timestamps(&self) -> bool {
         self.device.features().contains(wgpu::Features::TIMESTAMP_QUERY)
     }

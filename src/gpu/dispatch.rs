@@ -132,6 +132,7 @@ pub(crate) fn run_tiles(
 pub struct Timing {
     /// Seconds per measured frame, in order.
     pub frames: Vec<f64>,
+    /// Timestamps or submit-to-completion.
     pub source: TimeSource,
     /// Seconds to create the pipeline and run one 1×1 dispatch (drivers
     /// may compile lazily, on first use).
@@ -188,6 +189,7 @@ pub(crate) fn time_tiles(
 
 /// Frame times and the last frame's image.
 pub struct TimedRender {
+    /// The measured frames.
     pub timing: Timing,
     /// Linear RGBA f32 of the last frame.
     pub pixels: Vec<f32>,
