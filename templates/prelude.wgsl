@@ -61,7 +61,7 @@ fn span_linear(half_b: f32, c: f32) -> Span {
 // Inside of the slab |x - m| <= h along the ray, with x - m = x0 + t·nd.
 fn span_slab(nd: f32, x0: f32, h: f32) -> Span {
     if nd == 0.0 {
-        return Span(-1.0, -1.0, abs(x0) > h);
+        return Span(-1.0, -1.0, abs(x0) <= h);
     }
     let t0 = (-h - x0) / nd;
     let t1 = (h - x0) / nd;

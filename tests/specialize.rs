@@ -19,60 +19,42 @@ fn uses_math(module: &Module, wanted: MathFunction) -> bool {
     functions.into_iter().any(|f| f.expressions.iter().any(|(_, e)| matches!(e, Expression::Math { fun, .. } if *fun == wanted)))
 }
 
-/// How many call statements in the module target each function.
-fn call_counts(module: &Module) -> std::collections::HashMap<naga::Handle<naga::Function>, usize> {
-    fn walk(block: &naga::Block, counts: &mut std::collections::HashMap<naga::Handle<naga::Function>, usize>) {
-        for statement in block.iter() {
-            match statement {
-                Statement::Call { function, .. } => *counts.entry(*function).or_default() += 1,
-                Statement::Block(b) => walk(b, counts),
-                Statement::If { accept, reject, .. } => {
-                    walk(accept, counts);
-                    walk(reject, counts);
-                }
-                Statement::Switch { cases, .. } => cases.iter().for_each(|c| walk(&c.body, counts)),
-                Statement::Loop { body, continuing, .. } => {
-                    walk(body, counts);
-                    walk(continuing, counts);
-                }
-                _ => {}
+/// Calls `visit` for every call statement in `block`, nested blocks included.
+fn for_each_call(block: &naga::Block, visit: &mut dyn FnMut(naga::Handle<naga::Function>)) {
+    for statement in block.iter() {
+        match statement {
+            Statement::Call { function, .. } => visit(*function),
+            Statement::Block(b) => for_each_call(b, visit),
+            Statement::If { accept, reject, .. } => {
+                for_each_call(accept, visit);
+                for_each_call(reject, visit);
             }
+            Statement::Switch { cases, .. } => cases.iter().for_each(|c| for_each_call(&c.body, visit)),
+            Statement::Loop { body, continuing, .. } => {
+                for_each_call(body, visit);
+                for_each_call(continuing, visit);
+            }
+            _ => {}
         }
     }
+}
+
+/// How many call statements in the module target each function.
+fn call_counts(module: &Module) -> std::collections::HashMap<naga::Handle<naga::Function>, usize> {
     let mut counts = std::collections::HashMap::new();
-    for (_, f) in module.functions.iter() {
-        walk(&f.body, &mut counts);
-    }
-    for e in &module.entry_points {
-        walk(&e.function.body, &mut counts);
+    let bodies = module.functions.iter().map(|(_, f)| &f.body).chain(module.entry_points.iter().map(|e| &e.function.body));
+    for body in bodies {
+        for_each_call(body, &mut |f| *counts.entry(f).or_default() += 1);
     }
     counts
 }
 
 /// The functions `function` calls.
 fn callees(function: &naga::Function) -> std::collections::HashSet<naga::Handle<naga::Function>> {
-    fn collect(block: &naga::Block, set: &mut std::collections::HashSet<naga::Handle<naga::Function>>) {
-        for s in block.iter() {
-            match s {
-                Statement::Call { function, .. } => {
-                    set.insert(*function);
-                }
-                Statement::Block(b) => collect(b, set),
-                Statement::If { accept, reject, .. } => {
-                    collect(accept, set);
-                    collect(reject, set);
-                }
-                Statement::Switch { cases, .. } => cases.iter().for_each(|c| collect(&c.body, set)),
-                Statement::Loop { body, continuing, .. } => {
-                    collect(body, set);
-                    collect(continuing, set);
-                }
-                _ => {}
-            }
-        }
-    }
     let mut set = std::collections::HashSet::new();
-    collect(&function.body, &mut set);
+    for_each_call(&function.body, &mut |f| {
+        set.insert(f);
+    });
     set
 }
 
@@ -176,4 +158,23 @@ fn passes_do_not_change_the_picture() {
             assert!(apart <= 1.0 / 255.0 || error <= general_error, "{name} with {pass}: RMSE {:.3}/255", apart * 255.0);
         }
     }
+}
+
+/// Depth levels are functions, one per level: code size grows by the same
+/// amount per level, up to the limit of max_bounces.
+#[test]
+fn code_size_is_linear_in_depth() {
+    let path = format!("{}/scenes/showcase.ron", env!("CARGO_MANIFEST_DIR"));
+    let source = std::fs::read_to_string(path).unwrap();
+    let size = |bounces: u32| {
+        let options = CompileOptions { bounces: Some(bounces), ..Default::default() };
+        let compiled = quadray::compile_source(&source, "showcase.ron", &options).unwrap();
+        let module = &compiled.validated.module;
+        let expressions: usize = module.functions.iter().map(|(_, f)| f.expressions.len()).sum();
+        (compiled.shader.wgsl.lines().count(), expressions)
+    };
+    let limit = quadray::lower::MAX_BOUNCES;
+    let (a, b, c) = (size(limit / 4), size(limit / 2), size(limit));
+    assert_eq!(c.0 - b.0, 2 * (b.0 - a.0), "WGSL lines: {a:?} {b:?} {c:?}");
+    assert_eq!(c.1 - b.1, 2 * (b.1 - a.1), "naga expressions: {a:?} {b:?} {c:?}");
 }

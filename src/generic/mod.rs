@@ -5,9 +5,20 @@
 //! buffers and loops over its objects at run time, walking the Whitted ray
 //! tree with a fixed-size stack of weighted rays instead of unrolled depth
 //! levels. It computes the same picture as the compiled shader (same
-//! intersection math, shading, offsets, camera and output ABI), so the two
-//! can be compared for accuracy and speed; `tests/generic.rs` and
-//! `examples/generic_vs_compiled.rs` do.
+//! intersection math, shading, offsets, camera, tracing frame and output
+//! ABI), so the two can be compared for accuracy and speed;
+//! `tests/generic.rs` and `examples/generic_vs_compiled.rs` do. Its math is
+//! that of the compiled shader without the specialisation passes
+//! (`--no-specialize`): every quadric in the general form.
+//!
+//! On lavapipe (llvmpipe), every loop iteration of an invocation counts
+//! against one shared limit of 65535, after which the driver ends the loops.
+//! The generic shader iterates for every object, quadric, candidate root and
+//! light of every ray, about 100–200 iterations per ray, so pixels whose ray
+//! tree has more than a few hundred rays (nested glass at 12 or more
+//! bounces) come out too dark there. Hardware GPUs have no such limit. (The
+//! compiled shader meets it too, much later: its per-level branch loops
+//! nest, so glass at about 20 bounces.)
 //!
 //! This module packs the IR into the shader's buffer layouts: `#[repr(C)]`
 //! [`bytemuck::Pod`] structs with explicit padding, whose offsets a unit
@@ -161,6 +172,7 @@ pub struct GpuLight {
 }
 
 const _: () = {
+    assert!(STACK_SIZE >= crate::lower::MAX_BOUNCES);
     assert!(size_of::<Header>() == 128);
     assert!(size_of::<GpuQuadric>() == 64);
     assert!(size_of::<GpuObject>() == 16);
@@ -369,7 +381,6 @@ mod tests {
     #[test]
     fn the_stack_size_matches_the_shader_and_the_bounce_limit() {
         assert!(GENERIC_WGSL.contains(&format!("const STACK_SIZE: u32 = {STACK_SIZE}u;")));
-        assert!(STACK_SIZE >= crate::lower::MAX_BOUNCES);
     }
 
     /// The Rust layouts match what naga computes for the WGSL structs.
