@@ -260,3 +260,27 @@ fn a_killed_render_leaves_the_old_file_intact() {
         assert!(intact || complete, "killed after {delay_ms} ms: the output is neither the old file nor a whole new one");
     }
 }
+
+/// `diff` reports and exits 0 for identical images, and exits 3 past a
+/// threshold; the difference image is written.
+#[test]
+fn diff_exits_3_past_a_threshold() {
+    let dir = temp_dir("diff");
+    let (a, b) = (dir.join("a.png"), dir.join("b.png"));
+    image::RgbaImage::from_pixel(8, 8, image::Rgba([10, 20, 30, 255])).save(&a).unwrap();
+    let mut other = image::RgbaImage::from_pixel(8, 8, image::Rgba([10, 20, 30, 255]));
+    other.put_pixel(3, 3, image::Rgba([200, 20, 30, 255]));
+    other.save(&b).unwrap();
+    let same = quadray(&["diff", a.to_str().unwrap(), a.to_str().unwrap(), "--max-rmse", "0"]);
+    assert_eq!(code(&same), 0, "{}", stderr(&same));
+    let out = dir.join("d.png");
+    let differ = quadray(&["diff", a.to_str().unwrap(), b.to_str().unwrap(), "--max-rmse", "0.01", "-o", out.to_str().unwrap()]);
+    assert_eq!(code(&differ), 3);
+    let report = String::from_utf8_lossy(&differ.stdout);
+    // One channel of one pixel of 64 off by 190 levels: RMSE = 190/255/sqrt(192).
+    let expected = 190.0 / 255.0 / (192.0f64).sqrt();
+    assert!(report.contains(&format!("RMSE {expected:.6}")), "{report}");
+    assert!(image::open(&out).is_ok());
+    let loose = quadray(&["diff", a.to_str().unwrap(), b.to_str().unwrap(), "--max-rmse", "0.5"]);
+    assert_eq!(code(&loose), 0);
+}
