@@ -43,8 +43,12 @@ fn bad_scenes_exit_2_with_a_diagnostic() {
 
 #[test]
 fn every_catalogue_scene_checks() {
-    for entry in std::fs::read_dir(root("scenes")).unwrap() {
+    let stress = std::fs::read_dir(root("scenes/stress")).unwrap();
+    for entry in std::fs::read_dir(root("scenes")).unwrap().chain(stress) {
         let path = entry.unwrap().path();
+        if path.extension().is_none_or(|e| e != "ron") {
+            continue;
+        }
         let output = quadray(&["check", path.to_str().unwrap()]);
         assert_eq!(code(&output), 0, "{}: {}", path.display(), stderr(&output));
     }
