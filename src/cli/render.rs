@@ -75,7 +75,7 @@ pub fn run(args: RenderArgs) -> Result<(), Failure> {
         let compiled = compile_scene(&args.input, &args.overrides, aov)?;
         let compiled_in = started.elapsed();
         let oversized = compiled.unrolled_size() > quadray::UNROLLED_LIMIT && compiled.abi.aov.is_none();
-        if oversized && !args.generic {
+        if oversized && !args.generic && args.device != Device::Cpu {
             eprintln!(
                 "note: the unrolled shader is too large for drivers to compile quickly (size {} > {}); \
                  rendering with the generic shader instead",
@@ -94,7 +94,7 @@ pub fn run(args: RenderArgs) -> Result<(), Failure> {
                 report(&args.output, &compiled.abi, &gpu.describe(), compiled_in, started.elapsed() - compiled_in);
                 gpu_output(image, aov)
             }
-            None => render_on_cpu(&args, aov)?,
+            None => render_on_cpu(&args, &compiled, aov),
         }
     };
     write(&args.output, rendered)
@@ -135,8 +135,8 @@ fn render_shader_file(args: &RenderArgs) -> Result<Rendered, Failure> {
     Ok(gpu_output(image, abi.aov))
 }
 
-fn render_on_cpu(args: &RenderArgs, aov: Option<Aov>) -> Result<Rendered, Failure> {
-    let compiled = compile_scene(&args.input, &args.overrides, None)?;
+/// The f64 reference renders the lowered IR, the same whatever shader was compiled.
+fn render_on_cpu(args: &RenderArgs, compiled: &quadray::Compiled, aov: Option<Aov>) -> Rendered {
     let started = Instant::now();
     let ir = &compiled.ir;
     let rendered = match aov {
@@ -158,7 +158,7 @@ fn render_on_cpu(args: &RenderArgs, aov: Option<Aov>) -> Result<Rendered, Failur
         ir.image.samples(),
         started.elapsed()
     );
-    Ok(rendered)
+    rendered
 }
 
 fn gpu_output(image: quadray::image_io::FloatImage, aov: Option<Aov>) -> Rendered {

@@ -135,6 +135,9 @@ fn catalogue_scenes_have_no_warnings() {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
     for entry in std::fs::read_dir(dir).unwrap() {
         let path = entry.unwrap().path();
+        if path.extension().is_none_or(|e| e != "ron") {
+            continue;
+        }
         let scene = crate::scene::parse(&std::fs::read_to_string(&path).unwrap(), "scene.ron").unwrap();
         assert_eq!(warnings(&scene), Vec::new(), "{}", path.display());
     }
