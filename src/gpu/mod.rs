@@ -1,9 +1,12 @@
 //! The only module that knows wgpu. [`Gpu`] owns the adapter and device;
 //! [`render`] runs a validated shader over the image in tiles.
+//! [`run_kernel`] runs one compute entry point on a batch of input bytes, so
+//! tests can run the emitted routines on the device.
 
 mod device;
 mod dispatch;
 mod generic;
+mod kernel;
 mod readback;
 mod timing;
 
@@ -11,3 +14,4 @@ pub use device::{AdapterChoice, Gpu, GpuError};
 pub use dispatch::{Frame, RenderSettings, TimedRender, Timing, render, time_render};
 pub use timing::TimeSource;
 pub use generic::{GenericPipeline, GenericScene};
+pub use kernel::{Kernel, run_kernel};
