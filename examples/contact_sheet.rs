@@ -1,5 +1,6 @@
 //! Renders every scene in scenes/ small and tiles them into one picture:
-//! `cargo run --release --example contact_sheet -- docs/scenes.png`.
+//! `cargo run --release --example contact_sheet -- docs/scenes.png [scenes]`
+//! (the stress suite: `-- docs/stress.png scenes/stress`).
 //! Scenes appear in file-name order, four to a row.
 
 use quadray::image_io::{FloatImage, write_atomic};
@@ -7,7 +8,8 @@ use std::path::PathBuf;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let out = PathBuf::from(std::env::args().nth(1).unwrap_or_else(|| "docs/scenes.png".into()));
-    let mut scenes: Vec<PathBuf> = std::fs::read_dir("scenes")?
+    let dir = PathBuf::from(std::env::args().nth(2).unwrap_or_else(|| "scenes".into()));
+    let mut scenes: Vec<PathBuf> = std::fs::read_dir(&dir)?
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.extension().is_some_and(|e| e == "ron"))
         .collect();

@@ -304,8 +304,14 @@ impl Coeffs {
 
     /// f(o + t·d) = a·t² + 2·half_b·t + c, as (a, half_b, c).
     pub fn along_ray(&self, o: DVec3, d: DVec3) -> (f64, f64, f64) {
-        let qd = self.half_gradient(d) - 0.5 * DVec3::new(self.x, self.y, self.z);
-        let a = qd.dot(d);
+        // a = dᵀQd from the quadratic terms alone: subtracting the linear
+        // part from the half-gradient would cancel when it dominates.
+        let a = self.xx * d.x * d.x
+            + self.yy * d.y * d.y
+            + self.zz * d.z * d.z
+            + self.xy * d.x * d.y
+            + self.xz * d.x * d.z
+            + self.yz * d.y * d.z;
         let half_b = self.half_gradient(o).dot(d);
         (a, half_b, self.eval(o))
     }

@@ -31,6 +31,7 @@ pub mod metrics;
 pub mod passes;
 pub mod reference;
 pub mod scene;
+pub mod stress;
 pub mod translate;
 pub mod validate;
 

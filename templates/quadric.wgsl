@@ -48,8 +48,18 @@ fn q{{ id }}_span(o: vec3f, d: vec3f) -> Span {
 {% endif %}
 {% if with_value %}
 
+// f(p), negative inside, scaled so that half its gradient is q{{ id }}_grad
+// and formed without cancellation where the form allows.
 fn q{{ id }}_value(p: vec3f) -> f32 {
+{% if form == "sphere" %}
+    let v = p - {{ center }};
+    return dot(v, v) - {{ radius_sq }};
+{% elif form == "slab" %}
+    let x = {{ offset_p }};
+    return (x - {{ half }}) * (x + {{ half }});
+{% else %}
     let g = q{{ id }}_grad(p);
     return {{ value_at_p }};
+{% endif %}
 }
 {% endif %}

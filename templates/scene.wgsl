@@ -25,6 +25,33 @@ fn surface_normal(id: u32, p: vec3f) -> vec3f {
 {% endfor %}
     }
 }
+{% if refine %}
+
+// f of quadric `id` at p, negative inside, for the quadrics refined; 0 for
+// the others, whose hits need no Newton step.
+fn surface_value(id: u32, p: vec3f) -> f32 {
+    switch id {
+{% for q in refined %}
+        case {{ q }}u: { return q{{ q }}_value(p); }
+{% endfor %}
+        default: { return 0.0; }
+    }
+}
+
+// The hit point after one Newton step of f(o + t·d) = 0 from the solved t,
+// on the quadric crossed: f'(t) = 2·(½∇f)·d. Skipped where the step would
+// move more than a hundredth of t, which includes a tangent ray (f' = 0:
+// the test fails before any division) and a quadric not refined (f = 0).
+fn refined_hit_point(o: vec3f, d: vec3f, hit: Hit) -> vec3f {
+    let p = o + d * hit.t;
+    let slope = 2.0 * dot(surface_normal(hit.quadric, p), d);
+    let f = surface_value(hit.quadric, p);
+    if abs(f) < 0.01 * hit.t * abs(slope) {
+        return o + d * (hit.t - f / slope);
+    }
+    return p;
+}
+{% endif %}
 {% if shadows %}
 
 // Whether any shadow-casting object lies on the ray before t_max.

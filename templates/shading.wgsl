@@ -1,31 +1,37 @@
 
 {% if scaled_offset %}
-// Secondary rays start just off the surface, by an amount that grows with
-// the hit point's magnitude so it stays above f32 rounding far from the origin.
-fn offset_origin(p: vec3f, n: vec3f) -> vec3f {
-    let m = max(1.0, max(abs(p.x), max(abs(p.y), abs(p.z))));
-    return p + n * ({{ scaled_offset_value }} * m);
+// Secondary rays start just off the surface, by an amount proportional to
+// the magnitudes that p = o + t·d was computed from: p's rounding error
+// grows with them (as pbrt-v4 bounds it), so the offset stays above f32
+// rounding far from the origin and below the scene's detail at small scales.
+fn offset_origin(p: vec3f, o: vec3f, n: vec3f) -> vec3f {
+    let m = max(max(abs(p.x), max(abs(p.y), abs(p.z))), max(abs(o.x), max(abs(o.y), abs(o.z))));
+    return p + n * ({{ scaled_offset_value }} * m + 1e-30f);
 }
 {% else %}
 // Secondary rays start a fixed 1e-3 off the surface (the naive form).
-fn offset_origin(p: vec3f, n: vec3f) -> vec3f {
+fn offset_origin(p: vec3f, o: vec3f, n: vec3f) -> vec3f {
     return p + n * {{ fixed_offset_value }};
 }
 {% endif %}
 {% if checker %}
 
-// Colour a where floor(x/size) + floor(y/size) + floor(z/size) is even.
-fn checker(p: vec3f, size: f32, a: vec3f, b: vec3f) -> vec3f {
-    let cell = floor(p / size);
+// Colour a where the cells floor(p/size + phase) sum to an even number.
+// The compiler folds the tracing frame's origin into phase (its fraction of
+// a cell) and into the order of a and b (the parity of its whole cells), so
+// p stays small and precise far from the world origin.
+fn checker(p: vec3f, size: f32, phase: vec3f, a: vec3f, b: vec3f) -> vec3f {
+    let cell = floor(p / size + phase);
     let s = cell.x + cell.y + cell.z;
     return select(b, a, s - 2.0 * floor(0.5 * s) == 0.0);
 }
 {% endif %}
 {% if stripes %}
 
-// Colour a where floor(x/width) is even, x the chosen coordinate.
-fn stripes(x: f32, width: f32, a: vec3f, b: vec3f) -> vec3f {
-    let s = floor(x / width);
+// Colour a where floor(x/width + phase) is even, x the chosen coordinate;
+// phase and the order of a and b as for checker.
+fn stripes(x: f32, width: f32, phase: f32, a: vec3f, b: vec3f) -> vec3f {
+    let s = floor(x / width + phase);
     return select(b, a, s - 2.0 * floor(0.5 * s) == 0.0);
 }
 {% endif %}
@@ -95,8 +101,8 @@ fn light_sample(i: u32, p: vec3f) -> LightSample {
 // Ambient-free direct light from every light not blocked, Phong-Blinn.
 // One shadow-ray call site, whatever the number of lights: drivers inline
 // every call, so the code must not repeat per light.
-fn direct_light(p: vec3f, n: vec3f, d: vec3f, s: Surface) -> vec3f {
-    let origin = offset_origin(p, n);
+fn direct_light(p: vec3f, o: vec3f, n: vec3f, d: vec3f, s: Surface) -> vec3f {
+    let origin = offset_origin(p, o, n);
     var sum = vec3f(0.0);
     for (var i = 0u; i < {{ lights | length }}u; i++) {
         let light = light_sample(i, p);

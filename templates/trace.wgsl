@@ -6,7 +6,7 @@ fn trace_{{ level }}(o: vec3f, d: vec3f) -> vec3f {
     if hit.object == 0u {
         return {{ background }};
     }
-    let p = o + d * hit.t;
+    let p = {{ "refined_hit_point(o, d, hit)" if refine else "o + d * hit.t" }};
     let n_out = normalize(surface_normal(hit.quadric, p));
     let entering = dot(n_out, d) < 0.0;
     let n = select(-n_out, n_out, entering);
@@ -28,14 +28,14 @@ fn trace_{{ level }}(o: vec3f, d: vec3f) -> vec3f {
     for (var i = 0u; i < branches; i++) {
         let w = weight[i];
         if w > 0.0 {
-            let child_o = offset_origin(p, select(n, -n, i == 1u));
+            let child_o = offset_origin(p, o, select(n, -n, i == 1u));
             let child_d = select(reflect(d, n), refracted, i == 1u);
             color += w * trace_{{ level + 1 }}(child_o, child_d);
         }
     }
 {% elif not last and mirror %}
     if s.mirror > 0.0 {
-        color += s.mirror * trace_{{ level + 1 }}(offset_origin(p, n), reflect(d, n));
+        color += s.mirror * trace_{{ level + 1 }}(offset_origin(p, o, n), reflect(d, n));
     }
 {% endif %}
     return color;

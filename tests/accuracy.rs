@@ -12,13 +12,14 @@ const MAX_ID_MISMATCH: f64 = 0.001;
 /// Largest colour RMSE, in [0, 1] units of 8-bit sRGB.
 const MAX_RMSE: f64 = 1.0 / 255.0;
 
-/// Scenes measured above the thresholds before the numerical-stability work:
-/// (scene, id mismatch limit, RMSE limit). docs/accuracy.md lists them.
-/// Silhouette and shadow edges, and (transformed.ron) the far floor at the
-/// horizon, where f32 hit points pick the neighbouring checker cell.
+/// Scenes measured above the thresholds: (scene, id mismatch limit, RMSE
+/// limit). docs/accuracy.md lists them. Silhouette and shadow edges, and
+/// (transformed.ron) the far floor at the horizon, where f32 hit points pick
+/// the neighbouring checker cell. diffuse_only.ron (1.10/255) left the list
+/// with the texture phase and origin-aware offsets; cylinder.ron went from
+/// 1.36/255 to 1.22/255.
 const KNOWN_EXCEEDANCES: &[(&str, f64, f64)] = &[
-    ("cylinder.ron", MAX_ID_MISMATCH, 1.5 / 255.0),
-    ("diffuse_only.ron", MAX_ID_MISMATCH, 1.25 / 255.0),
+    ("cylinder.ron", MAX_ID_MISMATCH, 1.3 / 255.0),
     ("transformed.ron", MAX_ID_MISMATCH, 5.0 / 255.0),
 ];
 

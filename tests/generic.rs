@@ -11,18 +11,15 @@ use quadray::CompileOptions;
 const MAX_RMSE: f64 = 1.0 / 255.0;
 
 /// Scenes measured above MAX_RMSE: (scene, RMSE limit), the limit just
-/// above what lavapipe gives.
-///
-/// mirrors.ron (measured 9.14/255, 1.9% of pixels over one level): deep in
-/// the chain of reflections between the two thin mirror boxes, seen near the
-/// horizon. The generic shader intersects every quadric in the general
-/// form, and a thin slab far from the eye, (n·p − a)(n·p − b), loses its hit
-/// to f32 cancellation there; the compiled shader's slab routine (the
-/// classify pass) keeps it (compiled against the f64 reference: 0.01/255).
-/// The compiled shader without its passes (`--no-specialize`) has the same
-/// weakness (2.5/255 against the reference), and a different rounding of the
-/// same form gives different wrong pixels: generic against it, 8.9/255.
-const KNOWN_EXCEEDANCES: &[(&str, f64)] = &[("mirrors.ron", 9.5 / 255.0)];
+/// above what lavapipe gives. Empty since secondary-ray offsets follow the
+/// ray's origin as well as the hit point (mirrors.ron measured 9.1/255
+/// before, 0.70/255 after).
+const KNOWN_EXCEEDANCES: &[(&str, f64)] = &[];
+
+/// The generic shader has no Newton step; the compiled one is compared without it.
+fn numerics() -> quadray::codegen::Numerics {
+    quadray::codegen::Numerics { newton: false, ..Default::default() }
+}
 
 #[test]
 fn generic_agrees_with_the_compiled_shader_on_every_scene() {
@@ -31,7 +28,7 @@ fn generic_agrees_with_the_compiled_shader_on_every_scene() {
     for path in common::scene_files() {
         let name = path.file_name().unwrap().to_string_lossy().into_owned();
         let source = std::fs::read_to_string(&path).unwrap();
-        let options = CompileOptions { width: Some(160), height: Some(120), ..Default::default() };
+        let options = CompileOptions { width: Some(160), height: Some(120), numerics: numerics(), ..Default::default() };
         let compiled = quadray::compile_source(&source, &name, &options).unwrap_or_else(|e| panic!("{}", e.report()));
 
         let ours = quadray::render(gpu, &compiled, Default::default()).unwrap();
@@ -85,6 +82,7 @@ fn generic_follows_samples_and_bounces() {
             height: Some(48),
             samples: Some(samples),
             bounces: Some(bounces),
+            numerics: numerics(),
             ..Default::default()
         };
         let compiled = quadray::compile_source(&source, scene, &options).unwrap();

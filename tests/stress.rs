@@ -1,41 +1,109 @@
 //! The stress suite (scenes/stress/*.ron) on the GPU against the f64
 //! reference, with the robust numerics (the default) and the naive ones
-//! (textbook roots, fixed 1e-3 offset, world frame). Prints the table of
-//! docs/accuracy.md: `cargo test --test stress -- --nocapture`.
+//! (textbook roots, fixed 1e-3 offset, world frame, no Newton step). Prints
+//! the table of docs/accuracy.md: `cargo test --test stress -- --nocapture`.
+//! The thresholds sit just above what was measured (docs/accuracy.md).
 
 mod common;
 
 use quadray::codegen::Numerics;
-use quadray::{Aov, CompileOptions};
+use quadray::stress::{Reference, Variant, markdown_row, measure};
 
+/// Odd, as in `quadray stress --quick`: a pixel centre lies on the optical axis.
+const SIZE: (u32, u32) = (161, 121);
 /// Largest share of pixels whose primary hit differs, robust numerics.
 const MAX_ID_MISMATCH: f64 = 0.0001;
+/// Largest colour RMSE (1/255) of the robust numerics, but for the scenes below.
+const MAX_RMSE: f64 = 1.2;
+/// Measured above MAX_RMSE, with their own limits: grazing refraction at the
+/// glass ball's rim, which no precision makes well-conditioned.
+const KNOWN_RMSE: &[(&str, f64)] = &[("tangent_sphere.ron", 2.5)];
+/// Largest share of lit diffuse pixels wrongly in shadow, robust numerics.
+const MAX_ACNE: f64 = 0.0002;
+
+fn robust() -> Variant {
+    Variant { label: "robust", numerics: Numerics::default() }
+}
+
+fn naive() -> Variant {
+    Variant { label: "naive", numerics: Numerics::naive() }
+}
+
+fn scene(name: &str) -> String {
+    std::fs::read_to_string(format!("{}/scenes/stress/{name}", env!("CARGO_MANIFEST_DIR"))).unwrap()
+}
 
 #[test]
-fn robust_numerics_hold_far_from_the_origin() {
+fn every_stress_scene_holds_with_the_robust_numerics() {
     let Some(gpu) = common::gpu() else { return };
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/stress");
-    let mut scenes: Vec<_> = std::fs::read_dir(dir).unwrap().map(|e| e.unwrap().path()).collect();
-    scenes.retain(|p| p.extension().is_some_and(|e| e == "ron"));
-    scenes.sort();
-    assert!(!scenes.is_empty());
+    let scenes = quadray::stress::scenes(dir.as_ref()).unwrap();
+    assert!(scenes.len() >= 20, "the stress suite has {} scenes", scenes.len());
+    eprint!("{}", quadray::stress::MARKDOWN_HEADER);
+    let mut failures = Vec::new();
     for path in scenes {
         let name = path.file_name().unwrap().to_string_lossy().into_owned();
         let source = std::fs::read_to_string(&path).unwrap();
-        let base = CompileOptions { width: Some(160), height: Some(120), ..Default::default() };
-        let ids = |numerics: Numerics| -> Vec<f32> {
-            let options = CompileOptions { aov: Some(Aov::Id), numerics, ..base.clone() };
-            let compiled = quadray::compile_source(&source, &name, &options).unwrap();
-            quadray::render(gpu, &compiled, Default::default()).unwrap().pixels.chunks(4).map(|p| p[0]).collect()
-        };
-        let color = quadray::compile_source(&source, &name, &base).unwrap();
-        let truth = quadray::reference::render_aov(&color.ir, Aov::Id).data;
-        let robust = quadray::metrics::id_mismatch(&ids(Numerics::default()), &truth);
-        let naive = quadray::metrics::id_mismatch(&ids(Numerics::naive()), &truth);
-        let image = quadray::render(gpu, &color, Default::default()).unwrap();
-        eprintln!("{name:<16} id mismatch: robust {:.4}%, naive {:.4}%; non-finite {}", robust * 100.0, naive * 100.0, image.non_finite());
-        assert_eq!(image.non_finite(), 0, "{name}");
-        assert!(robust <= MAX_ID_MISMATCH, "{name}: robust numerics mismatch {:.4}%", robust * 100.0);
-        assert!(naive >= robust, "{name}: the naive form did better");
+        let reference = Reference::new(&source, &name, SIZE.0, SIZE.1).unwrap();
+        let good = measure(gpu, &source, &name, robust(), &reference).unwrap();
+        let bad = measure(gpu, &source, &name, naive(), &reference).unwrap();
+        eprint!("{}{}", markdown_row(&good), markdown_row(&bad));
+        let max_rmse = KNOWN_RMSE.iter().find(|(n, _)| *n == name).map_or(MAX_RMSE, |(_, limit)| *limit);
+        for row in [&good, &bad] {
+            if row.non_finite > 0 {
+                failures.push(format!("{name} ({}): {} non-finite values", row.variant, row.non_finite));
+            }
+        }
+        if good.id_mismatch > MAX_ID_MISMATCH {
+            failures.push(format!("{name}: id mismatch {:.4}%", good.id_mismatch * 100.0));
+        }
+        if good.rmse > max_rmse {
+            failures.push(format!("{name}: RMSE {:.3}/255 above {max_rmse}", good.rmse));
+        }
+        if good.acne > MAX_ACNE {
+            failures.push(format!("{name}: acne {:.4}%", good.acne * 100.0));
+        }
+        // Far from the origin the naive form must be measurably worse.
+        if name.starts_with("far_1e3") || name.starts_with("far_1e4") || name.starts_with("far_1e5") {
+            if bad.id_mismatch < 10.0 * MAX_ID_MISMATCH {
+                failures.push(format!("{name}: the naive form mismatched only {:.4}%", bad.id_mismatch * 100.0));
+            }
+        }
     }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// A sphere of ior 1.0, black, without specular or shadows, changes nothing
+/// when max_bounces grows by the two crossings of its surface.
+#[test]
+fn an_invisible_sphere_is_invisible() {
+    let Some(gpu) = common::gpu() else { return };
+    let source = scene("invisible_sphere.ron");
+    let mut without = quadray::scene::parse(&source, "invisible_sphere.ron").unwrap();
+    let before = without.objects.len();
+    without.objects.retain(|o| o.name != "invisible");
+    assert_eq!(without.objects.len(), before - 1);
+    without.materials.0.retain(|(name, _)| name != "invisible");
+    without.max_bounces -= 2;
+    let options = quadray::CompileOptions { width: Some(SIZE.0), height: Some(SIZE.1), ..Default::default() };
+    let with = quadray::compile_source(&source, "invisible_sphere.ron", &options).unwrap();
+    let without = quadray::compile(&without, &options).unwrap();
+    let a = quadray::render(gpu, &with, Default::default()).unwrap();
+    let b = quadray::render(gpu, &without, Default::default()).unwrap();
+    let comparison = quadray::metrics::compare_rgba8(&a.to_srgb8(), &b.to_srgb8()).unwrap();
+    eprintln!("invisible sphere: RMSE {:.3}/255, max {}/255", comparison.rmse * 255.0, comparison.max_abs);
+    assert_eq!(a.non_finite(), 0);
+    assert!(comparison.rmse * 255.0 <= MAX_RMSE, "RMSE {:.3}/255", comparison.rmse * 255.0);
+}
+
+/// The showcase's floor and other diffuse surfaces: no pixel the reference
+/// lights is put in shadow by the GPU.
+#[test]
+fn no_acne_on_the_showcase() {
+    let Some(gpu) = common::gpu() else { return };
+    let source = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/showcase.ron")).unwrap();
+    let reference = Reference::new(&source, "showcase.ron", 320, 240).unwrap();
+    let row = measure(gpu, &source, "showcase.ron", robust(), &reference).unwrap();
+    eprint!("{}{}", quadray::stress::MARKDOWN_HEADER, markdown_row(&row));
+    assert_eq!(row.acne, 0.0, "{:.4}% of lit diffuse pixels in shadow", row.acne * 100.0);
 }

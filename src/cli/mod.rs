@@ -6,6 +6,7 @@ mod compile;
 mod diff;
 mod inspect;
 mod render;
+mod stress;
 
 use clap::{Parser, Subcommand};
 use std::path::{Path, PathBuf};
@@ -32,6 +33,9 @@ pub enum Command {
     /// Run time against error: sweep the settings, time each on the GPU,
     /// compare each with a converged reference; table, CSV and plot.
     Bench(bench::BenchArgs),
+    /// The stress suite: each scene of scenes/stress/ with the robust and the
+    /// naive numerics against the f64 reference (id mismatch, RMSE, NaN, acne).
+    Stress(stress::StressArgs),
 }
 
 /// Scene settings a flag may override.
@@ -65,6 +69,10 @@ pub struct SceneOverrides {
     /// Trace in world coordinates instead of the camera-centred frame.
     #[arg(long)]
     pub world_frame: bool,
+    /// Leave out the Newton step that refines hits on quadrics without a
+    /// closed-form routine.
+    #[arg(long)]
+    pub no_newton: bool,
 }
 
 impl SceneOverrides {
@@ -74,6 +82,7 @@ impl SceneOverrides {
             roots: if self.naive_roots { Roots::Naive } else { Roots::Stable },
             offset: if self.fixed_offset { Offset::Fixed } else { Offset::Scaled },
             frame: if self.world_frame { Frame::World } else { Frame::Camera },
+            newton: !self.no_newton,
         }
     }
 
@@ -86,6 +95,7 @@ impl SceneOverrides {
             && !self.naive_roots
             && !self.fixed_offset
             && !self.world_frame
+            && !self.no_newton
     }
 }
 
@@ -118,6 +128,7 @@ pub fn run(args: Args) -> Result<(), Failure> {
         Command::Inspect(a) => inspect::run(a),
         Command::Diff(a) => diff::run(a),
         Command::Bench(a) => bench::run(a),
+        Command::Stress(a) => stress::run(a),
     }
 }
 

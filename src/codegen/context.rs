@@ -133,13 +133,26 @@ pub(super) fn plan(module: &ir::Module, spec: &Specialization, options: &Codegen
     for (oi, object) in module.objects.iter().enumerate() {
         first_quadric.push(next);
         for (si, q) in object.quadrics.iter().enumerate() {
-            let ctx = quadric_ctx(next, &names[oi], si + 1, q, &spec.forms[oi][si], needs_inside[oi]);
+            let form = &spec.forms[oi][si];
+            let with_value = needs_inside[oi] || (options.numerics.newton && matches!(form, Form::AxisAligned | Form::General));
+            let ctx = quadric_ctx(next, &names[oi], si + 1, q, form, with_value);
             let ctx = minijinja::context! { naive_roots => options.numerics.roots == super::Roots::Naive, ..Value::from_serialize(&ctx) };
             plan.push(("quadric.wgsl", Some(object.name.clone()), ctx));
             next += 1;
         }
     }
     let all_quadrics: Vec<usize> = (0..next).collect();
+    // The Newton step pays on quadratic forms without a closed-form
+    // special case; planes and slabs are linear, spheres use Hearn–Baker.
+    let refined: Vec<usize> = spec
+        .forms
+        .iter()
+        .flatten()
+        .enumerate()
+        .filter(|(_, f)| matches!(f, Form::AxisAligned | Form::General))
+        .map(|(id, _)| id)
+        .collect();
+    let refine = options.numerics.newton && !refined.is_empty();
 
     for (oi, object) in module.objects.iter().enumerate() {
         let ids: Vec<usize> = (0..object.quadrics.len()).map(|i| first_quadric[oi] + i).collect();
@@ -189,6 +202,8 @@ pub(super) fn plan(module: &ir::Module, spec: &Specialization, options: &Codegen
                 casters => Value::from_serialize(&casters),
                 quadrics => all_quadrics,
                 shadows => features.shadows,
+                refine => refine,
+                refined => refined,
             },
         ));
     }
@@ -242,7 +257,7 @@ pub(super) fn plan(module: &ir::Module, spec: &Specialization, options: &Codegen
         local.push(format!("{} * s.color", vec3_literal(module.ambient)));
     }
     if features.shadows {
-        local.push("direct_light(p, n, d, s)".to_string());
+        local.push("direct_light(p, o, n, d, s)".to_string());
     }
     let local = if local.is_empty() { "vec3f(0.0)".to_string() } else { local.join(" + ") };
     // An AOV shader needs no trace levels.
@@ -260,6 +275,7 @@ pub(super) fn plan(module: &ir::Module, spec: &Specialization, options: &Codegen
                 local => &local,
                 mirror => features.mirror,
                 dielectric => features.dielectric,
+                refine => refine,
             },
         ));
     }
@@ -277,6 +293,7 @@ pub(super) fn plan(module: &ir::Module, spec: &Specialization, options: &Codegen
             right => vec3_literal(cam.right * (cam.tan_half_fov * w / h)),
             up => vec3_literal(cam.up * cam.tan_half_fov),
             eye => vec3_literal(cam.eye),
+            refine => refine,
             samples_per_axis => k,
             inv_k => f32_literal(1.0 / k as f64),
             inv_samples => f32_literal(1.0 / (k * k) as f64),
@@ -382,27 +399,48 @@ fn empty_surface(features: &ir::Features) -> String {
     fields.join(", ")
 }
 
-/// The colour expression of a material at hit point p.
+/// The colour expression of a material at hit point p, in a tracing frame
+/// whose origin is `origin` in world space.
 fn color_expr(surface: &Surface, origin: glam::DVec3) -> String {
-    // Textures live in world space: p plus the tracing frame's origin.
-    let p = if origin == glam::DVec3::ZERO { "p".to_string() } else { format!("(p + {})", vec3_literal(origin)) };
+    // Textures live in world space, p + origin. The whole cells of
+    // origin / size only decide which colour is even, and its fraction is a
+    // phase: both split off in f64 here, so the shader never adds the
+    // (possibly large) origin to p.
+    let split = |v: glam::DVec3, cell: f64| {
+        let cells = (v / cell).floor();
+        let odd = (cells.x + cells.y + cells.z).rem_euclid(2.0) == 1.0;
+        (v / cell - cells, odd)
+    };
+    let ordered = |a, b, odd: bool| if odd { (b, a) } else { (a, b) };
     match *surface {
         Surface::Solid(c) => vec3_literal(c),
-        Surface::Checker { a, b, size } => format!(
-            "checker({p} - n_out * {}, {}, {}, {})",
-            f32_literal(size * 1e-3),
-            f32_literal(size),
-            vec3_literal(a),
-            vec3_literal(b)
-        ),
-        Surface::Stripes { a, b, width, axis } => format!(
-            "stripes(({p} - n_out * {}).{}, {}, {}, {})",
-            f32_literal(width * 1e-3),
-            ["x", "y", "z"][axis],
-            f32_literal(width),
-            vec3_literal(a),
-            vec3_literal(b)
-        ),
+        Surface::Checker { a, b, size } => {
+            let (phase, odd) = split(origin, size);
+            let (a, b) = ordered(a, b, odd);
+            format!(
+                "checker(p - n_out * {}, {}, {}, {}, {})",
+                f32_literal(size * 1e-3),
+                f32_literal(size),
+                vec3_literal(phase),
+                vec3_literal(a),
+                vec3_literal(b)
+            )
+        }
+        Surface::Stripes { a, b, width, axis } => {
+            let mut along = glam::DVec3::ZERO;
+            along[axis] = origin[axis];
+            let (phase, odd) = split(along, width);
+            let (a, b) = ordered(a, b, odd);
+            format!(
+                "stripes((p - n_out * {}).{}, {}, {}, {}, {})",
+                f32_literal(width * 1e-3),
+                ["x", "y", "z"][axis],
+                f32_literal(width),
+                f32_literal(phase[axis]),
+                vec3_literal(a),
+                vec3_literal(b)
+            )
+        }
     }
 }
 

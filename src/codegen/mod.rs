@@ -13,14 +13,15 @@ use crate::ir;
 use crate::passes::Specialization;
 use std::ops::Range;
 
-/// Secondary-ray origin offset of [`Offset::Scaled`], relative to max(1, |p|∞).
+/// Secondary-ray origin offset of [`Offset::Scaled`], relative to
+/// max(|p|∞, |o|∞): the hit point and the origin of the ray that found it.
 pub const SCALED_OFFSET: f64 = 1e-5;
 /// Secondary-ray origin offset of [`Offset::Fixed`], in world units.
 pub const FIXED_OFFSET: f64 = 1e-3;
 
 /// The numerical methods of the generated shader, each switchable so its
 /// effect on accuracy can be measured against the naive form.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Numerics {
     /// How a quadric's roots are solved.
     pub roots: Roots,
@@ -28,12 +29,22 @@ pub struct Numerics {
     pub offset: Offset,
     /// The frame the shader traces in.
     pub frame: Frame,
+    /// One Newton step of the hit's t before shading, on hits of quadrics
+    /// without a closed-form routine (docs/accuracy.md measures what it buys).
+    pub newton: bool,
+}
+
+impl Default for Numerics {
+    fn default() -> Self {
+        Self { roots: Roots::Stable, offset: Offset::Scaled, frame: Frame::Camera, newton: true }
+    }
 }
 
 impl Numerics {
-    /// The textbook form: (−b ± √(b² − 4ac)) / 2a, a fixed 1e-3 offset, world space.
+    /// The textbook form: (−b ± √(b² − 4ac)) / 2a, a fixed 1e-3 offset, world
+    /// space, no Newton step.
     pub fn naive() -> Self {
-        Self { roots: Roots::Naive, offset: Offset::Fixed, frame: Frame::World }
+        Self { roots: Roots::Naive, offset: Offset::Fixed, frame: Frame::World, newton: false }
     }
 }
 
@@ -51,7 +62,8 @@ pub enum Roots {
 /// Secondary-ray origin offsets.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Offset {
-    /// 1e-4 · max(1, |p|∞): grows with the hit point's magnitude.
+    /// [`SCALED_OFFSET`] · max(|p|∞, |o|∞): grows with the magnitudes the
+    /// hit point was computed from.
     #[default]
     Scaled,
     /// A fixed 1e-3 world units.

@@ -307,11 +307,11 @@ fn outside_ior(k: u32, p: vec3f) -> f32 {
     return 1.0;
 }
 
-// Secondary rays start just off the surface, by an amount that grows with
-// the hit point's magnitude so it stays above f32 rounding far from the origin.
-fn offset_origin(p: vec3f, n: vec3f) -> vec3f {
-    let m = max(1.0, max(abs(p.x), max(abs(p.y), abs(p.z))));
-    return p + n * (header.offset_scale * m);
+// Secondary rays start just off the surface, by an amount proportional to
+// the magnitudes that p = o + t·d was computed from (as the compiled shader).
+fn offset_origin(p: vec3f, o: vec3f, n: vec3f) -> vec3f {
+    let m = max(max(abs(p.x), max(abs(p.y), abs(p.z))), max(abs(o.x), max(abs(o.y), abs(o.z))));
+    return p + n * (header.offset_scale * m + 1e-30f);
 }
 
 // Colour a where floor(x/size) + floor(y/size) + floor(z/size) is even.
@@ -378,8 +378,8 @@ fn light_sample(i: u32, p: vec3f) -> LightSample {
 }
 
 // Ambient-free direct light from every light not blocked, Phong-Blinn.
-fn direct_light(p: vec3f, n: vec3f, d: vec3f, s: Surface) -> vec3f {
-    let origin = offset_origin(p, n);
+fn direct_light(p: vec3f, o: vec3f, n: vec3f, d: vec3f, s: Surface) -> vec3f {
+    let origin = offset_origin(p, o, n);
     var sum = vec3f(0.0);
     for (var i = 0u; i < header.light_count; i++) {
         let light = light_sample(i, p);
@@ -442,7 +442,7 @@ fn trace(eye: vec3f, dir: vec3f) -> vec3f {
             let s = surface_at(hit.object - 1u, p, n_out, bounce);
             var color = header.ambient * s.color;
             if header.light_count > 0u {
-                color += direct_light(p, n, ray.d, s);
+                color += direct_light(p, ray.o, n, ray.d, s);
             }
             total += ray.weight * color;
             if bounce {
@@ -457,8 +457,8 @@ fn trace(eye: vec3f, dir: vec3f) -> vec3f {
                     refracted = f.yzw;
                 }
                 let depth = ray.depth + 1u;
-                let reflect_ray = Ray(offset_origin(p, n), ray.weight * w.x, reflect(ray.d, n), depth);
-                let refract_ray = Ray(offset_origin(p, -n), ray.weight * w.y, refracted, depth);
+                let reflect_ray = Ray(offset_origin(p, ray.o, n), ray.weight * w.x, reflect(ray.d, n), depth);
+                let refract_ray = Ray(offset_origin(p, ray.o, -n), ray.weight * w.y, refracted, depth);
                 if w.x > 0.0 && w.y > 0.0 {
                     // Continue with the heavier child, keep the other for later.
                     var lighter = refract_ray;

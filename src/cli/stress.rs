@@ -1,0 +1,81 @@
+use super::{Failure, check_output, read_input};
+use quadray::gpu::{AdapterChoice, Gpu};
+use quadray::stress::{MARKDOWN_HEADER, Reference, markdown_row, measure, variants};
+use std::path::PathBuf;
+
+#[derive(clap::Args, Debug)]
+pub struct StressArgs {
+    /// Scenes to measure (default: every scene in scenes/stress/).
+    pub scenes: Vec<PathBuf>,
+    /// 161×121 instead of 321×241.
+    #[arg(long)]
+    pub quick: bool,
+    /// Also write the table to this markdown file.
+    #[arg(short, long)]
+    pub output: Option<PathBuf>,
+    /// Use the adapter whose name contains this.
+    #[arg(long)]
+    pub adapter: Option<String>,
+}
+
+/// Renders every stress scene with each numerics variant, compares each with
+/// the f64 reference and prints the table; exit 1 if any output is non-finite.
+pub fn run(args: StressArgs) -> Result<(), Failure> {
+    let scenes = if args.scenes.is_empty() {
+        quadray::stress::scenes("scenes/stress".as_ref())
+            .map_err(|e| Failure::bad_input(format!("scenes/stress/: {e} (name the scenes to measure)")))?
+    } else {
+        args.scenes.clone()
+    };
+    if let Some(output) = &args.output {
+        check_output(output)?;
+    }
+    let sources = scenes.iter().map(|p| Ok((p.clone(), read_input(p)?))).collect::<Result<Vec<_>, Failure>>()?;
+    // Odd, so that a pixel centre lies on the optical axis, where cone_apex
+    // and cylinder_axis aim their centre rays.
+    let (width, height) = if args.quick { (161, 121) } else { (321, 241) };
+    let gpu = Gpu::new(&AdapterChoice { name: args.adapter.clone() }).map_err(Failure::runtime)?;
+    let variants = variants();
+
+    let bar = indicatif::ProgressBar::new((sources.len() * (variants.len() + 1)) as u64);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{bar:30} {pos}/{len} {elapsed_precise} {msg}")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    let mut table = format!(
+        "adapter: {} ({:?}, {:?}), driver: {} {}; quadray {}  \n{width}×{height}, the scenes' own samples and bounces\n\n{MARKDOWN_HEADER}",
+        gpu.info.name,
+        gpu.info.backend,
+        gpu.info.device_type,
+        gpu.info.driver,
+        gpu.info.driver_info,
+        env!("CARGO_PKG_VERSION"),
+    );
+    let mut non_finite = Vec::new();
+    for (path, source) in &sources {
+        let name = path.file_name().map_or_else(|| path.display().to_string(), |n| n.to_string_lossy().into_owned());
+        bar.set_message(format!("{name}: f64 reference"));
+        let reference = Reference::new(source, &path.display().to_string(), width, height)?;
+        bar.inc(1);
+        for &variant in &variants {
+            bar.set_message(format!("{name}: {}", variant.label));
+            let mut row = measure(&gpu, source, &path.display().to_string(), variant, &reference)?;
+            row.scene = name.clone();
+            if row.non_finite > 0 {
+                non_finite.push(format!("{name} ({}): {} values", row.variant, row.non_finite));
+            }
+            table.push_str(&markdown_row(&row));
+            bar.inc(1);
+        }
+    }
+    bar.finish_and_clear();
+    print!("{table}");
+    if let Some(output) = &args.output {
+        quadray::image_io::write_atomic(output, table.as_bytes())
+            .map_err(|e| Failure::runtime(format!("cannot write {}: {e}", output.display())))?;
+    }
+    if !non_finite.is_empty() {
+        return Err(Failure::runtime(format!("non-finite values in the output: {}", non_finite.join(", "))));
+    }
+    Ok(())
+}
