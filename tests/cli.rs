@@ -4,7 +4,7 @@
 mod common;
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::{Command, Output, Stdio};
 
 fn quadray(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_quadray")).args(args).output().expect("run quadray")
@@ -232,10 +232,58 @@ fn bench_writes_rows_and_a_plot() {
         assert_eq!(fields[1], setting.label);
         let median: f64 = fields[7].parse().unwrap();
         assert!(median > 0.0, "no time measured: {line}");
+        // The generic shader has no id AOV: its mismatch is left empty, not borrowed.
+        assert_eq!(fields[16].is_empty(), fields[2] == "generic", "{line}");
     }
     assert!(!dir.join("bench.csv.partial").exists());
     let plot = image::open(dir.join("bench.png")).expect("the plot is a PNG");
     assert!(plot.width() >= 800 && plot.height() >= 600);
+}
+
+/// Ctrl-C during `bench` keeps the rows written so far under a name of their
+/// own, exits 130, and leaves the previous complete bench.csv as it was.
+#[test]
+fn an_interrupted_bench_keeps_its_rows_and_the_old_csv() {
+    if common::gpu().is_none() {
+        return;
+    }
+    let dir = temp_dir("bench-interrupted");
+    let previous = "# an earlier complete run\nscene,setting\ntiny.ron,base\n";
+    std::fs::write(dir.join("bench.csv"), previous).unwrap();
+    let scene = root("tests/scenes/tiny.ron");
+    // The full sweep at 1000 frames a setting is far from done when its first row lands.
+    let mut child = Command::new(env!("CARGO_BIN_EXE_quadray"))
+        .args(["bench", &scene, "--width", "32", "--height", "24", "--runs", "1000", "-o", dir.to_str().unwrap()])
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let partial = dir.join("bench.csv.partial");
+    let data_rows = |text: &str| text.lines().filter(|l| !l.starts_with('#')).count().saturating_sub(1);
+    loop {
+        if child.try_wait().unwrap().is_some() {
+            let output = child.wait_with_output().unwrap();
+            panic!("bench ended ({}) before it was interrupted: {}", output.status, stderr(&output));
+        }
+        let text = std::fs::read_to_string(&partial).unwrap_or_default();
+        if data_rows(&text) >= 1 && text.ends_with('\n') {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    let sent = Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
+    assert!(sent.success());
+    let output = child.wait_with_output().unwrap();
+    assert_eq!(output.status.code(), Some(130), "{}: {}", output.status, stderr(&output));
+    assert_eq!(std::fs::read_to_string(dir.join("bench.csv")).unwrap(), previous, "the previous bench.csv changed");
+    let kept = std::fs::read_to_string(dir.join("bench.interrupted.csv")).expect("the rows are kept");
+    let lines: Vec<&str> = kept.lines().filter(|l| !l.starts_with('#')).collect();
+    assert_eq!(lines[0], quadray::bench::CSV_HEADER);
+    assert!(lines.len() >= 2, "no row kept:\n{kept}");
+    assert!(lines[1..].iter().all(|l| l.split(',').count() == lines[0].split(',').count()), "a partial row:\n{kept}");
+    assert!(kept.lines().last().unwrap().starts_with("# interrupted after "), "{kept}");
+    assert!(!partial.exists());
+    assert!(stderr(&output).contains("bench.interrupted.csv"), "{}", stderr(&output));
 }
 
 /// A render killed at any moment leaves the previous picture intact (or,

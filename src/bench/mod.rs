@@ -5,9 +5,11 @@
 //! is a new pipeline, seconds each on lavapipe), so a sweep is a list of
 //! [`Setting`]s, each run by [`measure`].
 
+mod partial;
 mod plot;
 mod reference_cache;
 
+pub use partial::PartialCsv;
 pub use plot::plot;
 pub use reference_cache::{ConvergedReference, converged_reference};
 
@@ -15,6 +17,7 @@ use crate::codegen::{Frame, Numerics, Offset, Roots};
 use crate::gpu::{Gpu, RenderSettings};
 use crate::passes::PassOptions;
 use crate::{Aov, CompileOptions, Error};
+use std::collections::HashMap;
 use std::time::Instant;
 
 /// Which renderer a setting runs.
@@ -51,9 +54,11 @@ impl Setting {
 }
 
 /// The settings measured for a scene: one factor at a time from the base.
+/// `quick` keeps one value of each factor and only the all-naive numerics,
+/// since each setting is a pipeline to build (seconds on lavapipe).
 pub fn sweep(quick: bool) -> Vec<Setting> {
     let mut out = vec![Setting::base("base")];
-    let bounces: &[u32] = if quick { &[0, 2] } else { &[0, 1, 2, 3, 4, 5, 6, 7, 8] };
+    let bounces: &[u32] = if quick { &[2] } else { &[0, 1, 2, 3, 4, 5, 6, 7, 8] };
     for &b in bounces {
         out.push(Setting { bounces: Some(b), ..Setting::base(&format!("max_bounces={b}")) });
     }
@@ -70,6 +75,9 @@ pub fn sweep(quick: bool) -> Vec<Setting> {
         ("all naive", Numerics::naive()),
     ];
     for (label, numerics) in variants {
+        if quick && label != "all naive" {
+            continue;
+        }
         out.push(Setting { numerics, ..Setting::base(label) });
     }
     out
@@ -123,11 +131,19 @@ pub struct Row {
     pub rmse: f64,
     /// Peak signal-to-noise ratio, dB.
     pub psnr: f64,
-    /// Share of pixels whose primary hit differs from the reference's.
-    pub id_mismatch: f64,
+    /// Share of pixels whose primary hit differs from the reference's;
+    /// None where the renderer has no id AOV (the generic shader).
+    pub id_mismatch: Option<f64>,
     /// NaN or infinite channel values in the float output.
     pub non_finite: usize,
 }
+
+/// A scene's primary-hit ids already rendered, by the id shader's WGSL:
+/// settings whose id shader is the same text (every max_bounces from 1 up,
+/// as the id AOV traces only the pixel centre's primary ray) reuse them
+/// instead of building another pipeline. One per scene and image size.
+#[derive(Default)]
+pub struct IdCache(HashMap<String, Vec<f32>>);
 
 /// Measures one setting of one scene.
 pub fn measure(
@@ -137,6 +153,7 @@ pub fn measure(
     setting: &Setting,
     options: BenchOptions,
     reference: &ConvergedReference,
+    ids: &mut IdCache,
 ) -> Result<Row, Error> {
     let compile_options = CompileOptions {
         width: Some(options.width),
@@ -163,10 +180,20 @@ pub fn measure(
     let image = crate::image_io::FloatImage { width: options.width, height: options.height, pixels };
     let comparison = crate::metrics::compare_rgba8(&image.to_srgb8(), &reference.image.to_srgb8())
         .map_err(|e| Error::Gpu(crate::gpu::GpuError::Pipeline(e)))?;
-    // The primary hits of this setting's numerics, through the GPU's id AOV.
-    let ids = crate::compile_source(source, scene_name, &CompileOptions { aov: Some(Aov::Id), ..compile_options })?;
-    let id_image = crate::render(gpu, &ids, settings)?;
-    let gpu_ids: Vec<f32> = id_image.pixels.chunks_exact(4).map(|p| p[0]).collect();
+    // The primary hits of this setting's passes and numerics, through the
+    // GPU's id AOV; the generic shader has none, so its mismatch is not measured.
+    let id_mismatch = match setting.renderer {
+        Renderer::Generic => None,
+        _ => {
+            let shader = crate::compile_source(source, scene_name, &CompileOptions { aov: Some(Aov::Id), ..compile_options })?;
+            let wgsl = &shader.shader.wgsl;
+            if !ids.0.contains_key(wgsl) {
+                let image = crate::render(gpu, &shader, settings)?;
+                ids.0.insert(wgsl.clone(), image.pixels.chunks_exact(4).map(|p| p[0]).collect());
+            }
+            Some(crate::metrics::id_mismatch(&ids.0[wgsl], &reference.ids))
+        }
+    };
     let (min, max) = timing.spread();
     Ok(Row {
         scene: scene_name.to_string(),
@@ -185,7 +212,7 @@ pub fn measure(
         pipeline_s: timing.pipeline_seconds,
         rmse: comparison.rmse,
         psnr: comparison.psnr,
-        id_mismatch: crate::metrics::id_mismatch(&gpu_ids, &reference.ids),
+        id_mismatch,
         non_finite: image.non_finite(),
     })
 }
@@ -225,7 +252,7 @@ impl Row {
             crate::gpu::TimeSource::SubmitToCompletion => "submit_to_completion",
         };
         format!(
-            "{},{},{renderer},{},{},{},{},{:.6e},{:.6e},{:.6e},{source},{:.6e},{:.6e},{:.6e},{:.6e},{:.3},{:.6e},{}",
+            "{},{},{renderer},{},{},{},{},{:.6e},{:.6e},{:.6e},{source},{:.6e},{:.6e},{:.6e},{:.6e},{:.3},{},{}",
             csv_field(&self.scene),
             csv_field(&self.setting),
             self.width,
@@ -240,7 +267,8 @@ impl Row {
             self.pipeline_s,
             self.rmse,
             self.psnr,
-            self.id_mismatch,
+            // Empty where not measured.
+            self.id_mismatch.map_or(String::new(), |m| format!("{m:.6e}")),
             self.non_finite
         )
     }

@@ -1,8 +1,8 @@
 use super::{Failure, read_input};
-use quadray::bench::{BenchOptions, CSV_HEADER, Row, converged_reference, measure, plot, sweep};
+use quadray::bench::{BenchOptions, CSV_HEADER, IdCache, PartialCsv, Row, converged_reference, measure, plot, sweep};
 use quadray::gpu::{AdapterChoice, Gpu};
-use std::io::Write;
 use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex, PoisonError};
 
 #[derive(clap::Args, Debug)]
 pub struct BenchArgs {
@@ -20,7 +20,7 @@ pub struct BenchArgs {
     /// Image height (default 240, or 120 with --quick).
     #[arg(long)]
     pub height: Option<u32>,
-    /// Measured frames per setting, after 2 warm-up frames.
+    /// Measured frames per setting, after 1 warm-up frame.
     #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u64).range(1..=1000))]
     pub runs: u64,
     /// Use the adapter whose name contains this.
@@ -38,28 +38,32 @@ pub fn run(args: BenchArgs) -> Result<(), Failure> {
         width: args.width.unwrap_or(width),
         height: args.height.unwrap_or(height),
         runs: args.runs as usize,
-        warmup: 2,
+        // Pipeline creation already ran one dispatch; one frame more warms
+        // the caches.
+        warmup: 1,
     };
     let gpu = Gpu::new(&AdapterChoice { name: args.adapter.clone() }).map_err(Failure::runtime)?;
     let header = header(&gpu, options);
     let settings = sweep(args.quick);
 
-    // Rows go to .partial files as they finish; only a complete run
-    // replaces the previous bench.csv.
-    let csv_path = args.output.join("bench.csv");
-    let partial = args.output.join("bench.csv.partial");
-    let mut csv = std::fs::File::create(&partial).map_err(|e| Failure::runtime(format!("{}: {e}", partial.display())))?;
+    // Rows go to bench.csv.partial as they finish; only a complete run
+    // replaces the previous bench.csv. The mutex lets Ctrl-C wait for a row
+    // being written, so a half row never lands.
+    let partial = PartialCsv::path(&args.output);
     let io = |e: std::io::Error| Failure::runtime(format!("{}: {e}", partial.display()));
-    for line in header.lines() {
-        writeln!(csv, "# {line}").map_err(io)?;
-    }
-    writeln!(csv, "{CSV_HEADER}").map_err(io)?;
+    let csv = PartialCsv::create(&args.output, &header, CSV_HEADER).map_err(io)?;
+    let csv = Arc::new(Mutex::new(Some(csv)));
 
     let bar = indicatif::ProgressBar::new((sources.len() * (settings.len() + 1)) as u64);
     bar.set_style(
         indicatif::ProgressStyle::with_template("{bar:30} {pos}/{len} {elapsed_precise} {msg}")
             .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
     );
+    let total_rows = sources.len() * settings.len();
+    let (handler_csv, handler_bar) = (Arc::clone(&csv), bar.clone());
+    if let Err(e) = ctrlc::set_handler(move || interrupted(&handler_csv, &handler_bar, total_rows)) {
+        eprintln!("note: cannot catch Ctrl-C ({e}); an interrupted run leaves its rows in {}", partial.display());
+    }
     let cache = args.output.join("cache");
     let mut rows = Vec::new();
     for (path, source) in &sources {
@@ -67,18 +71,28 @@ pub fn run(args: BenchArgs) -> Result<(), Failure> {
         bar.set_message(format!("{name}: converged reference"));
         let reference = converged_reference(source, &name, options.width, options.height, &cache)?;
         bar.inc(1);
+        let mut ids = IdCache::default();
         for setting in &settings {
             bar.set_message(format!("{name}: {}", setting.label));
-            let row = measure(&gpu, &name, source, setting, options, &reference)?;
-            writeln!(csv, "{}", row.csv()).map_err(io)?;
-            csv.flush().map_err(io)?;
+            let row = measure(&gpu, &name, source, setting, options, &reference, &mut ids)?;
+            if let Some(csv) = lock(&csv).as_mut() {
+                csv.push(&row.csv()).map_err(io)?;
+            }
             rows.push(row);
             bar.inc(1);
         }
     }
     bar.finish_and_clear();
-    drop(csv);
-    std::fs::rename(&partial, &csv_path).map_err(|e| Failure::runtime(format!("{}: {e}", csv_path.display())))?;
+    let finished = lock(&csv).take().map(PartialCsv::finish);
+    let csv_path = match finished {
+        Some(Ok(path)) => path,
+        Some(Err(e)) => return Err(Failure::runtime(format!("{}: {e}", args.output.join("bench.csv").display()))),
+        // Ctrl-C took it and is ending the process (it keeps the lock until
+        // then, so this is not reached).
+        None => loop {
+            std::thread::park();
+        },
+    };
 
     let table = markdown(&header, &rows);
     print!("{table}");
@@ -88,6 +102,45 @@ pub fn run(args: BenchArgs) -> Result<(), Failure> {
     write(&args.output.join("bench.png"), &png)?;
     eprintln!("wrote {}, bench.md and bench.png in {}", csv_path.display(), args.output.display());
     Ok(())
+}
+
+fn lock<T>(mutex: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
+    mutex.lock().unwrap_or_else(PoisonError::into_inner)
+}
+
+/// The Ctrl-C handler: waits for a row being written, keeps the rows under
+/// a name that is not bench.csv, says where, and exits with 130.
+fn interrupted(csv: &Mutex<Option<PartialCsv>>, bar: &indicatif::ProgressBar, total_rows: usize) {
+    // Held until exit, so no row is written after the file is renamed.
+    let mut guard = lock(csv);
+    bar.abandon();
+    match guard.take() {
+        Some(partial) => {
+            let rows = partial.rows();
+            match partial.interrupt() {
+                Ok(path) => eprintln!(
+                    "interrupted: kept {rows} of {total_rows} rows in {}; the previous bench.csv, if any, is untouched",
+                    path.display()
+                ),
+                Err(e) => eprintln!("interrupted: the {rows} rows written stay in bench.csv.partial ({e})"),
+            }
+        }
+        None => eprintln!("interrupted after bench.csv was written; bench.md and bench.png may be from an earlier run"),
+    }
+    exit_now(130);
+}
+
+/// Ends the process without exit()'s atexit handlers: the main thread may be
+/// inside the driver (compiling a pipeline), whose handlers would tear down
+/// state it is using.
+fn exit_now(code: i32) -> ! {
+    #[cfg(unix)]
+    // SAFETY: _exit only ends the process; every file was written and closed above.
+    unsafe {
+        libc::_exit(code)
+    }
+    #[cfg(not(unix))]
+    std::process::exit(code)
 }
 
 fn write(path: &Path, bytes: &[u8]) -> Result<(), Failure> {
@@ -115,8 +168,9 @@ fn header(gpu: &Gpu, options: BenchOptions) -> String {
     let cpus = std::thread::available_parallelism().map_or(0, |n| n.get());
     format!(
         "adapter: {} ({:?}, {:?}), driver: {} {}\nCPUs: {cpus}\nquadray {} (git {revision})\ndate: {}\n\
-         image: {}×{}; GPU time: median of {} frames after {} warm-up frames\n\
-         error: against the f64 CPU reference at 12 bounces and 16 samples, rays below weight 1e-4 not traced\n",
+         image: {}×{}; GPU time: median of {} frames after {} warm-up frame(s)\n\
+         error: against the f64 CPU reference at 12 bounces and 16 samples, rays below weight 1e-4 not traced; \
+         id mismatch n/a for --generic (no id AOV)\n",
         gpu.info.name,
         gpu.info.backend,
         gpu.info.device_type,
@@ -158,7 +212,7 @@ fn markdown(header: &str, rows: &[Row]) -> String {
     for row in rows {
         let base = rows.iter().find(|r| r.scene == row.scene && r.setting == "base").map_or(f64::NAN, |b| b.gpu_median_s);
         out.push_str(&format!(
-            "| {} | {} | {:.2} | {:.2}–{:.2} | {:.2}× | {:.2} | {:.2} | {:.0} | {:.3} | {:.1} | {:.3}% |\n",
+            "| {} | {} | {:.2} | {:.2}–{:.2} | {:.2}× | {:.2} | {:.2} | {:.0} | {:.3} | {:.1} | {} |\n",
             row.scene,
             row.setting,
             row.gpu_median_s * 1e3,
@@ -170,7 +224,7 @@ fn markdown(header: &str, rows: &[Row]) -> String {
             row.pipeline_s * 1e3,
             row.rmse * 255.0,
             row.psnr,
-            row.id_mismatch * 100.0
+            row.id_mismatch.map_or("n/a".to_string(), |m| format!("{:.3}%", m * 100.0))
         ));
     }
     out
