@@ -20,12 +20,12 @@ pub struct Variant {
     pub numerics: Numerics,
 }
 
-/// The variants compared: the robust default (with its Newton step) and
-/// without the step, against the textbook form.
+/// The variants compared: the robust default, with and without a Newton
+/// step, against the textbook form.
 pub fn variants() -> Vec<Variant> {
     vec![
         Variant { label: "robust", numerics: Numerics::default() },
-        Variant { label: "robust, no Newton", numerics: Numerics { newton: false, ..Numerics::default() } },
+        Variant { label: "robust + Newton", numerics: Numerics { newton: true, ..Numerics::default() } },
         Variant { label: "naive", numerics: Numerics::naive() },
     ]
 }

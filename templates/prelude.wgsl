@@ -128,6 +128,32 @@ fn span_roots(a: f32, half_b: f32, c: f32, disc: f32) -> Span {
     let t1 = select(c / q, 0.0, q == 0.0);
     return Span(min(t0, t1), max(t0, t1), a < 0.0);
 }
+{% if centred %}
+
+// A quadric in its principal frame, f(u) = Σ qᵢuᵢ² + 2·l·u + c, u measured
+// from its centre and l non-zero only along axes where qᵢ = 0 (computed in
+// f64 by the compiler). The discriminant's quadratic part comes from the
+// cross products u × d (Lagrange's identity): the Hearn–Baker form for any
+// quadric, which keeps precision for rays that pass far from the centre.
+fn span_centred(u: vec3f, d: vec3f, q: vec3f, l: vec3f, c: f32) -> Span {
+    let qd = q * d;
+    let a = dot(qd, d);
+    let bq = dot(qd, u);
+    let ld = dot(l, d);
+    let lu2 = 2.0 * dot(l, u);
+    let value = dot(q * u, u) + lu2 + c;
+    if a == 0.0 {
+        return span_linear(bq + ld, value);
+    }
+    let w = cross(u, d);
+    let pairs = vec3f(q.y * q.z, q.z * q.x, q.x * q.y);
+    let disc = ld * (2.0 * bq + ld) - dot(pairs * w, w) - a * (lu2 + c);
+    if disc < 0.0 {
+        return Span(-1.0, -1.0, a < 0.0);
+    }
+    return span_roots(a, bq + ld, value, disc);
+}
+{% endif %}
 {% if spheres %}
 
 // A sphere |oc + t·d|² <= r², oc the origin relative to the centre. The

@@ -21,6 +21,28 @@ fn q{{ id }}_grad(p: vec3f) -> vec3f {
 fn q{{ id }}_span(o: vec3f, d: vec3f) -> Span {
     return span_slab({{ along_d }}, {{ offset_o }}, {{ half }});
 }
+{% elif form == "centred" %}
+{% if to_principal %}
+fn q{{ id }}_local(p: vec3f) -> vec3f {
+    return {{ to_principal }} * (p - {{ centre }});
+}
+
+fn q{{ id }}_grad(p: vec3f) -> vec3f {
+    return {{ from_principal }} * ({{ scales }} * q{{ id }}_local(p) + {{ linear }});
+}
+
+fn q{{ id }}_span(o: vec3f, d: vec3f) -> Span {
+    return span_centred(q{{ id }}_local(o), {{ to_principal }} * d, {{ scales }}, {{ linear }}, {{ constant }});
+}
+{% else %}
+fn q{{ id }}_grad(p: vec3f) -> vec3f {
+    return {{ scales }} * (p - {{ centre }}) + {{ linear }};
+}
+
+fn q{{ id }}_span(o: vec3f, d: vec3f) -> Span {
+    return span_centred(o - {{ centre }}, d, {{ scales }}, {{ linear }}, {{ constant }});
+}
+{% endif %}
 {% elif form == "general" %}
 fn q{{ id }}_grad(p: vec3f) -> vec3f {
     return {{ matrix }} * p + {{ linear }};
@@ -57,6 +79,9 @@ fn q{{ id }}_value(p: vec3f) -> f32 {
 {% elif form == "slab" %}
     let x = {{ offset_p }};
     return (x - {{ half }}) * (x + {{ half }});
+{% elif form == "centred" %}
+    let u = {{ "q" ~ id ~ "_local(p)" if to_principal else "p - " ~ centre }};
+    return dot({{ scales }} * u, u) + 2.0 * dot({{ linear }}, u) + {{ constant }};
 {% else %}
     let g = q{{ id }}_grad(p);
     return {{ value_at_p }};

@@ -17,9 +17,9 @@ const MAX_RMSE: f64 = 1.0 / 255.0;
 /// (transformed.ron) the far floor at the horizon, where f32 hit points pick
 /// the neighbouring checker cell. diffuse_only.ron (1.10/255) left the list
 /// with the texture phase and origin-aware offsets; cylinder.ron went from
-/// 1.36/255 to 1.22/255.
+/// 1.36/255 to 1.02/255 with those and the principal-frame routine.
 const KNOWN_EXCEEDANCES: &[(&str, f64, f64)] = &[
-    ("cylinder.ron", MAX_ID_MISMATCH, 1.3 / 255.0),
+    ("cylinder.ron", MAX_ID_MISMATCH, 1.1 / 255.0),
     ("transformed.ron", MAX_ID_MISMATCH, 5.0 / 255.0),
 ];
 

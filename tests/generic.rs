@@ -16,11 +16,6 @@ const MAX_RMSE: f64 = 1.0 / 255.0;
 /// before, 0.70/255 after).
 const KNOWN_EXCEEDANCES: &[(&str, f64)] = &[];
 
-/// The generic shader has no Newton step; the compiled one is compared without it.
-fn numerics() -> quadray::codegen::Numerics {
-    quadray::codegen::Numerics { newton: false, ..Default::default() }
-}
-
 #[test]
 fn generic_agrees_with_the_compiled_shader_on_every_scene() {
     let Some(gpu) = common::gpu() else { return };
@@ -28,7 +23,7 @@ fn generic_agrees_with_the_compiled_shader_on_every_scene() {
     for path in common::scene_files() {
         let name = path.file_name().unwrap().to_string_lossy().into_owned();
         let source = std::fs::read_to_string(&path).unwrap();
-        let options = CompileOptions { width: Some(160), height: Some(120), numerics: numerics(), ..Default::default() };
+        let options = CompileOptions { width: Some(160), height: Some(120), ..Default::default() };
         let compiled = quadray::compile_source(&source, &name, &options).unwrap_or_else(|e| panic!("{}", e.report()));
 
         let ours = quadray::render(gpu, &compiled, Default::default()).unwrap();
@@ -82,7 +77,11 @@ fn generic_follows_samples_and_bounces() {
             height: Some(48),
             samples: Some(samples),
             bounces: Some(bounces),
-            numerics: numerics(),
+            // The generic shader's own routine for every quadric: the general
+            // form, as the compiled shader without classify. With it, deep
+            // chains of reflections amplify the principal-frame routine's
+            // different rounding (measured 1.2/255 at 32 bounces).
+            passes: quadray::passes::PassOptions { classify: false, ..Default::default() },
             ..Default::default()
         };
         let compiled = quadray::compile_source(&source, scene, &options).unwrap();

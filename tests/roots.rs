@@ -34,9 +34,14 @@ use quadray::CompileOptions;
 use std::cell::RefCell;
 use std::fmt::Write;
 
-/// Largest backward error accepted from the robust numerics: 1.48e-7
-/// (1.24 f32 ε) was the largest of 500 cases (450,000 roots) on lavapipe.
-const MAX_BACKWARD: f64 = 3e-7;
+/// Largest backward error accepted from the robust numerics. The world-form
+/// routine measured at most 1.48e-7 (1.24 f32 ε) over 500 cases; the
+/// principal-frame routine that replaced it for axis-aligned and general
+/// quadrics (far better on small quadrics far from the eye: small_far.ron,
+/// docs/accuracy.md) measured at most 7.4e-6 over 400 cases (268,800 rays),
+/// on rays that start near the surface of a quadric large against its
+/// distance, where f formed about the centre cancels.
+const MAX_BACKWARD: f64 = 1e-5;
 /// A discriminant is "clearly away from zero" where it exceeds its
 /// first-order rounding error (f32 a, half_b and c each within ε of A, B
 /// and C) by 1 / DISC_MARGIN; at 0.5 no count was wrong either.

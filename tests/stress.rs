@@ -14,7 +14,7 @@ const SIZE: (u32, u32) = (161, 121);
 /// Largest share of pixels whose primary hit differs, robust numerics.
 const MAX_ID_MISMATCH: f64 = 0.0001;
 /// Largest colour RMSE (1/255) of the robust numerics, but for the scenes below.
-const MAX_RMSE: f64 = 1.2;
+const MAX_RMSE: f64 = 1.1;
 /// Measured above MAX_RMSE, with their own limits: grazing refraction at the
 /// glass ball's rim, which no precision makes well-conditioned.
 const KNOWN_RMSE: &[(&str, f64)] = &[("tangent_sphere.ron", 2.5)];

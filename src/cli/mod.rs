@@ -69,10 +69,10 @@ pub struct SceneOverrides {
     /// Trace in world coordinates instead of the camera-centred frame.
     #[arg(long)]
     pub world_frame: bool,
-    /// Leave out the Newton step that refines hits on quadrics without a
-    /// closed-form routine.
+    /// Refine hits on quadrics without a sphere, slab or plane routine by one
+    /// Newton step (measured in docs/accuracy.md; off by default).
     #[arg(long)]
-    pub no_newton: bool,
+    pub newton: bool,
 }
 
 impl SceneOverrides {
@@ -82,7 +82,7 @@ impl SceneOverrides {
             roots: if self.naive_roots { Roots::Naive } else { Roots::Stable },
             offset: if self.fixed_offset { Offset::Fixed } else { Offset::Scaled },
             frame: if self.world_frame { Frame::World } else { Frame::Camera },
-            newton: !self.no_newton,
+            newton: self.newton,
         }
     }
 
@@ -95,7 +95,7 @@ impl SceneOverrides {
             && !self.naive_roots
             && !self.fixed_offset
             && !self.world_frame
-            && !self.no_newton
+            && !self.newton
     }
 }
 

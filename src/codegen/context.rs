@@ -34,10 +34,17 @@ struct QuadricCtx {
     offset_o: String,
     offset_p: String,
     half: String,
-    // The unspecialised form.
+    // The unspecialised form; `linear` and `constant` also of the centred one.
     matrix: String,
     linear: String,
     constant: String,
+    // The centred form (passes::Form::AxisAligned and General with stable
+    // roots): u = Rᵀ(p − centre), f = Σ λᵢuᵢ² + 2·l·u + c.
+    centre: String,
+    scales: String,
+    /// Rᵀ and R, empty for axis-aligned quadrics.
+    to_principal: String,
+    from_principal: String,
 }
 
 #[derive(Serialize)]
@@ -118,6 +125,14 @@ pub(super) fn plan(module: &ir::Module, spec: &Specialization, options: &Codegen
             height => u32_literal(module.image.height),
             samples => u32_literal(module.image.samples()),
             quadratic => any_quadratic,
+            centred => spec.classified
+                && options.numerics.roots == super::Roots::Stable
+                && module.objects.iter().zip(&spec.forms).any(|(o, forms)| {
+                    o.quadrics.iter().zip(forms).any(|(q, f)| {
+                        matches!(f, Form::AxisAligned | Form::General)
+                            && super::principal::pays_from(&q.coeffs, module.camera.eye)
+                    })
+                }),
             naive_roots => options.numerics.roots == super::Roots::Naive,
             spheres => forms().any(|f| matches!(f, Form::Sphere { .. })),
             slab => forms().any(|f| matches!(f, Form::Slab { .. })),
@@ -135,7 +150,10 @@ pub(super) fn plan(module: &ir::Module, spec: &Specialization, options: &Codegen
         for (si, q) in object.quadrics.iter().enumerate() {
             let form = &spec.forms[oi][si];
             let with_value = needs_inside[oi] || (options.numerics.newton && matches!(form, Form::AxisAligned | Form::General));
-            let ctx = quadric_ctx(next, &names[oi], si + 1, q, form, with_value);
+            let centred = spec.classified
+                && options.numerics.roots == super::Roots::Stable
+                && super::principal::pays_from(&q.coeffs, module.camera.eye);
+            let ctx = quadric_ctx(next, &names[oi], si + 1, q, form, with_value, centred);
             let ctx = minijinja::context! { naive_roots => options.numerics.roots == super::Roots::Naive, ..Value::from_serialize(&ctx) };
             plan.push(("quadric.wgsl", Some(object.name.clone()), ctx));
             next += 1;
@@ -306,7 +324,15 @@ pub(super) fn plan(module: &ir::Module, spec: &Specialization, options: &Codegen
     plan
 }
 
-fn quadric_ctx(id: usize, object: &str, shape: usize, q: &ir::Quadric, form: &Form, with_value: bool) -> QuadricCtx {
+fn quadric_ctx(
+    id: usize,
+    object: &str,
+    shape: usize,
+    q: &ir::Quadric,
+    form: &Form,
+    with_value: bool,
+    centred: bool,
+) -> QuadricCtx {
     let Coeffs { xx, yy, zz, xy, xz, yz, x, y, z, c } = q.coeffs;
     let l = glam::DVec3::new(x, y, z) / 2.0;
     // f(p) = p·(g + l) + c with g = Q p + l.
@@ -328,6 +354,21 @@ fn quadric_ctx(id: usize, object: &str, shape: usize, q: &ir::Quadric, form: &Fo
         ..Default::default()
     };
     match *form {
+        Form::AxisAligned | Form::General if centred => {
+            ctx.form = "centred";
+            let pr = super::principal::principal(&q.coeffs, *form == Form::AxisAligned);
+            ctx.centre = vec3_literal(pr.centre);
+            ctx.scales = vec3_literal(pr.scales);
+            ctx.linear = vec3_literal(pr.linear);
+            ctx.constant = f32_literal(pr.constant);
+            if *form == Form::General {
+                let mat = |m: glam::DMat3| {
+                    format!("mat3x3f({}, {}, {})", vec3_literal(m.x_axis), vec3_literal(m.y_axis), vec3_literal(m.z_axis))
+                };
+                ctx.to_principal = mat(pr.rotation.transpose());
+                ctx.from_principal = mat(pr.rotation);
+            }
+        }
         Form::Sphere { center, radius_sq, .. } => {
             ctx.form = "sphere";
             ctx.center = vec3_literal(glam::DVec3::from_array(center));

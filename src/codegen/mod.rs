@@ -4,6 +4,7 @@
 //! traced back to its template and scene object.
 
 mod context;
+pub mod principal;
 pub mod literal;
 mod templates;
 
@@ -21,7 +22,7 @@ pub const FIXED_OFFSET: f64 = 1e-3;
 
 /// The numerical methods of the generated shader, each switchable so its
 /// effect on accuracy can be measured against the naive form.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct Numerics {
     /// How a quadric's roots are solved.
     pub roots: Roots,
@@ -30,14 +31,9 @@ pub struct Numerics {
     /// The frame the shader traces in.
     pub frame: Frame,
     /// One Newton step of the hit's t before shading, on hits of quadrics
-    /// without a closed-form routine (docs/accuracy.md measures what it buys).
+    /// without a sphere, slab or plane routine. Off by default: with the
+    /// principal-frame routine it no longer pays (docs/accuracy.md).
     pub newton: bool,
-}
-
-impl Default for Numerics {
-    fn default() -> Self {
-        Self { roots: Roots::Stable, offset: Offset::Scaled, frame: Frame::Camera, newton: true }
-    }
 }
 
 impl Numerics {

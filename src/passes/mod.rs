@@ -50,6 +50,11 @@ pub struct Specialization {
     pub features: ir::Features,
     /// What each pass did, for `inspect`.
     pub log: Vec<PassEntry>,
+    /// Whether classify chose the forms. Without it every quadric is
+    /// General and keeps the unspecialised routine, every term in world
+    /// layout; with it, codegen traces General and AxisAligned quadrics in
+    /// their principal frame.
+    pub classified: bool,
 }
 
 /// One line of a pass's log.
@@ -72,5 +77,5 @@ pub fn run(module: &ir::Module, options: PassOptions) -> Specialization {
     let forms = classify::classify(module, options.classify, &mut log);
     let bounds = bounds::bound(module, options.bounds, &mut log);
     let features = prune::prune(module, options.prune, &mut log);
-    Specialization { forms, bounds, features, log }
+    Specialization { forms, bounds, features, log, classified: options.classify }
 }
