@@ -356,6 +356,11 @@ fn quadric_ctx(
     match *form {
         Form::AxisAligned | Form::General if centred => {
             ctx.form = "centred";
+            ctx.routine = if *form == Form::AxisAligned {
+                "axis-aligned quadratic, centred in f64; discriminant from u × d"
+            } else {
+                "general quadratic in its principal frame (f64 eigenvectors), centred; discriminant from u × d"
+            };
             let pr = super::principal::principal(&q.coeffs, *form == Form::AxisAligned);
             ctx.centre = vec3_literal(pr.centre);
             ctx.scales = vec3_literal(pr.scales);
