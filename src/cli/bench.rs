@@ -8,7 +8,7 @@ use std::sync::{Arc, Mutex, PoisonError};
 pub struct BenchArgs {
     /// Scenes to measure (default: every scene in scenes/).
     pub scenes: Vec<PathBuf>,
-    /// Fewer settings and a smaller image: a minute or so per scene on lavapipe.
+    /// Six settings at 160×120: all of scenes/ in under a minute on lavapipe once its shader cache is warm.
     #[arg(long)]
     pub quick: bool,
     /// Where bench.csv, bench.md and bench.png go (default bench-out/).
