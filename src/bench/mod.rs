@@ -72,6 +72,7 @@ pub fn sweep(quick: bool) -> Vec<Setting> {
         ("naive roots", Numerics { roots: Roots::Naive, ..Default::default() }),
         ("fixed offset", Numerics { offset: Offset::Fixed, ..Default::default() }),
         ("world frame", Numerics { frame: Frame::World, ..Default::default() }),
+        ("+ Newton step", Numerics { newton: true, ..Default::default() }),
         ("all naive", Numerics::naive()),
     ];
     for (label, numerics) in variants {
