@@ -240,6 +240,33 @@ fn bench_writes_rows_and_a_plot() {
     assert!(plot.width() >= 800 && plot.height() >= 600);
 }
 
+/// `stress` prints one row per scene and variant, writes the same table,
+/// and refuses a missing scene with exit 2 before any work.
+#[test]
+fn stress_writes_its_table() {
+    if common::gpu().is_none() {
+        return;
+    }
+    let dir = temp_dir("stress");
+    let table = dir.join("table.md");
+    let scene = root("scenes/stress/cone_wide.ron");
+    let output = quadray(&["stress", "--quick", &scene, "-o", table.to_str().unwrap()]);
+    assert_eq!(code(&output), 0, "{}", stderr(&output));
+    let written = std::fs::read_to_string(&table).unwrap();
+    assert_eq!(String::from_utf8_lossy(&output.stdout), written);
+    assert!(written.starts_with("adapter: "), "no machine header:\n{written}");
+    let rows: Vec<&str> = written.lines().filter(|l| l.starts_with("| cone_wide.ron |")).collect();
+    let labels: Vec<&str> = quadray::stress::variants().iter().map(|v| v.label).collect();
+    assert_eq!(rows.len(), labels.len(), "{written}");
+    for (row, label) in rows.iter().zip(&labels) {
+        assert_eq!(row.split('|').nth(2).map(str::trim), Some(*label), "{row}");
+    }
+
+    let missing = quadray(&["stress", &root("scenes/stress/no_such_scene.ron")]);
+    assert_eq!(code(&missing), 2, "{}", stderr(&missing));
+    assert!(stderr(&missing).contains("no_such_scene.ron"), "{}", stderr(&missing));
+}
+
 /// Ctrl-C during `bench` keeps the rows written so far under a name of their
 /// own, exits 130, and leaves the previous complete bench.csv as it was.
 #[test]

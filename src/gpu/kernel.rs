@@ -90,17 +90,10 @@ pub fn run_kernel(
         return Err(GpuError::Pipeline(error.to_string()));
     }
 
-    let (sender, receiver) = std::sync::mpsc::channel();
-    readback.slice(..).map_async(wgpu::MapMode::Read, move |result| {
-        let _ = sender.send(result);
-    });
-    let lost = |e: String| GpuError::Lost(e);
-    device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| lost(e.to_string()))?;
-    receiver.recv().map_err(|e| lost(e.to_string()))?.map_err(|e| lost(e.to_string()))?;
+    let mut bytes = super::readback::read_buffer(gpu, &readback).map_err(GpuError::Lost)?;
     if let Some(failure) = gpu.take_failure() {
         return Err(GpuError::Lost(failure));
     }
-    let bytes = readback.slice(..).get_mapped_range().map_err(|e| lost(format!("{e:?}")))?[..output_len].to_vec();
-    readback.unmap();
+    bytes.truncate(output_len);
     Ok(bytes)
 }

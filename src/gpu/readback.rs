@@ -1,5 +1,5 @@
-//! Texture -> host memory. The part of wgpu's API that changes most
-//! between releases, kept here alone.
+//! GPU buffers and textures -> host memory. The part of wgpu's API that
+//! changes most between releases, kept here alone.
 
 use super::Gpu;
 
@@ -24,13 +24,7 @@ pub(super) fn read_texture(gpu: &Gpu, texture: &wgpu::Texture, w: u32, h: u32) -
         wgpu::Extent3d { width: w, height: h, depth_or_array_layers: 1 },
     );
     gpu.queue.submit([encoder.finish()]);
-    let (sender, receiver) = std::sync::mpsc::channel();
-    buffer.slice(..).map_async(wgpu::MapMode::Read, move |result| {
-        let _ = sender.send(result);
-    });
-    gpu.device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| e.to_string())?;
-    receiver.recv().map_err(|e| e.to_string())?.map_err(|e| e.to_string())?;
-    let view = buffer.slice(..).get_mapped_range().map_err(|e| format!("{e:?}"))?;
+    let view = read_buffer(gpu, &buffer)?;
     let mut texels = Vec::with_capacity((w * h * 4) as usize);
     for row in 0..h as usize {
         let start = row * padded as usize;
@@ -38,7 +32,18 @@ pub(super) fn read_texture(gpu: &Gpu, texture: &wgpu::Texture, w: u32, h: u32) -
             view[start..start + row_bytes as usize].chunks_exact(4).map(|b| f32::from_ne_bytes([b[0], b[1], b[2], b[3]])),
         );
     }
-    drop(view);
-    buffer.unmap();
     Ok(texels)
+}
+
+/// Waits for the submitted work, then copies a MAP_READ buffer's bytes out.
+pub(super) fn read_buffer(gpu: &Gpu, buffer: &wgpu::Buffer) -> Result<Vec<u8>, String> {
+    let (sender, receiver) = std::sync::mpsc::channel();
+    buffer.slice(..).map_async(wgpu::MapMode::Read, move |result| {
+        let _ = sender.send(result);
+    });
+    gpu.device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| e.to_string())?;
+    receiver.recv().map_err(|e| e.to_string())?.map_err(|e| e.to_string())?;
+    let bytes = buffer.slice(..).get_mapped_range().map_err(|e| format!("{e:?}"))?.to_vec();
+    buffer.unmap();
+    Ok(bytes)
 }

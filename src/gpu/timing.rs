@@ -65,17 +65,9 @@ impl TileTimer {
 
     /// Nanoseconds between the two timestamps of the last submitted pass.
     pub(super) fn read_ns(&self, gpu: &Gpu) -> Result<f64, String> {
-        let (sender, receiver) = std::sync::mpsc::channel();
-        self.readback.slice(..).map_async(wgpu::MapMode::Read, move |r| {
-            let _ = sender.send(r);
-        });
-        gpu.device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| e.to_string())?;
-        receiver.recv().map_err(|e| e.to_string())?.map_err(|e| e.to_string())?;
-        let ticks: Vec<u64> = {
-            let view = self.readback.slice(..).get_mapped_range().map_err(|e| format!("{e:?}"))?;
-            view.chunks_exact(8).map(|b| u64::from_le_bytes([b[0], b[1], b[2], b[3], b[4], b[5], b[6], b[7]])).collect()
-        };
-        self.readback.unmap();
+        let bytes = super::readback::read_buffer(gpu, &self.readback)?;
+        let ticks: Vec<u64> =
+            bytes.chunks_exact(8).map(|b| u64::from_le_bytes([b[0], b[1], b[2], b[3], b[4], b[5], b[6], b[7]])).collect();
         match ticks.as_slice() {
             [start, end] => Ok(end.saturating_sub(*start) as f64 * self.period_ns),
             _ => Err("timestamp readback has the wrong size".into()),
