@@ -64,10 +64,9 @@ fn every_stress_scene_holds_with_the_robust_numerics() {
             failures.push(format!("{name}: acne {:.4}%", good.acne * 100.0));
         }
         // Far from the origin the naive form must be measurably worse.
-        if name.starts_with("far_1e3") || name.starts_with("far_1e4") || name.starts_with("far_1e5") {
-            if bad.id_mismatch < 10.0 * MAX_ID_MISMATCH {
-                failures.push(format!("{name}: the naive form mismatched only {:.4}%", bad.id_mismatch * 100.0));
-            }
+        let far = ["far_1e3", "far_1e4", "far_1e5"].iter().any(|f| name.starts_with(f));
+        if far && bad.id_mismatch < 10.0 * MAX_ID_MISMATCH {
+            failures.push(format!("{name}: the naive form mismatched only {:.4}%", bad.id_mismatch * 100.0));
         }
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));

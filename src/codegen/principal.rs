@@ -85,6 +85,8 @@ pub fn pays_from(q: &Coeffs, eye: DVec3) -> bool {
 
 /// Eigenvectors (columns) and eigenvalues of a symmetric matrix, by cyclic
 /// Jacobi rotations: exact to f64 rounding for 3×3.
+// Each rotation updates two columns (or rows) together, by index.
+#[allow(clippy::needless_range_loop)]
 fn symmetric_eigen(m: DMat3) -> (DMat3, DVec3) {
     let mut a = m.to_cols_array_2d(); // a[col][row], symmetric
     let mut v = DMat3::IDENTITY.to_cols_array_2d();
@@ -127,7 +129,8 @@ fn symmetric_eigen(m: DMat3) -> (DMat3, DVec3) {
 mod tests {
     use super::*;
 
-    fn coeffs(xx: f64, yy: f64, zz: f64, xy: f64, xz: f64, yz: f64, x: f64, y: f64, z: f64, c: f64) -> Coeffs {
+    /// xx, yy, zz, xy, xz, yz, x, y, z, c.
+    fn coeffs([xx, yy, zz, xy, xz, yz, x, y, z, c]: [f64; 10]) -> Coeffs {
         Coeffs { xx, yy, zz, xy, xz, yz, x, y, z, c }
     }
 
@@ -140,10 +143,10 @@ mod tests {
     #[test]
     fn the_principal_form_is_the_same_function() {
         let cases = [
-            coeffs(2.0, 3.0, 5.0, 0.7, -0.4, 1.1, 0.3, -2.0, 4.0, -7.0), // general, definite
-            coeffs(1.0, -1.0, 0.0, 0.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0),   // saddle: one zero axis, linear term
-            coeffs(1.0, 1.0, 0.0, 0.6, 0.0, 0.0, 0.0, 0.0, 0.0, -0.25),   // cylinder-like, rotated
-            coeffs(1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, -4.0, 0.0, 2.0),    // paraboloid along y
+            coeffs([2.0, 3.0, 5.0, 0.7, -0.4, 1.1, 0.3, -2.0, 4.0, -7.0]), // general, definite
+            coeffs([1.0, -1.0, 0.0, 0.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0]),   // saddle: one zero axis, linear term
+            coeffs([1.0, 1.0, 0.0, 0.6, 0.0, 0.0, 0.0, 0.0, 0.0, -0.25]),   // cylinder-like, rotated
+            coeffs([1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, -4.0, 0.0, 2.0]),    // paraboloid along y
         ];
         // A rotated cylinder 40 away: its constant must stay -r², not pick up
         // the rotation's rounding along the axis.
@@ -154,11 +157,11 @@ mod tests {
             let x = c30 * q.x + s30 * q.y;
             x * x + q.z * q.z - 0.015 * 0.015
         };
-        let rod = coeffs(
+        let rod = coeffs([
             c30 * c30, s30 * s30, 1.0, 2.0 * c30 * s30, 0.0, 0.0,
             -2.0 * (c30 * c30 * 0.12 + c30 * s30 * 0.05), -2.0 * (s30 * s30 * 0.05 + c30 * s30 * 0.12), 80.0,
             axis_free(DVec3::ZERO),
-        );
+        ]);
         let pr = principal(&rod, false);
         assert!((pr.constant + 0.015 * 0.015).abs() < 1e-9, "constant {}", pr.constant);
         assert!((eval(&pr, DVec3::new(0.1, 0.2, -39.0)) - axis_free(DVec3::new(0.1, 0.2, -39.0))).abs() < 1e-9);
@@ -179,7 +182,7 @@ mod tests {
     #[test]
     fn a_paraboloid_is_centred_on_its_vertex() {
         // y >= x² + z² moved to (10, 20, 30): f = (x−10)² + (z−30)² − (y−20).
-        let q = coeffs(1.0, 0.0, 1.0, 0.0, 0.0, 0.0, -20.0, -1.0, -60.0, 100.0 + 900.0 + 20.0);
+        let q = coeffs([1.0, 0.0, 1.0, 0.0, 0.0, 0.0, -20.0, -1.0, -60.0, 100.0 + 900.0 + 20.0]);
         let pr = principal(&q, true);
         assert!((pr.centre - DVec3::new(10.0, 20.0, 30.0)).length() < 1e-9, "{}", pr.centre);
         assert!(pr.constant.abs() < 1e-9);
