@@ -9,11 +9,7 @@ use std::path::PathBuf;
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let out = PathBuf::from(std::env::args().nth(1).unwrap_or_else(|| "docs/scenes.png".into()));
     let dir = PathBuf::from(std::env::args().nth(2).unwrap_or_else(|| "scenes".into()));
-    let mut scenes: Vec<PathBuf> = std::fs::read_dir(&dir)?
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|e| e == "ron"))
-        .collect();
-    scenes.sort();
+    let scenes = quadray::scene::files(&dir)?;
     let (w, h, columns) = (320u32, 240u32, 4u32);
     let rows = (scenes.len() as u32).div_ceil(columns);
     let mut sheet = image::RgbaImage::new(w * columns, h * rows);

@@ -144,16 +144,6 @@ fn shadow_errors(ir: &crate::ir::Module, ref_ids: &[f32], gpu_ids: &[f32], ref_s
     (share(acne, lit), share(leaks, shaded))
 }
 
-/// The scenes of the suite: every `.ron` in `dir`, in file-name order.
-pub fn scenes(dir: &std::path::Path) -> std::io::Result<Vec<std::path::PathBuf>> {
-    let mut scenes: Vec<_> = std::fs::read_dir(dir)?
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|e| e == "ron"))
-        .collect();
-    scenes.sort();
-    Ok(scenes)
-}
-
 /// The table header of [`markdown_row`].
 pub const MARKDOWN_HEADER: &str = "| scene | numerics | id mismatch | RMSE (1/255) | max error (1/255) | NaN/Inf | acne | light leaks |\n|---|---|---|---|---|---|---|---|\n";
 

@@ -37,7 +37,7 @@ fn scene(name: &str) -> String {
 fn every_stress_scene_holds_with_the_robust_numerics() {
     let Some(gpu) = common::gpu() else { return };
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/stress");
-    let scenes = quadray::stress::scenes(dir.as_ref()).unwrap();
+    let scenes = quadray::scene::files(dir.as_ref()).unwrap();
     assert!(scenes.len() >= 20, "the stress suite has {} scenes", scenes.len());
     eprint!("{}", quadray::stress::MARKDOWN_HEADER);
     let mut failures = Vec::new();

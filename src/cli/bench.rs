@@ -1,4 +1,4 @@
-use super::{Failure, read_input};
+use super::{Failure, adapter_line, progress_bar, read_input};
 use quadray::bench::{BenchOptions, CSV_HEADER, IdCache, PartialCsv, Row, converged_reference, measure, plot, sweep};
 use quadray::gpu::{AdapterChoice, Gpu};
 use std::path::{Path, PathBuf};
@@ -54,11 +54,7 @@ pub fn run(args: BenchArgs) -> Result<(), Failure> {
     let csv = PartialCsv::create(&args.output, &header, CSV_HEADER).map_err(io)?;
     let csv = Arc::new(Mutex::new(Some(csv)));
 
-    let bar = indicatif::ProgressBar::new((sources.len() * (settings.len() + 1)) as u64);
-    bar.set_style(
-        indicatif::ProgressStyle::with_template("{bar:30} {pos}/{len} {elapsed_precise} {msg}")
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-    );
+    let bar = progress_bar(sources.len() * (settings.len() + 1));
     let total_rows = sources.len() * settings.len();
     let (handler_csv, handler_bar) = (Arc::clone(&csv), bar.clone());
     if let Err(e) = ctrlc::set_handler(move || interrupted(&handler_csv, &handler_bar, total_rows)) {
@@ -148,13 +144,7 @@ fn write(path: &Path, bytes: &[u8]) -> Result<(), Failure> {
 }
 
 fn catalogue() -> Result<Vec<PathBuf>, Failure> {
-    let entries = std::fs::read_dir("scenes").map_err(|e| Failure::bad_input(format!("scenes/: {e} (name scenes to bench)")))?;
-    let mut scenes: Vec<PathBuf> = entries
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|e| e == "ron"))
-        .collect();
-    scenes.sort();
-    Ok(scenes)
+    quadray::scene::files("scenes".as_ref()).map_err(|e| Failure::bad_input(format!("scenes/: {e} (name scenes to bench)")))
 }
 
 /// What every output starts with, so results from two machines are never confused.
@@ -167,15 +157,11 @@ fn header(gpu: &Gpu, options: BenchOptions) -> String {
         .map_or("unknown".to_string(), |o| String::from_utf8_lossy(&o.stdout).trim().to_string());
     let cpus = std::thread::available_parallelism().map_or(0, |n| n.get());
     format!(
-        "adapter: {} ({:?}, {:?}), driver: {} {}\nCPUs: {cpus}\nquadray {} (git {revision})\ndate: {}\n\
+        "{}\nCPUs: {cpus}\nquadray {} (git {revision})\ndate: {}\n\
          image: {}×{}; GPU time: median of {} frames after {} warm-up frame(s)\n\
          error: against the f64 CPU reference at 12 bounces and 16 samples, rays below weight 1e-4 not traced; \
          id mismatch n/a for --generic (no id AOV)\n",
-        gpu.info.name,
-        gpu.info.backend,
-        gpu.info.device_type,
-        gpu.info.driver,
-        gpu.info.driver_info,
+        adapter_line(gpu),
         env!("CARGO_PKG_VERSION"),
         utc_now(),
         options.width,

@@ -132,6 +132,23 @@ pub fn run(args: Args) -> Result<(), Failure> {
     }
 }
 
+/// The adapter, its backend and type, and the driver: the line every
+/// measured table starts with, so results from two machines are not confused.
+fn adapter_line(gpu: &quadray::gpu::Gpu) -> String {
+    let info = &gpu.info;
+    format!("adapter: {} ({:?}, {:?}), driver: {} {}", info.name, info.backend, info.device_type, info.driver, info.driver_info)
+}
+
+/// The progress bar of the long-running commands: `len` steps, a message each.
+fn progress_bar(len: usize) -> indicatif::ProgressBar {
+    let bar = indicatif::ProgressBar::new(len as u64);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{bar:30} {pos}/{len} {elapsed_precise} {msg}")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    bar
+}
+
 /// Reads a scene or shader file the user named.
 fn read_input(path: &Path) -> Result<String, Failure> {
     std::fs::read_to_string(path).map_err(|e| Failure::bad_input(format!("cannot read {}: {e}", path.display())))

@@ -1,4 +1,4 @@
-use super::{Failure, check_output, read_input};
+use super::{Failure, adapter_line, check_output, progress_bar, read_input};
 use quadray::gpu::{AdapterChoice, Gpu};
 use quadray::stress::{MARKDOWN_HEADER, Reference, markdown_row, measure, variants};
 use std::path::PathBuf;
@@ -22,7 +22,7 @@ pub struct StressArgs {
 /// the f64 reference and prints the table; exit 1 if any output is non-finite.
 pub fn run(args: StressArgs) -> Result<(), Failure> {
     let scenes = if args.scenes.is_empty() {
-        quadray::stress::scenes("scenes/stress".as_ref())
+        quadray::scene::files("scenes/stress".as_ref())
             .map_err(|e| Failure::bad_input(format!("scenes/stress/: {e} (name the scenes to measure)")))?
     } else {
         args.scenes.clone()
@@ -37,18 +37,10 @@ pub fn run(args: StressArgs) -> Result<(), Failure> {
     let gpu = Gpu::new(&AdapterChoice { name: args.adapter.clone() }).map_err(Failure::runtime)?;
     let variants = variants();
 
-    let bar = indicatif::ProgressBar::new((sources.len() * (variants.len() + 1)) as u64);
-    bar.set_style(
-        indicatif::ProgressStyle::with_template("{bar:30} {pos}/{len} {elapsed_precise} {msg}")
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-    );
+    let bar = progress_bar(sources.len() * (variants.len() + 1));
     let mut table = format!(
-        "adapter: {} ({:?}, {:?}), driver: {} {}; quadray {}  \n{width}×{height}, the scenes' own samples and bounces\n\n{MARKDOWN_HEADER}",
-        gpu.info.name,
-        gpu.info.backend,
-        gpu.info.device_type,
-        gpu.info.driver,
-        gpu.info.driver_info,
+        "{}; quadray {}  \n{width}×{height}, the scenes' own samples and bounces\n\n{MARKDOWN_HEADER}",
+        adapter_line(&gpu),
         env!("CARGO_PKG_VERSION"),
     );
     let mut non_finite = Vec::new();

@@ -13,6 +13,17 @@ pub use named::NamedMap;
 pub use parse::{ParseError, from_str, parse};
 pub use spans::{Step, ValuePath};
 
+/// Every `.ron` file in `dir`, in file-name order: the scenes a folder holds
+/// (subfolders such as scenes/stress/ are not entered).
+pub fn files(dir: &std::path::Path) -> std::io::Result<Vec<std::path::PathBuf>> {
+    let mut files: Vec<_> = std::fs::read_dir(dir)?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|e| e == "ron"))
+        .collect();
+    files.sort();
+    Ok(files)
+}
+
 use serde::Deserialize;
 
 /// A 3-vector as written in RON: `(x, y, z)`.

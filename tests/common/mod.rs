@@ -90,11 +90,5 @@ impl Camera {
 
 /// The catalogue: every scene in scenes/, in name order.
 pub fn scene_files() -> Vec<std::path::PathBuf> {
-    let mut files: Vec<_> = std::fs::read_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/scenes"))
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "ron"))
-        .collect();
-    files.sort();
-    files
+    quadray::scene::files(concat!(env!("CARGO_MANIFEST_DIR"), "/scenes").as_ref()).unwrap()
 }
