@@ -51,6 +51,20 @@ pub enum Error {
     #[error(transparent)]
     /// The device failed.
     Gpu(#[from] gpu::GpuError),
+    /// The kernel form asked for cannot render this scene right.
+    #[error("{0}")]
+    Kernel(String),
+    /// Pixels whose ray tree reached the looped kernel's ray budget: the
+    /// picture would be wrong there, so none is written.
+    #[error(
+        "{pixels} pixel(s) needed more rays than this driver runs in one invocation (lavapipe ends an \
+         invocation's loops after 65,535 iterations in all), so the picture would be wrong there; raise \
+         min_weight (--min-weight) or lower max_bounces or samples"
+    )]
+    RaysCut {
+        /// How many pixels were cut.
+        pixels: usize,
+    },
 }
 
 impl From<lower::LowerError> for Error {
@@ -70,6 +84,7 @@ impl Error {
                     (&["image", "height"], options.height.is_some()),
                     (&["image", "samples"], options.samples.is_some()),
                     (&["max_bounces"], options.bounces.is_some()),
+                    (&["min_weight"], options.min_weight.is_some()),
                 ];
                 let from_option =
                     overridden.iter().any(|(p, set)| *set && error.at.path == scene::ValuePath::fields(p));
@@ -100,7 +115,8 @@ impl Error {
             Error::Codegen(codegen::CodegenError::Template { user, .. }) => *user,
             Error::Generated { user_templates, .. } => *user_templates,
             Error::Abi { user, .. } => *user,
-            Error::Gpu(_) => false,
+            Error::Kernel(_) => true,
+            Error::Gpu(_) | Error::RaysCut { .. } => false,
         }
     }
 

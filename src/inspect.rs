@@ -29,6 +29,8 @@ pub struct Report {
     pub features_left_out: Vec<(String, String)>,
     /// What each specialisation pass decided.
     pub passes: Vec<crate::passes::PassEntry>,
+    /// The kernel form, the cost model's estimates and why it was chosen.
+    pub kernel: crate::passes::Kernel,
     /// Size of the shader that was compiled.
     pub shader: ShaderSize,
     /// The same scene with the passes off (`--no-specialize`).
@@ -82,6 +84,9 @@ pub struct ShaderSize {
     pub naga_expressions: usize,
     /// Words of the SPIR-V naga writes for it; 0 when naga cannot write it.
     pub spirv_words: usize,
+    /// What a driver compiles after inlining every call into the entry
+    /// point: naga expressions and the deepest control-flow nesting.
+    pub inlined: crate::validate::Inlined,
 }
 
 impl ShaderSize {
@@ -97,6 +102,7 @@ impl ShaderSize {
             functions: module.functions.len() + module.entry_points.len(),
             naga_expressions: expressions,
             spirv_words: spirv.map_or(0, |bytes| bytes.len() / 4),
+            inlined: crate::validate::inlined(module, &compiled.abi.entry_point).unwrap_or_default(),
         }
     }
 }
@@ -154,6 +160,7 @@ pub fn report(compiled: &Compiled, unspecialized: Option<&Compiled>, scene: &str
         features_used: used,
         features_left_out: left_out,
         passes: compiled.spec.log.clone(),
+        kernel: compiled.spec.kernel.clone(),
         shader: ShaderSize::of(compiled),
         unspecialized: unspecialized.map(ShaderSize::of),
     }
@@ -241,8 +248,26 @@ impl std::fmt::Display for Report {
         for l in &self.lights {
             writeln!(out, "  {l}")?;
         }
-        let levels = if self.trace_levels == 1 { "trace_0".to_string() } else { format!("trace_0 .. trace_{}", self.trace_levels - 1) };
+        let k = &self.kernel;
+        let levels = match k.form {
+            crate::passes::KernelForm::Looped => format!("one loop, {} pending-ray slot(s)", k.stack),
+            _ if self.trace_levels == 1 => "trace_0".to_string(),
+            _ => format!("trace_0 .. trace_{}", self.trace_levels - 1),
+        };
         writeln!(out, "\ntrace levels: {} ({levels})", self.trace_levels)?;
+        writeln!(out, "kernel: {} ({})", k.form.name(), k.reason)?;
+        for (name, e) in [("unrolled", &k.unrolled), ("looped", &k.looped)] {
+            writeln!(
+                out,
+                "  {name:<9} estimated {} inlined expressions, nesting {}, cold pipeline {:.2} s",
+                e.size, e.nesting, e.pipeline_s
+            )?;
+        }
+        writeln!(
+            out,
+            "  measured  {} inlined expressions, nesting {} (the form emitted)",
+            self.shader.inlined.expressions, self.shader.inlined.nesting
+        )?;
         writeln!(out, "features used: {}", if self.features_used.is_empty() { "none".into() } else { self.features_used.join(", ") })?;
         writeln!(out, "left out:")?;
         for (feature, why) in &self.features_left_out {

@@ -30,6 +30,9 @@ pub struct Module {
     pub image: Image,
     /// Deepest reflected or refracted ray traced; the primary ray is depth 0 (§7).
     pub max_bounces: u32,
+    /// A reflected or refracted ray is traced only when its path weight is
+    /// positive and at least this (§7).
+    pub min_weight: f64,
     /// Linear RGB ambient light, multiplied by each hit's surface colour.
     pub ambient: DVec3,
     /// Linear RGB radiance of a ray that hits nothing.

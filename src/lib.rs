@@ -92,6 +92,8 @@ pub struct CompileOptions {
     pub samples: Option<u32>,
     /// Replaces `max_bounces`.
     pub bounces: Option<u32>,
+    /// Replaces `min_weight`.
+    pub min_weight: Option<f64>,
     /// The templates the shader is laid out with.
     pub templates: Templates,
     /// The scene's file name, for the shader's header and diagnostics.
@@ -111,6 +113,7 @@ impl Default for CompileOptions {
             height: None,
             samples: None,
             bounces: None,
+            min_weight: None,
             templates: Templates::builtin(),
             scene_name: "scene".into(),
             aov: None,
@@ -120,11 +123,12 @@ impl Default for CompileOptions {
     }
 }
 
-/// Above this estimated size the unrolled shader takes a driver too long to
-/// compile (on lavapipe, a size of 1,800 took 24 s to create the pipeline,
-/// growing faster than linearly), and `render` falls back to the generic
-/// shader. The size counts every quadric routine a driver inlines: the
-/// nearest-hit search and the shadow test at every trace level.
+/// Above this estimated size the kernel takes a driver too long to compile
+/// (on lavapipe, a size of 1,800 took 24 s to create the pipeline, growing
+/// faster than linearly), and `render` falls back to the generic shader.
+/// The size counts every quadric routine a driver inlines: the nearest-hit
+/// search and the shadow test at each of the kernel's call sites (one per
+/// trace level unrolled, one in all looped).
 pub const UNROLLED_LIMIT: usize = 1200;
 
 /// A compiled scene: every stage's output.
@@ -145,11 +149,15 @@ pub struct Compiled {
 }
 
 impl Compiled {
-    /// Quadric routines inlined across the trace levels (see [`UNROLLED_LIMIT`]).
+    /// Quadric routines inlined at the kernel's call sites (see [`UNROLLED_LIMIT`]).
     pub fn unrolled_size(&self) -> usize {
         let quadrics: usize = self.ir.objects.iter().map(|o| o.quadrics.len()).sum();
         let per_level = if self.spec.features.shadows { 2 } else { 1 };
-        quadrics * per_level * self.spec.features.trace_levels as usize
+        let sites = match self.spec.kernel.form {
+            passes::KernelForm::Unrolled => self.spec.features.trace_levels as usize,
+            passes::KernelForm::Looped => 1,
+        };
+        quadrics * per_level * sites
     }
 }
 
@@ -166,6 +174,7 @@ pub fn compile(scene: &scene::Scene, options: &CompileOptions) -> Result<Compile
     scene.image.height = options.height.unwrap_or(scene.image.height);
     scene.image.samples = options.samples.unwrap_or(scene.image.samples);
     scene.max_bounces = options.bounces.unwrap_or(scene.max_bounces);
+    scene.min_weight = options.min_weight.unwrap_or(scene.min_weight);
     let warnings = lower::warnings(&scene);
     let ir = lower::lower(&scene)?;
     // The shader traces in its own frame; the IR kept stays in world space.
@@ -182,6 +191,9 @@ pub fn compile(scene: &scene::Scene, options: &CompileOptions) -> Result<Compile
         ..Default::default()
     };
     let spec = passes::run(&traced, options.passes);
+    if let Some(why) = spec.kernel.refusal() {
+        return Err(Error::Kernel(why));
+    }
     let shader = codegen::generate(&traced, &spec, &codegen_options)?;
     let validated = validate::validate(&shader.wgsl, "generated.wgsl")
         .map_err(|error| Error::generated(error, &shader, options.templates.user))?;
@@ -209,5 +221,10 @@ pub fn render_module(
     settings: gpu::RenderSettings,
 ) -> Result<image_io::FloatImage, Error> {
     let pixels = gpu::render(gpu, module, abi, settings)?;
+    // Alpha 0 marks a pixel whose ray tree was cut (templates/trace_looped.wgsl).
+    let cut = pixels.chunks_exact(4).filter(|p| p[3] == 0.0).count();
+    if cut > 0 && abi.aov.is_none() {
+        return Err(Error::RaysCut { pixels: cut });
+    }
     Ok(image_io::FloatImage { width: abi.width, height: abi.height, pixels })
 }

@@ -58,18 +58,18 @@ fn qr_main(@builtin(global_invocation_id) gid: vec3u) {
 }
 {% else %}
 {% if samples_per_axis == 1 %}
-    let color = trace_0({{ eye }}, primary_direction(px, vec2f(0.5)));
+    let color = {{ trace }}({{ eye }}, primary_direction(px, vec2f(0.5)));
 {% else %}
     // A {{ samples_per_axis }}×{{ samples_per_axis }} grid of samples at ((i + 0.5)/k, (j + 0.5)/k).
     var sum = vec3f(0.0);
     for (var j = 0u; j < {{ samples_per_axis }}u; j++) {
         for (var i = 0u; i < {{ samples_per_axis }}u; i++) {
             let s = (vec2f(f32(i), f32(j)) + 0.5) * {{ inv_k }};
-            sum += trace_0({{ eye }}, primary_direction(px, s));
+            sum += {{ trace }}({{ eye }}, primary_direction(px, s));
         }
     }
     let color = sum * {{ inv_samples }};
 {% endif %}
-    textureStore(qr_output, vec2i(gid.xy), vec4f(color, 1.0));
+    textureStore(qr_output, vec2i(gid.xy), vec4f(color, {{ alpha }}));
 }
 {% endif %}

@@ -5,7 +5,8 @@
 // ABI, read by the renderer: QR_WIDTH, QR_HEIGHT, QR_SAMPLES, QR_AOV, the tile
 // uniform qr_tile (group 0, binding 0), the rgba32float output qr_output
 // (group 0, binding 1, one texel per pixel of the tile) and the compute
-// entry point qr_main.
+// entry point qr_main. Alpha is 1, or 0 where the pixel's ray tree was cut
+// short (the renderer then reports an error rather than the picture).
 
 const QR_WIDTH: u32 = {{ width }};
 const QR_HEIGHT: u32 = {{ height }};

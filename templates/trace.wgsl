@@ -1,6 +1,20 @@
 
-// Rays of depth {{ level }}{% if last %}, the deepest traced{% endif %}.
-fn trace_{{ level }}(o: vec3f, d: vec3f) -> vec3f {
+{% if level == 0 and not last %}
+// A reflected or refracted ray is traced while its path weight is positive
+// and at least this (docs/semantics.md §7).
+const MIN_WEIGHT: f32 = {{ min_weight }};
+
+{% endif %}
+{% if level == 0 %}
+// Primary rays{% if last %}, the only depth traced{% endif %}.
+fn trace_0(o: vec3f, d: vec3f) -> vec3f {
+{% if not last %}
+    let w = 1.0;
+{% endif %}
+{% else %}
+// Rays of depth {{ level }}{% if last %}, the deepest traced{% endif %}; w is the path weight.
+fn trace_{{ level }}(o: vec3f, d: vec3f, w: f32) -> vec3f {
+{% endif %}
 {% if objects %}
     let hit = intersect_scene(o, d);
     if hit.object == 0u {
@@ -26,16 +40,16 @@ fn trace_{{ level }}(o: vec3f, d: vec3f) -> vec3f {
     }
     let branches = select(1u, 2u, weight.y > 0.0);
     for (var i = 0u; i < branches; i++) {
-        let w = weight[i];
-        if w > 0.0 {
+        let wi = weight[i];
+        if wi > 0.0 && w * wi >= MIN_WEIGHT {
             let child_o = offset_origin(p, o, select(n, -n, i == 1u));
             let child_d = select(reflect(d, n), refracted, i == 1u);
-            color += w * trace_{{ level + 1 }}(child_o, child_d);
+            color += wi * trace_{{ level + 1 }}(child_o, child_d, w * wi);
         }
     }
 {% elif not last and mirror %}
-    if s.mirror > 0.0 {
-        color += s.mirror * trace_{{ level + 1 }}(offset_origin(p, o, n), reflect(d, n));
+    if s.mirror > 0.0 && w * s.mirror >= MIN_WEIGHT {
+        color += s.mirror * trace_{{ level + 1 }}(offset_origin(p, o, n), reflect(d, n), w * s.mirror);
     }
 {% endif %}
     return color;

@@ -8,20 +8,9 @@ mod common;
 use quadray::{Aov, CompileOptions};
 
 /// Largest share of pixels whose primary-hit object differs.
-const MAX_ID_MISMATCH: f64 = 0.001;
+const MAX_ID_MISMATCH: f64 = common::ID_MISMATCH;
 /// Largest colour RMSE, in [0, 1] units of 8-bit sRGB.
 const MAX_RMSE: f64 = 1.0 / 255.0;
-
-/// Scenes measured above the thresholds: (scene, id mismatch limit, RMSE
-/// limit). docs/accuracy.md lists them. Silhouette and shadow edges, and
-/// (transformed.ron) the far floor at the horizon, where f32 hit points pick
-/// the neighbouring checker cell. diffuse_only.ron (1.10/255) left the list
-/// with the texture phase and origin-aware offsets; cylinder.ron went from
-/// 1.36/255 to 1.02/255 with those and the principal-frame routine.
-const KNOWN_EXCEEDANCES: &[(&str, f64, f64)] = &[
-    ("cylinder.ron", MAX_ID_MISMATCH, 1.1 / 255.0),
-    ("transformed.ron", MAX_ID_MISMATCH, 5.0 / 255.0),
-];
 
 #[test]
 fn gpu_agrees_with_the_reference_on_every_scene() {
@@ -50,7 +39,7 @@ fn gpu_agrees_with_the_reference_on_every_scene() {
             c.max_abs,
             c.over_one_level * 100.0
         );
-        let (max_id, max_rmse) = KNOWN_EXCEEDANCES
+        let (max_id, max_rmse) = common::KNOWN_EXCEEDANCES
             .iter()
             .find(|(scene, ..)| *scene == name)
             .map_or((MAX_ID_MISMATCH, MAX_RMSE), |&(_, id, rmse)| (id, rmse));

@@ -250,6 +250,7 @@ fn valid_scene() -> impl Strategy<Value = Scene> {
                 camera: scene::Camera { eye: (look_at.0, look_at.1, 8.0), look_at, up: (0.0, 1.0, 0.0), fov_y },
                 image: scene::ImageSettings { width: 64, height: 48, samples: 4 },
                 max_bounces,
+                min_weight: scene::DEFAULT_MIN_WEIGHT,
                 ambient,
                 background: (0.1, 0.1, 0.1),
                 lights,

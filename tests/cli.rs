@@ -112,9 +112,9 @@ fn a_compiled_shader_renders_like_its_scene() {
 
     // Change the background by hand: the picture changes.
     let text = std::fs::read_to_string(&shader).unwrap();
-    let background = "return vec3f(0.02f, 0.02f, 0.05f);";
+    let background = "color += ray.w * vec3f(0.02f, 0.02f, 0.05f);";
     assert!(text.contains(background));
-    std::fs::write(&shader, text.replace(background, "return vec3f(1.0f, 0.0f, 0.0f);")).unwrap();
+    std::fs::write(&shader, text.replace(background, "color += ray.w * vec3f(1.0f, 0.0f, 0.0f);")).unwrap();
     ok(quadray(&["render", shader.to_str().unwrap(), "-o", edited.to_str().unwrap()]));
     let top_left = image::open(&edited).unwrap().to_rgba8().get_pixel(0, 0).0;
     assert_eq!(top_left, [255, 0, 0, 255]);

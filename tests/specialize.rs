@@ -7,7 +7,10 @@ use naga::{Expression, MathFunction, Module, Statement};
 use quadray::CompileOptions;
 use quadray::passes::PassOptions;
 
+/// Compiles with the unrolled kernel, whose one function per trace level
+/// shows what prune left (tests/kernel.rs covers the looped form).
 fn compile(scene: &str, passes: PassOptions) -> quadray::Compiled {
+    let passes = PassOptions { kernel: quadray::passes::KernelChoice::Unrolled, ..passes };
     let path = format!("{}/scenes/{scene}", env!("CARGO_MANIFEST_DIR"));
     let source = std::fs::read_to_string(path).unwrap();
     let options = CompileOptions { width: Some(160), height: Some(120), passes, ..Default::default() };

@@ -46,8 +46,9 @@ pub fn converged_reference(source: &str, name: &str, width: u32, height: u32, ca
     scene.image.height = height;
     scene.image.samples = REFERENCE_SAMPLES;
     scene.max_bounces = REFERENCE_BOUNCES;
+    scene.min_weight = REFERENCE_MIN_WEIGHT;
     let ir = crate::lower::lower(&scene).map_err(|error| Error::Lower { error, diagnostic: None })?;
-    let reference = crate::reference::ReferenceOptions { progress: false, min_weight: REFERENCE_MIN_WEIGHT };
+    let reference = crate::reference::ReferenceOptions { progress: false };
     let image = crate::reference::render(&ir, &reference);
     let ids = crate::reference::render_aov(&ir, Aov::Id).data;
     let bytes: Vec<u8> = image.pixels.iter().chain(&ids).flat_map(|v| v.to_le_bytes()).collect();

@@ -73,6 +73,32 @@ pub struct SceneOverrides {
     /// Newton step (measured in docs/accuracy.md; off by default).
     #[arg(long)]
     pub newton: bool,
+    /// The kernel's shape: one function per depth (unrolled), one loop over
+    /// a ray stack (looped), or the cost model's choice (auto).
+    #[arg(long, value_enum, default_value_t = KernelArg::Auto)]
+    pub kernel: KernelArg,
+    /// Reflected and refracted rays whose path weight falls below this are
+    /// not traced (the scene's min_weight; 0 traces the whole tree).
+    #[arg(long, value_name = "W")]
+    pub min_weight: Option<f64>,
+}
+
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, clap::ValueEnum)]
+pub enum KernelArg {
+    #[default]
+    Auto,
+    Unrolled,
+    Looped,
+}
+
+impl From<KernelArg> for quadray::passes::KernelChoice {
+    fn from(k: KernelArg) -> Self {
+        match k {
+            KernelArg::Auto => Self::Auto,
+            KernelArg::Unrolled => Self::Unrolled,
+            KernelArg::Looped => Self::Looped,
+        }
+    }
 }
 
 impl SceneOverrides {
@@ -96,6 +122,8 @@ impl SceneOverrides {
             && !self.fixed_offset
             && !self.world_frame
             && !self.newton
+            && self.kernel == KernelArg::Auto
+            && self.min_weight.is_none()
     }
 }
 
@@ -182,13 +210,17 @@ fn compile_scene(path: &Path, overrides: &SceneOverrides, aov: Option<quadray::A
         height: overrides.height,
         samples: overrides.samples,
         bounces: overrides.bounces,
+        min_weight: overrides.min_weight,
         templates,
         scene_name: path.file_name().map_or_else(|| path.display().to_string(), |n| n.to_string_lossy().into_owned()),
         aov,
-        passes: if overrides.no_specialize {
-            quadray::passes::PassOptions::none()
-        } else {
-            quadray::passes::PassOptions::default()
+        passes: quadray::passes::PassOptions {
+            kernel: overrides.kernel.into(),
+            ..if overrides.no_specialize {
+                quadray::passes::PassOptions::none()
+            } else {
+                quadray::passes::PassOptions::default()
+            }
         },
         numerics: overrides.numerics(),
     };

@@ -279,15 +279,18 @@ pub(super) fn plan(module: &ir::Module, spec: &Specialization, options: &Codegen
     }
     let local = if local.is_empty() { "vec3f(0.0)".to_string() } else { local.join(" + ") };
     // An AOV shader needs no trace levels.
-    let levels = if options.aov.is_some() { 0 } else { features.trace_levels };
-    for level in 0..levels {
-        let last = level + 1 == levels;
+    let looped = spec.kernel.form == crate::passes::KernelForm::Looped;
+    let min_weight = f32_literal(module.min_weight);
+    if options.aov.is_some() {
+    } else if looped {
         plan.push((
-            "trace.wgsl",
+            "trace_looped.wgsl",
             None,
             minijinja::context! {
-                level => level,
-                last => last,
+                stack => spec.kernel.stack,
+                max_depth => u32_literal(features.trace_levels - 1),
+                min_weight => &min_weight,
+                ray_budget => u32_literal(spec.kernel.ray_budget),
                 objects => !module.objects.is_empty(),
                 background => vec3_literal(module.background),
                 local => &local,
@@ -296,6 +299,26 @@ pub(super) fn plan(module: &ir::Module, spec: &Specialization, options: &Codegen
                 refine => refine,
             },
         ));
+    } else {
+        let levels = features.trace_levels;
+        for level in 0..levels {
+            let last = level + 1 == levels;
+            plan.push((
+                "trace.wgsl",
+                None,
+                minijinja::context! {
+                    level => level,
+                    last => last,
+                    min_weight => &min_weight,
+                    objects => !module.objects.is_empty(),
+                    background => vec3_literal(module.background),
+                    local => &local,
+                    mirror => features.mirror,
+                    dielectric => features.dielectric,
+                    refine => refine,
+                },
+            ));
+        }
     }
 
     let cam = &module.camera;
@@ -312,6 +335,8 @@ pub(super) fn plan(module: &ir::Module, spec: &Specialization, options: &Codegen
             up => vec3_literal(cam.up * cam.tan_half_fov),
             eye => vec3_literal(cam.eye),
             refine => refine,
+            trace => if looped { "trace" } else { "trace_0" },
+            alpha => if looped && options.aov.is_none() { "select(1.0, 0.0, qr_cut)" } else { "1.0" },
             samples_per_axis => k,
             inv_k => f32_literal(1.0 / k as f64),
             inv_samples => f32_literal(1.0 / (k * k) as f64),

@@ -3,16 +3,25 @@
 use std::path::Path;
 
 /// Every template, in the order its sections appear in a shader.
-pub const NAMES: [&str; 7] =
-    ["prelude.wgsl", "quadric.wgsl", "object.wgsl", "scene.wgsl", "shading.wgsl", "trace.wgsl", "entry.wgsl"];
+pub const NAMES: [&str; 8] = [
+    "prelude.wgsl",
+    "quadric.wgsl",
+    "object.wgsl",
+    "scene.wgsl",
+    "shading.wgsl",
+    "trace.wgsl",
+    "trace_looped.wgsl",
+    "entry.wgsl",
+];
 
-const BUILTIN: [&str; 7] = [
+const BUILTIN: [&str; 8] = [
     include_str!("../../templates/prelude.wgsl"),
     include_str!("../../templates/quadric.wgsl"),
     include_str!("../../templates/object.wgsl"),
     include_str!("../../templates/scene.wgsl"),
     include_str!("../../templates/shading.wgsl"),
     include_str!("../../templates/trace.wgsl"),
+    include_str!("../../templates/trace_looped.wgsl"),
     include_str!("../../templates/entry.wgsl"),
 ];
 

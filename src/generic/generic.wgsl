@@ -53,6 +53,8 @@ struct Header {
     origin: vec3f,
     // Secondary-ray origin offset, relative to max(1, |p|∞).
     offset_scale: f32,
+    // A child ray is traced while its path weight is positive and at least this.
+    min_weight: f32,
 }
 
 // A quadric as its symmetric 4×4 matrix A = [[Q, l], [lᵀ, c]], by rows:
@@ -457,6 +459,9 @@ fn trace(eye: vec3f, dir: vec3f) -> vec3f {
                     refracted = f.yzw;
                 }
                 let depth = ray.depth + 1u;
+                // Children too faint to matter are not traced (semantics §7).
+                let path = ray.weight * w;
+                w = select(vec2f(0.0), w, path > vec2f(0.0) & path >= vec2f(header.min_weight));
                 let reflect_ray = Ray(offset_origin(p, ray.o, n), ray.weight * w.x, reflect(ray.d, n), depth);
                 let refract_ray = Ray(offset_origin(p, ray.o, -n), ray.weight * w.y, refracted, depth);
                 if w.x > 0.0 && w.y > 0.0 {

@@ -43,7 +43,7 @@ pub const GENERIC_WGSL: &str = include_str!("generic.wgsl");
 /// child of a dielectric hit would be dropped.
 pub const STACK_SIZE: u32 = 32;
 
-/// The uniform header (WGSL `Header`, group 0 binding 2). 128 bytes.
+/// The uniform header (WGSL `Header`, group 0 binding 2). 144 bytes.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
 pub struct Header {
@@ -84,6 +84,10 @@ pub struct Header {
     pub origin: [f32; 3],
     /// offset 124: secondary-ray origin offset relative to max(1, |p|∞).
     pub offset_scale: f32,
+    /// offset 128: the scene's min_weight.
+    pub min_weight: f32,
+    /// offset 132: padding to the struct's 16-byte alignment.
+    pub _pad: [f32; 3],
 }
 
 /// A quadric as the rows of its symmetric matrix A = [[Q, l], [lᵀ, c]]
@@ -173,7 +177,7 @@ pub struct GpuLight {
 
 const _: () = {
     assert!(STACK_SIZE >= crate::lower::MAX_BOUNCES);
-    assert!(size_of::<Header>() == 128);
+    assert!(size_of::<Header>() == 144);
     assert!(size_of::<GpuQuadric>() == 64);
     assert!(size_of::<GpuObject>() == 16);
     assert!(size_of::<GpuMaterial>() == 64);
@@ -266,6 +270,8 @@ pub fn pack_in_frame(world: &ir::Module, frame: Frame) -> Packed {
         inv_samples: (1.0 / (k * k) as f64) as f32,
         origin: v3(origin),
         offset_scale: crate::codegen::SCALED_OFFSET as f32,
+        min_weight: module.min_weight as f32,
+        _pad: [0.0; 3],
     };
 
     let mut quadrics = Vec::new();
@@ -427,6 +433,7 @@ mod tests {
                 ("inv_samples", offset_of!(Header, inv_samples)),
                 ("origin", offset_of!(Header, origin)),
                 ("offset_scale", offset_of!(Header, offset_scale)),
+                ("min_weight", offset_of!(Header, min_weight)),
             ],
         );
         check(

@@ -7,11 +7,13 @@
 mod bounds;
 mod classify;
 mod frame;
+mod kernel;
 mod prune;
 
 pub use bounds::Aabb;
 pub use classify::Form;
 pub use frame::camera_centred;
+pub use kernel::{Estimate, Kernel, KernelChoice, KernelForm, LOOP_ITERATIONS, UNROLLED_BUDGET_S, ray_bound, ray_budget};
 
 use crate::ir;
 
@@ -24,18 +26,20 @@ pub struct PassOptions {
     pub bounds: bool,
     /// Leave out features, light kinds, textures and trace levels the scene does not use.
     pub prune: bool,
+    /// The kernel form, or the cost model's choice.
+    pub kernel: KernelChoice,
 }
 
 impl Default for PassOptions {
     fn default() -> Self {
-        Self { classify: true, bounds: true, prune: true }
+        Self { classify: true, bounds: true, prune: true, kernel: KernelChoice::Auto }
     }
 }
 
 impl PassOptions {
     /// The unspecialised form.
     pub fn none() -> Self {
-        Self { classify: false, bounds: false, prune: false }
+        Self { classify: false, bounds: false, prune: false, kernel: KernelChoice::Auto }
     }
 }
 
@@ -48,6 +52,8 @@ pub struct Specialization {
     pub bounds: Vec<Option<Aabb>>,
     /// The features the shader contains.
     pub features: ir::Features,
+    /// The kernel's form and the estimates it was chosen by.
+    pub kernel: Kernel,
     /// What each pass did, for `inspect`.
     pub log: Vec<PassEntry>,
     /// Whether classify chose the forms. Without it every quadric is
@@ -60,7 +66,7 @@ pub struct Specialization {
 /// One line of a pass's log.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct PassEntry {
-    /// The pass's name: `classify`, `bounds` or `prune`.
+    /// The pass's name: `classify`, `bounds`, `prune` or `kernel`.
     pub pass: &'static str,
     /// What it decided about: a quadric, an object or a feature.
     pub subject: String,
@@ -77,5 +83,6 @@ pub fn run(module: &ir::Module, options: PassOptions) -> Specialization {
     let forms = classify::classify(module, options.classify, &mut log);
     let bounds = bounds::bound(module, options.bounds, &mut log);
     let features = prune::prune(module, options.prune, &mut log);
-    Specialization { forms, bounds, features, log, classified: options.classify }
+    let kernel = kernel::decide(module, &forms, &bounds, &features, options.kernel, &mut log);
+    Specialization { forms, bounds, features, kernel, log, classified: options.classify }
 }

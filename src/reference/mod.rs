@@ -25,14 +25,11 @@ use std::time::{Duration, Instant};
 pub struct ReferenceOptions {
     /// Show a progress bar on stderr once a render has run for about a second.
     pub progress: bool,
-    /// Rays whose accumulated weight (product of mirror and Fresnel factors)
-    /// falls below this are not traced; 0 traces the full Whitted tree.
-    pub min_weight: f64,
 }
 
 impl Default for ReferenceOptions {
     fn default() -> Self {
-        Self { progress: false, min_weight: 0.0 }
+        Self { progress: false }
     }
 }
 
@@ -61,7 +58,7 @@ pub fn render(module: &ir::Module, options: &ReferenceOptions) -> FloatImage {
         return FloatImage { width, height, pixels };
     }
     let k = samples_per_axis.max(1);
-    let tracer = Tracer { module, min_weight: options.min_weight };
+    let tracer = Tracer { module };
     let progress = Progress::new(options.progress, height);
     pixels.par_chunks_mut(width as usize * 4).enumerate().for_each(|(py, row)| {
         for (px, out) in row.chunks_exact_mut(4).enumerate() {

@@ -96,10 +96,8 @@ pub fn light_reaches(module: &Module, light: &Light, p: DVec3, n: DVec3) -> Opti
 
 /// Recursive Whitted tracer over one module.
 pub struct Tracer<'a> {
-    /// The scene to trace.
+    /// The scene to trace; its `min_weight` prunes faint children (§7).
     pub module: &'a Module,
-    /// Children whose path weight falls below this are skipped (0: trace all).
-    pub min_weight: f64,
 }
 
 impl Tracer<'_> {
@@ -153,7 +151,7 @@ impl Tracer<'_> {
     }
 
     fn child(&self, ray: &Ray, depth: u32, weight: f64) -> DVec3 {
-        if self.min_weight > 0.0 && weight < self.min_weight {
+        if weight < self.module.min_weight {
             return DVec3::ZERO;
         }
         self.trace(ray, depth + 1, weight)

@@ -66,6 +66,7 @@ fn module(eye: DVec3, materials: Vec<Material>, objects: Vec<Object>) -> Module 
         camera: Camera { eye, forward: -DVec3::Z, right: DVec3::X, up: DVec3::Y, tan_half_fov: 1.0 },
         image: Image { width: 1, height: 1, samples_per_axis: 1 },
         max_bounces: 5,
+        min_weight: 0.0,
         ambient: DVec3::ZERO,
         background: DVec3::ZERO,
         lights: vec![],
@@ -289,8 +290,9 @@ fn depth_rule_on_a_glass_slab_at_normal_incidence() {
 #[test]
 fn min_weight_prunes_weak_rays() {
     // With min_weight 0.05, the 0.04 reflections are skipped: only 0.96² remains.
-    let options = ReferenceOptions { min_weight: 0.05, ..Default::default() };
-    let got = f64::from(render(&glass_slab(3), &options).pixels[2]);
+    let mut m = glass_slab(3);
+    m.min_weight = 0.05;
+    let got = f64::from(render(&m, &ReferenceOptions::default()).pixels[2]);
     assert!((got - 0.9216).abs() < 1e-6, "{got}");
 }
 

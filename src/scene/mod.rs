@@ -51,6 +51,12 @@ pub struct Scene {
     /// Deepest reflected or refracted ray traced (the primary ray is depth 0). Default 5.
     #[serde(default = "default_bounces")]
     pub max_bounces: u32,
+    /// Reflected and refracted rays whose path weight (the product of the
+    /// mirror and Fresnel factors from the primary ray) falls below this are
+    /// not traced (docs/semantics.md §7). Default [`DEFAULT_MIN_WEIGHT`];
+    /// 0 traces the full tree.
+    #[serde(default = "default_min_weight")]
+    pub min_weight: f64,
     /// Default (0, 0, 0).
     #[serde(default)]
     pub ambient: Vec3,
@@ -72,6 +78,14 @@ fn default_bounces() -> u32 {
     5
 }
 
+/// The default `min_weight`, chosen from a sweep of error against time
+/// (docs/performance.md).
+pub const DEFAULT_MIN_WEIGHT: f64 = 1.0 / 1024.0;
+
+fn default_min_weight() -> f64 {
+    DEFAULT_MIN_WEIGHT
+}
+
 impl Default for Scene {
     /// An empty scene seen from (0, 0, 5): it renders the background.
     fn default() -> Self {
@@ -79,6 +93,7 @@ impl Default for Scene {
             camera: Camera::default(),
             image: ImageSettings::default(),
             max_bounces: default_bounces(),
+            min_weight: DEFAULT_MIN_WEIGHT,
             ambient: (0.0, 0.0, 0.0),
             background: (0.0, 0.0, 0.0),
             lights: Vec::new(),

@@ -92,3 +92,19 @@ impl Camera {
 pub fn scene_files() -> Vec<std::path::PathBuf> {
     quadray::scene::files(concat!(env!("CARGO_MANIFEST_DIR"), "/scenes").as_ref()).unwrap()
 }
+
+/// The accuracy suite's bound on the share of pixels whose primary-hit
+/// object differs from the reference's.
+pub const ID_MISMATCH: f64 = 0.001;
+
+/// Scenes measured above the thresholds: (scene, id mismatch limit, RMSE
+/// limit). docs/accuracy.md lists them. Silhouette and shadow edges, and
+/// (transformed.ron) the far floor at the horizon, where f32 hit points pick
+/// the neighbouring checker cell. diffuse_only.ron (1.10/255) left the list
+/// with the texture phase and origin-aware offsets; cylinder.ron went from
+/// 1.36/255 to 1.02/255 with those and the principal-frame routine.
+pub const KNOWN_EXCEEDANCES: &[(&str, f64, f64)] = &[
+    ("cylinder.ron", ID_MISMATCH, 1.1 / 255.0),
+    ("transformed.ron", ID_MISMATCH, 5.0 / 255.0),
+];
+

@@ -1,0 +1,81 @@
+//! Time to picture: the whole `quadray render` process as a user meets it,
+//! with Mesa's shader cache cold (an empty cache directory: every edit is a
+//! new shader) and warm (the same command again), against `--device cpu`
+//! (the f64 reference). Prints the table of docs/performance.md.
+//!
+//! `cargo build --release && cargo run --release --example time_to_picture [-- SCENES...]`
+//!
+//! Each cell is the median of `RUNS` runs; the cold runs each get a fresh
+//! cache directory.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::Instant;
+
+const RUNS: usize = 3;
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let scenes: Vec<String> = if args.is_empty() {
+        ["scenes/showcase.ron", "../shared/anchors/scenes/spheres_30.ron", "../shared/anchors/scenes/spheres_100.ron"]
+            .into_iter()
+            .map(String::from)
+            .collect()
+    } else {
+        args
+    };
+    // target/release/examples/time_to_picture -> target/release/quadray
+    let exe = std::env::current_exe()?;
+    let quadray = exe.parent().and_then(Path::parent).map(|d| d.join("quadray")).ok_or("no target directory")?;
+    if !quadray.exists() {
+        return Err(format!("{} is missing: run `cargo build --release` first", quadray.display()).into());
+    }
+    let scratch = std::env::temp_dir().join(format!("quadray-ttp-{}", std::process::id()));
+    std::fs::create_dir_all(&scratch)?;
+    println!("Whole `quadray render` process at the scene's size, median of {RUNS} runs; cold: an empty MESA_SHADER_CACHE_DIR.\n");
+    println!("| scene | kernel | `render` cold s | warm s | `--device cpu` s |");
+    println!("|---|---|---|---|---|");
+    for scene in &scenes {
+        let name = Path::new(scene).file_name().unwrap_or_default().to_string_lossy().into_owned();
+        let kernel = kernel_of(&quadray, scene)?;
+        let (mut cold, mut warm, mut cpu) = (Vec::new(), Vec::new(), Vec::new());
+        for run in 0..RUNS {
+            let cache = scratch.join(format!("cache-{name}-{run}"));
+            std::fs::create_dir_all(&cache)?;
+            cold.push(render(&quadray, scene, &scratch, &cache, &[])?);
+            warm.push(render(&quadray, scene, &scratch, &cache, &[])?);
+            cpu.push(render(&quadray, scene, &scratch, &cache, &["--device", "cpu"])?);
+        }
+        println!("| {name} | {kernel} | {:.2} | {:.2} | {:.2} |", median(cold), median(warm), median(cpu));
+    }
+    let _ = std::fs::remove_dir_all(&scratch);
+    Ok(())
+}
+
+/// Seconds of one `render` process.
+fn render(quadray: &Path, scene: &str, scratch: &Path, cache: &PathBuf, extra: &[&str]) -> Result<f64, Box<dyn std::error::Error>> {
+    let started = Instant::now();
+    let out = Command::new(quadray)
+        .args(["render", scene, "-o"])
+        .arg(scratch.join("picture.png"))
+        .args(extra)
+        .env("MESA_SHADER_CACHE_DIR", cache)
+        .output()?;
+    let seconds = started.elapsed().as_secs_f64();
+    if !out.status.success() {
+        return Err(format!("render {scene} failed: {}", String::from_utf8_lossy(&out.stderr)).into());
+    }
+    Ok(seconds)
+}
+
+/// The kernel form `inspect` reports for the scene.
+fn kernel_of(quadray: &Path, scene: &str) -> Result<String, Box<dyn std::error::Error>> {
+    let out = Command::new(quadray).args(["inspect", scene, "--json"]).output()?;
+    let report: serde_json::Value = serde_json::from_slice(&out.stdout)?;
+    Ok(report["kernel"]["form"].as_str().unwrap_or("?").to_string())
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}

@@ -1,0 +1,350 @@
+//! Kernel: the shape of the trace, chosen from an estimate of what the
+//! driver compiles.
+//!
+//! Drivers inline every call (Mesa's NIR always does), so the size a driver
+//! compiles is the size after inlining. The unrolled form emits one
+//! function per depth, each with its own nearest-hit search and shadow
+//! test: its size is levels × one level. The looped form walks the ray
+//! tree in one loop over a ray stack sized from the scene: one call site of
+//! each, whatever max_bounces is. Everything else (literals, routines,
+//! features) is specialised the same way in both.
+//!
+//! The estimate counts naga expressions after inlining, per routine form
+//! (the constants below were read off generated modules: `inspect` prints
+//! the estimate beside the measured count), and turns it into pipeline
+//! seconds with a line fitted to lavapipe's cold pipeline creation
+//! (docs/performance.md, "The kernel cost model"). The unrolled form is
+//! kept while its estimated compile fits [`UNROLLED_BUDGET_S`] and its ray
+//! trees are sure to stay within [`ray_budget`].
+
+use super::{Aabb, Form, PassEntry};
+use crate::ir;
+
+/// Which kernel form to emit (`--kernel`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum KernelChoice {
+    /// The cost model decides.
+    #[default]
+    Auto,
+    /// One function per depth, whatever it costs to compile (refused where
+    /// a pixel may pass [`ray_budget`]).
+    Unrolled,
+    /// One loop over a ray stack.
+    Looped,
+}
+
+/// The form emitted.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum KernelForm {
+    /// `trace_0` .. `trace_{levels-1}`, each with its own search and shadow test.
+    Unrolled,
+    /// One `trace` loop with `stack` pending-ray slots.
+    Looped,
+}
+
+impl KernelForm {
+    /// Its name, as `--kernel` spells it.
+    pub fn name(self) -> &'static str {
+        match self {
+            KernelForm::Unrolled => "unrolled",
+            KernelForm::Looped => "looped",
+        }
+    }
+}
+
+/// What the model predicts for one form.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Estimate {
+    /// naga expressions after inlining every call into the entry point.
+    pub size: usize,
+    /// Deepest nesting of loops and ifs after inlining.
+    pub nesting: u32,
+    /// Predicted cold pipeline creation on lavapipe, seconds.
+    pub pipeline_s: f64,
+}
+
+/// The kernel decision.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Kernel {
+    /// The form emitted.
+    pub form: KernelForm,
+    /// What was asked for.
+    pub choice: KernelChoice,
+    /// Trace levels: 1 + max_bounces when rays bounce, else 1.
+    pub levels: u32,
+    /// Pending-ray slots of the looped form: 0 for a chain (no dielectric:
+    /// every ray has at most one child), max_bounces for a tree.
+    pub stack: u32,
+    /// The unrolled form's estimate.
+    pub unrolled: Estimate,
+    /// The looped form's estimate.
+    pub looped: Estimate,
+    /// [`ray_bound`] times the samples: at most this many rays per pixel.
+    pub rays: f64,
+    /// [`ray_budget`]: the looped form stops a pixel past this many rays.
+    pub ray_budget: u32,
+    /// Why this form, in words.
+    pub reason: String,
+}
+
+impl Kernel {
+    /// Why the chosen form cannot render the scene right, if it cannot: a
+    /// tree that may pass the ray budget in the unrolled form, which has no
+    /// way to report it.
+    pub fn refusal(&self) -> Option<String> {
+        if self.form != KernelForm::Unrolled || self.levels == 1 {
+            return None;
+        }
+        if self.rays > f64::from(self.ray_budget) {
+            return Some(format!(
+                "a pixel of this scene may need more than {} rays (min_weight too small for max_bounces), more \
+                 than lavapipe runs in one invocation's loops; the unrolled kernel cannot report such a cut: raise \
+                 min_weight or use --kernel looped",
+                self.ray_budget
+            ));
+        }
+        None
+    }
+}
+
+/// The unrolled form is chosen while its estimated cold pipeline creation
+/// stays under this. Set from measurement: below it the unrolled form's
+/// compile is short next to process start-up, and its frame is no slower.
+pub const UNROLLED_BUDGET_S: f64 = 0.2;
+
+/// Loop iterations one invocation may run. Lavapipe's LLVM back end
+/// (gallivm) ends every loop once the loops of an invocation have run
+/// 65,535 iterations between them (`LP_MAX_TGSI_LOOP_ITERATIONS`, "shared
+/// between every loop"), without a word: glass.ron past 21 bounces with
+/// min_weight 0 came out with a grey core, darker as depth grew, which the
+/// maths forbids. The looped form stops first and marks the pixel, so the
+/// renderer can refuse the picture; this is the margin it keeps.
+pub const LOOP_ITERATIONS: u32 = 65_000;
+
+/// Rays one invocation (one pixel, every sample) may trace within
+/// [`LOOP_ITERATIONS`]: each ray runs one iteration of the trace loop and
+/// one of the light loop per light, and the sample grid loops k² + k times.
+pub fn ray_budget(module: &ir::Module) -> u32 {
+    let k = module.image.samples_per_axis.max(1);
+    let per_ray = 1 + module.lights.len() as u32;
+    (LOOP_ITERATIONS.saturating_sub(k * k + k) / per_ray).max(1)
+}
+
+/// An upper bound on the rays one primary ray traces: level d holds at most
+/// 2^d rays, and at most (growth^d) / min_weight of them, with growth the
+/// largest total child weight one hit can give (mirror, plus 1 for the
+/// Fresnel pair of a dielectric), since every traced child weighs at least
+/// min_weight.
+pub fn ray_bound(module: &ir::Module, features: &ir::Features) -> f64 {
+    let growth = module
+        .materials
+        .iter()
+        .map(|m| m.mirror.max(0.0) + if m.ior.is_some() && features.dielectric { 1.0 } else { 0.0 })
+        .fold(0.0f64, f64::max);
+    let depth = features.trace_levels.saturating_sub(1);
+    let branches = features.dielectric;
+    let mut total = 1.0;
+    for d in 1..=depth {
+        let by_count = if branches { 2f64.powi(d as i32) } else { 1.0 };
+        let by_weight = if module.min_weight > 0.0 { growth.powi(d as i32) / module.min_weight } else { f64::INFINITY };
+        total += by_count.min(by_weight);
+    }
+    total
+}
+
+/// Expressions of one intersection routine (span, candidates, inside tests).
+fn routine_size(form: &Form) -> usize {
+    match form {
+        Form::Plane => 26,
+        Form::Sphere { .. } => 76,
+        Form::Slab { .. } => 57,
+        Form::AxisAligned => 133,
+        Form::General => 152,
+    }
+}
+
+/// Per root candidate: the comparison, and per other quadric of the object an inside test.
+const CANDIDATE: usize = 11;
+const INSIDE_TEST: usize = 15;
+/// The box test of a bounded object.
+const BOX_TEST: usize = 57;
+/// One level's shading: normal, surface switch, light samples, the
+/// Phong-Blinn sum, Fresnel; per light and per material case.
+const SHADE_BASE: usize = 114;
+const SHADE_PER_LIGHT: usize = 38;
+const SHADE_PER_CASE: usize = 23;
+const DIELECTRIC: usize = 114;
+/// The loop and stack bookkeeping of the looped form.
+const LOOP_OVERHEAD: usize = 76;
+/// Seconds per 1000 inlined expressions, and a fixed part, of lavapipe's
+/// cold pipeline creation.
+const SECONDS_PER_KEXPR: f64 = 0.055;
+const SECONDS_FIXED: f64 = 0.04;
+
+pub(super) fn decide(
+    module: &ir::Module,
+    forms: &[Vec<Form>],
+    bounds: &[Option<Aabb>],
+    features: &ir::Features,
+    choice: KernelChoice,
+    log: &mut Vec<PassEntry>,
+) -> Kernel {
+    let object_size = |oi: usize| -> usize {
+        let quadrics = &forms[oi];
+        let n = quadrics.len();
+        let roots: usize = quadrics.iter().map(|f| if *f == Form::Plane { 1 } else { 2 }).sum();
+        let spans: usize = quadrics.iter().map(routine_size).sum();
+        spans + roots * (CANDIDATE + INSIDE_TEST * n.saturating_sub(1)) + if bounds[oi].is_some() { BOX_TEST } else { 0 }
+    };
+    let search: usize = (0..module.objects.len()).map(object_size).sum();
+    let shadow: usize = if features.shadows {
+        (0..module.objects.len()).filter(|&oi| module.objects[oi].shadows).map(object_size).sum()
+    } else {
+        0
+    };
+    let cases = module.materials.len().max(1);
+    let mut level = search + shadow + SHADE_BASE + SHADE_PER_LIGHT * module.lights.len() + SHADE_PER_CASE * cases;
+    if features.dielectric {
+        level += DIELECTRIC;
+    }
+    let levels = features.trace_levels.max(1);
+    let seconds = |size: usize| SECONDS_FIXED + SECONDS_PER_KEXPR * size as f64 / 1000.0;
+    // Each unrolled level nests its child inside a loop and an if (a
+    // dielectric's two branches) or one if (a mirror); the search and the
+    // shading add a few levels of their own.
+    let per_level = if features.dielectric { 2 } else { 1 };
+    let unrolled_size = level * levels as usize;
+    let unrolled = Estimate {
+        size: unrolled_size,
+        nesting: 4 + per_level * (levels - 1),
+        pipeline_s: seconds(unrolled_size),
+    };
+    let looped_size = level + LOOP_OVERHEAD;
+    let looped = Estimate { size: looped_size, nesting: 6, pipeline_s: seconds(looped_size) };
+    let stack = if features.dielectric { module.max_bounces } else { 0 };
+    let rays = ray_bound(module, features) * f64::from(module.image.samples());
+    let budget = ray_budget(module);
+    let over_budget = rays > f64::from(budget);
+
+    let (form, reason) = match choice {
+        KernelChoice::Unrolled => (KernelForm::Unrolled, "asked for (--kernel unrolled)".to_string()),
+        KernelChoice::Looped => (KernelForm::Looped, "asked for (--kernel looped)".to_string()),
+        KernelChoice::Auto if levels == 1 => {
+            (KernelForm::Unrolled, "one trace level: both forms are the same size".to_string())
+        }
+        KernelChoice::Auto if over_budget => (
+            KernelForm::Looped,
+            format!("a pixel may need more than {budget} rays, a cut only the looped form can report"),
+        ),
+        KernelChoice::Auto if unrolled.pipeline_s <= UNROLLED_BUDGET_S => (
+            KernelForm::Unrolled,
+            format!(
+                "unrolled compile estimated at {:.2} s, within the {UNROLLED_BUDGET_S} s budget",
+                unrolled.pipeline_s
+            ),
+        ),
+        KernelChoice::Auto => (
+            KernelForm::Looped,
+            format!(
+                "unrolled compile estimated at {:.2} s, over the {UNROLLED_BUDGET_S} s budget (looped: {:.2} s)",
+                unrolled.pipeline_s, looped.pipeline_s
+            ),
+        ),
+    };
+    log.push(PassEntry {
+        pass: "kernel",
+        subject: format!("{levels} trace level{}", if levels == 1 { "" } else { "s" }),
+        decision: format!("{}: {reason}", form.name()),
+    });
+    Kernel { form, choice, levels, stack, unrolled, looped, rays, ray_budget: budget, reason }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn compiled(scene: &str, bounces: u32, min_weight: f64) -> (ir::Module, crate::passes::Specialization) {
+        let mut scene = crate::scene::parse(scene, "test.ron").unwrap();
+        scene.max_bounces = bounces;
+        scene.min_weight = min_weight;
+        let module = crate::lower::lower(&scene).unwrap();
+        let spec = crate::passes::run(&module, Default::default());
+        (module, spec)
+    }
+
+    const MIRROR: &str = r#"Scene(camera: (eye: (0.0, 0.0, 5.0), look_at: (0.0, 0.0, 0.0)),
+        lights: [Point(position: (0.0, 5.0, 5.0), color: (1.0, 1.0, 1.0))],
+        materials: { "m": (mirror: 0.9) },
+        objects: [(name: "a", material: "m", shape: [Sphere(center: (0.0, 0.0, 0.0), radius: 1.0)])])"#;
+    const GLASS: &str = r#"Scene(camera: (eye: (0.0, 0.0, 5.0), look_at: (0.0, 0.0, 0.0)),
+        materials: { "g": (ior: Some(1.5)) },
+        objects: [(name: "a", material: "g", shape: [Sphere(center: (0.0, 0.0, 0.0), radius: 1.0)])])"#;
+
+    #[test]
+    fn a_chain_needs_no_pending_slot_and_a_tree_one_per_depth() {
+        assert_eq!(compiled(MIRROR, 5, 0.0).1.kernel.stack, 0);
+        assert_eq!(compiled(GLASS, 5, 0.0).1.kernel.stack, 5);
+        assert_eq!(compiled(GLASS, 5, 0.0).1.kernel.levels, 6);
+    }
+
+    #[test]
+    fn the_ray_bound_counts_by_branching_and_by_weight() {
+        // A chain: one ray per depth, primary included.
+        let (m, s) = compiled(MIRROR, 5, 1.0 / 1024.0);
+        assert_eq!(ray_bound(&m, &s.features), 6.0);
+        // The whole tree of glass to depth 3: 1 + 2 + 4 + 8.
+        let (m, s) = compiled(GLASS, 3, 0.0);
+        assert_eq!(ray_bound(&m, &s.features), 15.0);
+        // Depth 32 at 1/1024: 2^d up to d = 9 (1022 in all), then 1024 for each of 23 depths.
+        let (m, s) = compiled(GLASS, 32, 1.0 / 1024.0);
+        assert_eq!(ray_bound(&m, &s.features), 1.0 + 1022.0 + 23.0 * 1024.0);
+    }
+
+    #[test]
+    fn auto_unrolls_small_kernels_and_loops_large_or_unbounded_ones() {
+        let form = |scene, bounces, w| compiled(scene, bounces, w).1.kernel.form;
+        assert_eq!(form(MIRROR, 0, 1.0 / 1024.0), KernelForm::Unrolled, "one level");
+        assert_eq!(form(MIRROR, 1, 1.0 / 1024.0), KernelForm::Unrolled, "two small levels");
+        assert_eq!(form(MIRROR, 32, 1.0 / 1024.0), KernelForm::Looped, "33 levels");
+        // Depth 22 with the whole tree: 2^23 − 1 rays may be needed.
+        assert_eq!(form(GLASS, 22, 0.0), KernelForm::Looped);
+        let (_, s) = compiled(GLASS, 22, 0.0);
+        assert!(s.kernel.refusal().is_none(), "the looped form reports a cut itself");
+    }
+
+    #[test]
+    fn unrolled_is_refused_where_a_tree_may_pass_the_budget() {
+        let mut scene = crate::scene::parse(GLASS, "test.ron").unwrap();
+        scene.max_bounces = 22;
+        scene.min_weight = 0.0;
+        let module = crate::lower::lower(&scene).unwrap();
+        let options = crate::passes::PassOptions { kernel: KernelChoice::Unrolled, ..Default::default() };
+        let spec = crate::passes::run(&module, options);
+        assert!(spec.kernel.refusal().unwrap().contains("more than 64998 rays"), "no light: one iteration per ray, two for the grid");
+        scene.min_weight = 1.0 / 1024.0;
+        let spec = crate::passes::run(&crate::lower::lower(&scene).unwrap(), options);
+        assert_eq!(spec.kernel.refusal(), None);
+    }
+}
+
+#[cfg(test)]
+mod budget_tests {
+    #[test]
+    fn the_budget_shares_lavapipes_iterations_between_rays_lights_and_samples() {
+        let scene = |lights: &str, samples: u32| {
+            let source = format!(
+                r#"Scene(camera: (eye: (0.0, 0.0, 5.0), look_at: (0.0, 0.0, 0.0)), image: (samples: {samples}),
+                lights: [{lights}], materials: {{ "m": () }},
+                objects: [(name: "a", material: "m", shape: [Sphere(center: (0.0, 0.0, 0.0), radius: 1.0)])])"#
+            );
+            crate::lower::lower(&crate::scene::parse(&source, "t.ron").unwrap()).unwrap()
+        };
+        let light = "Point(position: (0.0, 5.0, 0.0), color: (1.0, 1.0, 1.0))";
+        // One sample: the grid loops 1 + 1 times; no light: one iteration per ray.
+        assert_eq!(super::ray_budget(&scene("", 1)), 64_998);
+        // Two lights: three iterations per ray. 16 samples: 16 + 4 for the grid.
+        assert_eq!(super::ray_budget(&scene(&format!("{light}, {light}"), 16)), (65_000 - 20) / 3);
+    }
+}

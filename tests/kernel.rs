@@ -1,0 +1,112 @@
+//! The two kernel forms (`--kernel unrolled|looped`) render the same
+//! picture, each agrees with the f64 reference on every catalogue scene, and
+//! every catalogue scene at the deepest max_bounces (32) still agrees on the
+//! GPU: the deep-tree failure on lavapipe (a loop cut at 65,535 iterations)
+//! is kept out by min_weight and reported where it is not.
+
+mod common;
+
+use quadray::passes::{KernelChoice, KernelForm, PassOptions};
+use quadray::{CompileOptions, Compiled};
+
+/// Colour RMSE between the two forms, in [0, 1] units of 8-bit sRGB: they
+/// compute the same sums in another order.
+const MAX_FORM_RMSE: f64 = 0.1 / 255.0;
+/// Against the reference: the accuracy suite's bound.
+const MAX_RMSE: f64 = 1.0 / 255.0;
+
+fn compile(source: &str, name: &str, options: &CompileOptions) -> Compiled {
+    quadray::compile_source(source, name, options).unwrap_or_else(|e| panic!("{name}: {}", e.report()))
+}
+
+fn rmse_against_reference(gpu: &quadray::gpu::Gpu, compiled: &Compiled) -> f64 {
+    let image = quadray::render(gpu, compiled, Default::default()).unwrap();
+    let reference = quadray::reference::render(&compiled.ir, &Default::default());
+    quadray::metrics::compare_rgba8(&image.to_srgb8(), &reference.to_srgb8()).unwrap().rmse
+}
+
+/// The accuracy suite's bound for the scene (its known exceedances included).
+fn bound_for(name: &str) -> f64 {
+    common::KNOWN_EXCEEDANCES.iter().find(|(scene, ..)| *scene == name).map_or(MAX_RMSE, |&(_, _, rmse)| rmse)
+}
+
+#[test]
+fn both_forms_agree_with_each_other_and_the_reference_on_every_scene() {
+    let Some(gpu) = common::gpu() else { return };
+    let mut failures = Vec::new();
+    for path in common::scene_files() {
+        let name = path.file_name().unwrap().to_string_lossy().into_owned();
+        let source = std::fs::read_to_string(&path).unwrap();
+        let options = |kernel| CompileOptions {
+            width: Some(160),
+            height: Some(120),
+            passes: PassOptions { kernel, ..Default::default() },
+            ..Default::default()
+        };
+        let unrolled = compile(&source, &name, &options(KernelChoice::Unrolled));
+        let looped = compile(&source, &name, &options(KernelChoice::Looped));
+        assert_eq!(unrolled.spec.kernel.form, KernelForm::Unrolled);
+        assert_eq!(looped.spec.kernel.form, KernelForm::Looped);
+        let a = quadray::render(gpu, &unrolled, Default::default()).unwrap();
+        let b = quadray::render(gpu, &looped, Default::default()).unwrap();
+        let between = quadray::metrics::compare_rgba8(&a.to_srgb8(), &b.to_srgb8()).unwrap().rmse;
+        let reference = quadray::reference::render(&looped.ir, &Default::default()).to_srgb8();
+        let ra = quadray::metrics::compare_rgba8(&a.to_srgb8(), &reference).unwrap().rmse;
+        let rb = quadray::metrics::compare_rgba8(&b.to_srgb8(), &reference).unwrap().rmse;
+        eprintln!("{name:<20} unrolled↔looped {:.3}/255, unrolled {:.3}/255, looped {:.3}/255", between * 255.0, ra * 255.0, rb * 255.0);
+        if between > MAX_FORM_RMSE || ra > bound_for(&name) || rb > bound_for(&name) {
+            failures.push(format!("{name}: between {:.3}/255, unrolled {:.3}/255, looped {:.3}/255", between * 255.0, ra * 255.0, rb * 255.0));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+#[test]
+fn every_scene_at_32_bounces_agrees_with_the_reference() {
+    let Some(gpu) = common::gpu() else { return };
+    let mut failures = Vec::new();
+    for path in common::scene_files() {
+        let name = path.file_name().unwrap().to_string_lossy().into_owned();
+        let source = std::fs::read_to_string(&path).unwrap();
+        let options = CompileOptions { width: Some(160), height: Some(120), bounces: Some(32), ..Default::default() };
+        let compiled = compile(&source, &name, &options);
+        let rmse = rmse_against_reference(gpu, &compiled);
+        eprintln!("{name:<20} 32 bounces, {}: {:.3}/255", compiled.spec.kernel.form.name(), rmse * 255.0);
+        if rmse > bound_for(&name) {
+            failures.push(format!("{name}: {:.3}/255", rmse * 255.0));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// The glass core of glass.ron, seen through a narrow lens: with the whole
+/// tree (min_weight 0) past 21 bounces a pixel needs more rays than lavapipe
+/// runs in one loop. The looped kernel must say so rather than render it,
+/// and the unrolled one, which could not tell, must be refused.
+#[test]
+fn trees_past_the_ray_budget_are_reported_not_rendered() {
+    let Some(gpu) = common::gpu() else { return };
+    let source = std::fs::read_to_string("scenes/glass.ron").unwrap().replace(
+        "camera: (eye: (0.0, 1.7, 6.5), look_at: (0.2, 0.8, 0.0), up: (0.0, 1.0, 0.0), fov_y: 40.0)",
+        "camera: (eye: (0.0, 1.7, 6.5), look_at: (-1.3, 1.1, 0.0), fov_y: 1.0)",
+    );
+    let options = |kernel| CompileOptions {
+        width: Some(2),
+        height: Some(2),
+        bounces: Some(24),
+        min_weight: Some(0.0),
+        passes: PassOptions { kernel, ..Default::default() },
+        ..Default::default()
+    };
+    let looped = compile(&source, "core.ron", &options(KernelChoice::Auto));
+    assert_eq!(looped.spec.kernel.form, KernelForm::Looped, "auto picks the form that can report");
+    match quadray::render(gpu, &looped, Default::default()) {
+        Err(quadray::Error::RaysCut { pixels }) => assert_eq!(pixels, 4),
+        other => panic!("expected the cut to be reported, got {:?}", other.map(|i| i.pixels)),
+    }
+    let refused = quadray::compile_source(&source, "core.ron", &options(KernelChoice::Unrolled));
+    assert!(matches!(refused, Err(quadray::Error::Kernel(_))), "the unrolled form cannot report a cut tree");
+    // With the default min_weight the same view renders, and matches the reference.
+    let fine = compile(&source, "core.ron", &CompileOptions { min_weight: None, ..options(KernelChoice::Auto) });
+    assert!(rmse_against_reference(gpu, &fine) < MAX_RMSE);
+}
