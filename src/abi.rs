@@ -17,8 +17,11 @@ pub const AOV: &str = "QR_AOV";
 /// (group, binding) of the tile uniform: the tile's origin and size in
 /// pixels, as two `vec2u` (`qr_tile`).
 pub const TILE_BINDING: (u32, u32) = (0, 0);
-/// (group, binding) of the `rgba32float` storage texture the shader writes,
-/// one texel per pixel of the tile (`qr_output`).
+/// (group, binding) of the storage buffer the shader writes (`qr_output`,
+/// `array<vec4f>`): one linear RGBA value per pixel of the tile, row-major,
+/// the pixel (x, y) of the tile at index y · tile width + x. A buffer, not a
+/// storage texture: on lavapipe a texel store costs 8 ns a pixel, as much
+/// as the whole shading of a simple scene.
 pub const OUTPUT_BINDING: (u32, u32) = (0, 1);
 
 /// What a shader says about the image it renders.
@@ -67,13 +70,13 @@ pub enum AbiError {
 ///     const QR_SAMPLES: u32 = 1u;
 ///     struct QrTile { origin: vec2u, size: vec2u }
 ///     @group(0) @binding(0) var<uniform> qr_tile: QrTile;
-///     @group(0) @binding(1) var qr_output: texture_storage_2d<rgba32float, write>;
+///     @group(0) @binding(1) var<storage, read_write> qr_output: array<vec4f>;
 ///     @compute @workgroup_size(8, 8, 1)
 ///     fn qr_main(@builtin(global_invocation_id) gid: vec3u) {
 ///         if gid.x >= qr_tile.size.x || gid.y >= qr_tile.size.y {
 ///             return;
 ///         }
-///         textureStore(qr_output, gid.xy, vec4f(1.0));
+///         qr_output[gid.y * qr_tile.size.x + gid.x] = vec4f(1.0);
 ///     }
 /// ";
 /// let validated = quadray::validate::validate(wgsl, "tiny.wgsl").unwrap();
@@ -113,7 +116,7 @@ pub fn read(module: &Module) -> Result<Abi, AbiError> {
         [one] => *one,
         many => return Err(AbiError::SeveralEntryPoints(many.len())),
     };
-    for (what, (group, binding)) in [("tile uniform", TILE_BINDING), ("output texture", OUTPUT_BINDING)] {
+    for (what, (group, binding)) in [("tile uniform", TILE_BINDING), ("output buffer", OUTPUT_BINDING)] {
         let found = module.global_variables.iter().any(|(_, g)| {
             g.binding.as_ref().is_some_and(|b| b.group == group && b.binding == binding)
         });

@@ -46,9 +46,69 @@ impl FloatImage {
 /// assert_eq!((srgb8(-1.0), srgb8(2.0), srgb8(f32::NAN)), (0, 255, 0));
 /// ```
 pub fn srgb8(linear: f32) -> u8 {
-    let v = if linear.is_nan() { 0.0 } else { linear.clamp(0.0, 1.0) as f64 };
+    let v = if linear.is_nan() { 0.0 } else { linear.clamp(0.0, 1.0) };
+    // The code of v is the number of thresholds at or below it. A table by
+    // the top bits of v gives the code at the start of v's bucket, and the
+    // thresholds inside the bucket (rarely more than one) finish it: a few
+    // ns a channel instead of a powf (17 ms a 640×480 frame).
+    let (thresholds, buckets) = srgb8_tables();
+    let mut code = buckets[(v.to_bits() >> BUCKET_SHIFT) as usize] as usize;
+    while code < 255 && thresholds[code] <= v {
+        code += 1;
+    }
+    code as u8
+}
+
+/// f32 bit patterns per bucket: 2^15 of them, so [0, 1] takes 32,513 buckets.
+const BUCKET_SHIFT: u32 = 15;
+
+/// §9's formula, evaluated directly.
+fn srgb8_formula(v: f32) -> u8 {
+    let v = f64::from(v);
     let encoded = if v <= 0.0031308 { 12.92 * v } else { 1.055 * v.powf(1.0 / 2.4) - 0.055 };
     (encoded * 255.0).round() as u8
+}
+
+/// For k = 1..=255, the smallest f32 in [0, 1] the formula maps to k or
+/// more. The formula is monotone in v, and positive f32 order as their bit
+/// patterns do, so each is a bisection over bit patterns; the table is
+/// therefore exact, not an approximation of the formula. Beside it, the
+/// code of the first f32 of each bucket.
+fn srgb8_tables() -> &'static ([f32; 255], Vec<u8>) {
+    static TABLE: std::sync::OnceLock<([f32; 255], Vec<u8>)> = std::sync::OnceLock::new();
+    TABLE.get_or_init(|| {
+        let mut table = [0.0f32; 255];
+        for (i, slot) in table.iter_mut().enumerate() {
+            let k = i as u8 + 1;
+            let (mut lo, mut hi) = (0u32, 1.0f32.to_bits());
+            while lo < hi {
+                let mid = lo + (hi - lo) / 2;
+                if srgb8_formula(f32::from_bits(mid)) >= k { hi = mid } else { lo = mid + 1 }
+            }
+            *slot = f32::from_bits(lo);
+        }
+        let buckets = (0..=(1.0f32.to_bits() >> BUCKET_SHIFT))
+            .map(|b| table.partition_point(|t| *t <= f32::from_bits(b << BUCKET_SHIFT)) as u8)
+            .collect();
+        (table, buckets)
+    })
+}
+
+#[cfg(test)]
+mod srgb_tests {
+    #[test]
+    fn the_table_gives_the_formulas_code_for_every_input() {
+        // Every 97th f32 in [0, 1], and each threshold and its neighbours.
+        let one = 1.0f32.to_bits();
+        let mut bits: Vec<u32> = (0..=one).step_by(97).collect();
+        for t in &super::srgb8_tables().0 {
+            bits.extend([t.to_bits() - 1, t.to_bits(), t.to_bits() + 1]);
+        }
+        for b in bits.into_iter().filter(|b| *b <= one) {
+            let v = f32::from_bits(b);
+            assert_eq!(super::srgb8(v), super::srgb8_formula(v), "{v:e}");
+        }
+    }
 }
 
 /// Writes `bytes` to a temporary file beside `path`, then renames it into

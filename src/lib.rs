@@ -221,10 +221,16 @@ pub fn render_module(
     settings: gpu::RenderSettings,
 ) -> Result<image_io::FloatImage, Error> {
     let pixels = gpu::render(gpu, module, abi, settings)?;
-    // Alpha 0 marks a pixel whose ray tree was cut (templates/trace_looped.wgsl).
+    refuse_cut_trees(abi, &pixels)?;
+    Ok(image_io::FloatImage { width: abi.width, height: abi.height, pixels })
+}
+
+/// An error when some pixel of a colour image says its ray tree was cut
+/// (alpha 0, templates/trace_looped.wgsl): its colour would be wrong.
+pub fn refuse_cut_trees(abi: &abi::Abi, pixels: &[f32]) -> Result<(), Error> {
     let cut = pixels.chunks_exact(4).filter(|p| p[3] == 0.0).count();
     if cut > 0 && abi.aov.is_none() {
         return Err(Error::RaysCut { pixels: cut });
     }
-    Ok(image_io::FloatImage { width: abi.width, height: abi.height, pixels })
+    Ok(())
 }

@@ -123,3 +123,36 @@ mod tests {
         assert_eq!(d.get_pixel(0, 0).0, [24, 0, 255, 255]);
     }
 }
+
+/// Mean FLIP (NVIDIA's perceptual error, LDR: 0 identical, 1 as different
+/// as can be) of `test` against `reference`, at the default viewing
+/// conditions (67 pixels per degree); an error when their sizes differ.
+pub fn mean_flip(reference: &RgbaImage, test: &RgbaImage) -> Result<f64, String> {
+    if reference.dimensions() != test.dimensions() {
+        return Err("images differ in size".into());
+    }
+    let (w, h) = reference.dimensions();
+    if w == 0 || h == 0 {
+        return Ok(0.0);
+    }
+    let rgb = |img: &RgbaImage| img.pixels().flat_map(|p| [p.0[0], p.0[1], p.0[2]]).collect::<Vec<u8>>();
+    let error = nv_flip::flip(
+        nv_flip::FlipImageRgb8::with_data(w, h, &rgb(reference)),
+        nv_flip::FlipImageRgb8::with_data(w, h, &rgb(test)),
+        nv_flip::DEFAULT_PIXELS_PER_DEGREE,
+    );
+    Ok(f64::from(nv_flip::FlipPool::from_image(&error).mean()))
+}
+
+#[cfg(test)]
+mod flip_tests {
+    #[test]
+    fn flip_is_zero_for_the_same_image_and_grows_with_the_difference() {
+        let grey = |v: u8| image::RgbaImage::from_pixel(32, 32, image::Rgba([v, v, v, 255]));
+        assert_eq!(super::mean_flip(&grey(100), &grey(100)).unwrap(), 0.0);
+        let near = super::mean_flip(&grey(100), &grey(110)).unwrap();
+        let far = super::mean_flip(&grey(100), &grey(200)).unwrap();
+        assert!(0.0 < near && near < far && far <= 1.0, "{near} {far}");
+        assert!(super::mean_flip(&grey(1), &image::RgbaImage::new(4, 4)).is_err());
+    }
+}

@@ -54,7 +54,7 @@ fn qr_main(@builtin(global_invocation_id) gid: vec3u) {
     }
     let px = qr_tile.origin + gid.xy;
 {% if aov %}
-    textureStore(qr_output, vec2i(gid.xy), primary_aov({{ eye }}, primary_direction(px, vec2f(0.5))));
+    qr_output[gid.y * qr_tile.size.x + gid.x] = primary_aov({{ eye }}, primary_direction(px, vec2f(0.5)));
 }
 {% else %}
 {% if samples_per_axis == 1 %}
@@ -70,6 +70,6 @@ fn qr_main(@builtin(global_invocation_id) gid: vec3u) {
     }
     let color = sum * {{ inv_samples }};
 {% endif %}
-    textureStore(qr_output, vec2i(gid.xy), vec4f(color, {{ alpha }}));
+    qr_output[gid.y * qr_tile.size.x + gid.x] = vec4f(color, {{ alpha }});
 }
 {% endif %}

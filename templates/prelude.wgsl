@@ -3,8 +3,8 @@
 // literal. Edit freely and render with `quadray render this.wgsl`.
 //
 // ABI, read by the renderer: QR_WIDTH, QR_HEIGHT, QR_SAMPLES, QR_AOV, the tile
-// uniform qr_tile (group 0, binding 0), the rgba32float output qr_output
-// (group 0, binding 1, one texel per pixel of the tile) and the compute
+// uniform qr_tile (group 0, binding 0), the storage buffer qr_output
+// (group 0, binding 1, one vec4f per pixel of the tile, row-major) and the compute
 // entry point qr_main. Alpha is 1, or 0 where the pixel's ray tree was cut
 // short (the renderer then reports an error rather than the picture).
 
@@ -20,7 +20,7 @@ struct QrTile {
 }
 
 @group(0) @binding(0) var<uniform> qr_tile: QrTile;
-@group(0) @binding(1) var qr_output: texture_storage_2d<rgba32float, write>;
+@group(0) @binding(1) var<storage, read_write> qr_output: array<vec4f>;
 
 const T_FAR: f32 = 1e30f;
 

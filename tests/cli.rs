@@ -226,14 +226,17 @@ fn bench_writes_rows_and_a_plot() {
     assert_eq!(lines[0], quadray::bench::CSV_HEADER);
     let settings = quadray::bench::sweep(true);
     assert_eq!(lines.len() - 1, settings.len(), "one row per setting:\n{csv}");
+    let column = |name: &str| lines[0].split(',').position(|c| c == name).unwrap();
     for (line, setting) in lines[1..].iter().zip(&settings) {
         let fields: Vec<&str> = line.split(',').collect();
         assert_eq!(fields.len(), lines[0].split(',').count(), "{line}");
         assert_eq!(fields[1], setting.label);
-        let median: f64 = fields[7].parse().unwrap();
+        let median: f64 = fields[column("gpu_median_s")].parse().unwrap();
         assert!(median > 0.0, "no time measured: {line}");
+        let flip: f64 = fields[column("flip")].parse().unwrap();
+        assert!((0.0..=1.0).contains(&flip), "mean FLIP out of range: {line}");
         // The generic shader has no id AOV: its mismatch is left empty, not borrowed.
-        assert_eq!(fields[16].is_empty(), fields[2] == "generic", "{line}");
+        assert_eq!(fields[column("id_mismatch")].is_empty(), fields[column("renderer")] == "generic", "{line}");
     }
     assert!(!dir.join("bench.csv.partial").exists());
     let plot = image::open(dir.join("bench.png")).expect("the plot is a PNG");

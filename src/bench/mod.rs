@@ -15,7 +15,7 @@ pub use reference_cache::{ConvergedReference, converged_reference};
 
 use crate::codegen::{Frame, Numerics, Offset, Roots};
 use crate::gpu::{Gpu, RenderSettings};
-use crate::passes::PassOptions;
+use crate::passes::{KernelChoice, PassOptions};
 use crate::{Aov, CompileOptions, Error};
 use std::collections::HashMap;
 use std::time::Instant;
@@ -45,13 +45,28 @@ pub struct Setting {
     pub samples: Option<u32>,
     /// Root solving, offsets and frame.
     pub numerics: Numerics,
+    /// The kernel form (the cost model's choice in the base setting).
+    pub kernel: KernelChoice,
+    /// Replaces the scene's min_weight.
+    pub min_weight: Option<f64>,
 }
 
 impl Setting {
     fn base(label: &str) -> Self {
-        Self { label: label.into(), renderer: Renderer::Compiled, bounces: None, samples: None, numerics: Numerics::default() }
+        Self {
+            label: label.into(),
+            renderer: Renderer::Compiled,
+            bounces: None,
+            samples: None,
+            numerics: Numerics::default(),
+            kernel: KernelChoice::Auto,
+            min_weight: None,
+        }
     }
 }
+
+/// The min_weight values the full sweep measures beside the default.
+pub const MIN_WEIGHTS: [f64; 4] = [0.0, 1e-4, 1e-2, 5e-2];
 
 /// The settings measured for a scene: one factor at a time from the base.
 /// `quick` keeps one value of each factor and only the all-naive numerics,
@@ -65,6 +80,14 @@ pub fn sweep(quick: bool) -> Vec<Setting> {
     let samples: &[u32] = if quick { &[4] } else { &[4, 9, 16] };
     for &s in samples {
         out.push(Setting { samples: Some(s), ..Setting::base(&format!("samples={s}")) });
+    }
+    for (label, kernel) in [("kernel=unrolled", KernelChoice::Unrolled), ("kernel=looped", KernelChoice::Looped)] {
+        out.push(Setting { kernel, ..Setting::base(label) });
+    }
+    if !quick {
+        for w in MIN_WEIGHTS {
+            out.push(Setting { min_weight: Some(w), ..Setting::base(&format!("min_weight={w}")) });
+        }
     }
     out.push(Setting { renderer: Renderer::Unspecialized, ..Setting::base("--no-specialize") });
     out.push(Setting { renderer: Renderer::Generic, ..Setting::base("--generic") });
@@ -132,6 +155,8 @@ pub struct Row {
     pub rmse: f64,
     /// Peak signal-to-noise ratio, dB.
     pub psnr: f64,
+    /// Mean FLIP against the converged reference (perceptual, 0..1).
+    pub flip: f64,
     /// Share of pixels whose primary hit differs from the reference's;
     /// None where the renderer has no id AOV (the generic shader).
     pub id_mismatch: Option<f64>,
@@ -161,8 +186,12 @@ pub fn measure(
         height: Some(options.height),
         samples: setting.samples,
         bounces: setting.bounces,
+        min_weight: setting.min_weight,
         scene_name: scene_name.to_string(),
-        passes: if setting.renderer == Renderer::Unspecialized { PassOptions::none() } else { PassOptions::default() },
+        passes: PassOptions {
+            kernel: setting.kernel,
+            ..if setting.renderer == Renderer::Unspecialized { PassOptions::none() } else { PassOptions::default() }
+        },
         numerics: setting.numerics,
         ..Default::default()
     };
@@ -177,10 +206,15 @@ pub fn measure(
         Renderer::Generic => time_generic(gpu, &compiled.ir, settings, options)?,
         _ => crate::gpu::time_render(gpu, &compiled.validated.module, &compiled.abi, settings, options.warmup, options.runs)?,
     };
+    if setting.renderer != Renderer::Generic {
+        crate::refuse_cut_trees(&compiled.abi, &timed.pixels)?;
+    }
     let (timing, pixels) = (timed.timing, timed.pixels);
     let image = crate::image_io::FloatImage { width: options.width, height: options.height, pixels };
-    let comparison = crate::metrics::compare_rgba8(&image.to_srgb8(), &reference.image.to_srgb8())
-        .map_err(|e| Error::Gpu(crate::gpu::GpuError::Pipeline(e)))?;
+    let (ours, theirs) = (image.to_srgb8(), reference.image.to_srgb8());
+    let comparison =
+        crate::metrics::compare_rgba8(&ours, &theirs).map_err(|e| Error::Gpu(crate::gpu::GpuError::Pipeline(e)))?;
+    let flip = crate::metrics::mean_flip(&theirs, &ours).map_err(|e| Error::Gpu(crate::gpu::GpuError::Pipeline(e)))?;
     // The primary hits of this setting's passes and numerics, through the
     // GPU's id AOV; the generic shader has none, so its mismatch is not measured.
     let id_mismatch = match setting.renderer {
@@ -213,6 +247,7 @@ pub fn measure(
         pipeline_s: timing.pipeline_seconds,
         rmse: comparison.rmse,
         psnr: comparison.psnr,
+        flip,
         id_mismatch,
         non_finite: image.non_finite(),
     })
@@ -238,7 +273,7 @@ pub fn time_generic(
 }
 
 /// The CSV header, in [`Row`] field order.
-pub const CSV_HEADER: &str = "scene,setting,renderer,width,height,samples,max_bounces,gpu_median_s,gpu_min_s,gpu_max_s,time_source,codegen_s,validate_s,pipeline_s,rmse,psnr,id_mismatch,non_finite";
+pub const CSV_HEADER: &str = "scene,setting,renderer,width,height,samples,max_bounces,gpu_median_s,gpu_min_s,gpu_max_s,time_source,codegen_s,validate_s,pipeline_s,rmse,psnr,flip,id_mismatch,non_finite";
 
 impl Row {
     /// The row as a CSV line (no newline).
@@ -253,7 +288,7 @@ impl Row {
             crate::gpu::TimeSource::SubmitToCompletion => "submit_to_completion",
         };
         format!(
-            "{},{},{renderer},{},{},{},{},{:.6e},{:.6e},{:.6e},{source},{:.6e},{:.6e},{:.6e},{:.6e},{:.3},{},{}",
+            "{},{},{renderer},{},{},{},{},{:.6e},{:.6e},{:.6e},{source},{:.6e},{:.6e},{:.6e},{:.6e},{:.3},{:.6e},{},{}",
             csv_field(&self.scene),
             csv_field(&self.setting),
             self.width,
@@ -268,6 +303,7 @@ impl Row {
             self.pipeline_s,
             self.rmse,
             self.psnr,
+            self.flip,
             // Empty where not measured.
             self.id_mismatch.map_or(String::new(), |m| format!("{m:.6e}")),
             self.non_finite

@@ -33,6 +33,10 @@ pub fn plot(rows: &[Row], title: &str) -> Result<Vec<u8>, String> {
             .configure_mesh()
             .x_desc("GPU time per frame (ms, log)")
             .y_desc("RMSE against the converged reference (1/255, log)")
+            .x_labels(16)
+            .y_labels(16)
+            .x_label_formatter(&|v| number(*v))
+            .y_label_formatter(&|v| number(*v))
             .label_style(("sans-serif", 16))
             .draw()
             .map_err(|e| e.to_string())?;
@@ -45,11 +49,23 @@ pub fn plot(rows: &[Row], title: &str) -> Result<Vec<u8>, String> {
                 .filter(|r| r.scene == *scene && r.gpu_median_s > 0.0)
                 .map(|r| (r.gpu_median_s * 1e3, (r.rmse * 255.0).max(ERROR_FLOOR)))
                 .collect();
+            let labels: Vec<&str> =
+                rows.iter().filter(|r| r.scene == *scene && r.gpu_median_s > 0.0).map(|r| r.setting.as_str()).collect();
             chart
                 .draw_series(points.iter().map(|&p| Circle::new(p, 5, color.filled())))
                 .map_err(|e| e.to_string())?
                 .label(*scene)
                 .legend(move |(x, y)| Circle::new((x, y), 5, color.filled()));
+            // Each point names its setting, so a reader can tell samples=4 from max_bounces=2.
+            // Labels of points that (nearly) coincide are stacked, not overlaid.
+            let near = |a: (f64, f64), b: (f64, f64)| (a.0 / b.0).ln().abs() < 0.03 && (a.1 / b.1).ln().abs() < 0.03;
+            chart
+                .draw_series(points.iter().zip(&labels).enumerate().map(|(i, (&p, label))| {
+                    let stacked = points[..i].iter().filter(|q| near(**q, p)).count() as i32;
+                    EmptyElement::at(p)
+                        + Text::new(label.to_string(), (8, -6 + 12 * stacked), ("sans-serif", 12).into_font().color(&color))
+                }))
+                .map_err(|e| e.to_string())?;
             chart.draw_series(LineSeries::new(pareto(&points), color.stroke_width(2))).map_err(|e| e.to_string())?;
         }
         chart
@@ -65,6 +81,16 @@ pub fn plot(rows: &[Row], title: &str) -> Result<Vec<u8>, String> {
     let mut bytes = Vec::new();
     image.write_to(&mut std::io::Cursor::new(&mut bytes), image::ImageFormat::Png).map_err(|e| e.to_string())?;
     Ok(bytes)
+}
+
+/// An axis label: plain for 0.01 .. 10,000, else in powers of ten.
+fn number(v: f64) -> String {
+    if (0.01..10_000.0).contains(&v) {
+        let s = format!("{v:.3}");
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        format!("{v:.0e}")
+    }
 }
 
 /// Log-axis bounds around the values, widened by the factors.

@@ -70,7 +70,16 @@ pub fn run(args: BenchArgs) -> Result<(), Failure> {
         let mut ids = IdCache::default();
         for setting in &settings {
             bar.set_message(format!("{name}: {}", setting.label));
-            let row = measure(&gpu, &name, source, setting, options, &reference, &mut ids)?;
+            let row = match measure(&gpu, &name, source, setting, options, &reference, &mut ids) {
+                Ok(row) => row,
+                // A setting the scene cannot be rendered right with: said, not measured.
+                Err(e @ (quadray::Error::Kernel(_) | quadray::Error::RaysCut { .. })) => {
+                    bar.println(format!("{name}, {}: not measured: {e}", setting.label));
+                    bar.inc(1);
+                    continue;
+                }
+                Err(e) => return Err(e.into()),
+            };
             if let Some(csv) = lock(&csv).as_mut() {
                 csv.push(&row.csv()).map_err(io)?;
             }
@@ -193,12 +202,12 @@ fn markdown(header: &str, rows: &[Row]) -> String {
     for line in header.lines() {
         out.push_str(&format!("{line}  \n"));
     }
-    out.push_str("\n| scene | setting | GPU ms (median) | spread ms | vs base | codegen ms | naga ms | pipeline ms | RMSE (1/255) | PSNR dB | id mismatch |\n");
-    out.push_str("|---|---|---|---|---|---|---|---|---|---|---|\n");
+    out.push_str("\n| scene | setting | GPU ms (median) | spread ms | vs base | codegen ms | naga ms | pipeline ms | RMSE (1/255) | PSNR dB | mean FLIP | id mismatch |\n");
+    out.push_str("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     for row in rows {
         let base = rows.iter().find(|r| r.scene == row.scene && r.setting == "base").map_or(f64::NAN, |b| b.gpu_median_s);
         out.push_str(&format!(
-            "| {} | {} | {:.2} | {:.2}–{:.2} | {:.2}× | {:.2} | {:.2} | {:.0} | {:.3} | {:.1} | {} |\n",
+            "| {} | {} | {:.2} | {:.2}–{:.2} | {:.2}× | {:.2} | {:.2} | {:.0} | {:.3} | {:.1} | {:.4} | {} |\n",
             row.scene,
             row.setting,
             row.gpu_median_s * 1e3,
@@ -210,6 +219,7 @@ fn markdown(header: &str, rows: &[Row]) -> String {
             row.pipeline_s * 1e3,
             row.rmse * 255.0,
             row.psnr,
+            row.flip,
             row.id_mismatch.map_or("n/a".to_string(), |m| format!("{:.3}%", m * 100.0))
         ));
     }

@@ -16,8 +16,8 @@
 // naga) and src/gpu/generic.rs (dispatch).
 //
 // ABI shared with generated shaders: the tile uniform qr_tile at group 0
-// binding 0, the rgba32float output qr_output at group 0 binding 1 (one texel
-// per pixel of the tile, the unclamped linear average of the samples), the
+// binding 0, the storage buffer qr_output at group 0 binding 1 (one vec4f per
+// pixel of the tile, row-major, the unclamped linear average of the samples), the
 // compute entry point qr_main. The scene lives at bindings 2..=6.
 
 struct QrTile {
@@ -26,7 +26,7 @@ struct QrTile {
 }
 
 @group(0) @binding(0) var<uniform> qr_tile: QrTile;
-@group(0) @binding(1) var qr_output: texture_storage_2d<rgba32float, write>;
+@group(0) @binding(1) var<storage, read_write> qr_output: array<vec4f>;
 
 // Camera, image and scene-wide values. right and up are pre-scaled:
 // right·tan(fov/2)·W/H and up·tan(fov/2); x_scale = 2/W, y_scale = 2/H.
@@ -520,5 +520,5 @@ fn qr_main(@builtin(global_invocation_id) gid: vec3u) {
             sum += trace(header.eye, primary_direction(px, s));
         }
     }
-    textureStore(qr_output, vec2i(gid.xy), vec4f(sum * header.inv_samples, 1.0));
+    qr_output[gid.y * qr_tile.size.x + gid.x] = vec4f(sum * header.inv_samples, 1.0);
 }

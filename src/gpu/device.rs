@@ -84,7 +84,9 @@ impl Gpu {
         let info = adapter.get_info();
         let limits = adapter.limits();
         let mut required_limits = wgpu::Limits::downlevel_defaults().using_resolution(limits.clone());
-        required_limits.max_storage_textures_per_shader_stage = 1;
+        // The output buffer, and the generic shader's four scene buffers
+        // beside it (WebGPU's default limit is 8).
+        required_limits.max_storage_buffers_per_shader_stage = limits.max_storage_buffers_per_shader_stage.min(8);
         let features = adapter.features() & wgpu::Features::TIMESTAMP_QUERY;
         let descriptor = wgpu::DeviceDescriptor {
             label: Some("quadray"),

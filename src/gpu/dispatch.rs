@@ -1,6 +1,6 @@
 //! Pipeline creation and tiled dispatch of a quadray shader.
 
-use super::readback::read_texture;
+use super::readback::read_floats;
 use super::timing::{TileTimer, TimeSource};
 use super::{Gpu, GpuError};
 use std::time::Instant;
@@ -32,14 +32,22 @@ pub fn render(gpu: &Gpu, module: &naga::Module, abi: &Abi, settings: RenderSetti
 pub struct Frame {
     /// Linear RGBA f32, row-major, top row first.
     pub pixels: Vec<f32>,
-    /// Sum over tiles of the device time of their compute passes, in ns,
+    /// Sum over batches of tiles of the device time of their compute passes, in ns,
     /// when timestamps were written.
     pub device_ns: Option<f64>,
 }
 
+/// Tiles whose outputs together stay under this many bytes are dispatched
+/// in one submission and read back together.
+const BATCH_BYTES: u64 = 64 << 20;
+
 /// The tile loop every renderer shares: bindings 0 (tile uniform) and 1
-/// (the tile's rgba32float texture) plus `extra`; one dispatch and one
-/// read-back per tile, each checked for errors before the next.
+/// (the tile's output buffer) plus `extra`. Tiles are dispatched one at a
+/// time (no dispatch runs long enough to trip a watchdog), but recorded in
+/// batches: one compute pass, one submission and one read-back per batch,
+/// each checked for errors before the next. On lavapipe a submission and
+/// read-back per 256² tile cost about as much as the shading of a simple
+/// scene.
 pub(crate) fn run_tiles(
     gpu: &Gpu,
     pipeline: &wgpu::ComputePipeline,
@@ -51,74 +59,127 @@ pub(crate) fn run_tiles(
     timer: Option<&TileTimer>,
 ) -> Result<Frame, GpuError> {
     let device = &gpu.device;
-    let tile = settings.tile.clamp(1, gpu.limits.max_texture_dimension_2d);
-    let tile_uniform = device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some("qr_tile"),
-        size: 16,
-        usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-        mapped_at_creation: false,
-    });
-    let output = device.create_texture(&wgpu::TextureDescriptor {
-        label: Some("qr_output"),
-        size: wgpu::Extent3d { width: tile.min(width), height: tile.min(height), depth_or_array_layers: 1 },
-        mip_level_count: 1,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
-        format: wgpu::TextureFormat::Rgba32Float,
-        usage: wgpu::TextureUsages::STORAGE_BINDING | wgpu::TextureUsages::COPY_SRC,
-        view_formats: &[],
-    });
-    let view = output.create_view(&wgpu::TextureViewDescriptor::default());
-    let mut entries = vec![
-        wgpu::BindGroupEntry { binding: 0, resource: tile_uniform.as_entire_binding() },
-        wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::TextureView(&view) },
-    ];
-    entries.extend(extra.iter().cloned());
-    let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
-    let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-        label: Some("quadray"),
-        layout: &pipeline.get_bind_group_layout(0),
-        entries: &entries,
-    });
-    if let Some(error) = pollster::block_on(scope.pop()) {
-        return Err(GpuError::Pipeline(error.to_string()));
+    let limits = device.limits();
+    // A tile's output (16 bytes a pixel) must fit one storage binding.
+    let largest = ((limits.max_storage_buffer_binding_size as f64 / 16.0).sqrt() as u32).max(1);
+    let tile = settings.tile.clamp(1, largest);
+    let uniform_stride = u64::from(limits.min_uniform_buffer_offset_alignment).max(16);
+    let storage_align = u64::from(limits.min_storage_buffer_offset_alignment).max(16);
+    let mut tiles = Vec::new();
+    for y in (0..height).step_by(tile as usize) {
+        for x in (0..width).step_by(tile as usize) {
+            tiles.push([x, y, tile.min(width - x), tile.min(height - y)]);
+        }
+    }
+    let out_bytes = |t: &[u32; 4]| u64::from(t[2]) * u64::from(t[3]) * 16;
+    let mut batches: Vec<Vec<[u32; 4]>> = Vec::new();
+    let mut batch_bytes = 0;
+    for t in tiles {
+        let bytes = out_bytes(&t).next_multiple_of(storage_align);
+        match batches.last_mut() {
+            Some(batch) if batch_bytes + bytes <= BATCH_BYTES => {
+                batch.push(t);
+                batch_bytes += bytes;
+            }
+            _ => {
+                batches.push(vec![t]);
+                batch_bytes = bytes;
+            }
+        }
     }
 
     let (w_px, h_px) = (width as usize, height as usize);
     let mut pixels = vec![0.0f32; w_px * h_px * 4];
     let mut device_ns = timer.map(|_| 0.0);
-    for y in (0..height).step_by(tile as usize) {
-        for x in (0..width).step_by(tile as usize) {
-            let (w, h) = (tile.min(width - x), tile.min(height - y));
-            let fail = |reason: String| GpuError::Tile { x, y, w, h, reason };
-            gpu.queue.write_buffer(&tile_uniform, 0, bytemuck::cast_slice(&[x, y, w, h]));
-            let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
-            let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("tile") });
-            {
-                let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
-                    label: Some("tile"),
-                    timestamp_writes: timer.map(TileTimer::pass_writes),
-                });
-                pass.set_pipeline(pipeline);
-                pass.set_bind_group(0, &bind_group, &[]);
-                pass.dispatch_workgroups(w.div_ceil(workgroup[0]), h.div_ceil(workgroup[1]), 1);
+    for batch in &batches {
+        let [x, y, w, h] = batch[0];
+        let fail = |reason: String| GpuError::Tile { x, y, w, h, reason };
+        let uniforms: Vec<u8> = batch
+            .iter()
+            .flat_map(|t| {
+                let mut slot = bytemuck::cast_slice::<u32, u8>(t).to_vec();
+                slot.resize(uniform_stride as usize, 0);
+                slot
+            })
+            .collect();
+        let tile_uniform = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("qr_tile"),
+            size: uniforms.len() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        gpu.queue.write_buffer(&tile_uniform, 0, &uniforms);
+        let mut offsets = Vec::with_capacity(batch.len());
+        let mut total = 0;
+        for t in batch {
+            offsets.push(total);
+            total += out_bytes(t).next_multiple_of(storage_align);
+        }
+        let output = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("qr_output"),
+            size: total,
+            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+            mapped_at_creation: false,
+        });
+        let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let layout = pipeline.get_bind_group_layout(0);
+        let bind_groups: Vec<wgpu::BindGroup> = batch
+            .iter()
+            .enumerate()
+            .map(|(i, t)| {
+                let mut entries = vec![
+                    wgpu::BindGroupEntry {
+                        binding: 0,
+                        resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                            buffer: &tile_uniform,
+                            offset: i as u64 * uniform_stride,
+                            size: wgpu::BufferSize::new(16),
+                        }),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 1,
+                        resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                            buffer: &output,
+                            offset: offsets[i],
+                            size: wgpu::BufferSize::new(out_bytes(t)),
+                        }),
+                    },
+                ];
+                entries.extend(extra.iter().cloned());
+                device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some("quadray"), layout: &layout, entries: &entries })
+            })
+            .collect();
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("tiles") });
+        {
+            let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                label: Some("tiles"),
+                timestamp_writes: timer.map(TileTimer::pass_writes),
+            });
+            pass.set_pipeline(pipeline);
+            for (t, bind_group) in batch.iter().zip(&bind_groups) {
+                pass.set_bind_group(0, bind_group, &[]);
+                pass.dispatch_workgroups(t[2].div_ceil(workgroup[0]), t[3].div_ceil(workgroup[1]), 1);
             }
-            if let Some(timer) = timer {
-                timer.resolve(&mut encoder);
-            }
-            gpu.queue.submit([encoder.finish()]);
-            if let Some(error) = pollster::block_on(scope.pop()) {
-                return Err(fail(error.to_string()));
-            }
-            let texels = read_texture(gpu, &output, w, h).map_err(fail)?;
-            if let (Some(timer), Some(total)) = (timer, device_ns.as_mut()) {
-                *total += timer.read_ns(gpu).map_err(fail)?;
-            }
-            if let Some(failure) = gpu.take_failure() {
-                return Err(fail(failure));
-            }
+        }
+        if let Some(timer) = timer {
+            timer.resolve(&mut encoder);
+        }
+        gpu.queue.submit([encoder.finish()]);
+        if let Some(error) = pollster::block_on(scope.pop()) {
+            return Err(fail(error.to_string()));
+        }
+        let floats = read_floats(gpu, &output, (total / 4) as usize).map_err(fail)?;
+        if let (Some(timer), Some(sum)) = (timer, device_ns.as_mut()) {
+            *sum += timer.read_ns(gpu).map_err(fail)?;
+        }
+        if let Some(failure) = gpu.take_failure() {
+            return Err(fail(failure));
+        }
+        for (t, offset) in batch.iter().zip(&offsets) {
+            let [x, y, w, h] = *t;
+            let base = (*offset / 4) as usize;
             for row in 0..h as usize {
-                let src = &texels[row * w as usize * 4..(row + 1) * w as usize * 4];
+                let src = &floats[base + row * w as usize * 4..base + (row + 1) * w as usize * 4];
                 let start = ((y as usize + row) * w_px + x as usize) * 4;
                 pixels[start..start + src.len()].copy_from_slice(src);
             }

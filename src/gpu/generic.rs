@@ -1,6 +1,6 @@
 //! Dispatch of the generic baseline shader (`crate::generic`): the same
 //! tile loop as [`super::render`] (`dispatch::run_tiles`: tile uniform at
-//! binding 0, the tile's rgba32float texture at binding 1, one dispatch and
+//! binding 0, the tile's output buffer at binding 1, one dispatch and
 //! one read-back per tile), plus the scene's buffers at bindings 2..=6.
 
 use super::dispatch::{create_pipeline, run_tiles, time_tiles};
