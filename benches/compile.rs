@@ -33,7 +33,7 @@ fn stages(c: &mut Criterion) {
     for (name, source) in &scenes {
         let scene = quadray::scene::parse(source, "bench.ron").unwrap();
         let ir = quadray::lower::lower(&scene).unwrap();
-        let spec = quadray::passes::run(&ir, Default::default());
+        let spec = quadray::passes::run(&ir, Default::default(), Default::default());
         let shader = quadray::codegen::generate(&ir, &spec, &CodegenOptions::default()).unwrap();
         group.bench_with_input(BenchmarkId::new("parse", name), source, |b, s| {
             b.iter(|| quadray::scene::parse(s, "bench.ron").unwrap())
@@ -41,7 +41,7 @@ fn stages(c: &mut Criterion) {
         group.bench_with_input(BenchmarkId::new("lower", name), &scene, |b, s| b.iter(|| quadray::lower::lower(s).unwrap()));
         group.bench_with_input(BenchmarkId::new("passes+codegen", name), &ir, |b, ir| {
             b.iter(|| {
-                let spec = quadray::passes::run(ir, Default::default());
+                let spec = quadray::passes::run(ir, Default::default(), Default::default());
                 quadray::codegen::generate(ir, &spec, &CodegenOptions::default()).unwrap()
             })
         });

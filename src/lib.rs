@@ -123,13 +123,14 @@ impl Default for CompileOptions {
     }
 }
 
-/// Above this estimated size the kernel takes a driver too long to compile
-/// (on lavapipe, a size of 1,800 took 24 s to create the pipeline, growing
-/// faster than linearly), and `render` falls back to the generic shader.
-/// The size counts every quadric routine a driver inlines: the nearest-hit
-/// search and the shadow test at each of the kernel's call sites (one per
-/// trace level unrolled, one in all looped).
-pub const UNROLLED_LIMIT: usize = 1200;
+/// Above this size the kernel takes a driver longer to compile than the
+/// generic shader takes to render, and `render` falls back to the generic
+/// shader. The size counts every quadric routine a driver inlines: the
+/// nearest-hit search and the shadow test at each of the kernel's call
+/// sites (one per trace level unrolled, one in all looped). Measured whole
+/// `render` processes, cold: 100 spheres (size 302) 3.3 s compiled against
+/// 5.5 s generic; 300 spheres (size 890) 21.9 s against 11.4 s.
+pub const UNROLLED_LIMIT: usize = 600;
 
 /// A compiled scene: every stage's output.
 #[derive(Debug)]
@@ -190,7 +191,7 @@ pub fn compile(scene: &scene::Scene, options: &CompileOptions) -> Result<Compile
         frame_origin,
         ..Default::default()
     };
-    let spec = passes::run(&traced, options.passes);
+    let spec = passes::run(&traced, options.passes, options.numerics);
     if let Some(why) = spec.kernel.refusal() {
         return Err(Error::Kernel(why));
     }

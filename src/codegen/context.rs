@@ -3,7 +3,7 @@
 use super::CodegenOptions;
 use super::literal::{comment_text, f32_literal, linear_combination, u32_literal, vec3_literal};
 use crate::ir::{self, Coeffs, Surface};
-use crate::passes::{Form, Specialization};
+use crate::passes::{Form, KernelForm, Principal, Specialization};
 use minijinja::Value;
 use serde::Serialize;
 
@@ -102,20 +102,31 @@ struct CaseCtx {
     fields: String,
 }
 
-/// Decides every section of the shader.
+/// Every section of the shader, in order, each from the passes' decisions.
 pub(super) fn plan(module: &ir::Module, spec: &Specialization, options: &CodegenOptions) -> Plan {
-    let features = spec.features;
-    let mut plan: Plan = Vec::new();
-    let names: Vec<String> = module.objects.iter().map(|o| comment_text(&o.name)).collect();
-    let material_names: Vec<String> = module.materials.iter().map(|m| comment_text(&m.name)).collect();
-    let is_dielectric = |o: &ir::Object| module.materials[o.material].ior.is_some();
-    // Objects whose inside test some other dielectric needs.
-    let needs_inside: Vec<bool> =
-        module.objects.iter().map(|o| features.nested_dielectrics && is_dielectric(o)).collect();
+    let names = Names {
+        objects: module.objects.iter().map(|o| comment_text(&o.name)).collect(),
+        materials: module.materials.iter().map(|m| comment_text(&m.name)).collect(),
+    };
+    let mut plan: Plan = vec![prelude(module, spec, options)];
+    plan.extend(quadrics(module, spec, options, &names));
+    plan.extend(objects(module, spec, &names));
+    plan.push(scene(module, spec, &names));
+    plan.push(shading(module, spec, options, &names));
+    plan.extend(trace(module, spec, options));
+    plan.push(entry(module, spec, options));
+    plan
+}
 
+/// Object and material names as they may appear in comments.
+struct Names {
+    objects: Vec<String>,
+    materials: Vec<String>,
+}
+
+fn prelude(module: &ir::Module, spec: &Specialization, options: &CodegenOptions) -> (&'static str, Option<String>, Value) {
     let forms = || spec.forms.iter().flatten();
-    let any_quadratic = forms().any(|f| !matches!(f, Form::Plane | Form::Slab { .. }));
-    plan.push((
+    (
         "prelude.wgsl",
         None,
         minijinja::context! {
@@ -124,15 +135,8 @@ pub(super) fn plan(module: &ir::Module, spec: &Specialization, options: &Codegen
             width => u32_literal(module.image.width),
             height => u32_literal(module.image.height),
             samples => u32_literal(module.image.samples()),
-            quadratic => any_quadratic,
-            centred => spec.classified
-                && options.numerics.roots == super::Roots::Stable
-                && module.objects.iter().zip(&spec.forms).any(|(o, forms)| {
-                    o.quadrics.iter().zip(forms).any(|(q, f)| {
-                        matches!(f, Form::AxisAligned | Form::General)
-                            && super::principal::pays_from(&q.coeffs, module.camera.eye)
-                    })
-                }),
+            quadratic => forms().any(|f| !matches!(f, Form::Plane | Form::Slab { .. })),
+            centred => spec.principal.iter().flatten().any(Option::is_some),
             naive_roots => options.numerics.roots == super::Roots::Naive,
             spheres => forms().any(|f| matches!(f, Form::Sphere { .. })),
             slab => forms().any(|f| matches!(f, Form::Slab { .. })),
@@ -140,40 +144,33 @@ pub(super) fn plan(module: &ir::Module, spec: &Specialization, options: &Codegen
             bounds => spec.bounds.iter().any(Option::is_some),
             aov_code => u32_literal(options.aov.map_or(0, |a| a.code())),
         },
-    ));
+    )
+}
 
-    // Quadric routines, numbered across the scene.
-    let mut first_quadric = Vec::with_capacity(module.objects.len());
-    let mut next = 0;
+/// One section per quadric, numbered across the scene.
+fn quadrics(module: &ir::Module, spec: &Specialization, options: &CodegenOptions, names: &Names) -> Plan {
+    let mut plan = Plan::new();
+    let mut id = 0;
     for (oi, object) in module.objects.iter().enumerate() {
-        first_quadric.push(next);
         for (si, q) in object.quadrics.iter().enumerate() {
             let form = &spec.forms[oi][si];
-            let with_value = needs_inside[oi] || (options.numerics.newton && matches!(form, Form::AxisAligned | Form::General));
-            let centred = spec.classified
-                && options.numerics.roots == super::Roots::Stable
-                && super::principal::pays_from(&q.coeffs, module.camera.eye);
-            let ctx = quadric_ctx(next, &names[oi], si + 1, q, form, with_value, centred);
+            let with_value = spec.inside_tests[oi] || spec.refined.contains(&id);
+            let ctx = quadric_ctx(id, &names.objects[oi], si + 1, q, form, with_value, spec.principal[oi][si].as_ref());
             let ctx = minijinja::context! { naive_roots => options.numerics.roots == super::Roots::Naive, ..Value::from_serialize(&ctx) };
             plan.push(("quadric.wgsl", Some(object.name.clone()), ctx));
-            next += 1;
+            id += 1;
         }
     }
-    let all_quadrics: Vec<usize> = (0..next).collect();
-    // The Newton step pays on quadratic forms without a closed-form
-    // special case; planes and slabs are linear, spheres use Hearn–Baker.
-    let refined: Vec<usize> = spec
-        .forms
-        .iter()
-        .flatten()
-        .enumerate()
-        .filter(|(_, f)| matches!(f, Form::AxisAligned | Form::General))
-        .map(|(id, _)| id)
-        .collect();
-    let refine = options.numerics.newton && !refined.is_empty();
+    plan
+}
 
+/// One section per object: its nearest crossing, and its inside test if needed.
+fn objects(module: &ir::Module, spec: &Specialization, names: &Names) -> Plan {
+    let mut first = 0;
+    let mut plan = Plan::new();
     for (oi, object) in module.objects.iter().enumerate() {
-        let ids: Vec<usize> = (0..object.quadrics.len()).map(|i| first_quadric[oi] + i).collect();
+        let ids: Vec<usize> = (first..first + object.quadrics.len()).collect();
+        first += object.quadrics.len();
         let mut candidates = Vec::new();
         for li in 0..object.quadrics.len() {
             let others: Vec<String> =
@@ -181,76 +178,68 @@ pub(super) fn plan(module: &ir::Module, spec: &Specialization, options: &Codegen
             // A plane's span ends at T_FAR, which is never a hit.
             let roots: &[&str] = if spec.forms[oi][li] == Form::Plane { &["lo"] } else { &["lo", "hi"] };
             for root in roots {
-                candidates.push(CandidateCtx {
-                    root: format!("s{li}.{root}"),
-                    quadric: ids[li],
-                    inside: others.clone(),
-                });
+                candidates.push(CandidateCtx { root: format!("s{li}.{root}"), quadric: ids[li], inside: others.clone() });
             }
         }
         let ctx = ObjectCtx {
             id: oi,
-            name: names[oi].clone(),
-            material: material_names[object.material].clone(),
+            name: names.objects[oi].clone(),
+            material: names.materials[object.material].clone(),
             quadrics: ids,
             candidates,
-            with_inside: needs_inside[oi],
+            with_inside: spec.inside_tests[oi],
             bounds: spec.bounds[oi].map(|b| {
                 [vec3_literal(glam::DVec3::from_array(b.min)), vec3_literal(glam::DVec3::from_array(b.max))]
             }),
         };
         plan.push(("object.wgsl", Some(object.name.clone()), Value::from_serialize(&ctx)));
     }
+    plan
+}
 
-    {
-        let objects: Vec<NamedCtx> =
-            names.iter().enumerate().map(|(id, name)| NamedCtx { id, name: name.clone() }).collect();
-        let casters: Vec<NamedCtx> = module
-            .objects
-            .iter()
-            .enumerate()
-            .filter(|(_, o)| o.shadows)
-            .map(|(id, _)| NamedCtx { id, name: names[id].clone() })
-            .collect();
-        plan.push((
-            "scene.wgsl",
-            None,
-            minijinja::context! {
-                objects => Value::from_serialize(&objects),
-                casters => Value::from_serialize(&casters),
-                quadrics => all_quadrics,
-                shadows => features.shadows,
-                refine => refine,
-                refined => refined,
-            },
-        ));
-    }
+fn scene(module: &ir::Module, spec: &Specialization, names: &Names) -> (&'static str, Option<String>, Value) {
+    let named = |id: usize| NamedCtx { id, name: names.objects[id].clone() };
+    let objects: Vec<NamedCtx> = (0..module.objects.len()).map(named).collect();
+    let casters: Vec<NamedCtx> = (0..module.objects.len()).filter(|&id| module.objects[id].shadows).map(named).collect();
+    let quadrics: usize = module.objects.iter().map(|o| o.quadrics.len()).sum();
+    (
+        "scene.wgsl",
+        None,
+        minijinja::context! {
+            objects => Value::from_serialize(&objects),
+            casters => Value::from_serialize(&casters),
+            quadrics => (0..quadrics).collect::<Vec<_>>(),
+            shadows => spec.features.shadows,
+            refine => !spec.refined.is_empty(),
+            refined => &spec.refined,
+        },
+    )
+}
 
-    let lights: Vec<LightCtx> = module.lights.iter().map(light_ctx).collect();
-    let cases = surface_cases(module, &names, &material_names, &features, options.frame_origin);
+fn shading(module: &ir::Module, spec: &Specialization, options: &CodegenOptions, names: &Names) -> (&'static str, Option<String>, Value) {
+    let features = spec.features;
+    let dielectric = |o: &ir::Object| module.materials[o.material].ior;
     let outside_ior: Vec<OutsideIorCtx> = module
         .objects
         .iter()
         .enumerate()
-        .filter(|(_, o)| features.nested_dielectrics && is_dielectric(o))
+        .filter(|&(id, o)| spec.inside_tests[id] && dielectric(o).is_some())
         .map(|(id, _)| OutsideIorCtx {
             id,
-            name: names[id].clone(),
+            name: names.objects[id].clone(),
             others: module
                 .objects
                 .iter()
                 .enumerate()
                 .rev()
-                .filter(|(j, o)| *j != id && is_dielectric(o))
-                .map(|(j, o)| OtherDielectric {
-                    id: j,
-                    name: names[j].clone(),
-                    ior: f32_literal(module.materials[o.material].ior.unwrap_or(1.0)),
-                })
+                .filter(|&(j, o)| j != id && spec.inside_tests[j] && dielectric(o).is_some())
+                .map(|(j, o)| OtherDielectric { id: j, name: names.objects[j].clone(), ior: f32_literal(dielectric(o).unwrap_or(1.0)) })
                 .collect(),
         })
         .collect();
-    plan.push((
+    let lights: Vec<LightCtx> = module.lights.iter().map(light_ctx).collect();
+    let cases = surface_cases(module, spec, names, options.frame_origin);
+    (
         "shading.wgsl",
         None,
         minijinja::context! {
@@ -268,8 +257,17 @@ pub(super) fn plan(module: &ir::Module, spec: &Specialization, options: &Codegen
             empty_surface => empty_surface(&features),
             outside_ior => Value::from_serialize(&outside_ior),
         },
-    ));
+    )
+}
 
+/// The trace sections of the kernel form the passes chose: one per level
+/// unrolled, or the one loop. An AOV shader has none: it writes the primary
+/// hit's quantity instead.
+fn trace(module: &ir::Module, spec: &Specialization, options: &CodegenOptions) -> Plan {
+    if options.aov.is_some() {
+        return Plan::new();
+    }
+    let features = spec.features;
     let mut local = Vec::new();
     if module.ambient != glam::DVec3::ZERO {
         local.push(format!("{} * s.color", vec3_literal(module.ambient)));
@@ -278,53 +276,41 @@ pub(super) fn plan(module: &ir::Module, spec: &Specialization, options: &Codegen
         local.push("direct_light(p, o, n, d, s)".to_string());
     }
     let local = if local.is_empty() { "vec3f(0.0)".to_string() } else { local.join(" + ") };
-    // An AOV shader needs no trace levels.
-    let looped = spec.kernel.form == crate::passes::KernelForm::Looped;
-    let min_weight = f32_literal(module.min_weight);
-    if options.aov.is_some() {
-    } else if looped {
-        plan.push((
+    let common = minijinja::context! {
+        min_weight => f32_literal(module.min_weight),
+        objects => !module.objects.is_empty(),
+        background => vec3_literal(module.background),
+        local => local,
+        mirror => features.mirror,
+        dielectric => features.dielectric,
+        refine => !spec.refined.is_empty(),
+    };
+    match spec.kernel.form {
+        KernelForm::Looped => vec![(
             "trace_looped.wgsl",
             None,
             minijinja::context! {
                 stack => spec.kernel.stack,
                 max_depth => u32_literal(features.trace_levels - 1),
-                min_weight => &min_weight,
                 ray_budget => u32_literal(spec.kernel.ray_budget),
-                objects => !module.objects.is_empty(),
-                background => vec3_literal(module.background),
-                local => &local,
-                mirror => features.mirror,
-                dielectric => features.dielectric,
-                refine => refine,
+                ..common
             },
-        ));
-    } else {
-        let levels = features.trace_levels;
-        for level in 0..levels {
-            let last = level + 1 == levels;
-            plan.push((
-                "trace.wgsl",
-                None,
-                minijinja::context! {
-                    level => level,
-                    last => last,
-                    min_weight => &min_weight,
-                    objects => !module.objects.is_empty(),
-                    background => vec3_literal(module.background),
-                    local => &local,
-                    mirror => features.mirror,
-                    dielectric => features.dielectric,
-                    refine => refine,
-                },
-            ));
-        }
+        )],
+        KernelForm::Unrolled => (0..features.trace_levels)
+            .map(|level| {
+                let last = level + 1 == features.trace_levels;
+                ("trace.wgsl", None, minijinja::context! { level => level, last => last, ..common.clone() })
+            })
+            .collect(),
     }
+}
 
+fn entry(module: &ir::Module, spec: &Specialization, options: &CodegenOptions) -> (&'static str, Option<String>, Value) {
     let cam = &module.camera;
     let (w, h) = (module.image.width as f64, module.image.height as f64);
     let k = module.image.samples_per_axis;
-    plan.push((
+    let looped = spec.kernel.form == KernelForm::Looped;
+    (
         "entry.wgsl",
         None,
         minijinja::context! {
@@ -334,7 +320,7 @@ pub(super) fn plan(module: &ir::Module, spec: &Specialization, options: &Codegen
             right => vec3_literal(cam.right * (cam.tan_half_fov * w / h)),
             up => vec3_literal(cam.up * cam.tan_half_fov),
             eye => vec3_literal(cam.eye),
-            refine => refine,
+            refine => !spec.refined.is_empty(),
             trace => if looped { "trace" } else { "trace_0" },
             alpha => if looped && options.aov.is_none() { "select(1.0, 0.0, qr_cut)" } else { "1.0" },
             samples_per_axis => k,
@@ -345,8 +331,7 @@ pub(super) fn plan(module: &ir::Module, spec: &Specialization, options: &Codegen
             objects => !module.objects.is_empty(),
             lights => module.lights.len(),
         },
-    ));
-    plan
+    )
 }
 
 fn quadric_ctx(
@@ -356,7 +341,7 @@ fn quadric_ctx(
     q: &ir::Quadric,
     form: &Form,
     with_value: bool,
-    centred: bool,
+    principal: Option<&Principal>,
 ) -> QuadricCtx {
     let Coeffs { xx, yy, zz, xy, xz, yz, x, y, z, c } = q.coeffs;
     let l = glam::DVec3::new(x, y, z) / 2.0;
@@ -378,27 +363,28 @@ fn quadric_ctx(
         with_value,
         ..Default::default()
     };
-    match *form {
-        Form::AxisAligned | Form::General if centred => {
-            ctx.form = "centred";
-            ctx.routine = if *form == Form::AxisAligned {
-                "axis-aligned quadratic, centred in f64; discriminant from u × d"
-            } else {
-                "general quadratic in its principal frame (f64 eigenvectors), centred; discriminant from u × d"
+    if let (Form::AxisAligned | Form::General, Some(pr)) = (form, principal) {
+        ctx.form = "centred";
+        ctx.routine = if *form == Form::AxisAligned {
+            "axis-aligned quadratic, centred in f64; discriminant from u × d"
+        } else {
+            "general quadratic in its principal frame (f64 eigenvectors), centred; discriminant from u × d"
+        };
+        ctx.centre = vec3_literal(pr.centre);
+        ctx.scales = vec3_literal(pr.scales);
+        ctx.linear = vec3_literal(pr.linear);
+        ctx.constant = f32_literal(pr.constant);
+        if *form == Form::General {
+            let mat = |m: glam::DMat3| {
+                format!("mat3x3f({}, {}, {})", vec3_literal(m.x_axis), vec3_literal(m.y_axis), vec3_literal(m.z_axis))
             };
-            let pr = super::principal::principal(&q.coeffs, *form == Form::AxisAligned);
-            ctx.centre = vec3_literal(pr.centre);
-            ctx.scales = vec3_literal(pr.scales);
-            ctx.linear = vec3_literal(pr.linear);
-            ctx.constant = f32_literal(pr.constant);
-            if *form == Form::General {
-                let mat = |m: glam::DMat3| {
-                    format!("mat3x3f({}, {}, {})", vec3_literal(m.x_axis), vec3_literal(m.y_axis), vec3_literal(m.z_axis))
-                };
-                ctx.to_principal = mat(pr.rotation.transpose());
-                ctx.from_principal = mat(pr.rotation);
-            }
+            ctx.to_principal = mat(pr.rotation.transpose());
+            ctx.from_principal = mat(pr.rotation);
         }
+    
+        return ctx;
+    }
+    match *form {
         Form::Sphere { center, radius_sq, .. } => {
             ctx.form = "sphere";
             ctx.center = vec3_literal(glam::DVec3::from_array(center));
@@ -517,18 +503,12 @@ fn color_expr(surface: &Surface, origin: glam::DVec3) -> String {
 
 /// One `switch` case per material, or per object for dielectrics whose
 /// outside index depends on the other dielectrics.
-fn surface_cases(
-    module: &ir::Module,
-    names: &[String],
-    material_names: &[String],
-    features: &ir::Features,
-    origin: glam::DVec3,
-) -> Vec<CaseCtx> {
-    let nested = features.nested_dielectrics;
+fn surface_cases(module: &ir::Module, spec: &Specialization, names: &Names, origin: glam::DVec3) -> Vec<CaseCtx> {
+    let features = &spec.features;
     // (material, whether the group is one dielectric object alone, members)
     let mut groups: Vec<(usize, bool, Vec<usize>)> = Vec::new();
     for (oi, object) in module.objects.iter().enumerate() {
-        let alone = nested && module.materials[object.material].ior.is_some();
+        let alone = spec.inside_tests[oi] && module.materials[object.material].ior.is_some();
         let shared = groups.iter_mut().find(|(m, single, _)| !alone && !*single && *m == object.material);
         match shared {
             Some((_, _, members)) => members.push(oi),
@@ -540,7 +520,7 @@ fn surface_cases(
         .map(|(mi, alone, members)| {
             let m = &module.materials[mi];
             let labels = members.iter().map(|o| u32_literal(*o as u32 + 1)).collect::<Vec<_>>().join(", ");
-            let objects = members.iter().map(|&o| format!("\"{}\"", names[o])).collect::<Vec<_>>().join(", ");
+            let objects = members.iter().map(|&o| format!("\"{}\"", names.objects[o])).collect::<Vec<_>>().join(", ");
             let mut fields = vec![color_expr(&m.surface, origin), f32_literal(m.diffuse)];
             if features.specular {
                 fields.push(f32_literal(m.specular));
@@ -555,7 +535,7 @@ fn surface_cases(
             }
             CaseCtx {
                 labels,
-                comment: format!("material \"{}\": {objects}", material_names[mi]),
+                comment: format!("material \"{}\": {objects}", names.materials[mi]),
                 fields: fields.join(", "),
             }
         })

@@ -270,7 +270,7 @@ mod tests {
         scene.max_bounces = bounces;
         scene.min_weight = min_weight;
         let module = crate::lower::lower(&scene).unwrap();
-        let spec = crate::passes::run(&module, Default::default());
+        let spec = crate::passes::run(&module, Default::default(), Default::default());
         (module, spec)
     }
 
@@ -321,10 +321,10 @@ mod tests {
         scene.min_weight = 0.0;
         let module = crate::lower::lower(&scene).unwrap();
         let options = crate::passes::PassOptions { kernel: KernelChoice::Unrolled, ..Default::default() };
-        let spec = crate::passes::run(&module, options);
+        let spec = crate::passes::run(&module, options, Default::default());
         assert!(spec.kernel.refusal().unwrap().contains("more than 64998 rays"), "no light: one iteration per ray, two for the grid");
         scene.min_weight = 1.0 / 1024.0;
-        let spec = crate::passes::run(&crate::lower::lower(&scene).unwrap(), options);
+        let spec = crate::passes::run(&crate::lower::lower(&scene).unwrap(), options, Default::default());
         assert_eq!(spec.kernel.refusal(), None);
     }
 }

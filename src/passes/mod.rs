@@ -8,11 +8,16 @@ mod bounds;
 mod classify;
 mod frame;
 mod kernel;
+mod numerics;
+pub mod principal;
 mod prune;
+mod routines;
 
 pub use bounds::Aabb;
 pub use classify::Form;
 pub use frame::camera_centred;
+pub use numerics::{Frame, Numerics, Offset, Roots};
+pub use principal::Principal;
 pub use kernel::{Estimate, Kernel, KernelChoice, KernelForm, LOOP_ITERATIONS, UNROLLED_BUDGET_S, ray_bound, ray_budget};
 
 use crate::ir;
@@ -58,15 +63,23 @@ pub struct Specialization {
     pub log: Vec<PassEntry>,
     /// Whether classify chose the forms. Without it every quadric is
     /// General and keeps the unspecialised routine, every term in world
-    /// layout; with it, codegen traces General and AxisAligned quadrics in
-    /// their principal frame.
+    /// layout.
     pub classified: bool,
+    /// Per object, per quadric: the principal frame it is traced in, for
+    /// General and AxisAligned quadrics where that pays (else None: the
+    /// frame-origin form).
+    pub principal: Vec<Vec<Option<Principal>>>,
+    /// Per object: whether it needs an inside test (nested dielectrics: the
+    /// ior outside a dielectric depends on the others containing the point).
+    pub inside_tests: Vec<bool>,
+    /// Quadrics (numbered across the scene) whose hits get a Newton step.
+    pub refined: Vec<usize>,
 }
 
 /// One line of a pass's log.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct PassEntry {
-    /// The pass's name: `classify`, `bounds`, `prune` or `kernel`.
+    /// The pass's name: `classify`, `bounds`, `prune`, `routines` or `kernel`.
     pub pass: &'static str,
     /// What it decided about: a quadric, an object or a feature.
     pub subject: String,
@@ -74,15 +87,27 @@ pub struct PassEntry {
     pub decision: String,
 }
 
-/// Runs the enabled passes.
+/// Runs the enabled passes; `numerics` are the methods the shader uses,
+/// which some decisions depend on.
 ///
 /// A pass that is off still gives its unspecialised decision (the general
 /// routine, no box, every feature) and logs nothing.
-pub fn run(module: &ir::Module, options: PassOptions) -> Specialization {
+pub fn run(module: &ir::Module, options: PassOptions, numerics: Numerics) -> Specialization {
     let mut log = Vec::new();
     let forms = classify::classify(module, options.classify, &mut log);
     let bounds = bounds::bound(module, options.bounds, &mut log);
     let features = prune::prune(module, options.prune, &mut log);
+    let routines = routines::decide(module, &forms, &features, options.classify, &numerics, &mut log);
     let kernel = kernel::decide(module, &forms, &bounds, &features, options.kernel, &mut log);
-    Specialization { forms, bounds, features, kernel, log, classified: options.classify }
+    Specialization {
+        forms,
+        bounds,
+        features,
+        kernel,
+        log,
+        classified: options.classify,
+        principal: routines.principal,
+        inside_tests: routines.inside_tests,
+        refined: routines.refined,
+    }
 }
