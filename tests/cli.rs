@@ -366,3 +366,37 @@ fn diff_exits_3_past_a_threshold() {
     let loose = quadray(&["diff", a.to_str().unwrap(), b.to_str().unwrap(), "--max-rmse", "0.5"]);
     assert_eq!(code(&loose), 0);
 }
+
+/// `--kernel` picks the form `inspect` reports and the shader contains;
+/// `--min-weight` reaches the shader; an unrolled kernel that could not
+/// report a cut ray tree is refused with exit 2 before any file is written.
+#[test]
+fn kernel_and_min_weight_flags() {
+    let scene = root("scenes/glass.ron");
+    let form = |extra: &[&str]| {
+        let out = quadray(&[&["inspect", &scene, "--json"], extra].concat());
+        assert_eq!(code(&out), 0, "{}", stderr(&out));
+        let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        report["kernel"]["form"].as_str().unwrap().to_string()
+    };
+    assert_eq!(form(&["--kernel", "unrolled"]), "unrolled");
+    assert_eq!(form(&["--kernel", "looped"]), "looped");
+    assert_eq!(form(&["--bounces", "32"]), "looped", "auto loops deep trees");
+
+    let wgsl = quadray(&["compile", &scene, "--kernel", "looped", "--min-weight", "0.25"]);
+    assert_eq!(code(&wgsl), 0, "{}", stderr(&wgsl));
+    let text = String::from_utf8_lossy(&wgsl.stdout);
+    assert!(text.contains("fn trace(") && !text.contains("fn trace_1("), "not the looped form");
+    assert!(text.contains("const MIN_WEIGHT: f32 = 0.25f;"), "min_weight not baked in");
+
+    let dir = temp_dir("kernel-refused");
+    let png = dir.join("out.png");
+    let refused = quadray(&[
+        "render", &scene, "--kernel", "unrolled", "--bounces", "22", "--min-weight", "0", "-o", png.to_str().unwrap(),
+    ]);
+    assert_eq!(code(&refused), 2, "{}", stderr(&refused));
+    assert!(stderr(&refused).contains("--kernel looped"), "{}", stderr(&refused));
+    assert!(!png.exists());
+    let bad = quadray(&["check", &scene, "--min-weight", "-1"]);
+    assert_eq!(code(&bad), 2, "{}", stderr(&bad));
+}
