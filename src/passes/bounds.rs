@@ -29,12 +29,20 @@ pub(super) fn bound(module: &ir::Module, enabled: bool, log: &mut Vec<PassEntry>
                 return None;
             }
             let subject = format!("object \"{}\"", object.name);
-            let single_sphere = object.quadrics.len() == 1
-                && matches!(super::classify::form_of(&object.quadrics[0].coeffs), super::Form::Sphere { .. });
+            // A box pays where it skips expensive routines. Spheres, slabs
+            // and planes cost about what the box test does: on 30 spheres
+            // cut by slabs, dropping their boxes took the cold render from
+            // 0.66–0.82 s to 0.53 s and the frame from 50 to 43–47 ms.
+            let cheap = object.quadrics.iter().all(|q| {
+                matches!(
+                    super::classify::form_of(&q.coeffs),
+                    super::Form::Sphere { .. } | super::Form::Slab { .. } | super::Form::Plane
+                )
+            });
             let decision;
             let result = match object_box(object) {
-                Some(_) if single_sphere => {
-                    decision = "none: a lone sphere is cheaper to test than any box".to_string();
+                Some(_) if cheap => {
+                    decision = "none: its spheres, slabs and planes are as cheap to test as a box".to_string();
                     None
                 }
                 Some(b) => {
