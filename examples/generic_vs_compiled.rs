@@ -47,7 +47,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         rows.push((label, quadray::gpu::time_render(&gpu, &c.validated.module, &c.abi, settings, WARMUP, RUNS)?));
     }
     // The generic shader: pipeline creation plus a 1×1 dispatch, as time_render counts it.
-    let module = quadray::generic::generic_module().map_err(|e| e.rendered.clone())?;
+    let module = quadray::generic::generic_module(&compiled.ir).map_err(|e| e.rendered.clone())?;
     let packed = quadray::generic::pack(&compiled.ir);
     let started = Instant::now();
     let generic = GenericPipeline::new(&gpu, module)?;

@@ -262,7 +262,7 @@ pub fn time_generic(
     options: BenchOptions,
 ) -> Result<crate::gpu::TimedRender, Error> {
     let started = Instant::now();
-    let module = crate::generic::generic_module()
+    let module = crate::generic::generic_module(ir)
         .map_err(|e| Error::Gpu(crate::gpu::GpuError::Pipeline(format!("the generic shader is invalid: {}", e.message))))?;
     let pipeline = crate::gpu::GenericPipeline::new(gpu, module)?;
     let packed = crate::generic::pack(ir);

@@ -117,10 +117,6 @@ struct Light {
 
 const T_FAR: f32 = 1e30f;
 
-// The spans of an object's first SPAN_CACHE quadrics are computed once per
-// ray and kept; those of later quadrics (objects of more shapes) are
-// recomputed where a candidate needs them.
-const SPAN_CACHE: u32 = 8u;
 
 // Pending rays of the ray tree. A ray with two children continues with the
 // heavier one and pushes the other, so the stack holds at most one ray per
@@ -202,28 +198,35 @@ fn quadric_span(q: Quadric, o: vec3f, d: vec3f) -> Span {
     return span_quadratic(a, half_b, c);
 }
 
-// Whether t lies inside every quadric of obj but its i-th: the spans of the
-// first SPAN_CACHE quadrics come from `spans`, later ones are recomputed.
-fn inside_others(spans: ptr<function, array<Span, SPAN_CACHE>>, obj: Object, i: u32, t: f32, o: vec3f, d: vec3f) -> bool {
+// Whether t lies inside every quadric of obj but its i-th, each span
+// computed where it is needed: a function-local array of spans, indexed at
+// run time, costs lavapipe more than computing them again.
+fn inside_others(obj: Object, i: u32, t: f32, o: vec3f, d: vec3f) -> bool {
     for (var j = 0u; j < obj.count; j++) {
-        if j != i {
-            var sj: Span;
-            if j < SPAN_CACHE {
-                sj = (*spans)[j];
-            } else {
-                sj = quadric_span(quadrics[obj.first + j], o, d);
-            }
-            if !in_span(sj, t) {
-                return false;
-            }
+        if j != i && !in_span(quadric_span(quadrics[obj.first + j], o, d), t) {
+            return false;
         }
     }
     return true;
 }
 
+// The nearest crossing among the roots of span s (quadric q) nearer than
+// best that lies inside the other span.
+fn pair_candidate(s: Span, other: Span, q: u32, best: Candidate) -> Candidate {
+    var c = best;
+    if s.lo > 0.0 && s.lo < c.t && in_span(other, s.lo) {
+        c = Candidate(s.lo, q);
+    }
+    if s.hi > 0.0 && s.hi < c.t && in_span(other, s.hi) {
+        c = Candidate(s.hi, q);
+    }
+    return c;
+}
+
 // The nearest boundary crossing of `obj` closer than t_best: the smallest
 // root t > 0 of one of its quadrics that lies inside every other one.
-// Returns t_best when there is none.
+// Returns t_best when there is none. One and two quadrics (most objects)
+// keep their spans in locals.
 fn object_hit(obj: Object, o: vec3f, d: vec3f, t_best: f32) -> Candidate {
     if obj.count == 1u {
         // One quadric: its nearer root in range (lo <= hi), nothing else to test.
@@ -236,23 +239,19 @@ fn object_hit(obj: Object, o: vec3f, d: vec3f, t_best: f32) -> Candidate {
         }
         return Candidate(t_best, 0u);
     }
-    var spans: array<Span, SPAN_CACHE>;
-    let cached = min(obj.count, SPAN_CACHE);
-    for (var j = 0u; j < cached; j++) {
-        spans[j] = quadric_span(quadrics[obj.first + j], o, d);
+    if obj.count == 2u {
+        let s0 = quadric_span(quadrics[obj.first], o, d);
+        let s1 = quadric_span(quadrics[obj.first + 1u], o, d);
+        let best = pair_candidate(s0, s1, obj.first, Candidate(t_best, 0u));
+        return pair_candidate(s1, s0, obj.first + 1u, best);
     }
     var best = Candidate(t_best, 0u);
     for (var i = 0u; i < obj.count; i++) {
-        var si: Span;
-        if i < SPAN_CACHE {
-            si = spans[i];
-        } else {
-            si = quadric_span(quadrics[obj.first + i], o, d);
-        }
-        if si.lo > 0.0 && si.lo < best.t && inside_others(&spans, obj, i, si.lo, o, d) {
+        let si = quadric_span(quadrics[obj.first + i], o, d);
+        if si.lo > 0.0 && si.lo < best.t && inside_others(obj, i, si.lo, o, d) {
             best = Candidate(si.lo, obj.first + i);
         }
-        if si.hi > 0.0 && si.hi < best.t && inside_others(&spans, obj, i, si.hi, o, d) {
+        if si.hi > 0.0 && si.hi < best.t && inside_others(obj, i, si.hi, o, d) {
             best = Candidate(si.hi, obj.first + i);
         }
     }

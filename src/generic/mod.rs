@@ -345,10 +345,29 @@ pub fn validate_generic() -> Result<Validated, ValidateError> {
     crate::validate::validate(GENERIC_WGSL, "src/generic/generic.wgsl")
 }
 
-/// The validated generic module, parsed once per process.
-pub fn generic_module() -> Result<&'static naga::Module, ValidateError> {
-    static MODULE: OnceLock<Result<naga::Module, ValidateError>> = OnceLock::new();
-    MODULE.get_or_init(|| validate_generic().map(|v| v.module)).as_ref().map_err(Clone::clone)
+/// The validated generic module for `module`, parsed once per process for
+/// each stack size: scenes without a dielectric never have two children
+/// for a ray, and get a one-entry stack. A function-local array costs
+/// lavapipe even when unused: on the lens scene the 32-entry stack took
+/// the frame from 570 to 977 ms.
+pub fn generic_module(module: &ir::Module) -> Result<&'static naga::Module, ValidateError> {
+    static TREE: OnceLock<Result<naga::Module, ValidateError>> = OnceLock::new();
+    static CHAIN: OnceLock<Result<naga::Module, ValidateError>> = OnceLock::new();
+    let tree = module.max_bounces > 0 && module.materials.iter().any(|m| m.ior.is_some());
+    let parsed = if tree {
+        TREE.get_or_init(|| validate_generic().map(|v| v.module))
+    } else {
+        CHAIN.get_or_init(|| {
+            let source = GENERIC_WGSL.replace(&stack_line(STACK_SIZE), &stack_line(1));
+            crate::validate::validate(&source, "src/generic/generic.wgsl").map(|v| v.module)
+        })
+    };
+    parsed.as_ref().map_err(Clone::clone)
+}
+
+/// The line of [`GENERIC_WGSL`] that sizes its stack.
+fn stack_line(size: u32) -> String {
+    format!("const STACK_SIZE: u32 = {size}u;")
 }
 
 /// Renders a lowered scene with the generic shader: the same picture as
@@ -360,7 +379,7 @@ pub fn render_generic(
     module: &ir::Module,
     settings: RenderSettings,
 ) -> Result<FloatImage, crate::Error> {
-    let naga_module = generic_module().map_err(invalid)?;
+    let naga_module = generic_module(module).map_err(invalid)?;
     let pipeline = GenericPipeline::new(gpu, naga_module)?;
     let packed = pack(module);
     let pixels = pipeline.render(gpu, &packed.scene(), settings)?;
@@ -386,7 +405,7 @@ mod tests {
 
     #[test]
     fn the_stack_size_matches_the_shader_and_the_bounce_limit() {
-        assert!(GENERIC_WGSL.contains(&format!("const STACK_SIZE: u32 = {STACK_SIZE}u;")));
+        assert!(GENERIC_WGSL.contains(&stack_line(STACK_SIZE)));
     }
 
     /// The Rust layouts match what naga computes for the WGSL structs.
