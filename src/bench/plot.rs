@@ -93,11 +93,16 @@ fn number(v: f64) -> String {
     }
 }
 
-/// Log-axis bounds around the values, widened by the factors.
+/// Log-axis bounds around the values, widened by the factors and then out
+/// to whole decades, so the axis is labelled at both of its ends.
 fn bounds(values: &[f64], low: f64, high: f64) -> (f64, f64) {
     let min = values.iter().copied().fold(f64::INFINITY, f64::min);
     let max = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    if min.is_finite() && max.is_finite() { (min * low, max * high) } else { (1e-3, 1.0) }
+    if min.is_finite() && max.is_finite() && min > 0.0 {
+        (10f64.powf((min * low).log10().floor()), 10f64.powf((max * high).log10().ceil()))
+    } else {
+        (1e-3, 1.0)
+    }
 }
 
 /// The points no other point beats in both time and error, by time.
