@@ -111,10 +111,54 @@ mod srgb_tests {
     }
 }
 
-/// Writes `bytes` to a temporary file beside `path`, then renames it into
-/// place: a failed or interrupted write never leaves a truncated file or
-/// replaces a good one.
+/// Writes `bytes` to what `path` names, so that a failed or interrupted
+/// write never leaves a truncated file or replaces a good one:
+///
+/// - a regular file (or a new one) is written to a temporary file beside
+///   it and renamed into place;
+/// - a symbolic link is followed, and its target replaced that way (the
+///   link stays a link);
+/// - anything else (a FIFO, a character device, `/dev/stdout`) is written
+///   directly, as replacing it would break it; `-` is standard output.
+///
+/// Write errors come back as they are (ENOSPC from `/dev/full`, say).
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    if path == Path::new("-") {
+        let mut out = std::io::stdout().lock();
+        out.write_all(bytes)?;
+        return out.flush();
+    }
+    match std::fs::metadata(path) {
+        Ok(meta) if !meta.is_file() && !meta.is_dir() => {
+            let mut file = std::fs::OpenOptions::new().write(true).open(path)?;
+            file.write_all(bytes)?;
+            file.flush()
+        }
+        Ok(_) => replace(&std::fs::canonicalize(path)?, bytes),
+        Err(_) => replace(&link_target(path), bytes),
+    }
+}
+
+/// Where a path that does not exist yet will be: the target of a dangling
+/// symbolic link (followed to its end), else the path itself.
+fn link_target(path: &Path) -> std::path::PathBuf {
+    let mut current = path.to_path_buf();
+    for _ in 0..40 {
+        match std::fs::read_link(&current) {
+            Ok(next) => {
+                current = match current.parent() {
+                    Some(parent) if next.is_relative() => parent.join(next),
+                    _ => next,
+                }
+            }
+            Err(_) => break,
+        }
+    }
+    current
+}
+
+/// Writes a temporary file beside `path` and renames it into place.
+fn replace(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     let temp = temp_path(path);
     let result = (|| {
         let mut file = std::fs::File::create(&temp)?;

@@ -400,3 +400,44 @@ fn kernel_and_min_weight_flags() {
     let bad = quadray(&["check", &scene, "--min-weight", "-1"]);
     assert_eq!(code(&bad), 2, "{}", stderr(&bad));
 }
+
+/// Outputs are written to what the path names: a symlink's target (the link
+/// stays), a FIFO and a character device directly (never replaced), `-` to
+/// standard output; a write error (ENOSPC from /dev/full) is exit 1.
+#[cfg(unix)]
+#[test]
+fn outputs_respect_what_the_path_is() {
+    use std::os::unix::fs::FileTypeExt;
+    let dir = temp_dir("special-outputs");
+    let scene = root("tests/scenes/tiny.ron");
+
+    let real = dir.join("real.wgsl");
+    let link = dir.join("link.wgsl");
+    std::fs::write(&real, "old").unwrap();
+    std::os::unix::fs::symlink("real.wgsl", &link).unwrap();
+    let out = quadray(&["compile", &scene, "-o", link.to_str().unwrap()]);
+    assert_eq!(code(&out), 0, "{}", stderr(&out));
+    assert!(std::fs::symlink_metadata(&link).unwrap().file_type().is_symlink(), "the link was replaced");
+    assert!(std::fs::read_to_string(&real).unwrap().contains("fn qr_main"), "the target was not written");
+
+    let fifo = dir.join("pipe.wgsl");
+    let made = Command::new("mkfifo").arg(&fifo).status().expect("mkfifo");
+    assert!(made.success());
+    let reader = {
+        let fifo = fifo.clone();
+        std::thread::spawn(move || std::fs::read_to_string(fifo).unwrap())
+    };
+    let out = quadray(&["compile", &scene, "-o", fifo.to_str().unwrap()]);
+    assert_eq!(code(&out), 0, "{}", stderr(&out));
+    assert!(reader.join().unwrap().contains("fn qr_main"), "the reader got no shader");
+    assert!(std::fs::symlink_metadata(&fifo).unwrap().file_type().is_fifo(), "the FIFO was replaced");
+
+    let full = quadray(&["compile", &scene, "-o", "/dev/full"]);
+    assert_eq!(code(&full), 1, "{}", stderr(&full));
+    assert!(stderr(&full).contains("/dev/full"), "{}", stderr(&full));
+    assert!(std::fs::metadata("/dev/full").unwrap().file_type().is_char_device());
+
+    let stdout = quadray(&["compile", &scene, "-o", "-"]);
+    assert_eq!(code(&stdout), 0, "{}", stderr(&stdout));
+    assert!(String::from_utf8_lossy(&stdout.stdout).contains("fn qr_main"));
+}

@@ -125,6 +125,11 @@ const T_FAR: f32 = 1e30f;
 // full, the lighter child would be dropped (its contribution lost).
 const STACK_SIZE: u32 = 32u;
 
+// Whether pixels take a grid of samples. The host loads a module with this
+// false for scenes of one sample per pixel: lavapipe runs everything inside
+// a loop with a run-time trip count at about half speed, even one trip.
+const SAMPLE_GRID: bool = true;
+
 // The part of a ray inside one quadric: [lo, hi], or everything but
 // (lo, hi) when `outside` is set. lo = hi = -1 encodes all or nothing.
 struct Span {
@@ -509,15 +514,19 @@ fn qr_main(@builtin(global_invocation_id) gid: vec3u) {
         return;
     }
     let px = qr_tile.origin + gid.xy;
-    // A k×k grid of samples at ((i + 0.5)/k, (j + 0.5)/k); for k = 1 the
-    // pixel centre, and the sum times 1 is the sample itself.
-    let k = header.samples_per_axis;
+    // A k×k grid of samples at ((i + 0.5)/k, (j + 0.5)/k), or the pixel
+    // centre alone in the module for one sample per pixel.
     var sum = vec3f(0.0);
-    for (var j = 0u; j < k; j++) {
-        for (var i = 0u; i < k; i++) {
-            let s = (vec2f(f32(i), f32(j)) + 0.5) * header.inv_k;
-            sum += trace(header.eye, primary_direction(px, s));
+    if SAMPLE_GRID {
+        let k = header.samples_per_axis;
+        for (var j = 0u; j < k; j++) {
+            for (var i = 0u; i < k; i++) {
+                let s = (vec2f(f32(i), f32(j)) + 0.5) * header.inv_k;
+                sum += trace(header.eye, primary_direction(px, s));
+            }
         }
+    } else {
+        sum = trace(header.eye, primary_direction(px, vec2f(0.5)));
     }
     qr_output[gid.y * qr_tile.size.x + gid.x] = vec4f(sum * header.inv_samples, 1.0);
 }

@@ -346,24 +346,32 @@ pub fn validate_generic() -> Result<Validated, ValidateError> {
 }
 
 /// The validated generic module for `module`, parsed once per process for
-/// each stack size: scenes without a dielectric never have two children
-/// for a ray, and get a one-entry stack. A function-local array costs
-/// lavapipe even when unused: on the lens scene the 32-entry stack took
-/// the frame from 570 to 977 ms.
+/// each of four variants, each a constant of the source: scenes without a
+/// dielectric never have two children for a ray and get a one-entry stack
+/// (a function-local array costs lavapipe even when unused: on the lens
+/// scene the 32-entry stack took the frame from 570 to 977 ms), and scenes
+/// of one sample per pixel get no sample loop (lavapipe runs the code
+/// inside a loop with a run-time trip count at half speed: 600 → 300 ms).
 pub fn generic_module(module: &ir::Module) -> Result<&'static naga::Module, ValidateError> {
-    static TREE: OnceLock<Result<naga::Module, ValidateError>> = OnceLock::new();
-    static CHAIN: OnceLock<Result<naga::Module, ValidateError>> = OnceLock::new();
+    static MODULES: [OnceLock<Result<naga::Module, ValidateError>>; 4] =
+        [OnceLock::new(), OnceLock::new(), OnceLock::new(), OnceLock::new()];
     let tree = module.max_bounces > 0 && module.materials.iter().any(|m| m.ior.is_some());
-    let parsed = if tree {
-        TREE.get_or_init(|| validate_generic().map(|v| v.module))
-    } else {
-        CHAIN.get_or_init(|| {
-            let source = GENERIC_WGSL.replace(&stack_line(STACK_SIZE), &stack_line(1));
-            crate::validate::validate(&source, "src/generic/generic.wgsl").map(|v| v.module)
-        })
-    };
+    let grid = module.image.samples_per_axis > 1;
+    let parsed = MODULES[usize::from(tree) * 2 + usize::from(grid)].get_or_init(|| {
+        let mut source = GENERIC_WGSL.to_string();
+        if !tree {
+            source = source.replace(&stack_line(STACK_SIZE), &stack_line(1));
+        }
+        if !grid {
+            source = source.replace(GRID_LINE, &GRID_LINE.replace("true", "false"));
+        }
+        crate::validate::validate(&source, "src/generic/generic.wgsl").map(|v| v.module)
+    });
     parsed.as_ref().map_err(Clone::clone)
 }
+
+/// The line of [`GENERIC_WGSL`] that turns the sample grid on.
+const GRID_LINE: &str = "const SAMPLE_GRID: bool = true;";
 
 /// The line of [`GENERIC_WGSL`] that sizes its stack.
 fn stack_line(size: u32) -> String {
@@ -406,6 +414,7 @@ mod tests {
     #[test]
     fn the_stack_size_matches_the_shader_and_the_bounce_limit() {
         assert!(GENERIC_WGSL.contains(&stack_line(STACK_SIZE)));
+        assert!(GENERIC_WGSL.contains(GRID_LINE));
     }
 
     /// The Rust layouts match what naga computes for the WGSL structs.
