@@ -52,6 +52,30 @@ fn refined_hit_point(o: vec3f, d: vec3f, hit: Hit) -> vec3f {
     return p;
 }
 {% endif %}
+{% if cast %}
+
+// The nearest hit before t_max: among every object for a path ray, among
+// the shadow casters for a shadow ray (blocked when there is one). The
+// looped kernel sends both kinds through this one call, so a driver
+// inlines the object routines once.
+fn cast_ray(o: vec3f, d: vec3f, t_max: f32, shadow: bool) -> Hit {
+    var hit = Hit(t_max, 0u, 0u);
+{% for object in objects %}
+{% if object.caster %}
+    let c{{ object.id }} = o{{ object.id }}_hit(o, d); // "{{ object.name }}"
+{% else %}
+    var c{{ object.id }} = Candidate(T_FAR, 0u); // "{{ object.name }}", casts no shadow
+    if !shadow {
+        c{{ object.id }} = o{{ object.id }}_hit(o, d);
+    }
+{% endif %}
+    if c{{ object.id }}.t < hit.t {
+        hit = Hit(c{{ object.id }}.t, {{ object.id + 1 }}u, c{{ object.id }}.quadric);
+    }
+{% endfor %}
+    return hit;
+}
+{% endif %}
 {% if shadows %}
 
 // Whether any shadow-casting object lies on the ray before t_max.

@@ -98,6 +98,20 @@ fn light_sample(i: u32, p: vec3f) -> LightSample {
     }
 }
 
+// Phong-Blinn light from one unblocked light seen along d, with n facing
+// the ray and n·l > 0.
+fn light_term(light: LightSample, n: vec3f, d: vec3f, s: Surface) -> vec3f {
+    let n_dot_l = dot(n, light.l);
+{% if specular %}
+    let n_dot_h = dot(n, normalize(light.l - d));
+    let highlight = select(0.0, s.specular * pow(max(n_dot_h, 0.0), s.shininess), n_dot_h > 0.0);
+    return light.color * (s.diffuse * s.color * n_dot_l + vec3f(highlight));
+{% else %}
+    return light.color * (s.diffuse * s.color * n_dot_l);
+{% endif %}
+}
+{% if not cast %}
+
 // Ambient-free direct light from every light not blocked, Phong-Blinn.
 // One shadow-ray call site, whatever the number of lights: drivers inline
 // every call, so the code must not repeat per light.
@@ -106,19 +120,13 @@ fn direct_light(p: vec3f, o: vec3f, n: vec3f, d: vec3f, s: Surface) -> vec3f {
     var sum = vec3f(0.0);
     for (var i = 0u; i < {{ lights | length }}u; i++) {
         let light = light_sample(i, p);
-        let n_dot_l = dot(n, light.l);
-        if n_dot_l > 0.0 && !occluded(origin, light.l, light.dist) {
-{% if specular %}
-            let n_dot_h = dot(n, normalize(light.l - d));
-            let highlight = select(0.0, s.specular * pow(max(n_dot_h, 0.0), s.shininess), n_dot_h > 0.0);
-            sum += light.color * (s.diffuse * s.color * n_dot_l + vec3f(highlight));
-{% else %}
-            sum += light.color * (s.diffuse * s.color * n_dot_l);
-{% endif %}
+        if dot(n, light.l) > 0.0 && !occluded(origin, light.l, light.dist) {
+            sum += light_term(light, n, d, s);
         }
     }
     return sum;
 }
+{% endif %}
 {% endif %}
 {% if dielectric %}
 

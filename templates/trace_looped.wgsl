@@ -1,67 +1,4 @@
-{% if dielectric or mirror %}
-
-// A reflected or refracted ray is traced while its path weight is positive
-// and at least this (docs/semantics.md §7).
-const MIN_WEIGHT: f32 = {{ min_weight }};
-{% endif %}
-
-// Rays one pixel may trace, all samples together. Lavapipe's LLVM back end
-// ends every loop once an invocation's loops have run 65,535 iterations
-// between them, silently; stopping here first lets the pixel say its tree
-// was cut (alpha 0), so the renderer reports it instead of writing a wrong
-// picture. A ray costs one iteration here and one per light.
-const RAY_BUDGET: u32 = {{ ray_budget }};
-
-// Rays traced by this invocation, and whether it ran out of budget.
-var<private> qr_traced: u32 = 0u;
-var<private> qr_cut: bool = false;
-
-// A ray of the tree: origin, direction, the product of the mirror and
-// Fresnel weights on its path from the primary ray, and its depth.
-struct Ray {
-    o: vec3f,
-    d: vec3f,
-    w: f32,
-    depth: u32,
-}
-
-// Every depth through one loop, so the nearest-hit search and the shadow
-// test each have one call site whatever max_bounces is: drivers inline
-// every call, and the compiled size stays that of one level.
-{% if stack > 0 %}
-// A refracting hit continues with the reflected ray and keeps the refracted
-// one for later: at most one pending ray per depth 1..={{ stack }}, so
-// {{ stack }} slot{{ "s" if stack > 1 }} hold every tree.
-{% else %}
-// No dielectric: each ray has at most one child, a chain with nothing pending.
-{% endif %}
-fn trace(o0: vec3f, d0: vec3f) -> vec3f {
-    var ray = Ray(o0, d0, 1.0, 0u);
-    var color = vec3f(0.0);
-{% if stack > 0 %}
-    var pending: array<Ray, {{ stack }}>;
-    var count = 0u;
-{% endif %}
-    loop {
-        qr_traced++;
-        if qr_traced > RAY_BUDGET {
-            qr_cut = true;
-            break;
-        }
-        let o = ray.o;
-        let d = ray.d;
-{% if objects %}
-        let hit = intersect_scene(o, d);
-        if hit.object == 0u {
-            color += ray.w * {{ background }};
-        } else {
-            let p = {{ "refined_hit_point(o, d, hit)" if refine else "o + d * hit.t" }};
-            let n_out = normalize(surface_normal(hit.quadric, p));
-            let entering = dot(n_out, d) < 0.0;
-            let n = select(-n_out, n_out, entering);
-            let s = surface_at(hit.object, p, n_out);
-            color += ray.w * ({{ local }});
-{% if dielectric or mirror %}
+{% macro children() %}
             if ray.depth < {{ max_depth }} {
 {% if dielectric %}
                 var reflected = {{ "s.mirror" if mirror else "0.0" }};
@@ -85,10 +22,151 @@ fn trace(o0: vec3f, d0: vec3f) -> vec3f {
                     continue;
                 }
             }
+{% endmacro %}
+{% if dielectric or mirror %}
+
+// A reflected or refracted ray is traced while its path weight is positive
+// and at least this (docs/semantics.md §7).
+const MIN_WEIGHT: f32 = {{ min_weight }};
 {% endif %}
+
+// Rays one pixel may trace, all samples together. Lavapipe's LLVM back end
+// ends every loop once an invocation's loops have run 65,535 iterations
+// between them, silently; stopping here first lets the pixel say its tree
+// was cut (alpha 0), so the renderer reports it instead of writing a wrong
+// picture. {{ "A pass of the loop casts one ray, a path ray or a shadow ray." if cast else "A ray costs one iteration here and one per light." }}
+const RAY_BUDGET: u32 = {{ ray_budget }};
+
+// Rays traced by this invocation, and whether it ran out of budget.
+var<private> qr_traced: u32 = 0u;
+var<private> qr_cut: bool = false;
+
+// A ray of the tree: origin, direction, the product of the mirror and
+// Fresnel weights on its path from the primary ray, and its depth.
+struct Ray {
+    o: vec3f,
+    d: vec3f,
+    w: f32,
+    depth: u32,
+}
+
+{% if cast %}
+// A hit being lit: its shadow rays go through the loop, one a pass, so that
+// they and the path rays share one `cast_ray`.
+struct Shading {
+    // The hit, the origin and direction of the ray that found it, and the
+    // normal facing that ray.
+    p: vec3f,
+    o: vec3f,
+    d: vec3f,
+    n: vec3f,
+    // Where its shadow rays start.
+    start: vec3f,
+    entering: bool,
+    s: Surface,
+}
+
+{% endif %}
+// Every depth through one loop, so the nearest-hit search{{ " (shadow rays included)" if cast else " and the shadow test each" }}
+// {{ "has" if cast else "have" }} one call site whatever max_bounces is: drivers inline every call,
+// and the compiled size stays that of one level.
+{% if stack > 0 %}
+// A refracting hit continues with the reflected ray and keeps the refracted
+// one for later: at most one pending ray per depth 1..={{ stack }}, so
+// {{ stack }} slot{{ "s" if stack > 1 }} hold every tree.
+{% else %}
+// No dielectric: each ray has at most one child, a chain with nothing pending.
+{% endif %}
+fn trace(o0: vec3f, d0: vec3f) -> vec3f {
+    var ray = Ray(o0, d0, 1.0, 0u);
+    var color = vec3f(0.0);
+{% if stack > 0 %}
+    var pending: array<Ray, {{ stack }}>;
+    var count = 0u;
+{% endif %}
+{% if cast %}
+    // The hit whose shadow rays are being cast, and the next light to test
+    // ({{ lights }}: none).
+    var shade: Shading;
+    var light = {{ lights }}u;
+{% endif %}
+    loop {
+        qr_traced++;
+        if qr_traced > RAY_BUDGET {
+            qr_cut = true;
+            break;
+        }
+{% if cast %}
+        // A pass casts one ray through `cast_ray`: the next shadow ray of the
+        // hit being lit, else the path ray.
+        let shadow = light < {{ lights }}u;
+        var o = ray.o;
+        var d = ray.d;
+        var t_max = T_FAR;
+        var sample: LightSample;
+        if shadow {
+            sample = light_sample(light, shade.p);
+            o = shade.start;
+            d = sample.l;
+            t_max = sample.dist;
+        }
+        // A light behind the surface is not cast for: it counts as blocked.
+        var hit = Hit(0.0, 1u, 0u);
+        if !shadow || dot(shade.n, sample.l) > 0.0 {
+            hit = cast_ray(o, d, t_max, shadow);
+        }
+        if shadow {
+            if hit.object == 0u {
+                color += ray.w * light_term(sample, shade.n, shade.d, shade.s);
+            }
+            light++;
+            if light < {{ lights }}u {
+                continue;
+            }
+{% if dielectric or mirror %}
+            // Every light done: the hit's children.
+            let p = shade.p;
+            let o = shade.o;
+            let n = shade.n;
+            let d = shade.d;
+            let entering = shade.entering;
+            let s = shade.s;
+{{ children() }}{% endif %}
+        } else if hit.object == 0u {
+            color += ray.w * {{ background }};
+        } else {
+            let p = {{ "refined_hit_point(o, d, hit)" if refine else "o + d * hit.t" }};
+            let n_out = normalize(surface_normal(hit.quadric, p));
+            let entering = dot(n_out, d) < 0.0;
+            let n = select(-n_out, n_out, entering);
+            let s = surface_at(hit.object, p, n_out);
+{% if ambient %}
+            color += ray.w * ({{ ambient }});
+{% endif %}
+            shade = Shading(p, o, d, n, offset_origin(p, o, n), entering, s);
+            light = 0u;
+            continue;
+        }
+{% else %}
+        let o = ray.o;
+        let d = ray.d;
+{% if objects %}
+        let hit = intersect_scene(o, d);
+        if hit.object == 0u {
+            color += ray.w * {{ background }};
+        } else {
+            let p = {{ "refined_hit_point(o, d, hit)" if refine else "o + d * hit.t" }};
+            let n_out = normalize(surface_normal(hit.quadric, p));
+            let entering = dot(n_out, d) < 0.0;
+            let n = select(-n_out, n_out, entering);
+            let s = surface_at(hit.object, p, n_out);
+            color += ray.w * ({{ local }});
+{% if dielectric or mirror %}
+{{ children() }}{% endif %}
         }
 {% else %}
         color += ray.w * {{ background }};
+{% endif %}
 {% endif %}
 {% if stack > 0 %}
         if count == 0u {

@@ -70,6 +70,7 @@ struct ObjectCtx {
 struct NamedCtx {
     id: usize,
     name: String,
+    caster: bool,
 }
 
 #[derive(Serialize)]
@@ -111,7 +112,7 @@ pub(super) fn plan(module: &ir::Module, spec: &Specialization, options: &Codegen
     let mut plan: Plan = vec![prelude(module, spec, options)];
     plan.extend(quadrics(module, spec, options, &names));
     plan.extend(objects(module, spec, &names));
-    plan.push(scene(module, spec, &names));
+    plan.push(scene(module, spec, options, &names));
     plan.push(shading(module, spec, options, &names));
     plan.extend(trace(module, spec, options));
     plan.push(entry(module, spec, options));
@@ -197,8 +198,8 @@ fn objects(module: &ir::Module, spec: &Specialization, names: &Names) -> Plan {
     plan
 }
 
-fn scene(module: &ir::Module, spec: &Specialization, names: &Names) -> (&'static str, Option<String>, Value) {
-    let named = |id: usize| NamedCtx { id, name: names.objects[id].clone() };
+fn scene(module: &ir::Module, spec: &Specialization, options: &CodegenOptions, names: &Names) -> (&'static str, Option<String>, Value) {
+    let named = |id: usize| NamedCtx { id, name: names.objects[id].clone(), caster: module.objects[id].shadows };
     let objects: Vec<NamedCtx> = (0..module.objects.len()).map(named).collect();
     let casters: Vec<NamedCtx> = (0..module.objects.len()).filter(|&id| module.objects[id].shadows).map(named).collect();
     let quadrics: usize = module.objects.iter().map(|o| o.quadrics.len()).sum();
@@ -212,8 +213,15 @@ fn scene(module: &ir::Module, spec: &Specialization, names: &Names) -> (&'static
             shadows => spec.features.shadows,
             refine => !spec.refined.is_empty(),
             refined => &spec.refined,
+            cast => casts(spec, options),
         },
     )
+}
+
+/// Whether the kernel sends shadow rays through the same `cast` as path
+/// rays: the looped form of a lit colour shader.
+fn casts(spec: &Specialization, options: &CodegenOptions) -> bool {
+    spec.kernel.form == KernelForm::Looped && spec.features.shadows && options.aov.is_none()
 }
 
 fn shading(module: &ir::Module, spec: &Specialization, options: &CodegenOptions, names: &Names) -> (&'static str, Option<String>, Value) {
@@ -256,6 +264,7 @@ fn shading(module: &ir::Module, spec: &Specialization, options: &CodegenOptions,
             cases => Value::from_serialize(&cases),
             empty_surface => empty_surface(&features),
             outside_ior => Value::from_serialize(&outside_ior),
+            cast => casts(spec, options),
         },
     )
 }
@@ -268,15 +277,18 @@ fn trace(module: &ir::Module, spec: &Specialization, options: &CodegenOptions) -
         return Plan::new();
     }
     let features = spec.features;
-    let mut local = Vec::new();
-    if module.ambient != glam::DVec3::ZERO {
-        local.push(format!("{} * s.color", vec3_literal(module.ambient)));
-    }
-    if features.shadows {
-        local.push("direct_light(p, o, n, d, s)".to_string());
-    }
-    let local = if local.is_empty() { "vec3f(0.0)".to_string() } else { local.join(" + ") };
+    // The light a hit sends back before its children: ambient, and (unless
+    // `cast` turns shadow rays into passes of the loop) every light.
+    let ambient = (module.ambient != glam::DVec3::ZERO).then(|| format!("{} * s.color", vec3_literal(module.ambient)));
+    let direct = features.shadows.then(|| "direct_light(p, o, n, d, s)".to_string());
+    let local = match [ambient.clone(), direct].into_iter().flatten().collect::<Vec<_>>() {
+        terms if terms.is_empty() => "vec3f(0.0)".to_string(),
+        terms => terms.join(" + "),
+    };
     let common = minijinja::context! {
+        cast => casts(spec, options),
+        lights => module.lights.len(),
+        ambient => ambient,
         min_weight => f32_literal(module.min_weight),
         objects => !module.objects.is_empty(),
         background => vec3_literal(module.background),
@@ -292,7 +304,12 @@ fn trace(module: &ir::Module, spec: &Specialization, options: &CodegenOptions) -
             minijinja::context! {
                 stack => spec.kernel.stack,
                 max_depth => u32_literal(features.trace_levels - 1),
-                ray_budget => u32_literal(spec.kernel.ray_budget),
+                // With `cast` the budget counts passes: a ray and one per light.
+                ray_budget => u32_literal(if casts(spec, options) {
+                    spec.kernel.ray_budget.saturating_mul(1 + module.lights.len() as u32)
+                } else {
+                    spec.kernel.ray_budget
+                }),
                 ..common
             },
         )],

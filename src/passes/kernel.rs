@@ -221,7 +221,9 @@ pub(super) fn decide(
         nesting: 4 + per_level * (levels - 1),
         pipeline_s: seconds(unrolled_size),
     };
-    let looped_size = level + LOOP_OVERHEAD;
+    // The looped form sends shadow rays through the path rays' search, so
+    // the casters' routines are not inlined a second time.
+    let looped_size = level - shadow + LOOP_OVERHEAD;
     let looped = Estimate { size: looped_size, nesting: 6, pipeline_s: seconds(looped_size) };
     let stack = if features.dielectric { module.max_bounces } else { 0 };
     let rays = ray_bound(module, features) * f64::from(module.image.samples());
