@@ -1,4 +1,5 @@
 
+{% if not cast %}
 // The nearest hit over every object, unrolled.
 fn intersect_scene(o: vec3f, d: vec3f) -> Hit {
     var hit = Hit(T_FAR, 0u, 0u);
@@ -10,6 +11,7 @@ fn intersect_scene(o: vec3f, d: vec3f) -> Hit {
 {% endfor %}
     return hit;
 }
+{% endif %}
 
 // Outward (unnormalised) normal of quadric `id` at p.
 fn surface_normal(id: u32, p: vec3f) -> vec3f {
@@ -76,7 +78,7 @@ fn cast_ray(o: vec3f, d: vec3f, t_max: f32, shadow: bool) -> Hit {
     return hit;
 }
 {% endif %}
-{% if shadows %}
+{% if shadows and not cast %}
 
 // Whether any shadow-casting object lies on the ray before t_max.
 fn occluded(o: vec3f, d: vec3f, t_max: f32) -> bool {

@@ -110,3 +110,49 @@ fn trees_past_the_ray_budget_are_reported_not_rendered() {
     let fine = compile(&source, "core.ron", &CompileOptions { min_weight: None, ..options(KernelChoice::Auto) });
     assert!(rmse_against_reference(gpu, &fine) < MAX_RMSE);
 }
+
+/// Enough spheres that the looped kernel casts shadow rays as passes of its
+/// loop (the cost model's choice, checked): the picture still matches the
+/// unrolled kernel's and the reference's.
+#[test]
+fn shadow_rays_as_loop_passes_render_the_same_picture() {
+    let Some(gpu) = common::gpu() else { return };
+    let mut objects = String::from(r#"(name: "floor", material: "floor", shape: [Plane(normal: (0.0, 1.0, 0.0), offset: 0.0)]),"#);
+    for i in 0..36 {
+        let (x, z) = (f64::from(i % 6) - 2.5, -f64::from(i / 6) - 1.0);
+        let material = ["red", "chrome", "blue"][i as usize % 3];
+        objects += &format!(
+            r#"(name: "s{i}", material: "{material}", shape: [Sphere(center: ({x:.2}, 0.4, {z:.2}), radius: 0.4)]),"#
+        );
+    }
+    let source = format!(
+        r#"Scene(
+            camera: (eye: (0.0137, 3.0, 4.0), look_at: (0.0, 0.0, -3.0)),
+            max_bounces: 2,
+            lights: [Point(position: (-4.0, 8.0, 4.0), color: (1.0, 1.0, 1.0)), Directional(direction: (1.0, -1.0, -0.5), color: (0.3, 0.3, 0.3))],
+            materials: {{
+                "floor": (texture: Checker(a: (0.9, 0.9, 0.9), b: (0.2, 0.2, 0.2), size: 1.0)),
+                "red": (color: (0.8, 0.1, 0.1), specular: 0.3, shininess: 30.0),
+                "chrome": (color: (0.9, 0.9, 0.9), diffuse: 0.1, specular: 0.8, shininess: 200.0, mirror: 0.8),
+                "blue": (color: (0.1, 0.2, 0.8)),
+            }},
+            objects: [{objects}],
+        )"#
+    );
+    let options = |kernel| CompileOptions {
+        width: Some(160),
+        height: Some(120),
+        passes: PassOptions { kernel, ..Default::default() },
+        ..Default::default()
+    };
+    let looped = compile(&source, "spheres.ron", &options(KernelChoice::Looped));
+    assert!(looped.spec.kernel.shadow_passes, "the cost model kept a separate shadow test");
+    assert!(looped.shader.wgsl.contains("fn cast_ray(") && !looped.shader.wgsl.contains("fn occluded("));
+    let unrolled = compile(&source, "spheres.ron", &options(KernelChoice::Unrolled));
+    let a = quadray::render(gpu, &looped, Default::default()).unwrap().to_srgb8();
+    let b = quadray::render(gpu, &unrolled, Default::default()).unwrap().to_srgb8();
+    let between = quadray::metrics::compare_rgba8(&a, &b).unwrap().rmse;
+    assert!(between <= MAX_FORM_RMSE, "looped against unrolled: {:.3}/255", between * 255.0);
+    let rmse = rmse_against_reference(gpu, &looped);
+    assert!(rmse <= MAX_RMSE, "looped against the reference: {:.3}/255", rmse * 255.0);
+}

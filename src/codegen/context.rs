@@ -218,10 +218,10 @@ fn scene(module: &ir::Module, spec: &Specialization, options: &CodegenOptions, n
     )
 }
 
-/// Whether the kernel sends shadow rays through the same `cast` as path
-/// rays: the looped form of a lit colour shader.
+/// Whether the kernel sends shadow rays through the same `cast_ray` as path
+/// rays, as the kernel pass decided (a colour shader only).
 fn casts(spec: &Specialization, options: &CodegenOptions) -> bool {
-    spec.kernel.form == KernelForm::Looped && spec.features.shadows && options.aov.is_none()
+    spec.kernel.form == KernelForm::Looped && spec.kernel.shadow_passes && options.aov.is_none()
 }
 
 fn shading(module: &ir::Module, spec: &Specialization, options: &CodegenOptions, names: &Names) -> (&'static str, Option<String>, Value) {

@@ -87,6 +87,12 @@ pub struct Kernel {
     pub ray_budget: u32,
     /// Why this form, in words.
     pub reason: String,
+    /// Looped form: shadow rays are passes of the trace loop, through the
+    /// path rays' search, instead of a shadow test with a call site of its
+    /// own. Saves inlining the casters' routines twice, and costs frame
+    /// time (a pass runs both kinds' code), so it is chosen only where the
+    /// compile saved passes [`SHADOW_PASS_SAVING_S`].
+    pub shadow_passes: bool,
 }
 
 impl Kernel {
@@ -113,6 +119,13 @@ impl Kernel {
 /// stays under this. Set from measurement: below it the unrolled form's
 /// compile is short next to process start-up, and its frame is no slower.
 pub const UNROLLED_BUDGET_S: f64 = 0.2;
+
+/// The looped form casts shadow rays as passes of its loop when that saves
+/// at least this much estimated compile. Measured both ways (cold pipeline,
+/// 640×480 frame): spheres_30 0.61 → 0.30 s and 40–51 → 29–33 ms, a gain on
+/// both counts; showcase 0.24 → 0.20 s but 42 → 52 ms, glass 0.21 → 0.19 s
+/// but 50 → 94 ms, where the frame loses more than the compile gains.
+pub const SHADOW_PASS_SAVING_S: f64 = 0.1;
 
 /// Loop iterations one invocation may run. Lavapipe's LLVM back end
 /// (gallivm) ends every loop once the loops of an invocation have run
@@ -221,9 +234,10 @@ pub(super) fn decide(
         nesting: 4 + per_level * (levels - 1),
         pipeline_s: seconds(unrolled_size),
     };
-    // The looped form sends shadow rays through the path rays' search, so
-    // the casters' routines are not inlined a second time.
-    let looped_size = level - shadow + LOOP_OVERHEAD;
+    // Shadow rays as passes of the loop go through the path rays' search,
+    // so the casters' routines are not inlined a second time.
+    let shadow_passes = features.shadows && SECONDS_PER_KEXPR * shadow as f64 / 1000.0 >= SHADOW_PASS_SAVING_S;
+    let looped_size = if shadow_passes { level - shadow } else { level } + LOOP_OVERHEAD;
     let looped = Estimate { size: looped_size, nesting: 6, pipeline_s: seconds(looped_size) };
     let stack = if features.dielectric { module.max_bounces } else { 0 };
     let rays = ray_bound(module, features) * f64::from(module.image.samples());
@@ -260,7 +274,19 @@ pub(super) fn decide(
         subject: format!("{levels} trace level{}", if levels == 1 { "" } else { "s" }),
         decision: format!("{}: {reason}", form.name()),
     });
-    Kernel { form, choice, levels, stack, unrolled, looped, rays, ray_budget: budget, reason }
+    if form == KernelForm::Looped && features.shadows {
+        let saving = SECONDS_PER_KEXPR * shadow as f64 / 1000.0;
+        log.push(PassEntry {
+            pass: "kernel",
+            subject: "shadow rays".into(),
+            decision: if shadow_passes {
+                format!("passes of the trace loop, through its one search: saves about {saving:.2} s of compile")
+            } else {
+                format!("a shadow test of their own: the loop would save only {saving:.2} s of compile and slow the frame")
+            },
+        });
+    }
+    Kernel { form, choice, levels, stack, unrolled, looped, rays, ray_budget: budget, reason, shadow_passes }
 }
 
 #[cfg(test)]
