@@ -59,6 +59,13 @@ pub enum AbiError {
     /// No global is bound at a required binding: (what, group, binding).
     #[error("the shader lacks the {0} binding at group {1}, binding {2}")]
     MissingBinding(&'static str, u32, u32),
+    /// The output binding is not a read-write storage buffer (earlier
+    /// quadray shaders wrote a storage texture there).
+    #[error(
+        "qr_output (group 0, binding 1) must be `var<storage, read_write> qr_output: array<vec4f>`; \
+         a shader written with a storage texture there is from an older quadray: compile its scene again"
+    )]
+    OutputNotBuffer,
 }
 
 /// Reads the ABI of a validated module.
@@ -124,5 +131,38 @@ pub fn read(module: &Module) -> Result<Abi, AbiError> {
             return Err(AbiError::MissingBinding(what, group, binding));
         }
     }
+    let output = module.global_variables.iter().find(|(_, g)| {
+        g.binding.as_ref().is_some_and(|b| (b.group, b.binding) == OUTPUT_BINDING)
+    });
+    if let Some((_, g)) = output {
+        if !matches!(g.space, naga::AddressSpace::Storage { access } if access.contains(naga::StorageAccess::STORE)) {
+            return Err(AbiError::OutputNotBuffer);
+        }
+    }
     Ok(Abi { width, height, samples, entry_point: entry.name.clone(), workgroup: entry.workgroup_size, aov })
+}
+
+#[cfg(test)]
+mod tests {
+    /// A shader from before the output became a buffer is refused with a
+    /// message saying what to do, not a driver's binding error.
+    #[test]
+    fn a_texture_output_is_refused() {
+        let wgsl = "
+            const QR_WIDTH: u32 = 4u;
+            const QR_HEIGHT: u32 = 2u;
+            const QR_SAMPLES: u32 = 1u;
+            struct QrTile { origin: vec2u, size: vec2u }
+            @group(0) @binding(0) var<uniform> qr_tile: QrTile;
+            @group(0) @binding(1) var qr_output: texture_storage_2d<rgba32float, write>;
+            @compute @workgroup_size(8, 8, 1)
+            fn qr_main(@builtin(global_invocation_id) gid: vec3u) {
+                textureStore(qr_output, gid.xy, vec4f(f32(qr_tile.size.x)));
+            }
+        ";
+        let validated = crate::validate::validate(wgsl, "old.wgsl").unwrap();
+        let error = super::read(&validated.module).unwrap_err();
+        assert!(matches!(error, super::AbiError::OutputNotBuffer), "{error}");
+        assert!(error.to_string().contains("compile its scene again"));
+    }
 }
