@@ -79,15 +79,7 @@ impl Error {
     pub(crate) fn locate(self, source: &str, path: &str, options: &crate::CompileOptions) -> Self {
         match self {
             Error::Lower { error, diagnostic: None } => {
-                let overridden = [
-                    (["image", "width"].as_slice(), options.width.is_some()),
-                    (&["image", "height"], options.height.is_some()),
-                    (&["image", "samples"], options.samples.is_some()),
-                    (&["max_bounces"], options.bounces.is_some()),
-                    (&["min_weight"], options.min_weight.is_some()),
-                ];
-                let from_option =
-                    overridden.iter().any(|(p, set)| *set && error.at.path == scene::ValuePath::fields(p));
+                let from_option = options.overrides_path(&error.at.path);
                 let diagnostic = (!from_option).then(|| lower::locate(source, path, &error));
                 Error::Lower { error, diagnostic }
             }

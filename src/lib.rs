@@ -132,6 +132,61 @@ impl Default for CompileOptions {
 /// 5.5 s generic; 300 spheres (size 890) 21.9 s against 11.4 s.
 pub const UNROLLED_LIMIT: usize = 600;
 
+impl CompileOptions {
+    /// The scene with this compile's overrides applied.
+    pub fn apply(&self, scene: &scene::Scene) -> scene::Scene {
+        let mut scene = scene.clone();
+        for (_, value) in self.overrides() {
+            match value {
+                Override::Width(v) => scene.image.width = v,
+                Override::Height(v) => scene.image.height = v,
+                Override::Samples(v) => scene.image.samples = v,
+                Override::Bounces(v) => scene.max_bounces = v,
+                Override::MinWeight(v) => scene.min_weight = v,
+            }
+        }
+        scene
+    }
+
+    /// Whether the scene value at `path` (field names from the root) comes
+    /// from an override rather than the file.
+    pub fn overrides_path(&self, path: &scene::ValuePath) -> bool {
+        self.overrides().into_iter().any(|(fields, _)| *path == scene::ValuePath::fields(fields))
+    }
+
+    /// The overrides set, each with the scene path it replaces: the one list
+    /// both [`CompileOptions::apply`] and error locating read.
+    fn overrides(&self) -> Vec<(&'static [&'static str], Override)> {
+        let mut out: Vec<(&'static [&'static str], Override)> = Vec::new();
+        if let Some(v) = self.width {
+            out.push((&["image", "width"], Override::Width(v)));
+        }
+        if let Some(v) = self.height {
+            out.push((&["image", "height"], Override::Height(v)));
+        }
+        if let Some(v) = self.samples {
+            out.push((&["image", "samples"], Override::Samples(v)));
+        }
+        if let Some(v) = self.bounces {
+            out.push((&["max_bounces"], Override::Bounces(v)));
+        }
+        if let Some(v) = self.min_weight {
+            out.push((&["min_weight"], Override::MinWeight(v)));
+        }
+        out
+    }
+}
+
+/// A scene value a compile option replaces.
+#[derive(Debug, Clone, Copy)]
+enum Override {
+    Width(u32),
+    Height(u32),
+    Samples(u32),
+    Bounces(u32),
+    MinWeight(f64),
+}
+
 /// A compiled scene: every stage's output.
 #[derive(Debug)]
 pub struct Compiled {
@@ -170,12 +225,7 @@ pub fn compile_source(source: &str, path: &str, options: &CompileOptions) -> Res
 
 /// Compiles a scene to validated WGSL.
 pub fn compile(scene: &scene::Scene, options: &CompileOptions) -> Result<Compiled, Error> {
-    let mut scene = scene.clone();
-    scene.image.width = options.width.unwrap_or(scene.image.width);
-    scene.image.height = options.height.unwrap_or(scene.image.height);
-    scene.image.samples = options.samples.unwrap_or(scene.image.samples);
-    scene.max_bounces = options.bounces.unwrap_or(scene.max_bounces);
-    scene.min_weight = options.min_weight.unwrap_or(scene.min_weight);
+    let scene = options.apply(scene);
     let warnings = lower::warnings(&scene);
     let ir = lower::lower(&scene)?;
     // The shader traces in its own frame; the IR kept stays in world space.
