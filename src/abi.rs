@@ -6,13 +6,55 @@
 
 use naga::{Expression, Literal, Module, ShaderStage};
 
+/// A per-pixel quantity of the primary ray through the pixel centre,
+/// rendered instead of colour.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Aov {
+    /// 0 at a miss, k + 1 where the ray hits object k (scene order).
+    Id,
+    /// Distance along the primary ray; 0 at a miss.
+    Depth,
+    /// World-space outward unit normal of the hit; 0 at a miss.
+    Normal,
+    /// Share of lights that reach the hit (in front of the facing normal,
+    /// not blocked); 0 at a miss, 1 on a hit in a scene without lights.
+    Shadow,
+}
+
+impl Aov {
+    /// The value of the shader's `QR_AOV` constant (0 is colour).
+    pub fn code(self) -> u32 {
+        match self {
+            Aov::Id => 1,
+            Aov::Depth => 2,
+            Aov::Normal => 3,
+            Aov::Shadow => 4,
+        }
+    }
+
+    /// The AOV a `QR_AOV` value names; None for colour (0) or unknown codes.
+    pub fn from_code(code: u32) -> Option<Self> {
+        [Aov::Id, Aov::Depth, Aov::Normal, Aov::Shadow].into_iter().find(|a| a.code() == code)
+    }
+
+    /// The name used by `--aov` and in shader comments.
+    pub fn name(self) -> &'static str {
+        match self {
+            Aov::Id => "id",
+            Aov::Depth => "depth",
+            Aov::Normal => "normal",
+            Aov::Shadow => "shadow",
+        }
+    }
+}
+
 /// Name of the `u32` constant holding the image width in pixels (1..=16384).
 pub const WIDTH: &str = "QR_WIDTH";
 /// Name of the `u32` constant holding the image height in pixels (1..=16384).
 pub const HEIGHT: &str = "QR_HEIGHT";
 /// Name of the `u32` constant holding the samples per pixel.
 pub const SAMPLES: &str = "QR_SAMPLES";
-/// Optional: what the output holds (0 or absent: colour; see [`crate::Aov::code`]).
+/// Optional: what the output holds (0 or absent: colour; see [`Aov::code`]).
 pub const AOV: &str = "QR_AOV";
 /// (group, binding) of the tile uniform: the tile's origin and size in
 /// pixels, as two `vec2u` (`qr_tile`).
@@ -38,7 +80,7 @@ pub struct Abi {
     /// Its `@workgroup_size`; x and y set how many workgroups cover a tile.
     pub workgroup: [u32; 3],
     /// None: the output is colour.
-    pub aov: Option<crate::Aov>,
+    pub aov: Option<Aov>,
 }
 
 /// Why a module is not a shader the renderer can run.
@@ -104,7 +146,7 @@ pub fn read(module: &Module) -> Result<Abi, AbiError> {
     let aov = match find(AOV).map(|(_, c)| &module.global_expressions[c.init]) {
         None | Some(Expression::Literal(Literal::U32(0))) => None,
         Some(Expression::Literal(Literal::U32(code))) => {
-            Some(crate::Aov::from_code(*code).ok_or(AbiError::BadConstant(AOV))?)
+            Some(Aov::from_code(*code).ok_or(AbiError::BadConstant(AOV))?)
         }
         Some(_) => return Err(AbiError::BadConstant(AOV)),
     };

@@ -190,26 +190,26 @@ pub fn write_png(path: &Path, image: &FloatImage) -> std::io::Result<()> {
 /// An AOV as a file: id as 16-bit grayscale PNG, depth and normal as 32-bit
 /// float OpenEXR (depth repeated in R, G and B), shadow as 8-bit grayscale PNG.
 /// `values` holds `channels` floats per pixel.
-pub fn write_aov(path: &Path, aov: crate::Aov, width: u32, height: u32, values: &[f32], channels: usize) -> std::io::Result<()> {
+pub fn write_aov(path: &Path, aov: crate::abi::Aov, width: u32, height: u32, values: &[f32], channels: usize) -> std::io::Result<()> {
     let pixel = |i: usize| &values[i * channels..i * channels + channels];
     let count = (width * height) as usize;
     let mut bytes = Vec::new();
     let mut cursor = std::io::Cursor::new(&mut bytes);
     let result = match aov {
-        crate::Aov::Id => {
+        crate::abi::Aov::Id => {
             let ids: Vec<u16> = (0..count).map(|i| pixel(i)[0].clamp(0.0, u16::MAX as f32).round() as u16).collect();
             image::ImageBuffer::<image::Luma<u16>, _>::from_raw(width, height, ids)
                 .map(|img| img.write_to(&mut cursor, image::ImageFormat::Png))
         }
-        crate::Aov::Shadow => {
+        crate::abi::Aov::Shadow => {
             let shares: Vec<u8> = (0..count).map(|i| (pixel(i)[0].clamp(0.0, 1.0) * 255.0).round() as u8).collect();
             image::GrayImage::from_raw(width, height, shares).map(|img| img.write_to(&mut cursor, image::ImageFormat::Png))
         }
-        crate::Aov::Depth | crate::Aov::Normal => {
+        crate::abi::Aov::Depth | crate::abi::Aov::Normal => {
             let rgb: Vec<f32> = (0..count)
                 .flat_map(|i| {
                     let p = pixel(i);
-                    if aov == crate::Aov::Depth { [p[0]; 3] } else { [p[0], p[1], p[2]] }
+                    if aov == crate::abi::Aov::Depth { [p[0]; 3] } else { [p[0], p[1], p[2]] }
                 })
                 .collect();
             image::Rgb32FImage::from_raw(width, height, rgb).map(|img| img.write_to(&mut cursor, image::ImageFormat::OpenExr))

@@ -35,49 +35,8 @@ pub mod stress;
 pub mod translate;
 pub mod validate;
 
+pub use abi::Aov;
 pub use error::Error;
-
-/// A per-pixel quantity of the primary ray through the pixel centre,
-/// rendered instead of colour.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Aov {
-    /// 0 at a miss, k + 1 where the ray hits object k (scene order).
-    Id,
-    /// Distance along the primary ray; 0 at a miss.
-    Depth,
-    /// World-space outward unit normal of the hit; 0 at a miss.
-    Normal,
-    /// Share of lights that reach the hit (in front of the facing normal,
-    /// not blocked); 0 at a miss, 1 on a hit in a scene without lights.
-    Shadow,
-}
-
-impl Aov {
-    /// The value of the shader's `QR_AOV` constant (0 is colour).
-    pub fn code(self) -> u32 {
-        match self {
-            Aov::Id => 1,
-            Aov::Depth => 2,
-            Aov::Normal => 3,
-            Aov::Shadow => 4,
-        }
-    }
-
-    /// The AOV a `QR_AOV` value names; None for colour (0) or unknown codes.
-    pub fn from_code(code: u32) -> Option<Self> {
-        [Aov::Id, Aov::Depth, Aov::Normal, Aov::Shadow].into_iter().find(|a| a.code() == code)
-    }
-
-    /// The name used by `--aov` and in shader comments.
-    pub fn name(self) -> &'static str {
-        match self {
-            Aov::Id => "id",
-            Aov::Depth => "depth",
-            Aov::Normal => "normal",
-            Aov::Shadow => "shadow",
-        }
-    }
-}
 
 use codegen::{CodegenOptions, Templates};
 

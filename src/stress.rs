@@ -9,7 +9,8 @@
 use crate::codegen::Numerics;
 use crate::gpu::{Gpu, RenderSettings};
 use crate::image_io::FloatImage;
-use crate::{Aov, CompileOptions, Error};
+use crate::abi::Aov;
+use crate::{CompileOptions, Error};
 
 /// A numerics variant of the stress table.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -16,7 +16,8 @@ pub use reference_cache::{ConvergedReference, converged_reference};
 use crate::codegen::{Frame, Numerics, Offset, Roots};
 use crate::gpu::{Gpu, RenderSettings};
 use crate::passes::{KernelChoice, PassOptions};
-use crate::{Aov, CompileOptions, Error};
+use crate::abi::Aov;
+use crate::{CompileOptions, Error};
 use std::collections::HashMap;
 use std::time::Instant;
 

@@ -4,7 +4,8 @@
 //! the quadray version, so it is computed once.
 
 use crate::image_io::FloatImage;
-use crate::{Aov, Error};
+use crate::Error;
+use crate::abi::Aov;
 use std::hash::{Hash, Hasher};
 use std::path::Path;
 

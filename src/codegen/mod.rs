@@ -35,7 +35,7 @@ pub struct CodegenOptions {
     /// Workgroup size in x and y (z is 1).
     pub workgroup: [u32; 2],
     /// Emit a shader that writes this AOV instead of colour.
-    pub aov: Option<crate::Aov>,
+    pub aov: Option<crate::abi::Aov>,
 }
 
 impl Default for CodegenOptions {

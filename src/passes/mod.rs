@@ -18,7 +18,7 @@ pub use classify::Form;
 pub use frame::camera_centred;
 pub use numerics::{Frame, Numerics, Offset, Roots};
 pub use principal::Principal;
-pub use kernel::{Estimate, Kernel, KernelChoice, KernelForm, LOOP_ITERATIONS, UNROLLED_BUDGET_S, ray_bound, ray_budget};
+pub use kernel::{Estimate, Kernel, KernelChoice, KernelForm, LOOP_ITERATIONS, SHADOW_PASS_SAVING_S, UNROLLED_BUDGET_S, ray_bound, ray_budget};
 
 use crate::ir;
 

@@ -7,10 +7,10 @@ use super::shade::light_reaches;
 use crate::ir;
 use rayon::prelude::*;
 
-/// Which value: the crate's [`crate::Aov`], the same one the GPU renders,
+/// Which value: the crate's [`crate::abi::Aov`], the same one the GPU renders,
 /// so the two can be compared directly. Shadow is the share of lights that
 /// light the hit (N·L > 0 and shadow ray unblocked, as in shading).
-pub use crate::Aov;
+pub use crate::abi::Aov;
 
 fn channels(aov: Aov) -> u32 {
     if aov == Aov::Normal { 3 } else { 1 }

@@ -285,7 +285,7 @@ pub enum Texture {
         /// Side of a cell, > 0.
         size: f64,
     },
-    /// `a` where floor(p[axis]/width) is even, else `b`.
+    /// `a` where floor(p<sub>axis</sub> / width) is even, else `b`.
     Stripes {
         /// Colour of the even stripes.
         a: Vec3,
