@@ -84,11 +84,6 @@ impl Diagnostic {
         Self { path: path.to_string(), message, line: Some(line), column: Some(column), rendered }
     }
 
-    /// A message about a file as a whole.
-    pub fn whole_file(path: &str, message: String) -> Self {
-        Self::about_file(path, Severity::Error, message)
-    }
-
     /// A message about a file as a whole, as an error or a warning.
     pub fn about_file(path: &str, severity: Severity, message: String) -> Self {
         let rendered = format!("{}: {message}\n  ┌─ {path}\n", severity.word());

@@ -22,8 +22,6 @@ pub struct ConvergedReference {
     pub image: FloatImage,
     /// Object id + 1 of each pixel centre's primary hit, 0 for a miss.
     pub ids: Vec<f32>,
-    /// Whether it came from the cache.
-    pub cached: bool,
 }
 
 /// Loads the converged reference from `cache_dir`, or renders and stores it.
@@ -39,7 +37,7 @@ pub fn converged_reference(source: &str, name: &str, width: u32, height: u32, ca
             let floats: Vec<f32> = bytes.chunks_exact(4).map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]])).collect();
             let (pixels, ids) = floats.split_at(count * 4);
             let image = FloatImage { width, height, pixels: pixels.to_vec() };
-            return Ok(ConvergedReference { image, ids: ids.to_vec(), cached: true });
+            return Ok(ConvergedReference { image, ids: ids.to_vec() });
         }
     }
     let mut scene = crate::scene::parse(source, name)?;
@@ -55,5 +53,5 @@ pub fn converged_reference(source: &str, name: &str, width: u32, height: u32, ca
     let bytes: Vec<u8> = image.pixels.iter().chain(&ids).flat_map(|v| v.to_le_bytes()).collect();
     let _ = std::fs::create_dir_all(cache_dir);
     let _ = crate::image_io::write_atomic(&path, &bytes);
-    Ok(ConvergedReference { image, ids, cached: false })
+    Ok(ConvergedReference { image, ids })
 }

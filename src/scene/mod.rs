@@ -383,13 +383,6 @@ impl Default for Transform {
     }
 }
 
-impl Transform {
-    /// True for the default transform, which changes nothing.
-    pub fn is_identity(&self) -> bool {
-        *self == Transform::default()
-    }
-}
-
 /// One quadric surface; its inside is where f(p) <= 0.
 ///
 /// ```
