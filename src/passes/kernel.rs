@@ -117,7 +117,9 @@ impl Kernel {
 
 /// The unrolled form is chosen while its estimated cold pipeline creation
 /// stays under this. Set from measurement: below it the unrolled form's
-/// compile is short next to process start-up, and its frame is no slower.
+/// compile is short next to process start-up. On lavapipe the looped form
+/// measured no slower per frame anywhere (docs/performance.md); the budget
+/// keeps the unrolled form, the design asked for, where it costs little.
 pub const UNROLLED_BUDGET_S: f64 = 0.2;
 
 /// The looped form casts shadow rays as passes of its loop when that saves
@@ -236,7 +238,8 @@ pub(super) fn decide(
     };
     // Shadow rays as passes of the loop go through the path rays' search,
     // so the casters' routines are not inlined a second time.
-    let shadow_passes = features.shadows && SECONDS_PER_KEXPR * shadow as f64 / 1000.0 >= SHADOW_PASS_SAVING_S;
+    let shadow_saving_s = SECONDS_PER_KEXPR * shadow as f64 / 1000.0;
+    let shadow_passes = features.shadows && shadow_saving_s >= SHADOW_PASS_SAVING_S;
     let looped_size = if shadow_passes { level - shadow } else { level } + LOOP_OVERHEAD;
     let looped = Estimate { size: looped_size, nesting: 6, pipeline_s: seconds(looped_size) };
     let stack = if features.dielectric { module.max_bounces } else { 0 };
@@ -275,7 +278,7 @@ pub(super) fn decide(
         decision: format!("{}: {reason}", form.name()),
     });
     if form == KernelForm::Looped && features.shadows {
-        let saving = SECONDS_PER_KEXPR * shadow as f64 / 1000.0;
+        let saving = shadow_saving_s;
         log.push(PassEntry {
             pass: "kernel",
             subject: "shadow rays".into(),
