@@ -129,7 +129,9 @@ fn trace(o0: vec3f, d0: vec3f) -> vec3f {
             let o = shade.o;
             let n = shade.n;
             let d = shade.d;
+{% if dielectric %}
             let entering = shade.entering;
+{% endif %}
             let s = shade.s;
 {{ children() }}{% endif %}
         } else if hit.object == 0u {

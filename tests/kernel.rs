@@ -112,15 +112,15 @@ fn trees_past_the_ray_budget_are_reported_not_rendered() {
 }
 
 /// Enough spheres that the looped kernel casts shadow rays as passes of its
-/// loop (the cost model's choice, checked): the picture still matches the
-/// unrolled kernel's and the reference's.
+/// loop (the cost model's choice, checked), mirrors and glass among them:
+/// the picture still matches the unrolled kernel's and the reference's.
 #[test]
 fn shadow_rays_as_loop_passes_render_the_same_picture() {
     let Some(gpu) = common::gpu() else { return };
     let mut objects = String::from(r#"(name: "floor", material: "floor", shape: [Plane(normal: (0.0, 1.0, 0.0), offset: 0.0)]),"#);
     for i in 0..36 {
         let (x, z) = (f64::from(i % 6) - 2.5, -f64::from(i / 6) - 1.0);
-        let material = ["red", "chrome", "blue"][i as usize % 3];
+        let material = ["red", "chrome", "blue", "glass"][i as usize % 4];
         objects += &format!(
             r#"(name: "s{i}", material: "{material}", shape: [Sphere(center: ({x:.2}, 0.4, {z:.2}), radius: 0.4)]),"#
         );
@@ -135,6 +135,7 @@ fn shadow_rays_as_loop_passes_render_the_same_picture() {
                 "red": (color: (0.8, 0.1, 0.1), specular: 0.3, shininess: 30.0),
                 "chrome": (color: (0.9, 0.9, 0.9), diffuse: 0.1, specular: 0.8, shininess: 200.0, mirror: 0.8),
                 "blue": (color: (0.1, 0.2, 0.8)),
+                "glass": (diffuse: 0.0, specular: 0.5, shininess: 200.0, ior: Some(1.5)),
             }},
             objects: [{objects}],
         )"#
