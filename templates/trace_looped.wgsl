@@ -1,3 +1,10 @@
+{% macro surface() %}
+            let p = {{ "refined_hit_point(o, d, hit)" if refine else "o + d * hit.t" }};
+            let n_out = normalize(surface_normal(hit.quadric, p));
+            let entering = dot(n_out, d) < 0.0;
+            let n = select(-n_out, n_out, entering);
+            let s = surface_at(hit.object, p, n_out);
+{% endmacro %}
 {% macro children() %}
             if ray.depth < {{ max_depth }} {
 {% if dielectric %}
@@ -137,12 +144,7 @@ fn trace(o0: vec3f, d0: vec3f) -> vec3f {
         } else if hit.object == 0u {
             color += ray.w * {{ background }};
         } else {
-            let p = {{ "refined_hit_point(o, d, hit)" if refine else "o + d * hit.t" }};
-            let n_out = normalize(surface_normal(hit.quadric, p));
-            let entering = dot(n_out, d) < 0.0;
-            let n = select(-n_out, n_out, entering);
-            let s = surface_at(hit.object, p, n_out);
-{% if ambient %}
+{{ surface() }}{% if ambient %}
             color += ray.w * ({{ ambient }});
 {% endif %}
             shade = Shading(p, o, d, n, offset_origin(p, o, n), entering, s);
@@ -157,12 +159,7 @@ fn trace(o0: vec3f, d0: vec3f) -> vec3f {
         if hit.object == 0u {
             color += ray.w * {{ background }};
         } else {
-            let p = {{ "refined_hit_point(o, d, hit)" if refine else "o + d * hit.t" }};
-            let n_out = normalize(surface_normal(hit.quadric, p));
-            let entering = dot(n_out, d) < 0.0;
-            let n = select(-n_out, n_out, entering);
-            let s = surface_at(hit.object, p, n_out);
-            color += ray.w * ({{ local }});
+{{ surface() }}            color += ray.w * ({{ local }});
 {% if dielectric or mirror %}
 {{ children() }}{% endif %}
         }

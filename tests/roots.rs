@@ -27,7 +27,7 @@ use glam::DVec3;
 use proptest::prelude::*;
 use proptest::test_runner::{Config, TestCaseError, TestRunner};
 use quadray::codegen::{Frame, Numerics, Roots};
-use quadray::gpu::{Gpu, Kernel};
+use quadray::gpu::{Dispatch, Gpu};
 use quadray::ir::Coeffs;
 use quadray::passes::PassOptions;
 use quadray::CompileOptions;
@@ -523,9 +523,10 @@ fn run_variant(gpu: &Gpu, scene: &(Vec<Shape>, DVec3, Vec<RaySeed>), options: &C
     let module = quadray::validate::validate(&source, "probe.wgsl").unwrap_or_else(|e| panic!("{}", e.rendered)).module;
     let input: Vec<ProbeRay> = cases.iter().map(|c| c.ray).collect();
     let workgroups = [cases.len().div_ceil(64) as u32, 1, 1];
-    let kernel = Kernel { entry_point: "probe", input_binding: PROBE_IN, output_binding: PROBE_OUT, workgroups };
     let output_len = cases.len() * size_of::<ProbeOut>();
-    let bytes = quadray::gpu::run_kernel(gpu, &module, &kernel, bytemuck::cast_slice(&input), output_len).unwrap();
+    let inputs = [(PROBE_IN, bytemuck::cast_slice(&input))];
+    let dispatch = Dispatch { entry_point: "probe", inputs: &inputs, output_binding: PROBE_OUT, output_len, workgroups };
+    let bytes = quadray::gpu::run_kernel(gpu, &module, &dispatch).unwrap();
     let outputs: Vec<ProbeOut> = bytemuck::pod_collect_to_vec(&bytes);
 
     for (case, out) in cases.iter().zip(&outputs) {

@@ -14,4 +14,4 @@ pub use device::{AdapterChoice, Gpu, GpuError};
 pub use dispatch::{Frame, RenderSettings, TimedRender, Timing, render, time_render};
 pub use timing::TimeSource;
 pub use generic::{GenericPipeline, GenericScene};
-pub use kernel::{Dispatch, Kernel, run_kernel, time_dispatch};
+pub use kernel::{Dispatch, run_kernel, time_dispatch};
