@@ -65,6 +65,14 @@ pub const TILE_BINDING: (u32, u32) = (0, 0);
 /// storage texture: on lavapipe a texel store costs 8 ns a pixel, as much
 /// as the whole shading of a simple scene.
 pub const OUTPUT_BINDING: (u32, u32) = (0, 1);
+/// Optional: the `array<vec4f, N>` constant whose rows the renderer copies
+/// into the table buffer ([`TABLE_BINDING`]) before dispatch.
+pub const TABLE: &str = "QR_TABLE";
+/// (group, binding) of the read-only storage buffer `qr_table:
+/// array<vec4f>`, present exactly when [`TABLE`] is. The shader reads the
+/// buffer, not the constant: naga's SPIR-V back end copies a constant
+/// array indexed at run time into every invocation.
+pub const TABLE_BINDING: (u32, u32) = (0, 2);
 
 /// What a shader says about the image it renders.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -81,6 +89,8 @@ pub struct Abi {
     pub workgroup: [u32; 3],
     /// None: the output is colour.
     pub aov: Option<Aov>,
+    /// The rows of [`TABLE`] as f32 bits, four a row; None without a table.
+    pub table: Option<Vec<u32>>,
 }
 
 /// Why a module is not a shader the renderer can run.
@@ -108,6 +118,13 @@ pub enum AbiError {
          a shader written with a storage texture there is from an older quadray: compile its scene again"
     )]
     OutputNotBuffer,
+    /// QR_TABLE is not an array of vec4f built from f32 constants, or it
+    /// and the qr_table binding do not come together.
+    #[error(
+        "`QR_TABLE` must be a constant `array<vec4f, N>` of numbers, and the shader must declare it exactly when it \
+         binds `var<storage, read> qr_table: array<vec4f>` at group 0, binding 2"
+    )]
+    BadTable,
 }
 
 /// Reads the ABI of a validated module.
@@ -135,7 +152,22 @@ pub enum AbiError {
 /// assert_eq!(abi.aov, None); // no QR_AOV: colour
 /// ```
 pub fn read(module: &Module) -> Result<Abi, AbiError> {
-    let find = |name: &'static str| module.constants.iter().find(|(_, c)| c.name.as_deref() == Some(name));
+    read_table_from(module, None)
+}
+
+/// Reads the ABI of a module validated without its QR_TABLE rows, which
+/// the caller has as `rows` (f32 bits, four a row) already.
+pub fn read_with_table(module: &Module, rows: Vec<u32>) -> Result<Abi, AbiError> {
+    read_table_from(module, Some(rows))
+}
+
+fn read_table_from(module: &Module, given: Option<Vec<u32>>) -> Result<Abi, AbiError> {
+    let find = |name: &'static str| {
+        module
+            .constants
+            .iter()
+            .find(|(_, c)| c.name.as_deref() == Some(name))
+    };
     let constant = |name: &'static str| -> Result<u32, AbiError> {
         let (_, c) = find(name).ok_or(AbiError::MissingConstant(name))?;
         match module.global_expressions[c.init] {
@@ -181,7 +213,83 @@ pub fn read(module: &Module) -> Result<Abi, AbiError> {
             return Err(AbiError::OutputNotBuffer);
         }
     }
-    Ok(Abi { width, height, samples, entry_point: entry.name.clone(), workgroup: entry.workgroup_size, aov })
+    let table = match find(TABLE) {
+        _ if given.is_some() => given,
+        Some((_, c)) => {
+            let mut values = Vec::new();
+            flatten(module, c.init, &mut values).ok_or(AbiError::BadTable)?;
+            let rows = match module.types[c.ty].inner {
+                naga::TypeInner::Array {
+                    base,
+                    size: naga::ArraySize::Constant(n),
+                    ..
+                } if module.types[base].inner
+                    == (naga::TypeInner::Vector {
+                        size: naga::VectorSize::Quad,
+                        scalar: naga::Scalar::F32,
+                    }) =>
+                {
+                    n.get() as usize
+                }
+                _ => return Err(AbiError::BadTable),
+            };
+            if values.len() != 4 * rows {
+                return Err(AbiError::BadTable);
+            }
+            Some(values.into_iter().map(f32::to_bits).collect())
+        }
+        None => None,
+    };
+    let bound = module.global_variables.iter().find(|(_, g)| {
+        g.binding
+            .as_ref()
+            .is_some_and(|b| (b.group, b.binding) == TABLE_BINDING)
+    });
+    match (bound, &table) {
+        (None, None) => {}
+        (Some((_, g)), Some(_)) if matches!(g.space, naga::AddressSpace::Storage { .. }) => {}
+        _ => return Err(AbiError::BadTable),
+    }
+    Ok(Abi {
+        width,
+        height,
+        samples,
+        entry_point: entry.name.clone(),
+        workgroup: entry.workgroup_size,
+        aov,
+        table,
+    })
+}
+
+/// The f32 values of a constant expression made of vectors and arrays of
+/// numbers, in order; None for anything else.
+fn flatten(module: &Module, expr: naga::Handle<Expression>, out: &mut Vec<f32>) -> Option<()> {
+    match &module.global_expressions[expr] {
+        Expression::Literal(Literal::F32(v)) => out.push(*v),
+        Expression::Literal(Literal::AbstractFloat(v)) => out.push(*v as f32),
+        Expression::Compose { components, .. } => {
+            for c in components {
+                flatten(module, *c, out)?;
+            }
+        }
+        Expression::Splat { size, value } => {
+            let mut one = Vec::new();
+            flatten(module, *value, &mut one)?;
+            for _ in 0..*size as usize {
+                out.extend_from_slice(&one);
+            }
+        }
+        Expression::ZeroValue(ty) => {
+            let n = match module.types[*ty].inner {
+                naga::TypeInner::Vector { size, .. } => size as usize,
+                naga::TypeInner::Scalar(_) => 1,
+                _ => return None,
+            };
+            out.extend(std::iter::repeat_n(0.0, n));
+        }
+        _ => return None,
+    }
+    Some(())
 }
 
 #[cfg(test)]

@@ -82,15 +82,6 @@ impl Default for CompileOptions {
     }
 }
 
-/// Above this size the kernel takes a driver longer to compile than the
-/// generic shader takes to render, and `render` falls back to the generic
-/// shader. The size counts every quadric routine a driver inlines: the
-/// nearest-hit search and the shadow test at each of the kernel's call
-/// sites (one per trace level unrolled, one in all looped). Measured whole
-/// `render` processes, cold: 100 spheres (size 302) 3.3 s compiled against
-/// 5.5 s generic; 300 spheres (size 890) 21.9 s against 11.4 s.
-pub const UNROLLED_LIMIT: usize = 600;
-
 impl CompileOptions {
     /// The scene with this compile's overrides applied.
     pub fn apply(&self, scene: &scene::Scene) -> scene::Scene {
@@ -163,19 +154,6 @@ pub struct Compiled {
     pub warnings: Vec<lower::Warning>,
 }
 
-impl Compiled {
-    /// Quadric routines inlined at the kernel's call sites (see [`UNROLLED_LIMIT`]).
-    pub fn unrolled_size(&self) -> usize {
-        let quadrics: usize = self.ir.objects.iter().map(|o| o.quadrics.len()).sum();
-        let per_level = if self.spec.features.shadows { 2 } else { 1 };
-        let sites = match self.spec.kernel.form {
-            passes::KernelForm::Unrolled => self.spec.features.trace_levels as usize,
-            passes::KernelForm::Looped => 1,
-        };
-        quadrics * per_level * sites
-    }
-}
-
 /// Parses RON source and compiles it.
 pub fn compile_source(source: &str, path: &str, options: &CompileOptions) -> Result<Compiled, Error> {
     let scene = scene::parse(source, path)?;
@@ -205,10 +183,38 @@ pub fn compile(scene: &scene::Scene, options: &CompileOptions) -> Result<Compile
         return Err(Error::Kernel(why));
     }
     let shader = codegen::generate(&traced, &spec, &codegen_options)?;
-    let validated = validate::validate(&shader.wgsl, "generated.wgsl")
+    // The built-in templates' QR_TABLE rows go to the buffer as codegen
+    // computed them, without naga reading them again (tests/table.rs checks
+    // that the text spells the same values); a user's templates are
+    // validated whole.
+    let builtin = !options.templates.user && !shader.table.is_empty();
+    let text = if builtin {
+        shader.without_table_rows()
+    } else {
+        std::borrow::Cow::Borrowed(shader.wgsl.as_str())
+    };
+    let validated = validate::validate(&text, "generated.wgsl")
         .map_err(|error| Error::generated(error, &shader, options.templates.user))?;
-    let abi = abi::read(&validated.module).map_err(|error| Error::Abi { error, user: options.templates.user })?;
-    Ok(Compiled { ir, spec, shader, validated, abi, warnings })
+    let abi = if builtin {
+        abi::read_with_table(
+            &validated.module,
+            shader.table.iter().flatten().map(|x| x.to_bits()).collect(),
+        )
+    } else {
+        abi::read(&validated.module)
+    }
+    .map_err(|error| Error::Abi {
+        error,
+        user: options.templates.user,
+    })?;
+    Ok(Compiled {
+        ir,
+        spec,
+        shader,
+        validated,
+        abi,
+        warnings,
+    })
 }
 
 /// A shader file (as `compile` wrote it, perhaps edited): validated, ABI read.
@@ -231,15 +237,20 @@ pub fn render_module(
     settings: gpu::RenderSettings,
 ) -> Result<image_io::FloatImage, Error> {
     let pixels = gpu::render(gpu, module, abi, settings)?;
-    refuse_cut_trees(abi, &pixels)?;
-    Ok(image_io::FloatImage { width: abi.width, height: abi.height, pixels })
+    refuse_cut_trees(&pixels)?;
+    Ok(image_io::FloatImage {
+        width: abi.width,
+        height: abi.height,
+        pixels,
+    })
 }
 
-/// An error when some pixel of a colour image says its ray tree was cut
-/// (alpha 0, templates/trace_looped.wgsl): its colour would be wrong.
-pub fn refuse_cut_trees(abi: &abi::Abi, pixels: &[f32]) -> Result<(), Error> {
+/// An error when some pixel says its rays were cut (alpha 0: a ray tree
+/// past the looped kernel's budget, or walks of the table past theirs):
+/// its value would be wrong.
+pub fn refuse_cut_trees(pixels: &[f32]) -> Result<(), Error> {
     let cut = pixels.chunks_exact(4).filter(|p| p[3] == 0.0).count();
-    if cut > 0 && abi.aov.is_none() {
+    if cut > 0 {
         return Err(Error::RaysCut { pixels: cut });
     }
     Ok(())

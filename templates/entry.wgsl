@@ -54,7 +54,8 @@ fn qr_main(@builtin(global_invocation_id) gid: vec3u) {
     }
     let px = qr_tile.origin + gid.xy;
 {% if aov %}
-    qr_output[gid.y * qr_tile.size.x + gid.x] = primary_aov({{ eye }}, primary_direction(px, vec2f(0.5)));
+    let value = primary_aov({{ eye }}, primary_direction(px, vec2f(0.5)));
+    qr_output[gid.y * qr_tile.size.x + gid.x] = vec4f(value.xyz, {{ alpha }});
 }
 {% else %}
 {% if samples_per_axis == 1 %}

@@ -23,6 +23,11 @@ struct QrTile {
 @group(0) @binding(1) var<storage, read_write> qr_output: array<vec4f>;
 
 const T_FAR: f32 = 1e30f;
+{% if cut %}
+
+// Whether this invocation ran out of loop budget (its pixel is marked cut).
+var<private> qr_cut: bool = false;
+{% endif %}
 
 // The part of a ray inside one quadric: [lo, hi], or everything but
 // (lo, hi) when `outside` is set. lo = hi = -1 encodes all or nothing.
@@ -38,11 +43,13 @@ struct Candidate {
     quadric: u32,
 }
 
-// The nearest hit of a ray; object is 1-based, 0 for a miss.
+// The nearest hit of a ray; object is 1-based, 0 for a miss; surface is
+// the case of surface_at that shades it.
 struct Hit {
     t: f32,
     object: u32,
     quadric: u32,
+    surface: u32,
 }
 
 fn in_span(s: Span, t: f32) -> bool {

@@ -2,42 +2,58 @@
 {% if not cast %}
 // The nearest hit over every object, unrolled.
 fn intersect_scene(o: vec3f, d: vec3f) -> Hit {
-    var hit = Hit(T_FAR, 0u, 0u);
+    var hit = Hit(T_FAR, 0u, 0u, 0u);
 {% for object in objects %}
     let c{{ object.id }} = o{{ object.id }}_hit(o, d); // "{{ object.name }}"
     if c{{ object.id }}.t < hit.t {
-        hit = Hit(c{{ object.id }}.t, {{ object.id + 1 }}u, c{{ object.id }}.quadric);
+        hit = Hit(c{{ object.id }}.t, {{ object.id + 1 }}u, c{{ object.id }}.quadric, {{ object.surface }}u);
     }
 {% endfor %}
+{% if table %}
+    hit = table_search(o, d, hit, false);
+{% endif %}
     return hit;
 }
 {% endif %}
 
-// Outward (unnormalised) normal of quadric `id` at p.
+// Outward (unnormalised) normal of quadric `id` at p. One exit, and
+// switches over at most {{ max_cases }} ids each: lavapipe miscompiles control flow
+// nested deeper than 80 levels, and a return or a case nests one level.
 fn surface_normal(id: u32, p: vec3f) -> vec3f {
-    switch id {
-{% for q in quadrics %}
-{% if loop.last %}
-        default: { return q{{ q }}_grad(p); }
-{% else %}
-        case {{ q }}u: { return q{{ q }}_grad(p); }
-{% endif %}
-{% else %}
-        default: { return vec3f(0.0, 1.0, 0.0); } // no objects: never called
-{% endfor %}
+    var g = vec3f(0.0, 1.0, 0.0);
+{% if table %}
+    if id >= 0x80000000u {
+        g = table_grad(id, p);
     }
+{% endif %}
+{% for chunk in quadrics %}
+    if id >= {{ chunk[0] }}u && id <= {{ chunk | last }}u {
+        switch id {
+{% for q in chunk %}
+            {{ "default" if loop.last else "case " ~ q ~ "u" }}: { g = q{{ q }}_grad(p); }
+{% endfor %}
+        }
+    }
+{% endfor %}
+    return g;
 }
 {% if refine %}
 
 // f of quadric `id` at p, negative inside, for the quadrics refined; 0 for
 // the others, whose hits need no Newton step.
 fn surface_value(id: u32, p: vec3f) -> f32 {
-    switch id {
-{% for q in refined %}
-        case {{ q }}u: { return q{{ q }}_value(p); }
+    var f = 0.0;
+{% for chunk in refined %}
+    if id >= {{ chunk[0] }}u && id <= {{ chunk | last }}u {
+        switch id {
+{% for q in chunk %}
+            case {{ q }}u: { f = q{{ q }}_value(p); }
 {% endfor %}
-        default: { return 0.0; }
+            default: {}
+        }
     }
+{% endfor %}
+    return f;
 }
 
 // The hit point after one Newton step of f(o + t·d) = 0 from the solved t,
@@ -61,7 +77,7 @@ fn refined_hit_point(o: vec3f, d: vec3f, hit: Hit) -> vec3f {
 // looped kernel sends both kinds through this one call, so a driver
 // inlines the object routines once.
 fn cast_ray(o: vec3f, d: vec3f, t_max: f32, shadow: bool) -> Hit {
-    var hit = Hit(t_max, 0u, 0u);
+    var hit = Hit(t_max, 0u, 0u, 0u);
 {% for object in objects %}
 {% if object.caster %}
     let c{{ object.id }} = o{{ object.id }}_hit(o, d); // "{{ object.name }}"
@@ -72,19 +88,27 @@ fn cast_ray(o: vec3f, d: vec3f, t_max: f32, shadow: bool) -> Hit {
     }
 {% endif %}
     if c{{ object.id }}.t < hit.t {
-        hit = Hit(c{{ object.id }}.t, {{ object.id + 1 }}u, c{{ object.id }}.quadric);
+        hit = Hit(c{{ object.id }}.t, {{ object.id + 1 }}u, c{{ object.id }}.quadric, {{ object.surface }}u);
     }
 {% endfor %}
+{% if table %}
+    hit = table_search(o, d, hit, shadow);
+{% endif %}
     return hit;
 }
 {% endif %}
 {% if shadows and not cast %}
 
-// Whether any shadow-casting object lies on the ray before t_max.
+// Whether any shadow-casting object lies on the ray before t_max; the
+// first blocker ends the search (one exit, see surface_normal).
 fn occluded(o: vec3f, d: vec3f, t_max: f32) -> bool {
+    var blocked = false;
 {% for object in casters %}
-    if o{{ object.id }}_hit(o, d).t < t_max { return true; } // "{{ object.name }}"
+    if !blocked { blocked = o{{ object.id }}_hit(o, d).t < t_max; } // "{{ object.name }}"
 {% endfor %}
-    return false;
+{% if table %}
+    if !blocked { blocked = table_search(o, d, Hit(t_max, 0u, 0u, 0u), true).object != 0u; }
+{% endif %}
+    return blocked;
 }
 {% endif %}

@@ -55,19 +55,23 @@ struct Surface {
 {% endif %}
 }
 
-// The material of object `object` (1-based) at p.
-fn surface_at(object: u32, p: vec3f, n_out: vec3f) -> Surface {
-    switch object {
-{% for case in cases %}
-        {{ "default" if loop.last else "case " ~ case.labels }}: { // {{ case.comment }}
-            return Surface({{ case.fields }});
-        }
-{% else %}
-        default: { // no objects: never called
-            return Surface({{ empty_surface }});
-        }
+// The material at p of a hit with this surface case (hit.surface): one
+// case per material, or per dielectric whose outside index varies. One
+// exit, ranges of at most {{ max_cases }} cases (see surface_normal).
+fn surface_at(surface: u32, p: vec3f, n_out: vec3f) -> Surface {
+    var s: Surface;
+{% for chunk in cases %}
+    if surface >= {{ chunk[0].label }}u && surface <= {{ (chunk | last).label }}u {
+        switch surface {
+{% for case in chunk %}
+            {{ "default" if loop.last else "case " ~ case.label ~ "u" }}: { // {{ case.comment }}
+                s = Surface({{ case.fields }});
+            }
 {% endfor %}
+        }
     }
+{% endfor %}
+    return s;
 }
 {% if shadows %}
 
@@ -79,23 +83,26 @@ struct LightSample {
 }
 
 fn light_sample(i: u32, p: vec3f) -> LightSample {
-    switch i {
-{% for light in lights %}
-        {{ "default" if loop.last else "case " ~ loop.index0 ~ "u" }}: { // light {{ loop.index }}: {{ "point" if light.point else "directional" }}
+    var light = LightSample(vec3f(0.0, 1.0, 0.0), T_FAR, vec3f(0.0));
+{% for chunk in lights %}
+{% set base = loop.index0 * max_cases %}
+    if i >= {{ base }}u && i < {{ base + chunk | length }}u {
+        switch i {
+{% for light in chunk %}
+            {{ "default" if loop.last else "case " ~ (base + loop.index0) ~ "u" }}: { // light {{ base + loop.index }}: {{ "point" if light.point else "directional" }}
 {% if light.point %}
-            let to_light = {{ light.position }} - p;
-            let dist = length(to_light);
-            return LightSample(to_light / dist, dist, {{ light.color }});
+                let to_light = {{ light.position }} - p;
+                let dist = length(to_light);
+                light = LightSample(to_light / dist, dist, {{ light.color }});
 {% else %}
-            return LightSample({{ light.to_light }}, T_FAR, {{ light.color }});
+                light = LightSample({{ light.to_light }}, T_FAR, {{ light.color }});
 {% endif %}
-        }
-{% else %}
-        default: { // no lights: never sampled
-            return LightSample(vec3f(0.0, 1.0, 0.0), T_FAR, vec3f(0.0));
-        }
+            }
 {% endfor %}
+        }
     }
+{% endfor %}
+    return light;
 }
 
 // Phong-Blinn light from one unblocked light seen along d, with n facing
@@ -118,7 +125,7 @@ fn light_term(light: LightSample, n: vec3f, d: vec3f, s: Surface) -> vec3f {
 fn direct_light(p: vec3f, o: vec3f, n: vec3f, d: vec3f, s: Surface) -> vec3f {
     let origin = offset_origin(p, o, n);
     var sum = vec3f(0.0);
-    for (var i = 0u; i < {{ lights | length }}u; i++) {
+    for (var i = 0u; i < {{ light_count }}u; i++) {
         let light = light_sample(i, p);
         if dot(n, light.l) > 0.0 && !occluded(origin, light.l, light.dist) {
             sum += light_term(light, n, d, s);
@@ -152,9 +159,11 @@ fn fresnel(d: vec3f, n: vec3f, n1: f32, n2: f32) -> vec4f {
 // Index of refraction just outside dielectric object "{{ m.name }}" at p:
 // the last other dielectric (scene order) containing p, else 1.
 fn o{{ m.id }}_outside_ior(p: vec3f) -> f32 {
+    var ior = 1.0;
+    var found = false;
 {% for other in m.others %}
-    if o{{ other.id }}_inside(p) { return {{ other.ior }}; } // "{{ other.name }}"
+    if !found && o{{ other.id }}_inside(p) { ior = {{ other.ior }}; found = true; } // "{{ other.name }}"
 {% endfor %}
-    return 1.0;
+    return ior;
 }
 {% endfor %}

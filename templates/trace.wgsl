@@ -24,7 +24,7 @@ fn trace_{{ level }}(o: vec3f, d: vec3f, w: f32) -> vec3f {
     let n_out = normalize(surface_normal(hit.quadric, p));
     let entering = dot(n_out, d) < 0.0;
     let n = select(-n_out, n_out, entering);
-    let s = surface_at(hit.object, p, n_out);
+    let s = surface_at(hit.surface, p, n_out);
     var color = {{ local }};
 {% if not last and dielectric %}
     // The two branches of the ray tree, reflected and refracted, through

@@ -3,7 +3,7 @@
             let n_out = normalize(surface_normal(hit.quadric, p));
             let entering = dot(n_out, d) < 0.0;
             let n = select(-n_out, n_out, entering);
-            let s = surface_at(hit.object, p, n_out);
+            let s = surface_at(hit.surface, p, n_out);
 {% endmacro %}
 {% macro children() %}
             if ray.depth < {{ max_depth }} {
@@ -44,9 +44,8 @@ const MIN_WEIGHT: f32 = {{ min_weight }};
 // picture. {{ "A pass of the loop casts one ray, a path ray or a shadow ray." if cast else "A ray costs one iteration here and one per light." }}
 const RAY_BUDGET: u32 = {{ ray_budget }};
 
-// Rays traced by this invocation, and whether it ran out of budget.
+// Rays traced by this invocation.
 var<private> qr_traced: u32 = 0u;
-var<private> qr_cut: bool = false;
 
 // A ray of the tree: origin, direction, the product of the mirror and
 // Fresnel weights on its path from the primary ray, and its depth.
@@ -118,7 +117,7 @@ fn trace(o0: vec3f, d0: vec3f) -> vec3f {
             t_max = sample.dist;
         }
         // A light behind the surface is not cast for: it counts as blocked.
-        var hit = Hit(0.0, 1u, 0u);
+        var hit = Hit(0.0, 1u, 0u, 0u);
         if !shadow || dot(shade.n, sample.l) > 0.0 {
             hit = cast_ray(o, d, t_max, shadow);
         }

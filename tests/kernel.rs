@@ -6,7 +6,7 @@
 
 mod common;
 
-use quadray::passes::{KernelChoice, KernelForm, PassOptions};
+use quadray::passes::{KernelChoice, KernelForm, PassOptions, TableChoice};
 use quadray::{CompileOptions, Compiled};
 
 /// Colour RMSE between the two forms, in [0, 1] units of 8-bit sRGB: they
@@ -143,7 +143,12 @@ fn shadow_rays_as_loop_passes_render_the_same_picture() {
     let options = |kernel| CompileOptions {
         width: Some(160),
         height: Some(120),
-        passes: PassOptions { kernel, ..Default::default() },
+        // Literal routines: a table would leave too little to save.
+        passes: PassOptions {
+            kernel,
+            table: TableChoice::Never,
+            ..Default::default()
+        },
         ..Default::default()
     };
     let looped = compile(&source, "spheres.ron", &options(KernelChoice::Looped));
@@ -156,4 +161,45 @@ fn shadow_rays_as_loop_passes_render_the_same_picture() {
     assert!(between <= MAX_FORM_RMSE, "looped against unrolled: {:.3}/255", between * 255.0);
     let rmse = rmse_against_reference(gpu, &looped);
     assert!(rmse <= MAX_RMSE, "looped against the reference: {:.3}/255", rmse * 255.0);
+}
+
+/// 90 spheres with a material each, every one a literal routine: the
+/// normal and material switches pass 80 cases, where lavapipe shaded a
+/// single switch wrong (black frames); split, they match the reference.
+#[test]
+fn kernels_past_80_switch_cases_render_right() {
+    let Some(gpu) = common::gpu() else { return };
+    let (mut objects, mut materials) = (String::new(), String::new());
+    for i in 0..90 {
+        let (x, z) = (f64::from(i % 10) - 4.5, -f64::from(i / 10) - 1.0);
+        let c = f64::from(i) / 90.0;
+        materials += &format!(
+            r#""m{i}": (color: ({c:.3}, {:.3}, 0.5), specular: 0.3, shininess: 20.0),"#,
+            1.0 - c
+        );
+        objects += &format!(
+            r#"(name: "s{i}", material: "m{i}", shape: [Sphere(center: ({x:.2}, 0.4, {z:.2}), radius: 0.4)]),"#
+        );
+    }
+    let source = format!(
+        r#"Scene(
+            camera: (eye: (0.0137, 4.0, 4.0), look_at: (0.0, 0.0, -5.0)),
+            lights: [Point(position: (-4.0, 8.0, 4.0), color: (1.0, 1.0, 1.0))],
+            materials: {{ "floor": (color: (0.5, 0.5, 0.5)), {materials} }},
+            objects: [(name: "floor", material: "floor", shape: [Plane(normal: (0.0, 1.0, 0.0), offset: 0.0)]), {objects}],
+        )"#
+    );
+    let options = CompileOptions {
+        width: Some(64),
+        height: Some(48),
+        passes: PassOptions {
+            table: TableChoice::Never,
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    let compiled = compile(&source, "many.ron", &options);
+    assert!(compiled.spec.table.is_none());
+    let rmse = rmse_against_reference(gpu, &compiled);
+    assert!(rmse <= MAX_RMSE, "{:.3}/255", rmse * 255.0);
 }

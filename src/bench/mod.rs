@@ -208,7 +208,7 @@ pub fn measure(
         _ => crate::gpu::time_render(gpu, &compiled.validated.module, &compiled.abi, settings, options.warmup, options.runs)?,
     };
     if setting.renderer != Renderer::Generic {
-        crate::refuse_cut_trees(&compiled.abi, &timed.pixels)?;
+        crate::refuse_cut_trees(&timed.pixels)?;
     }
     let (timing, pixels) = (timed.timing, timed.pixels);
     let image = crate::image_io::FloatImage { width: options.width, height: options.height, pixels };

@@ -77,6 +77,11 @@ pub struct SceneOverrides {
     /// a ray stack (looped), or the cost model's choice (auto).
     #[arg(long, value_enum, default_value_t = KernelArg::Auto)]
     pub kernel: KernelArg,
+    /// Objects of one repeated shape share one routine, their constants in
+    /// a table found through a bounding hierarchy: in groups of 8 or more
+    /// (auto), every object that can (always), or none (never).
+    #[arg(long, value_enum, default_value_t = TableArg::Auto)]
+    pub table: TableArg,
     /// Reflected and refracted rays whose path weight falls below this are
     /// not traced (the scene's min_weight; 0 traces the whole tree).
     #[arg(long, value_name = "W")]
@@ -89,6 +94,24 @@ pub enum KernelArg {
     Auto,
     Unrolled,
     Looped,
+}
+
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, clap::ValueEnum)]
+pub enum TableArg {
+    #[default]
+    Auto,
+    Always,
+    Never,
+}
+
+impl From<TableArg> for quadray::passes::TableChoice {
+    fn from(t: TableArg) -> Self {
+        match t {
+            TableArg::Auto => Self::Auto,
+            TableArg::Always => Self::Always,
+            TableArg::Never => Self::Never,
+        }
+    }
 }
 
 impl From<KernelArg> for quadray::passes::KernelChoice {
@@ -123,6 +146,7 @@ impl SceneOverrides {
             && !self.world_frame
             && !self.newton
             && self.kernel == KernelArg::Auto
+            && self.table == TableArg::Auto
             && self.min_weight.is_none()
     }
 }
@@ -214,12 +238,21 @@ fn compile_scene(path: &Path, overrides: &SceneOverrides, aov: Option<quadray::A
         templates,
         scene_name: path.file_name().map_or_else(|| path.display().to_string(), |n| n.to_string_lossy().into_owned()),
         aov,
-        passes: quadray::passes::PassOptions {
-            kernel: overrides.kernel.into(),
-            ..if overrides.no_specialize {
+        passes: {
+            let base = if overrides.no_specialize {
                 quadray::passes::PassOptions::none()
             } else {
                 quadray::passes::PassOptions::default()
+            };
+            quadray::passes::PassOptions {
+                kernel: overrides.kernel.into(),
+                // --no-specialize tabulates nothing unless asked to.
+                table: if overrides.table == TableArg::Auto {
+                    base.table
+                } else {
+                    overrides.table.into()
+                },
+                ..base
             }
         },
         numerics: overrides.numerics(),

@@ -74,19 +74,20 @@ pub fn run(args: RenderArgs) -> Result<(), Failure> {
     } else {
         let compiled = compile_scene(&args.input, &args.overrides, aov)?;
         let compiled_in = started.elapsed();
-        let oversized = compiled.unrolled_size() > quadray::UNROLLED_LIMIT && compiled.abi.aov.is_none();
-        if oversized && !args.generic && args.device != Device::Cpu {
-            eprintln!(
-                "note: the unrolled shader is too large for drivers to compile quickly (size {} > {}); \
-                 rendering with the generic shader instead",
-                compiled.unrolled_size(),
-                quadray::UNROLLED_LIMIT
-            );
-        }
         match open_gpu(&args)? {
-            Some(gpu) if args.generic || oversized => {
-                let image = quadray::generic::render_generic(&gpu, &compiled.ir, RenderSettings { tile: args.tile })?;
-                report(&args.output, &compiled.abi, &format!("{} (generic shader)", gpu.describe()), compiled_in, started.elapsed() - compiled_in);
+            Some(gpu) if args.generic => {
+                let image = quadray::generic::render_generic(
+                    &gpu,
+                    &compiled.ir,
+                    RenderSettings { tile: args.tile },
+                )?;
+                report(
+                    &args.output,
+                    &compiled.abi,
+                    &format!("{} (generic shader)", gpu.describe()),
+                    compiled_in,
+                    started.elapsed() - compiled_in,
+                );
                 gpu_output(image, None)
             }
             Some(gpu) => {

@@ -3,7 +3,7 @@
 use super::CodegenOptions;
 use super::literal::{comment_text, f32_literal, linear_combination, u32_literal, vec3_literal};
 use crate::ir::{self, Coeffs, Surface};
-use crate::passes::{Form, KernelForm, Principal, Specialization};
+use crate::passes::{Form, KernelForm, Principal, Specialization, TableKind};
 use minijinja::Value;
 use serde::Serialize;
 
@@ -69,6 +69,8 @@ struct ObjectCtx {
 #[derive(Serialize)]
 struct NamedCtx {
     id: usize,
+    /// Its `surface_at` case.
+    surface: u32,
     name: String,
     caster: bool,
 }
@@ -97,14 +99,19 @@ struct OutsideIorCtx {
 
 #[derive(Serialize)]
 struct CaseCtx {
-    labels: String,
+    label: u32,
     comment: String,
     /// The `Surface(...)` constructor arguments.
     fields: String,
 }
 
 /// Every section of the shader, in order, each from the passes' decisions.
-pub(super) fn plan(module: &ir::Module, spec: &Specialization, options: &CodegenOptions) -> Plan {
+pub(super) fn plan(
+    module: &ir::Module,
+    spec: &Specialization,
+    options: &CodegenOptions,
+    rows: &[Row],
+) -> Plan {
     let names = Names {
         objects: module.objects.iter().map(|o| comment_text(&o.name)).collect(),
         materials: module.materials.iter().map(|m| comment_text(&m.name)).collect(),
@@ -112,6 +119,7 @@ pub(super) fn plan(module: &ir::Module, spec: &Specialization, options: &Codegen
     let mut plan: Plan = vec![prelude(module, spec, options)];
     plan.extend(quadrics(module, spec, options, &names));
     plan.extend(objects(module, spec, &names));
+    plan.extend(table(module, spec, options, rows));
     plan.push(scene(module, spec, options, &names));
     plan.push(shading(module, spec, options, &names));
     plan.extend(trace(module, spec, options));
@@ -143,9 +151,44 @@ fn prelude(module: &ir::Module, spec: &Specialization, options: &CodegenOptions)
             slab => forms().any(|f| matches!(f, Form::Slab { .. })),
             general => forms().any(|f| matches!(f, Form::General)),
             bounds => spec.bounds.iter().any(Option::is_some),
+            cut => marks_cuts(spec, options),
             aov_code => u32_literal(options.aov.map_or(0, |a| a.code())),
         },
     )
+}
+
+/// Whether object `oi` is in the table (its quadrics and routine are not
+/// emitted one by one).
+fn tabulated(spec: &Specialization, oi: usize) -> bool {
+    spec.table.as_ref().is_some_and(|t| t.holds(oi))
+}
+
+/// The `surface_at` cases: per material, the objects shading with it, or
+/// one object alone for a dielectric whose outside index depends on the
+/// other dielectrics: (material, alone, members). Case k has the label
+/// k + 1, the `hit.surface` of its members.
+fn surface_groups(module: &ir::Module, spec: &Specialization) -> Vec<(usize, bool, Vec<usize>)> {
+    let mut groups: Vec<(usize, bool, Vec<usize>)> = Vec::new();
+    for (oi, object) in module.objects.iter().enumerate() {
+        let alone = spec.inside_tests[oi] && module.materials[object.material].ior.is_some();
+        let shared = groups.iter_mut().find(|(m, single, _)| !alone && !*single && *m == object.material);
+        match shared {
+            Some((_, _, members)) => members.push(oi),
+            None => groups.push((object.material, alone, vec![oi])),
+        }
+    }
+    groups
+}
+
+/// Per object, the label of its `surface_at` case.
+fn surface_labels(module: &ir::Module, spec: &Specialization) -> Vec<u32> {
+    let mut labels = vec![0; module.objects.len()];
+    for (k, (_, _, members)) in surface_groups(module, spec).iter().enumerate() {
+        for &oi in members {
+            labels[oi] = k as u32 + 1;
+        }
+    }
+    labels
 }
 
 /// One section per quadric, numbered across the scene.
@@ -153,6 +196,10 @@ fn quadrics(module: &ir::Module, spec: &Specialization, options: &CodegenOptions
     let mut plan = Plan::new();
     let mut id = 0;
     for (oi, object) in module.objects.iter().enumerate() {
+        if tabulated(spec, oi) {
+            id += object.quadrics.len();
+            continue;
+        }
         for (si, q) in object.quadrics.iter().enumerate() {
             let form = &spec.forms[oi][si];
             let with_value = spec.inside_tests[oi] || spec.refined.contains(&id);
@@ -172,6 +219,9 @@ fn objects(module: &ir::Module, spec: &Specialization, names: &Names) -> Plan {
     for (oi, object) in module.objects.iter().enumerate() {
         let ids: Vec<usize> = (first..first + object.quadrics.len()).collect();
         first += object.quadrics.len();
+        if tabulated(spec, oi) {
+            continue;
+        }
         let mut candidates = Vec::new();
         for li in 0..object.quadrics.len() {
             let others: Vec<String> =
@@ -198,24 +248,63 @@ fn objects(module: &ir::Module, spec: &Specialization, names: &Names) -> Plan {
     plan
 }
 
-fn scene(module: &ir::Module, spec: &Specialization, options: &CodegenOptions, names: &Names) -> (&'static str, Option<String>, Value) {
-    let named = |id: usize| NamedCtx { id, name: names.objects[id].clone(), caster: module.objects[id].shadows };
-    let objects: Vec<NamedCtx> = (0..module.objects.len()).map(named).collect();
-    let casters: Vec<NamedCtx> = (0..module.objects.len()).filter(|&id| module.objects[id].shadows).map(named).collect();
-    let quadrics: usize = module.objects.iter().map(|o| o.quadrics.len()).sum();
+fn scene(
+    module: &ir::Module,
+    spec: &Specialization,
+    options: &CodegenOptions,
+    names: &Names,
+) -> (&'static str, Option<String>, Value) {
+    let labels = surface_labels(module, spec);
+    let named = |id: usize| NamedCtx {
+        id,
+        surface: labels[id],
+        name: names.objects[id].clone(),
+        caster: module.objects[id].shadows,
+    };
+    let literal = || (0..module.objects.len()).filter(|&oi| !tabulated(spec, oi));
+    let objects: Vec<NamedCtx> = literal().map(named).collect();
+    let casters: Vec<NamedCtx> = literal()
+        .filter(|&id| module.objects[id].shadows)
+        .map(named)
+        .collect();
+    let mut quadrics = Vec::new();
+    let mut first = 0;
+    for (oi, object) in module.objects.iter().enumerate() {
+        if !tabulated(spec, oi) {
+            quadrics.extend(first..first + object.quadrics.len());
+        }
+        first += object.quadrics.len();
+    }
     (
         "scene.wgsl",
         None,
         minijinja::context! {
             objects => Value::from_serialize(&objects),
             casters => Value::from_serialize(&casters),
-            quadrics => (0..quadrics).collect::<Vec<_>>(),
+            quadrics => switch_chunks(&quadrics),
+            max_cases => MAX_SWITCH_CASES,
+            table => spec.table.is_some(),
             shadows => spec.features.shadows,
             refine => !spec.refined.is_empty(),
-            refined => &spec.refined,
+            refined => switch_chunks(&spec.refined),
             cast => casts(spec, options),
         },
     )
+}
+
+/// Cases of one `switch` at most. Lavapipe's LLVM back end (gallivm)
+/// keeps at most 80 levels of nested control flow
+/// (`LP_MAX_TGSI_NESTING`) and silently miscompiles past them, and a
+/// switch, like every early return, nests one level per case once lowered:
+/// 80 objects rendered black. So the shader's dispatch functions have one
+/// exit, and their switches run over ranges of at most this many cases.
+const MAX_SWITCH_CASES: usize = 32;
+
+/// Ascending ids in runs of at most [`MAX_SWITCH_CASES`], one switch each.
+fn switch_chunks(ids: &[usize]) -> Vec<Vec<usize>> {
+    ids.chunks(MAX_SWITCH_CASES)
+        .map(<[usize]>::to_vec)
+        .collect()
 }
 
 /// Whether the kernel sends shadow rays through the same `cast_ray` as path
@@ -224,7 +313,19 @@ fn casts(spec: &Specialization, options: &CodegenOptions) -> bool {
     spec.kernel.form == KernelForm::Looped && spec.kernel.shadow_passes && options.aov.is_none()
 }
 
-fn shading(module: &ir::Module, spec: &Specialization, options: &CodegenOptions, names: &Names) -> (&'static str, Option<String>, Value) {
+/// Whether the shader can run out of loop budget and marks the pixel cut
+/// (alpha 0): a looped colour kernel counts its rays, and a walk of the
+/// table counts its steps.
+fn marks_cuts(spec: &Specialization, options: &CodegenOptions) -> bool {
+    (spec.kernel.form == KernelForm::Looped && options.aov.is_none()) || spec.kernel.table_steps > 0
+}
+
+fn shading(
+    module: &ir::Module,
+    spec: &Specialization,
+    options: &CodegenOptions,
+    names: &Names,
+) -> (&'static str, Option<String>, Value) {
     let features = spec.features;
     let dielectric = |o: &ir::Object| module.materials[o.material].ior;
     let outside_ior: Vec<OutsideIorCtx> = module
@@ -260,8 +361,10 @@ fn shading(module: &ir::Module, spec: &Specialization, options: &CodegenOptions,
             dielectric => features.dielectric,
             mirror => features.mirror,
             shadows => features.shadows,
-            lights => Value::from_serialize(&lights),
-            cases => Value::from_serialize(&cases),
+            lights => Value::from_serialize(lights.chunks(MAX_SWITCH_CASES).collect::<Vec<_>>()),
+            light_count => lights.len(),
+            cases => Value::from_serialize(cases.chunks(MAX_SWITCH_CASES).collect::<Vec<_>>()),
+            max_cases => MAX_SWITCH_CASES,
             empty_surface => empty_surface(&features),
             outside_ior => Value::from_serialize(&outside_ior),
             cast => casts(spec, options),
@@ -339,7 +442,7 @@ fn entry(module: &ir::Module, spec: &Specialization, options: &CodegenOptions) -
             eye => vec3_literal(cam.eye),
             refine => !spec.refined.is_empty(),
             trace => if looped { "trace" } else { "trace_0" },
-            alpha => if looped && options.aov.is_none() { "select(1.0, 0.0, qr_cut)" } else { "1.0" },
+            alpha => if marks_cuts(spec, options) { "select(1.0, 0.0, qr_cut)" } else { "1.0" },
             samples_per_axis => k,
             inv_k => f32_literal(1.0 / k as f64),
             inv_samples => f32_literal(1.0 / (k * k) as f64),
@@ -448,6 +551,278 @@ fn quadric_ctx(
     ctx
 }
 
+#[derive(Serialize)]
+struct RowCtx {
+    values: String,
+    comment: Option<String>,
+}
+
+#[derive(Serialize)]
+struct KindCtx {
+    name: &'static str,
+    /// The top four bits of its hit.quadric codes.
+    nibble: u32,
+    code: String,
+}
+
+#[derive(Serialize)]
+struct TableCandidateCtx {
+    root: String,
+    code: String,
+    inside: Vec<String>,
+}
+
+#[derive(Serialize)]
+struct GroupCtx {
+    id: usize,
+    shape: String,
+    members: usize,
+    spans: Vec<String>,
+    candidates: Vec<TableCandidateCtx>,
+}
+
+/// The top four bits of the hit.quadric of a tabulated quadric of `kind`;
+/// literal quadrics are numbered from 0, far below.
+fn kind_nibble(kind: TableKind) -> u32 {
+    match kind {
+        TableKind::Sphere => 8,
+        TableKind::Slab => 9,
+        TableKind::Plane => 10,
+        TableKind::Centred => 11,
+    }
+}
+
+/// One row of QR_TABLE: its four values (as the shader reads them) and a
+/// comment.
+#[derive(Debug, Clone)]
+pub(super) struct Row {
+    pub values: [f32; 4],
+    pub comment: Option<String>,
+}
+
+/// QR_TABLE's rows: the hierarchy's nodes, then a record per tabulated
+/// object in the order its leaves come (see templates/table_rows.wgsl).
+pub(super) fn table_rows(module: &ir::Module, spec: &Specialization) -> Vec<Row> {
+    let Some(table) = &spec.table else {
+        return Vec::new();
+    };
+    let labels = surface_labels(module, spec);
+    let row = |v: [f64; 4], comment: Option<String>| Row {
+        values: v.map(|x| x as f32),
+        comment,
+    };
+    let record_rows = |oi: usize| -> usize {
+        1 + table.groups[table.group_of(oi).expect("tabulated")]
+            .kinds
+            .iter()
+            .map(|k| k.records())
+            .sum::<usize>()
+    };
+    // Where each leaf's record starts: after every node, in leaf order.
+    let mut next = 2 * table.nodes.len();
+    let mut starts = vec![0; module.objects.len()];
+    for node in &table.nodes {
+        if let Some(oi) = node.item {
+            starts[oi] = next;
+            next += record_rows(oi);
+        }
+    }
+    let mut rows = Vec::with_capacity(next);
+    for node in &table.nodes {
+        let (b, record) = (node.bounds, node.item.map_or(0, |oi| starts[oi]));
+        rows.push(row([b.min[0], b.min[1], b.min[2], node.miss as f64], None));
+        rows.push(row([b.max[0], b.max[1], b.max[2], record as f64], None));
+    }
+    if let Some(first) = rows.first_mut() {
+        first.comment = Some("nodes".into());
+    }
+    for node in &table.nodes {
+        let Some(oi) = node.item else { continue };
+        let object = &module.objects[oi];
+        let group = table.group_of(oi).expect("tabulated");
+        let header = [
+            group as f64,
+            (oi + 1) as f64,
+            f64::from(labels[oi]),
+            f64::from(u8::from(object.shadows)),
+        ];
+        rows.push(row(
+            header,
+            Some(format!("\"{}\"", comment_text(&object.name))),
+        ));
+        for (si, (q, form)) in object.quadrics.iter().zip(&spec.forms[oi]).enumerate() {
+            for values in table_records(q, form, spec.principal[oi][si].as_ref()) {
+                rows.push(row(values, None));
+            }
+        }
+    }
+    rows
+}
+
+/// The table's sections: QR_TABLE's rows, then one routine per group and
+/// the walk of the hierarchy.
+fn table(
+    module: &ir::Module,
+    spec: &Specialization,
+    options: &CodegenOptions,
+    rows: &[Row],
+) -> Plan {
+    let Some(table) = &spec.table else {
+        return Plan::new();
+    };
+    let rows: Vec<RowCtx> = rows
+        .iter()
+        .map(|r| RowCtx {
+            values: format!(
+                "vec4f({})",
+                r.values.map(|x| f32_literal(f64::from(x))).join(", ")
+            ),
+            comment: r.comment.clone(),
+        })
+        .collect();
+    let mut kinds: Vec<TableKind> = table
+        .groups
+        .iter()
+        .flat_map(|g| g.kinds.iter().copied())
+        .collect();
+    kinds.sort_by_key(|k| kind_nibble(*k));
+    kinds.dedup();
+    let groups: Vec<GroupCtx> = table
+        .groups
+        .iter()
+        .enumerate()
+        .map(|(id, group)| {
+            let mut offsets = Vec::new();
+            let mut at = 0;
+            for kind in &group.kinds {
+                offsets.push(at);
+                at += kind.records();
+            }
+            let row = |k: usize| {
+                if offsets[k] == 0 {
+                    "r".to_string()
+                } else {
+                    format!("r + {}u", offsets[k])
+                }
+            };
+            let spans = group
+                .kinds
+                .iter()
+                .enumerate()
+                .map(|(k, kind)| format!("table_{}_span(o, d, {})", kind.name(), row(k)))
+                .collect();
+            let mut candidates = Vec::new();
+            for (k, kind) in group.kinds.iter().enumerate() {
+                let others: Vec<String> = (0..group.kinds.len())
+                    .filter(|&j| j != k)
+                    .map(|j| format!("s{j}"))
+                    .collect();
+                let roots: &[&str] = if *kind == TableKind::Plane {
+                    &["lo"]
+                } else {
+                    &["lo", "hi"]
+                };
+                for root in roots {
+                    candidates.push(TableCandidateCtx {
+                        root: format!("s{k}.{root}"),
+                        code: format!("TABLE_{} | ({})", kind.name().to_uppercase(), row(k)),
+                        inside: others.clone(),
+                    });
+                }
+            }
+            let shape = group
+                .kinds
+                .iter()
+                .map(|k| k.name())
+                .collect::<Vec<_>>()
+                .join(" ∩ ");
+            GroupCtx {
+                id,
+                shape,
+                members: group.members.len(),
+                spans,
+                candidates,
+            }
+        })
+        .collect();
+    let kinds: Vec<KindCtx> = kinds
+        .into_iter()
+        .map(|k| KindCtx {
+            name: k.name(),
+            nibble: kind_nibble(k),
+            code: format!("0x{:x}u", kind_nibble(k) << 28),
+        })
+        .collect();
+    let non_casters = table
+        .groups
+        .iter()
+        .flat_map(|g| &g.members)
+        .any(|&oi| !module.objects[oi].shadows);
+    let objects: usize = table.groups.iter().map(|g| g.members.len()).sum();
+    vec![
+        (
+            "table_rows.wgsl",
+            None,
+            minijinja::context! { rows => Value::from_serialize(&rows), nodes => table.nodes.len(), objects => objects },
+        ),
+        (
+            "table.wgsl",
+            None,
+            minijinja::context! {
+                nodes => table.nodes.len(),
+                kinds => Value::from_serialize(&kinds),
+                groups => Value::from_serialize(&groups),
+                non_casters => non_casters,
+                steps => (spec.kernel.table_steps > 0).then(|| u32_literal(spec.kernel.table_steps)),
+                naive_roots => options.numerics.roots == super::Roots::Naive,
+            },
+        ),
+    ]
+}
+
+/// The rows of one tabulated quadric (see templates/table.wgsl).
+fn table_records(q: &ir::Quadric, form: &Form, principal: Option<&Principal>) -> Vec<[f64; 4]> {
+    match (*form, principal) {
+        (
+            Form::Sphere {
+                center: c,
+                radius_sq,
+                ..
+            },
+            _,
+        ) => vec![[c[0], c[1], c[2], radius_sq]],
+        (
+            Form::Slab {
+                normal: n,
+                middle,
+                half,
+            },
+            _,
+        ) => vec![[n[0] / half, n[1] / half, n[2] / half, middle / half]],
+        (Form::Plane, _) => {
+            let c = &q.coeffs;
+            vec![[c.x / 2.0, c.y / 2.0, c.z / 2.0, c.c]]
+        }
+        (_, Some(pr)) => {
+            // Only General quadrics turn; AxisAligned ones keep the axes.
+            let rt = if *form == Form::General {
+                pr.rotation.transpose()
+            } else {
+                glam::DMat3::IDENTITY
+            };
+            let (c, s, l) = (pr.centre, pr.scales, pr.linear);
+            vec![
+                [rt.x_axis.x, rt.x_axis.y, rt.x_axis.z, c.x],
+                [rt.y_axis.x, rt.y_axis.y, rt.y_axis.z, c.y],
+                [rt.z_axis.x, rt.z_axis.y, rt.z_axis.z, c.z],
+                [s.x, s.y, s.z, pr.constant],
+                [l.x, l.y, l.z, 0.0],
+            ]
+        }
+        (_, None) => unreachable!("the table pass takes only quadrics with a record"),
+    }
+}
+
 fn light_ctx(light: &ir::Light) -> LightCtx {
     match *light {
         ir::Light::Point { position, color } => LightCtx {
@@ -522,22 +897,17 @@ fn color_expr(surface: &Surface, origin: glam::DVec3) -> String {
 /// outside index depends on the other dielectrics.
 fn surface_cases(module: &ir::Module, spec: &Specialization, names: &Names, origin: glam::DVec3) -> Vec<CaseCtx> {
     let features = &spec.features;
-    // (material, whether the group is one dielectric object alone, members)
-    let mut groups: Vec<(usize, bool, Vec<usize>)> = Vec::new();
-    for (oi, object) in module.objects.iter().enumerate() {
-        let alone = spec.inside_tests[oi] && module.materials[object.material].ior.is_some();
-        let shared = groups.iter_mut().find(|(m, single, _)| !alone && !*single && *m == object.material);
-        match shared {
-            Some((_, _, members)) => members.push(oi),
-            None => groups.push((object.material, alone, vec![oi])),
-        }
-    }
-    groups
+    surface_groups(module, spec)
         .into_iter()
-        .map(|(mi, alone, members)| {
+        .enumerate()
+        .map(|(k, (mi, alone, members))| {
             let m = &module.materials[mi];
-            let labels = members.iter().map(|o| u32_literal(*o as u32 + 1)).collect::<Vec<_>>().join(", ");
-            let objects = members.iter().map(|&o| format!("\"{}\"", names.objects[o])).collect::<Vec<_>>().join(", ");
+            let (in_table, literal): (Vec<usize>, Vec<usize>) = members.iter().partition(|&&o| tabulated(spec, o));
+            let mut objects: Vec<String> = literal.iter().map(|&o| format!("\"{}\"", names.objects[o])).collect();
+            if !in_table.is_empty() {
+                objects.push(format!("{} in the table", in_table.len()));
+            }
+            let objects = objects.join(", ");
             let mut fields = vec![color_expr(&m.surface, origin), f32_literal(m.diffuse)];
             if features.specular {
                 fields.push(f32_literal(m.specular));
@@ -551,7 +921,7 @@ fn surface_cases(module: &ir::Module, spec: &Specialization, names: &Names, orig
                 fields.push(if alone { format!("o{}_outside_ior(p)", members[0]) } else { "1.0".to_string() });
             }
             CaseCtx {
-                labels,
+                label: k as u32 + 1,
                 comment: format!("material \"{}\": {objects}", names.materials[mi]),
                 fields: fields.join(", "),
             }

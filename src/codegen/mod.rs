@@ -58,6 +58,9 @@ pub struct Shader {
     pub wgsl: String,
     /// Its sections in order; together they cover every line.
     pub sections: Vec<Section>,
+    /// The rows of its QR_TABLE, exactly the values the text spells (empty
+    /// without a table).
+    pub table: Vec<[f32; 4]>,
 }
 
 /// A run of generated lines rendered by one template.
@@ -72,6 +75,29 @@ pub struct Section {
 }
 
 impl Shader {
+    /// The text with the lines of QR_TABLE's rows blank (so every other line
+    /// keeps its number), for a caller that takes the rows from
+    /// [`Shader::table`] instead of parsing them again: naga spends most of
+    /// a large scene's compile reading such numbers.
+    pub fn without_table_rows(&self) -> std::borrow::Cow<'_, str> {
+        let Some(rows) = self
+            .sections
+            .iter()
+            .find(|s| s.template == "table_rows.wgsl")
+        else {
+            return std::borrow::Cow::Borrowed(&self.wgsl);
+        };
+        let mut out = String::with_capacity(self.wgsl.len() / 2);
+        for (i, line) in self.wgsl.split_inclusive('\n').enumerate() {
+            if rows.lines.contains(&(i + 1)) {
+                out.push('\n');
+            } else {
+                out.push_str(line);
+            }
+        }
+        std::borrow::Cow::Owned(out)
+    }
+
     /// The section holding 1-based line `line`.
     pub fn section_at(&self, line: usize) -> Option<&Section> {
         self.sections.iter().find(|s| s.lines.contains(&line))
@@ -116,13 +142,14 @@ pub fn generate(module: &ir::Module, spec: &Specialization, options: &CodegenOpt
         source,
         user: options.templates.user,
     })?;
-    let plan = context::plan(module, spec, options);
+    let rows = context::table_rows(module, spec);
+    let plan = context::plan(module, spec, options, &rows);
     let mut out =
         Writer { wgsl: String::new(), lines: 1, sections: Vec::new(), env: &env, user: options.templates.user };
     for (template, subject, ctx) in plan {
         out.render(template, subject, ctx)?;
     }
-    Ok(Shader { wgsl: out.wgsl, sections: out.sections })
+    Ok(Shader { wgsl: out.wgsl, sections: out.sections, table: rows.into_iter().map(|r| r.values).collect() })
 }
 
 fn source_name(err: &minijinja::Error) -> &'static str {

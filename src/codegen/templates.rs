@@ -3,10 +3,12 @@
 use std::path::Path;
 
 /// Every template, in the order its sections appear in a shader.
-pub const NAMES: [&str; 8] = [
+pub const NAMES: [&str; 10] = [
     "prelude.wgsl",
     "quadric.wgsl",
     "object.wgsl",
+    "table_rows.wgsl",
+    "table.wgsl",
     "scene.wgsl",
     "shading.wgsl",
     "trace.wgsl",
@@ -14,10 +16,12 @@ pub const NAMES: [&str; 8] = [
     "entry.wgsl",
 ];
 
-const BUILTIN: [&str; 8] = [
+const BUILTIN: [&str; 10] = [
     include_str!("../../templates/prelude.wgsl"),
     include_str!("../../templates/quadric.wgsl"),
     include_str!("../../templates/object.wgsl"),
+    include_str!("../../templates/table_rows.wgsl"),
+    include_str!("../../templates/table.wgsl"),
     include_str!("../../templates/scene.wgsl"),
     include_str!("../../templates/shading.wgsl"),
     include_str!("../../templates/trace.wgsl"),

@@ -24,8 +24,43 @@ impl Default for RenderSettings {
 /// Renders a validated module: the full image as linear RGBA f32, row-major.
 pub fn render(gpu: &Gpu, module: &naga::Module, abi: &Abi, settings: RenderSettings) -> Result<Vec<f32>, GpuError> {
     let pipeline = create_pipeline(gpu, module, abi)?;
-    let frame = run_tiles(gpu, &pipeline, abi.workgroup, abi.width, abi.height, settings, &[], None)?;
+    let table = table_buffer(gpu, abi);
+    let extra = table_entry(table.as_ref());
+    let frame = run_tiles(
+        gpu,
+        &pipeline,
+        abi.workgroup,
+        abi.width,
+        abi.height,
+        settings,
+        &extra,
+        None,
+    )?;
     Ok(frame.pixels)
+}
+
+/// The table buffer of a shader that has one, filled from its QR_TABLE.
+fn table_buffer(gpu: &Gpu, abi: &Abi) -> Option<wgpu::Buffer> {
+    use wgpu::util::DeviceExt;
+    abi.table.as_ref().map(|rows| {
+        gpu.device
+            .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("qr_table"),
+                contents: bytemuck::cast_slice(rows),
+                usage: wgpu::BufferUsages::STORAGE,
+            })
+    })
+}
+
+/// The bind group entry of the table buffer, if any.
+fn table_entry(buffer: Option<&wgpu::Buffer>) -> Vec<wgpu::BindGroupEntry<'_>> {
+    buffer
+        .map(|b| wgpu::BindGroupEntry {
+            binding: crate::abi::TABLE_BINDING.1,
+            resource: b.as_entire_binding(),
+        })
+        .into_iter()
+        .collect()
 }
 
 /// One rendered frame and the device time it took.
@@ -268,9 +303,20 @@ pub fn time_render(
 ) -> Result<TimedRender, GpuError> {
     let started = Instant::now();
     let pipeline = create_pipeline(gpu, module, abi)?;
-    run_tiles(gpu, &pipeline, abi.workgroup, 1, 1, settings, &[], None)?;
+    let table = table_buffer(gpu, abi);
+    let extra = table_entry(table.as_ref());
+    run_tiles(gpu, &pipeline, abi.workgroup, 1, 1, settings, &extra, None)?;
     let pipeline_seconds = started.elapsed().as_secs_f64();
-    time_tiles(gpu, &pipeline, abi.workgroup, (abi.width, abi.height), settings, &[], (warmup, runs), pipeline_seconds)
+    time_tiles(
+        gpu,
+        &pipeline,
+        abi.workgroup,
+        (abi.width, abi.height),
+        settings,
+        &extra,
+        (warmup, runs),
+        pipeline_seconds,
+    )
 }
 
 /// Creates the compute pipeline from the already validated module.

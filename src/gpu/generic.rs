@@ -78,6 +78,7 @@ impl GenericPipeline {
             entry_point: entry.name.clone(),
             workgroup: entry.workgroup_size,
             aov: None,
+            table: None,
         };
         let pipeline = create_pipeline(gpu, module, &abi)?;
         Ok(Self { pipeline, workgroup: entry.workgroup_size })

@@ -17,6 +17,7 @@
 //! kept while its estimated compile fits [`UNROLLED_BUDGET_S`] and its ray
 //! trees are sure to stay within [`ray_budget`].
 
+use super::table::Table;
 use super::{Aabb, Form, PassEntry};
 use crate::ir;
 
@@ -93,6 +94,10 @@ pub struct Kernel {
     /// time (a pass runs both kinds' code), so it is chosen only where the
     /// compile saved passes [`SHADOW_PASS_SAVING_S`].
     pub shadow_passes: bool,
+    /// With a table: the nodes and records one invocation's walks of the
+    /// hierarchy may visit, all rays together (see [`table_steps`]); 0
+    /// without one.
+    pub table_steps: u32,
 }
 
 impl Kernel {
@@ -122,6 +127,12 @@ impl Kernel {
 /// keeps the unrolled form, the design asked for, where it costs little.
 pub const UNROLLED_BUDGET_S: f64 = 0.2;
 
+/// The unrolled form is chosen only while its estimated control-flow
+/// nesting stays under this: lavapipe's LLVM back end keeps 80 levels
+/// (`LP_MAX_TGSI_NESTING`) and miscompiles deeper code without a word,
+/// and the estimate leaves out what inlining adds inside a level.
+pub const UNROLLED_NESTING: u32 = 60;
+
 /// The looped form casts shadow rays as passes of its loop when that saves
 /// at least this much estimated compile. Measured both ways (cold pipeline,
 /// 640×480 frame): spheres_30 0.61 → 0.30 s and 40–51 → 29–33 ms, a gain on
@@ -138,13 +149,35 @@ pub const SHADOW_PASS_SAVING_S: f64 = 0.1;
 /// renderer can refuse the picture; this is the margin it keeps.
 pub const LOOP_ITERATIONS: u32 = 65_000;
 
-/// Rays one invocation (one pixel, every sample) may trace within
-/// [`LOOP_ITERATIONS`]: each ray runs one iteration of the trace loop and
+/// Rays one invocation (one pixel, every sample) may trace within its share
+/// of [`LOOP_ITERATIONS`]: each ray runs one iteration of the trace loop and
 /// one of the light loop per light, and the sample grid loops k² + k times.
-pub fn ray_budget(module: &ir::Module) -> u32 {
+/// Without a table the rays have every iteration; with one, a quarter, the
+/// walks of the hierarchy the rest ([`table_steps`]).
+pub fn ray_budget(module: &ir::Module, table: bool) -> u32 {
     let k = module.image.samples_per_axis.max(1);
     let per_ray = 1 + module.lights.len() as u32;
-    (LOOP_ITERATIONS.saturating_sub(k * k + k) / per_ray).max(1)
+    let share = if table {
+        LOOP_ITERATIONS / 4
+    } else {
+        LOOP_ITERATIONS
+    };
+    (share.saturating_sub(k * k + k) / per_ray).max(1)
+}
+
+/// Lanes lavapipe runs in one SIMD vector (8 f32 with AVX2). Its loop limit
+/// counts iterations of the vector, which runs a loop while any lane is in
+/// it; a lane counting its own steps therefore stops all of them in time
+/// only if each lane keeps to 1/LANES of the limit.
+pub const LANES: u32 = 8;
+
+/// Steps (a node or a record visited) the walks of the hierarchy of one
+/// invocation may take, all rays together: three quarters of
+/// [`LOOP_ITERATIONS`], shared by the lanes of a vector. A walk visits each
+/// node at most once, so a ray never needs more than the node count; past
+/// the budget the pixel is marked cut, like a ray tree past [`ray_budget`].
+pub fn table_steps() -> u32 {
+    (LOOP_ITERATIONS - LOOP_ITERATIONS / 4) / LANES
 }
 
 /// An upper bound on the rays one primary ray traces: level d holds at most
@@ -191,6 +224,10 @@ const SHADE_BASE: usize = 114;
 const SHADE_PER_LIGHT: usize = 38;
 const SHADE_PER_CASE: usize = 23;
 const DIELECTRIC: usize = 114;
+/// The walk of the hierarchy (box test, loop, group switch), and the loads
+/// of one group's record.
+const TABLE_WALK: usize = 90;
+const TABLE_RECORD: usize = 12;
 /// The loop and stack bookkeeping of the looped form.
 const LOOP_OVERHEAD: usize = 76;
 /// Seconds per 1000 inlined expressions, and a fixed part, of lavapipe's
@@ -202,16 +239,39 @@ pub(super) fn decide(
     module: &ir::Module,
     forms: &[Vec<Form>],
     bounds: &[Option<Aabb>],
+    table: Option<&Table>,
     features: &ir::Features,
     choice: KernelChoice,
     log: &mut Vec<PassEntry>,
 ) -> Kernel {
-    let object_size = |oi: usize| -> usize {
+    let routine = |oi: usize| -> usize {
         let quadrics = &forms[oi];
         let n = quadrics.len();
         let roots: usize = quadrics.iter().map(|f| if *f == Form::Plane { 1 } else { 2 }).sum();
         let spans: usize = quadrics.iter().map(routine_size).sum();
         spans + roots * (CANDIDATE + INSIDE_TEST * n.saturating_sub(1)) + if bounds[oi].is_some() { BOX_TEST } else { 0 }
+    };
+    // A tabulated object costs nothing of its own: its group's routine and
+    // the walk of the hierarchy are counted once, at the first member.
+    let walk = |oi: usize| -> usize {
+        let Some(table) = table else { return 0 };
+        let firsts = table
+            .groups
+            .iter()
+            .filter(|g| g.members.first() == Some(&oi));
+        let groups: usize = firsts.map(|g| routine(g.members[0]) + TABLE_RECORD).sum();
+        groups
+            + if table.groups[0].members[0] == oi {
+                TABLE_WALK
+            } else {
+                0
+            }
+    };
+    let object_size = |oi: usize| -> usize {
+        match table {
+            Some(t) if t.holds(oi) => walk(oi),
+            _ => routine(oi),
+        }
     };
     let search: usize = (0..module.objects.len()).map(object_size).sum();
     let shadow: usize = if features.shadows {
@@ -244,7 +304,7 @@ pub(super) fn decide(
     let looped = Estimate { size: looped_size, nesting: 6, pipeline_s: seconds(looped_size) };
     let stack = if features.dielectric { module.max_bounces } else { 0 };
     let rays = ray_bound(module, features) * f64::from(module.image.samples());
-    let budget = ray_budget(module);
+    let budget = ray_budget(module, table.is_some());
     let over_budget = rays > f64::from(budget);
 
     let (form, reason) = match choice {
@@ -253,6 +313,13 @@ pub(super) fn decide(
         KernelChoice::Auto if levels == 1 => {
             (KernelForm::Unrolled, "one trace level: both forms are the same size".to_string())
         }
+        KernelChoice::Auto if unrolled.nesting > UNROLLED_NESTING => (
+            KernelForm::Looped,
+            format!(
+                "the unrolled form nests about {} levels, past the {UNROLLED_NESTING} kept clear of lavapipe's 80",
+                unrolled.nesting
+            ),
+        ),
         KernelChoice::Auto if over_budget => (
             KernelForm::Looped,
             format!("a pixel may need more than {budget} rays, a cut only the looped form can report"),
@@ -289,7 +356,20 @@ pub(super) fn decide(
             },
         });
     }
-    Kernel { form, choice, levels, stack, unrolled, looped, rays, ray_budget: budget, reason, shadow_passes }
+    let table_steps = if table.is_some() { table_steps() } else { 0 };
+    Kernel {
+        form,
+        choice,
+        levels,
+        stack,
+        unrolled,
+        looped,
+        rays,
+        ray_budget: budget,
+        reason,
+        shadow_passes,
+        table_steps,
+    }
 }
 
 #[cfg(test)]
@@ -374,8 +454,11 @@ mod budget_tests {
         };
         let light = "Point(position: (0.0, 5.0, 0.0), color: (1.0, 1.0, 1.0))";
         // One sample: the grid loops 1 + 1 times; no light: one iteration per ray.
-        assert_eq!(super::ray_budget(&scene("", 1)), 64_998);
+        assert_eq!(super::ray_budget(&scene("", 1), false), 64_998);
         // Two lights: three iterations per ray. 16 samples: 16 + 4 for the grid.
-        assert_eq!(super::ray_budget(&scene(&format!("{light}, {light}"), 16)), (65_000 - 20) / 3);
+        assert_eq!(
+            super::ray_budget(&scene(&format!("{light}, {light}"), 16), false),
+            (65_000 - 20) / 3
+        );
     }
 }

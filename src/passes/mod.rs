@@ -5,6 +5,7 @@
 //! for every quadric, no bounds, every feature present.
 
 mod bounds;
+pub mod bvh;
 mod classify;
 mod frame;
 mod kernel;
@@ -12,13 +13,18 @@ mod numerics;
 pub mod principal;
 mod prune;
 mod routines;
+mod table;
 
 pub use bounds::Aabb;
 pub use classify::Form;
 pub use frame::camera_centred;
+pub use kernel::{
+    Estimate, Kernel, KernelChoice, KernelForm, LANES, LOOP_ITERATIONS, SHADOW_PASS_SAVING_S,
+    UNROLLED_BUDGET_S, ray_bound, ray_budget, table_steps,
+};
 pub use numerics::{Frame, Numerics, Offset, Roots};
 pub use principal::Principal;
-pub use kernel::{Estimate, Kernel, KernelChoice, KernelForm, LOOP_ITERATIONS, SHADOW_PASS_SAVING_S, UNROLLED_BUDGET_S, ray_bound, ray_budget};
+pub use table::{TABLE_MIN_MEMBERS, Table, TableChoice, TableGroup, TableKind};
 
 use crate::ir;
 
@@ -33,18 +39,32 @@ pub struct PassOptions {
     pub prune: bool,
     /// The kernel form, or the cost model's choice.
     pub kernel: KernelChoice,
+    /// Which repeated shapes share a routine and a table.
+    pub table: TableChoice,
 }
 
 impl Default for PassOptions {
     fn default() -> Self {
-        Self { classify: true, bounds: true, prune: true, kernel: KernelChoice::Auto }
+        Self {
+            classify: true,
+            bounds: true,
+            prune: true,
+            kernel: KernelChoice::Auto,
+            table: TableChoice::Auto,
+        }
     }
 }
 
 impl PassOptions {
     /// The unspecialised form.
     pub fn none() -> Self {
-        Self { classify: false, bounds: false, prune: false, kernel: KernelChoice::Auto }
+        Self {
+            classify: false,
+            bounds: false,
+            prune: false,
+            kernel: KernelChoice::Auto,
+            table: TableChoice::Never,
+        }
     }
 }
 
@@ -74,12 +94,15 @@ pub struct Specialization {
     pub inside_tests: Vec<bool>,
     /// Quadrics (numbered across the scene) whose hits get a Newton step.
     pub refined: Vec<usize>,
+    /// The groups of objects that share a routine, their constants in a
+    /// table, and the hierarchy over them; None when no group is tabulated.
+    pub table: Option<Table>,
 }
 
 /// One line of a pass's log.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct PassEntry {
-    /// The pass's name: `classify`, `bounds`, `prune`, `routines` or `kernel`.
+    /// The pass's name: `classify`, `bounds`, `prune`, `routines`, `table` or `kernel`.
     pub pass: &'static str,
     /// What it decided about: a quadric, an object or a feature.
     pub subject: String,
@@ -97,8 +120,32 @@ pub fn run(module: &ir::Module, options: PassOptions, numerics: Numerics) -> Spe
     let forms = classify::classify(module, options.classify, &mut log);
     let bounds = bounds::bound(module, options.bounds, &mut log);
     let features = prune::prune(module, options.prune, &mut log);
-    let routines = routines::decide(module, &forms, &features, options.classify, &numerics, &mut log);
-    let kernel = kernel::decide(module, &forms, &bounds, &features, options.kernel, &mut log);
+    let routines = routines::decide(
+        module,
+        &forms,
+        &features,
+        options.classify,
+        &numerics,
+        &mut log,
+    );
+    let table = table::decide(
+        module,
+        &forms,
+        &routines.principal,
+        &routines.inside_tests,
+        &routines.refined,
+        options.table,
+        &mut log,
+    );
+    let kernel = kernel::decide(
+        module,
+        &forms,
+        &bounds,
+        table.as_ref(),
+        &features,
+        options.kernel,
+        &mut log,
+    );
     Specialization {
         forms,
         bounds,
@@ -109,5 +156,6 @@ pub fn run(module: &ir::Module, options: PassOptions, numerics: Numerics) -> Spe
         principal: routines.principal,
         inside_tests: routines.inside_tests,
         refined: routines.refined,
+        table,
     }
 }

@@ -1,0 +1,225 @@
+//! Table: objects of one shape share one routine, their constants in a
+//! table the shader reads, found through a bounding hierarchy.
+//!
+//! Objects whose quadrics have the same forms in the same order (300
+//! spheres cut by a slab: sphere then slab) form a group. A group the pass
+//! tabulates is emitted as one routine that reads each member's constants
+//! from the table; the members' boxes go into one hierarchy
+//! ([`super::bvh`]) the shader walks. The rest keep a literal routine each,
+//! tested one after the other. Only bounded objects can join (planes and
+//! infinite cylinders stay literal), and only those with nothing per
+//! object in the shader besides their constants: no inside test (nested
+//! dielectrics), no Newton step, and quadrics of a form with a table
+//! record (sphere, slab, plane, or a centred quadratic).
+//!
+//! Why a storage buffer and not a `const` array: naga's SPIR-V back end
+//! copies a `const` array indexed at run time into a function variable in
+//! every invocation, and 256 spheres read that way rendered in 77 s against
+//! 0.27 s as literals on lavapipe.
+
+use super::bvh;
+use super::{Aabb, Form, PassEntry, Principal};
+use crate::ir;
+
+/// Whether repeated shapes are tabulated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum TableChoice {
+    /// Groups of at least [`TABLE_MIN_MEMBERS`] objects.
+    #[default]
+    Auto,
+    /// Every object that can join a group (`--table always`).
+    Always,
+    /// None: every object a literal routine (`--table never`).
+    Never,
+}
+
+impl TableChoice {
+    /// The name `--table` takes.
+    pub fn name(self) -> &'static str {
+        match self {
+            TableChoice::Auto => "auto",
+            TableChoice::Always => "always",
+            TableChoice::Never => "never",
+        }
+    }
+}
+
+/// A group is tabulated, in the automatic choice, from this many members.
+/// Below it the literal routines compile in little time and run faster: a
+/// literal test is a few instructions, a tabulated one a walk and loads.
+pub const TABLE_MIN_MEMBERS: usize = 8;
+
+/// How one quadric of a tabulated object is intersected: the routine its
+/// record in the table feeds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum TableKind {
+    /// Centre and radius².
+    Sphere,
+    /// Unit normal and middle, both divided by the half width.
+    Slab,
+    /// Half the gradient and the constant.
+    Plane,
+    /// A quadratic in its principal frame: rotation, centre, scales,
+    /// linear part and constant.
+    Centred,
+}
+
+impl TableKind {
+    /// The table's vec4f records one quadric of this kind takes.
+    pub fn records(self) -> usize {
+        match self {
+            TableKind::Sphere | TableKind::Slab | TableKind::Plane => 1,
+            TableKind::Centred => 5,
+        }
+    }
+
+    /// Its name in the shader (`table_sphere_span`, ...).
+    pub fn name(self) -> &'static str {
+        match self {
+            TableKind::Sphere => "sphere",
+            TableKind::Slab => "slab",
+            TableKind::Plane => "plane",
+            TableKind::Centred => "centred",
+        }
+    }
+}
+
+/// Objects sharing one routine: the same kinds of quadric in the same order.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct TableGroup {
+    /// Per quadric, in the objects' order.
+    pub kinds: Vec<TableKind>,
+    /// The objects, in scene order.
+    pub members: Vec<usize>,
+}
+
+/// What the table pass decided.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Table {
+    /// The tabulated groups.
+    pub groups: Vec<TableGroup>,
+    /// The hierarchy over every tabulated object; a leaf's item is an
+    /// object index.
+    pub nodes: Vec<bvh::Node>,
+}
+
+impl Table {
+    /// Whether object `oi` is in the table.
+    pub fn holds(&self, oi: usize) -> bool {
+        self.groups.iter().any(|g| g.members.contains(&oi))
+    }
+
+    /// The group of object `oi`, if it is in the table.
+    pub fn group_of(&self, oi: usize) -> Option<usize> {
+        self.groups.iter().position(|g| g.members.contains(&oi))
+    }
+}
+
+pub(super) fn decide(
+    module: &ir::Module,
+    forms: &[Vec<Form>],
+    principal: &[Vec<Option<Principal>>],
+    inside_tests: &[bool],
+    refined: &[usize],
+    choice: TableChoice,
+    log: &mut Vec<PassEntry>,
+) -> Option<Table> {
+    let mut first = 0;
+    let mut candidates: Vec<(Vec<TableKind>, Vec<usize>)> = Vec::new();
+    let mut boxes: Vec<Option<Aabb>> = vec![None; module.objects.len()];
+    for (oi, object) in module.objects.iter().enumerate() {
+        let ids = first..first + object.quadrics.len();
+        first += object.quadrics.len();
+        if choice == TableChoice::Never
+            || inside_tests[oi]
+            || ids.clone().any(|q| refined.contains(&q))
+        {
+            continue;
+        }
+        let kinds: Option<Vec<TableKind>> = forms[oi]
+            .iter()
+            .zip(&principal[oi])
+            .map(|(form, principal)| match (form, principal) {
+                (Form::Sphere { .. }, _) => Some(TableKind::Sphere),
+                (Form::Slab { half, .. }, _) if *half > 0.0 => Some(TableKind::Slab),
+                (Form::Plane, _) => Some(TableKind::Plane),
+                (Form::AxisAligned | Form::General, Some(_)) => Some(TableKind::Centred),
+                _ => None,
+            })
+            .collect();
+        let (Some(kinds), Some(b)) = (kinds, super::bounds::object_box(object)) else {
+            continue;
+        };
+        boxes[oi] = Some(b);
+        match candidates.iter_mut().find(|(k, _)| *k == kinds) {
+            Some((_, members)) => members.push(oi),
+            None => candidates.push((kinds, vec![oi])),
+        }
+    }
+    let min = if choice == TableChoice::Always {
+        1
+    } else {
+        TABLE_MIN_MEMBERS
+    };
+    let mut groups = Vec::new();
+    for (kinds, members) in candidates {
+        let shape = kinds
+            .iter()
+            .map(|k| k.name())
+            .collect::<Vec<_>>()
+            .join(" ∩ ");
+        let tabulated = members.len() >= min;
+        log.push(PassEntry {
+            pass: "table",
+            subject: format!(
+                "{} object{} of shape {shape}",
+                members.len(),
+                if members.len() == 1 { "" } else { "s" }
+            ),
+            decision: if tabulated {
+                "one routine, constants in the table, found through the hierarchy".into()
+            } else {
+                format!("a literal routine each: fewer than {min}")
+            },
+        });
+        if tabulated {
+            groups.push(TableGroup { kinds, members });
+        }
+    }
+    if groups.is_empty() {
+        return None;
+    }
+    let objects: Vec<usize> = groups
+        .iter()
+        .flat_map(|g| g.members.iter().copied())
+        .collect();
+    let padded: Vec<Aabb> = objects
+        .iter()
+        .map(|&oi| pad(boxes[oi].expect("members are bounded")))
+        .collect();
+    let mut nodes = bvh::build(&padded);
+    for node in &mut nodes {
+        node.item = node.item.map(|i| objects[i]);
+    }
+    log.push(PassEntry {
+        pass: "table",
+        subject: "hierarchy".into(),
+        decision: format!("{} nodes over {} objects", nodes.len(), objects.len()),
+    });
+    Some(Table { groups, nodes })
+}
+
+/// The box grown by a few f32 ulps of its magnitude, so that it still
+/// contains the object after rounding to f32 and the shader's f32 box test.
+fn pad(b: Aabb) -> Aabb {
+    let mut out = b;
+    for i in 0..3 {
+        let m = b.min[i].abs().max(b.max[i].abs()).max(b.max[i] - b.min[i]);
+        let e = m * 4e-6;
+        out.min[i] = b.min[i] - e;
+        out.max[i] = b.max[i] + e;
+    }
+    out
+}

@@ -1,0 +1,162 @@
+
+@group(0) @binding(2) var<storage, read> qr_table: array<vec4f>;
+
+const TABLE_NODES: u32 = {{ nodes }}u;
+
+// The hit.quadric of a tabulated quadric: its kind in the top four bits,
+// its row below.
+{% for kind in kinds %}
+const TABLE_{{ kind.name | upper }}: u32 = {{ kind.code }};
+{% endfor %}
+{% if steps %}
+
+// Nodes and records the walks of one invocation may visit, all rays
+// together: past this the pixel is marked cut (see the ray budget).
+const TABLE_STEPS: u32 = {{ steps }};
+var<private> qr_steps: u32 = 0u;
+{% endif %}
+{% for kind in kinds %}
+{% if kind.name == "sphere" %}
+
+fn table_sphere_span(o: vec3f, d: vec3f, r: u32) -> Span {
+    let q = qr_table[r];
+    let oc = o - q.xyz;
+{% if naive_roots %}
+    return span_quadratic(dot(d, d), dot(oc, d), dot(oc, oc) - q.w);
+{% else %}
+    return span_sphere(oc, d, q.w);
+{% endif %}
+}
+{% elif kind.name == "slab" %}
+
+// |n·p − m| <= 1, the normal and middle divided by the half width.
+fn table_slab_span(o: vec3f, d: vec3f, r: u32) -> Span {
+    let q = qr_table[r];
+    return span_slab(dot(q.xyz, d), dot(q.xyz, o) - q.w, 1.0);
+}
+{% elif kind.name == "plane" %}
+
+// 2·l·p + c <= 0.
+fn table_plane_span(o: vec3f, d: vec3f, r: u32) -> Span {
+    let q = qr_table[r];
+    return span_linear(dot(q.xyz, d), 2.0 * dot(q.xyz, o) + q.w);
+}
+{% else %}
+
+// Rows: the rotation into the principal frame by columns with the centre
+// in w, then (scales, constant) and (linear part, 0).
+fn table_centred_span(o: vec3f, d: vec3f, r: u32) -> Span {
+    let a = qr_table[r];
+    let b = qr_table[r + 1u];
+    let c = qr_table[r + 2u];
+    let s = qr_table[r + 3u];
+    let l = qr_table[r + 4u];
+    let m = mat3x3f(a.xyz, b.xyz, c.xyz);
+    return span_centred(m * (o - vec3f(a.w, b.w, c.w)), m * d, s.xyz, l.xyz, s.w);
+}
+{% endif %}
+{% endfor %}
+{% for group in groups %}
+
+// Group {{ group.id }}: {{ group.members }} object{{ "s" if group.members > 1 }} of shape {{ group.shape }}; r is the row of the first quadric.
+fn g{{ group.id }}_hit(o: vec3f, d: vec3f, r: u32) -> Candidate {
+{% for span in group.spans %}
+    let s{{ loop.index0 }} = {{ span }};
+{% endfor %}
+    var best = Candidate(T_FAR, 0u);
+{% for c in group.candidates %}
+    if {{ c.root }} > 0.0 && {{ c.root }} < best.t{% for test in c.inside %} && in_span({{ test }}, {{ c.root }}){% endfor %} {
+        best = Candidate({{ c.root }}, {{ c.code }});
+    }
+{% endfor %}
+    return best;
+}
+{% endfor %}
+
+// The ray's entry into a box (0 from inside), or T_FAR when it misses.
+fn box_entry(o: vec3f, inv_d: vec3f, lo: vec3f, hi: vec3f) -> f32 {
+    let t0 = (lo - o) * inv_d;
+    let t1 = (hi - o) * inv_d;
+    let near = max(0.0, max(max(min(t0.x, t1.x), min(t0.y, t1.y)), min(t0.z, t1.z)));
+    let far = min(min(max(t0.x, t1.x), max(t0.y, t1.y)), max(t0.z, t1.z));
+    return select(T_FAR, near, near <= far);
+}
+
+// `nearest` improved by the tabulated objects: the walk skips every subtree
+// whose box the ray enters no nearer than the best hit so far. A shadow ray
+// looks only at shadow casters and stops at the first blocker.
+fn table_search(o: vec3f, d: vec3f, nearest: Hit, shadow: bool) -> Hit {
+    var hit = nearest;
+    let inv_d = 1.0 / select(d, vec3f(1e-30), abs(d) < vec3f(1e-30));
+    var i = 0u;
+    loop {
+        if i >= TABLE_NODES {
+            break;
+        }
+{% if steps %}
+        qr_steps++;
+        if qr_steps > TABLE_STEPS {
+            qr_cut = true;
+            break;
+        }
+{% endif %}
+        let lo = qr_table[2u * i];
+        let hi = qr_table[2u * i + 1u];
+        let record = u32(hi.w);
+        let entered = box_entry(o, inv_d, lo.xyz, hi.xyz) < hit.t;
+        if entered && record == 0u {
+            i++; // into the subtree
+            continue;
+        }
+        i = u32(lo.w); // past it
+        if !entered {
+            continue;
+        }
+        let head = qr_table[record];
+{% if non_casters %}
+        if shadow && head.w == 0.0 {
+            continue;
+        }
+{% endif %}
+{% if groups | length == 1 %}
+        let c = g{{ groups[0].id }}_hit(o, d, record + 1u);
+{% else %}
+        var c: Candidate;
+        switch u32(head.x) {
+{% for group in groups %}
+            {{ "default" if loop.last else "case " ~ group.id ~ "u" }}: { c = g{{ group.id }}_hit(o, d, record + 1u); }
+{% endfor %}
+        }
+{% endif %}
+        if c.t < hit.t {
+            hit = Hit(c.t, u32(head.y), c.quadric, u32(head.z));
+            if shadow {
+                break;
+            }
+        }
+    }
+    return hit;
+}
+
+// Outward (unnormalised) normal of tabulated quadric `id` at p.
+fn table_grad(id: u32, p: vec3f) -> vec3f {
+    let r = id & 0x0fffffffu;
+    let a = qr_table[r];
+    switch id >> 28u {
+{% for kind in kinds %}
+        {{ "default" if loop.last else "case " ~ kind.nibble ~ "u" }}: { // {{ kind.name }}
+{% if kind.name == "sphere" %}
+            return p - a.xyz;
+{% elif kind.name == "slab" %}
+            return a.xyz * (dot(a.xyz, p) - a.w);
+{% elif kind.name == "plane" %}
+            return a.xyz;
+{% else %}
+            let m = mat3x3f(a.xyz, qr_table[r + 1u].xyz, qr_table[r + 2u].xyz);
+            let u = m * (p - vec3f(a.w, qr_table[r + 1u].w, qr_table[r + 2u].w));
+            return (qr_table[r + 3u].xyz * u + qr_table[r + 4u].xyz) * m;
+{% endif %}
+        }
+{% endfor %}
+    }
+}
