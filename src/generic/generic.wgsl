@@ -130,6 +130,15 @@ const STACK_SIZE: u32 = 32u;
 // a loop with a run-time trip count at about half speed, even one trip.
 const SAMPLE_GRID: bool = true;
 
+// Whether a ray can have children (a mirror or a dielectric, and
+// max_bounces > 0). The host loads a module with this false otherwise,
+// whose trace has no loop: 300 → 270 ms on the anchors' lens scene.
+const BOUNCES: bool = true;
+
+// Whether the scene has exactly one light. The host loads a module with
+// this true for such scenes, whose light term has no loop: 270 → 240 ms.
+const ONE_LIGHT: bool = false;
+
 // The part of a ray inside one quadric: [lo, hi], or everything but
 // (lo, hi) when `outside` is set. lo = hi = -1 encodes all or nothing.
 struct Span {
@@ -383,21 +392,31 @@ fn light_sample(i: u32, p: vec3f) -> LightSample {
     return LightSample(light.position, T_FAR, light.color);
 }
 
+// Light i's Phong-Blinn term at p, 0 when it is behind the surface or blocked.
+fn light_term(i: u32, p: vec3f, origin: vec3f, n: vec3f, d: vec3f, s: Surface) -> vec3f {
+    let light = light_sample(i, p);
+    let n_dot_l = dot(n, light.l);
+    var term = vec3f(0.0);
+    if n_dot_l > 0.0 && !occluded(origin, light.l, light.dist) {
+        var highlight = 0.0;
+        if s.specular > 0.0 {
+            let n_dot_h = dot(n, normalize(light.l - d));
+            highlight = select(0.0, s.specular * pow(max(n_dot_h, 0.0), s.shininess), n_dot_h > 0.0);
+        }
+        term = light.color * (s.diffuse * s.color * n_dot_l + vec3f(highlight));
+    }
+    return term;
+}
+
 // Ambient-free direct light from every light not blocked, Phong-Blinn.
 fn direct_light(p: vec3f, o: vec3f, n: vec3f, d: vec3f, s: Surface) -> vec3f {
     let origin = offset_origin(p, o, n);
+    if ONE_LIGHT {
+        return light_term(0u, p, origin, n, d, s);
+    }
     var sum = vec3f(0.0);
     for (var i = 0u; i < header.light_count; i++) {
-        let light = light_sample(i, p);
-        let n_dot_l = dot(n, light.l);
-        if n_dot_l > 0.0 && !occluded(origin, light.l, light.dist) {
-            var highlight = 0.0;
-            if s.specular > 0.0 {
-                let n_dot_h = dot(n, normalize(light.l - d));
-                highlight = select(0.0, s.specular * pow(max(n_dot_h, 0.0), s.shininess), n_dot_h > 0.0);
-            }
-            sum += light.color * (s.diffuse * s.color * n_dot_l + vec3f(highlight));
-        }
+        sum += light_term(i, p, origin, n, d, s);
     }
     return sum;
 }
@@ -428,8 +447,28 @@ struct Ray {
     depth: u32,
 }
 
+// The radiance of a ray that has no children: its hit's local light.
+fn trace_once(o: vec3f, d: vec3f) -> vec3f {
+    let hit = intersect_scene(o, d);
+    if hit.object == 0u {
+        return header.background;
+    }
+    let p = o + d * hit.t;
+    let n_out = normalize(quadric_grad(quadrics[hit.quadric], p));
+    let n = select(-n_out, n_out, dot(n_out, d) < 0.0);
+    let s = surface_at(hit.object - 1u, p, n_out, false);
+    var color = header.ambient * s.color;
+    if header.light_count > 0u {
+        color += direct_light(p, o, n, d, s);
+    }
+    return color;
+}
+
 // The radiance of a primary ray: the ray tree walked depth-first.
 fn trace(eye: vec3f, dir: vec3f) -> vec3f {
+    if !BOUNCES {
+        return trace_once(eye, dir);
+    }
     var stack: array<Ray, STACK_SIZE>;
     var top = 0u;
     var ray = Ray(eye, 1.0, dir, 0u);

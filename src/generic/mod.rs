@@ -346,32 +346,44 @@ pub fn validate_generic() -> Result<Validated, ValidateError> {
 }
 
 /// The validated generic module for `module`, parsed once per process for
-/// each of four variants, each a constant of the source: scenes without a
-/// dielectric never have two children for a ray and get a one-entry stack
-/// (a function-local array costs lavapipe even when unused: on the lens
-/// scene the 32-entry stack took the frame from 570 to 977 ms), and scenes
-/// of one sample per pixel get no sample loop (lavapipe runs the code
-/// inside a loop with a run-time trip count at half speed: 600 → 300 ms).
+/// each of sixteen variants, each a constant of the source that lavapipe
+/// folds away:
+/// - scenes without a dielectric never have two children for a ray and get
+///   a one-entry stack (a function-local array costs lavapipe even when
+///   unused: on the lens scene the 32-entry stack took the frame from 570
+///   to 977 ms);
+/// - scenes of one sample per pixel get no sample loop, scenes where no ray
+///   has children no trace loop, scenes of one light no light loop
+///   (lavapipe runs the code inside a loop with a run-time trip count at
+///   about half speed: 600 → 300, 300 → 270 and 270 → 240 ms).
 pub fn generic_module(module: &ir::Module) -> Result<&'static naga::Module, ValidateError> {
-    static MODULES: [OnceLock<Result<naga::Module, ValidateError>>; 4] =
-        [OnceLock::new(), OnceLock::new(), OnceLock::new(), OnceLock::new()];
+    static MODULES: [OnceLock<Result<naga::Module, ValidateError>>; 16] = [const { OnceLock::new() }; 16];
     let tree = module.max_bounces > 0 && module.materials.iter().any(|m| m.ior.is_some());
     let grid = module.image.samples_per_axis > 1;
-    let parsed = MODULES[usize::from(tree) * 2 + usize::from(grid)].get_or_init(|| {
+    let bounces = module.max_bounces > 0 && module.materials.iter().any(ir::Material::reflects);
+    let one_light = module.lights.len() == 1;
+    let key = usize::from(tree) | usize::from(grid) << 1 | usize::from(bounces) << 2 | usize::from(one_light) << 3;
+    let parsed = MODULES[key].get_or_init(|| {
         let mut source = GENERIC_WGSL.to_string();
         if !tree {
             source = source.replace(&stack_line(STACK_SIZE), &stack_line(1));
         }
-        if !grid {
-            source = source.replace(GRID_LINE, &GRID_LINE.replace("true", "false"));
+        for (name, on) in FLAGS.iter().zip([grid, bounces, one_light]) {
+            source = source.replace(&flag_line(name, !on), &flag_line(name, on));
         }
         crate::validate::validate(&source, "src/generic/generic.wgsl").map(|v| v.module)
     });
     parsed.as_ref().map_err(Clone::clone)
 }
 
-/// The line of [`GENERIC_WGSL`] that turns the sample grid on.
-const GRID_LINE: &str = "const SAMPLE_GRID: bool = true;";
+/// The boolean constants of [`GENERIC_WGSL`] a variant sets: the sample
+/// grid, rays with children, exactly one light.
+const FLAGS: [&str; 3] = ["SAMPLE_GRID", "BOUNCES", "ONE_LIGHT"];
+
+/// The line of [`GENERIC_WGSL`] that declares flag `name` with `value`.
+fn flag_line(name: &str, value: bool) -> String {
+    format!("const {name}: bool = {value};")
+}
 
 /// The line of [`GENERIC_WGSL`] that sizes its stack.
 fn stack_line(size: u32) -> String {
@@ -414,7 +426,9 @@ mod tests {
     #[test]
     fn the_stack_size_matches_the_shader_and_the_bounce_limit() {
         assert!(GENERIC_WGSL.contains(&stack_line(STACK_SIZE)));
-        assert!(GENERIC_WGSL.contains(GRID_LINE));
+        for (name, default) in FLAGS.iter().zip([true, true, false]) {
+            assert!(GENERIC_WGSL.contains(&flag_line(name, default)), "{name}");
+        }
     }
 
     /// The Rust layouts match what naga computes for the WGSL structs.
