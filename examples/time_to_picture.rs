@@ -17,10 +17,8 @@ const RUNS: usize = 3;
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let scenes: Vec<String> = if args.is_empty() {
-        ["scenes/showcase.ron", "../shared/anchors/scenes/spheres_30.ron", "../shared/anchors/scenes/spheres_100.ron"]
-            .into_iter()
-            .map(String::from)
-            .collect()
+        let anchors = ["30", "100", "300", "1000"].map(|n| format!("../shared/anchors/scenes/spheres_{n}.ron"));
+        std::iter::once("scenes/showcase.ron".to_string()).chain(anchors).collect()
     } else {
         args
     };

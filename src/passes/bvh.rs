@@ -6,7 +6,10 @@
 //! enters a node's box goes on to the next node, one that misses it jumps to
 //! `miss` (Smits, "Efficiency issues for ray tracing", 1998). Traversal then
 //! needs no stack, and every node is visited at most once per ray, which
-//! bounds the loop iterations a ray costs by the node count.
+//! bounds the loop iterations a ray costs by the node count. The order is
+//! fixed, so the builder puts the child nearer a viewpoint first (the eye:
+//! primary rays, most of the walks, then meet near boxes first, and their
+//! nearest hit culls the boxes behind it sooner).
 
 use super::Aabb;
 
@@ -23,44 +26,51 @@ pub struct Node {
     pub item: Option<usize>,
 }
 
-/// Builds the hierarchy over `boxes`, one box per leaf; empty input gives
-/// no nodes.
+/// Builds the hierarchy over `boxes`, one box per leaf, each inner node's
+/// child nearer `viewpoint` first; empty input gives no nodes.
 ///
 /// ```
 /// use quadray::passes::{Aabb, bvh};
 /// let unit = |x: f64| Aabb { min: [x, 0.0, 0.0], max: [x + 1.0, 1.0, 1.0] };
-/// let nodes = bvh::build(&[unit(0.0), unit(10.0), unit(2.0)]);
+/// let nodes = bvh::build(&[unit(0.0), unit(10.0), unit(2.0)], [0.0; 3]);
 /// assert_eq!(nodes.len(), 5); // 3 leaves, 2 inner nodes
 /// assert_eq!(nodes[0].miss, 5);
 /// assert_eq!(nodes[0].bounds.max[0], 11.0);
 /// ```
-pub fn build(boxes: &[Aabb]) -> Vec<Node> {
+pub fn build(boxes: &[Aabb], viewpoint: [f64; 3]) -> Vec<Node> {
     let mut nodes = Vec::with_capacity(boxes.len().saturating_mul(2));
     let mut items: Vec<usize> = (0..boxes.len()).collect();
     if !items.is_empty() {
-        split(boxes, &mut items, &mut nodes);
+        split(boxes, &mut items, viewpoint, &mut nodes);
     }
     nodes
 }
 
 /// Emits the subtree over `items` at the end of `nodes`.
-fn split(boxes: &[Aabb], items: &mut [usize], nodes: &mut Vec<Node>) {
+fn split(boxes: &[Aabb], items: &mut [usize], viewpoint: [f64; 3], nodes: &mut Vec<Node>) {
     let at = nodes.len();
     let bounds = union(items.iter().map(|&i| boxes[i]));
-    nodes.push(Node {
-        bounds,
-        miss: 0,
-        item: None,
-    });
+    nodes.push(Node { bounds, miss: 0, item: None });
     if let [only] = items {
         nodes[at].item = Some(*only);
     } else {
         let cut = best_cut(boxes, items);
         let (left, right) = items.split_at_mut(cut);
-        split(boxes, left, nodes);
-        split(boxes, right, nodes);
+        let distance = |part: &[usize]| distance_sq(&union(part.iter().map(|&i| boxes[i])), viewpoint);
+        if distance(right) < distance(left) {
+            split(boxes, right, viewpoint, nodes);
+            split(boxes, left, viewpoint, nodes);
+        } else {
+            split(boxes, left, viewpoint, nodes);
+            split(boxes, right, viewpoint, nodes);
+        }
     }
     nodes[at].miss = nodes.len();
+}
+
+/// The squared distance from `p` to the box (0 inside it).
+fn distance_sq(b: &Aabb, p: [f64; 3]) -> f64 {
+    (0..3).map(|i| (b.min[i] - p[i]).max(p[i] - b.max[i]).max(0.0).powi(2)).sum()
 }
 
 /// Sorts `items` along the best axis and returns where to cut them: the
@@ -165,7 +175,7 @@ mod tests {
             min: [0.0, 0.0, 0.0],
             max: [3.5, 3.5, 0.5],
         });
-        let nodes = build(&boxes);
+        let nodes = build(&boxes, [100.0, 100.0, 100.0]);
         assert_eq!(nodes.len(), 2 * boxes.len() - 1);
         let mut items: Vec<usize> = nodes.iter().filter_map(|n| n.item).collect();
         items.sort();
@@ -192,12 +202,16 @@ mod tests {
             cube(1.0, 0.0, 0.0),
             cube(101.0, 0.0, 0.0),
         ];
-        let nodes = build(&boxes);
-        // Root, then the left cluster's subtree (3 nodes), then the right's.
+        let nodes = build(&boxes, [-5.0, 0.0, 0.0]);
+        // Root, then the near cluster's subtree (3 nodes), then the far one's.
         assert_eq!(nodes[1].bounds.max[0], 2.0);
         assert_eq!(nodes[1].miss, 4);
         assert_eq!(nodes[4].bounds.min[0], 100.0);
-        assert!(build(&[]).is_empty());
-        assert_eq!(build(&[cube(0.0, 0.0, 0.0)])[0].item, Some(0));
+        // Seen from the other side, the other cluster comes first.
+        let nodes = build(&boxes, [200.0, 0.0, 0.0]);
+        assert_eq!(nodes[1].bounds.min[0], 100.0);
+        assert_eq!(nodes[4].bounds.max[0], 2.0);
+        assert!(build(&[], [0.0; 3]).is_empty());
+        assert_eq!(build(&[cube(0.0, 0.0, 0.0)], [0.0; 3])[0].item, Some(0));
     }
 }

@@ -199,7 +199,7 @@ pub(super) fn decide(
         .iter()
         .map(|&oi| pad(boxes[oi].expect("members are bounded")))
         .collect();
-    let mut nodes = bvh::build(&padded);
+    let mut nodes = bvh::build(&padded, module.camera.eye.to_array());
     for node in &mut nodes {
         node.item = node.item.map(|i| objects[i]);
     }
