@@ -138,25 +138,28 @@ fn table_search(o: vec3f, d: vec3f, nearest: Hit, shadow: bool) -> Hit {
     return hit;
 }
 
-// Outward (unnormalised) normal of tabulated quadric `id` at p.
+// Outward (unnormalised) normal of tabulated quadric `id` at p (one exit,
+// as surface_normal).
 fn table_grad(id: u32, p: vec3f) -> vec3f {
     let r = id & 0x0fffffffu;
     let a = qr_table[r];
+    var g: vec3f;
     switch id >> 28u {
 {% for kind in kinds %}
         {{ "default" if loop.last else "case " ~ kind.nibble ~ "u" }}: { // {{ kind.name }}
 {% if kind.name == "sphere" %}
-            return p - a.xyz;
+            g = p - a.xyz;
 {% elif kind.name == "slab" %}
-            return a.xyz * (dot(a.xyz, p) - a.w);
+            g = a.xyz * (dot(a.xyz, p) - a.w);
 {% elif kind.name == "plane" %}
-            return a.xyz;
+            g = a.xyz;
 {% else %}
             let m = mat3x3f(a.xyz, qr_table[r + 1u].xyz, qr_table[r + 2u].xyz);
             let u = m * (p - vec3f(a.w, qr_table[r + 1u].w, qr_table[r + 2u].w));
-            return (qr_table[r + 3u].xyz * u + qr_table[r + 4u].xyz) * m;
+            g = (qr_table[r + 3u].xyz * u + qr_table[r + 4u].xyz) * m;
 {% endif %}
         }
 {% endfor %}
     }
+    return g;
 }

@@ -17,8 +17,7 @@ use quadray::{Aov, CompileOptions, Compiled};
 const MAX_TABLE_RMSE: f64 = 0.1 / 255.0;
 
 fn compile(source: &str, options: &CompileOptions) -> Compiled {
-    quadray::compile_source(source, "random.ron", options)
-        .unwrap_or_else(|e| panic!("{}\n{source}", e.report()))
+    quadray::compile_source(source, "random.ron", options).unwrap_or_else(|e| panic!("{}\n{source}", e.report()))
 }
 
 fn options(table: TableChoice, aov: Option<Aov>) -> CompileOptions {
@@ -26,10 +25,7 @@ fn options(table: TableChoice, aov: Option<Aov>) -> CompileOptions {
         width: Some(96),
         height: Some(72),
         aov,
-        passes: PassOptions {
-            table,
-            ..Default::default()
-        },
+        passes: PassOptions { table, ..Default::default() },
         ..Default::default()
     }
 }
@@ -39,10 +35,7 @@ struct Lcg(u64);
 
 impl Lcg {
     fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
+        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
         (self.0 >> 11) as f64 / (1u64 << 53) as f64
     }
     fn range(&mut self, lo: f64, hi: f64) -> f64 {
@@ -56,9 +49,8 @@ impl Lcg {
 /// casting shadows.
 fn random_scene(seed: u64, n: usize) -> String {
     let mut r = Lcg(seed);
-    let mut objects = String::from(
-        r#"(name: "floor", material: "floor", shape: [Plane(normal: (0.0, 1.0, 0.0), offset: 0.0)]),"#,
-    );
+    let mut objects =
+        String::from(r#"(name: "floor", material: "floor", shape: [Plane(normal: (0.0, 1.0, 0.0), offset: 0.0)]),"#);
     for i in 0..n {
         let (x, y, z) = (r.range(-3.0, 3.0), r.range(0.2, 1.6), r.range(-5.0, 0.5));
         let s = r.range(0.15, 0.6);
@@ -91,16 +83,13 @@ fn random_scene(seed: u64, n: usize) -> String {
                 let (nx, ny, nz) = (a / len, 1.0 / len, b / len);
                 format!(
                     "Sphere(center: ({x:.3}, {y:.3}, {z:.3}), radius: {s:.3}), Plane(normal: ({nx:.6}, {ny:.6}, {nz:.6}), offset: {:.6})",
-                    nx * (x * 1e3).round() / 1e3
-                        + ny * (y * 1e3).round() / 1e3
-                        + nz * (z * 1e3).round() / 1e3
+                    nx * (x * 1e3).round() / 1e3 + ny * (y * 1e3).round() / 1e3 + nz * (z * 1e3).round() / 1e3
                 )
             }
         };
         let material = ["red", "chrome", "blue"][i % 3];
         let shadows = if i % 7 == 3 { ", shadows: false" } else { "" };
-        objects +=
-            &format!(r#"(name: "o{i}", material: "{material}", shape: [{shape}]{shadows}),"#);
+        objects += &format!(r#"(name: "o{i}", material: "{material}", shape: [{shape}]{shadows}),"#);
     }
     format!(
         r#"Scene(
@@ -119,12 +108,7 @@ fn random_scene(seed: u64, n: usize) -> String {
 }
 
 fn ids(gpu: &quadray::gpu::Gpu, compiled: &Compiled) -> Vec<f32> {
-    quadray::render(gpu, compiled, Default::default())
-        .unwrap()
-        .pixels
-        .chunks(4)
-        .map(|p| p[0])
-        .collect()
+    quadray::render(gpu, compiled, Default::default()).unwrap().pixels.chunks(4).map(|p| p[0]).collect()
 }
 
 #[test]
@@ -134,16 +118,8 @@ fn the_hierarchy_finds_what_the_flat_search_finds_on_random_scenes() {
         let source = random_scene(seed, 48);
         let walked = compile(&source, &options(TableChoice::Always, Some(Aov::Id)));
         let flat = compile(&source, &options(TableChoice::Never, Some(Aov::Id)));
-        let table = walked
-            .spec
-            .table
-            .as_ref()
-            .expect("every object but the floor is tabulated");
-        assert_eq!(
-            table.groups.iter().map(|g| g.members.len()).sum::<usize>(),
-            48,
-            "seed {seed}"
-        );
+        let table = walked.spec.table.as_ref().expect("every object but the floor is tabulated");
+        assert_eq!(table.groups.iter().map(|g| g.members.len()).sum::<usize>(), 48, "seed {seed}");
         // Sphere, sphere ∩ slab, sphere ∩ plane, ellipsoid, and one group of
         // centred quadric ∩ slab for the capped cylinders and cones alike.
         assert_eq!(table.groups.len(), 5, "seed {seed}: one group per routine");
@@ -157,16 +133,8 @@ fn the_hierarchy_finds_what_the_flat_search_finds_on_random_scenes() {
             between * 100.0,
             against * 100.0
         );
-        assert!(
-            between <= common::ID_MISMATCH,
-            "seed {seed}: walked against flat {:.4}%",
-            between * 100.0
-        );
-        assert!(
-            against <= common::ID_MISMATCH,
-            "seed {seed}: walked against the reference {:.4}%",
-            against * 100.0
-        );
+        assert!(between <= common::ID_MISMATCH, "seed {seed}: walked against flat {:.4}%", between * 100.0);
+        assert!(against <= common::ID_MISMATCH, "seed {seed}: walked against the reference {:.4}%", against * 100.0);
         // Some pixels of every object are seen, so the ids are a real test.
         assert!(a.iter().any(|&id| id > 40.0));
     }
@@ -179,32 +147,18 @@ fn tabulated_and_literal_groups_give_the_same_picture() {
         let source = random_scene(seed, 36);
         let walked = compile(&source, &options(TableChoice::Always, None));
         let flat = compile(&source, &options(TableChoice::Never, None));
-        let a = quadray::render(gpu, &walked, Default::default())
-            .unwrap()
-            .to_srgb8();
-        let b = quadray::render(gpu, &flat, Default::default())
-            .unwrap()
-            .to_srgb8();
+        let a = quadray::render(gpu, &walked, Default::default()).unwrap().to_srgb8();
+        let b = quadray::render(gpu, &flat, Default::default()).unwrap().to_srgb8();
         let reference = quadray::reference::render(&walked.ir, &Default::default()).to_srgb8();
         let between = quadray::metrics::compare_rgba8(&a, &b).unwrap().rmse;
-        let against = quadray::metrics::compare_rgba8(&a, &reference)
-            .unwrap()
-            .rmse;
+        let against = quadray::metrics::compare_rgba8(&a, &reference).unwrap().rmse;
         eprintln!(
             "seed {seed}: RMSE {:.3}/255 against literal, {:.3}/255 against the reference",
             between * 255.0,
             against * 255.0
         );
-        assert!(
-            between <= MAX_TABLE_RMSE,
-            "seed {seed}: {:.3}/255",
-            between * 255.0
-        );
-        assert!(
-            against <= 1.0 / 255.0,
-            "seed {seed}: {:.3}/255",
-            against * 255.0
-        );
+        assert!(between <= MAX_TABLE_RMSE, "seed {seed}: {:.3}/255", between * 255.0);
+        assert!(against <= 1.0 / 255.0, "seed {seed}: {:.3}/255", against * 255.0);
     }
 }
 
@@ -214,18 +168,10 @@ fn tabulated_and_literal_groups_give_the_same_picture() {
 fn a_thousand_objects_render_specialised() {
     let Some(gpu) = common::gpu() else { return };
     let source = random_scene(11, 1000);
-    let options = |aov| CompileOptions {
-        width: Some(64),
-        height: Some(48),
-        aov,
-        ..Default::default()
-    };
+    let options = |aov| CompileOptions { width: Some(64), height: Some(48), aov, ..Default::default() };
     let color = compile(&source, &options(None));
     let table = color.spec.table.as_ref().expect("tabulated");
-    assert_eq!(
-        table.groups.iter().map(|g| g.members.len()).sum::<usize>(),
-        1000
-    );
+    assert_eq!(table.groups.iter().map(|g| g.members.len()).sum::<usize>(), 1000);
     assert_eq!(table.nodes.len(), 1999);
     assert!(color.ir.objects.len() == 1001);
     // The shader does not grow with the objects: one routine per shape.
@@ -236,15 +182,10 @@ fn a_thousand_objects_render_specialised() {
     );
     let image = quadray::render(gpu, &color, Default::default()).unwrap();
     let reference = quadray::reference::render(&color.ir, &Default::default());
-    let rmse = quadray::metrics::compare_rgba8(&image.to_srgb8(), &reference.to_srgb8())
-        .unwrap()
-        .rmse;
+    let rmse = quadray::metrics::compare_rgba8(&image.to_srgb8(), &reference.to_srgb8()).unwrap().rmse;
     assert!(rmse <= 1.0 / 255.0, "{:.3}/255", rmse * 255.0);
     let id = compile(&source, &options(Some(Aov::Id)));
-    let mismatch = quadray::metrics::id_mismatch(
-        &ids(gpu, &id),
-        &quadray::reference::render_aov(&id.ir, Aov::Id).data,
-    );
+    let mismatch = quadray::metrics::id_mismatch(&ids(gpu, &id), &quadray::reference::render_aov(&id.ir, Aov::Id).data);
     assert!(mismatch <= common::ID_MISMATCH, "{:.4}%", mismatch * 100.0);
 }
 
@@ -256,33 +197,18 @@ fn the_shader_file_carries_its_table() {
     let compiled = compile(&source, &options(TableChoice::Always, None));
     assert!(compiled.spec.table.is_some());
     let (validated, abi) = quadray::load_shader(&compiled.shader.wgsl, "random.wgsl").unwrap();
-    let rows: Vec<u32> = compiled
-        .shader
-        .table
-        .iter()
-        .flatten()
-        .map(|x| x.to_bits())
-        .collect();
+    let rows: Vec<u32> = compiled.shader.table.iter().flatten().map(|x| x.to_bits()).collect();
     assert_eq!(abi.table.as_ref(), Some(&rows));
     assert_eq!(compiled.abi.table.as_ref(), Some(&rows));
     // Without the binding, or without the constant, the file is refused.
-    let unbound = compiled.shader.wgsl.replace(
-        "@group(0) @binding(2) var<storage, read> qr_table",
-        "var<private> qr_table",
-    );
-    let unbound = unbound.replace(
-        "var<private> qr_table: array<vec4f>;",
-        "var<private> qr_table: array<vec4f, 4>;",
-    );
+    let unbound =
+        compiled.shader.wgsl.replace("@group(0) @binding(2) var<storage, read> qr_table", "var<private> qr_table");
+    let unbound = unbound.replace("var<private> qr_table: array<vec4f>;", "var<private> qr_table: array<vec4f, 4>;");
     let error = quadray::load_shader(&unbound, "unbound.wgsl").unwrap_err();
     assert!(error.report().contains("QR_TABLE"), "{}", error.report());
     let Some(gpu) = common::gpu() else { return };
-    let from_file = quadray::render_module(gpu, &validated.module, &abi, Default::default())
-        .unwrap()
-        .to_srgb8();
-    let in_process = quadray::render(gpu, &compiled, Default::default())
-        .unwrap()
-        .to_srgb8();
+    let from_file = quadray::render_module(gpu, &validated.module, &abi, Default::default()).unwrap().to_srgb8();
+    let in_process = quadray::render(gpu, &compiled, Default::default()).unwrap().to_srgb8();
     assert_eq!(from_file.as_raw(), in_process.as_raw());
 }
 
@@ -304,30 +230,18 @@ fn walks_past_their_budget_are_reported_not_rendered() {
             lights: [Point(position: (0.5, 0.5, 0.5), color: (1.0, 1.0, 1.0))],
             materials: {{ "white": () }}, objects: [{objects}])"#
     );
-    let at = |samples| CompileOptions {
-        width: Some(16),
-        height: Some(12),
-        samples: Some(samples),
-        ..Default::default()
-    };
+    let at =
+        |samples| CompileOptions { width: Some(16), height: Some(12), samples: Some(samples), ..Default::default() };
     let one = compile(&source, &at(1));
     let steps = one.spec.kernel.table_steps;
-    assert!(
-        steps > 0 && 2 * 599 < steps && 16 * 599 > steps,
-        "budget {steps}"
-    );
+    assert!(steps > 0 && 2 * 599 < steps && 16 * 599 > steps, "budget {steps}");
     let image = quadray::render(gpu, &one, Default::default()).unwrap();
     let reference = quadray::reference::render(&one.ir, &Default::default());
-    let rmse = quadray::metrics::compare_rgba8(&image.to_srgb8(), &reference.to_srgb8())
-        .unwrap()
-        .rmse;
+    let rmse = quadray::metrics::compare_rgba8(&image.to_srgb8(), &reference.to_srgb8()).unwrap().rmse;
     assert!(rmse <= 1.0 / 255.0, "{:.3}/255", rmse * 255.0);
     let sixteen = compile(&source, &at(16));
     match quadray::render(gpu, &sixteen, Default::default()) {
         Err(quadray::Error::RaysCut { pixels }) => assert_eq!(pixels, 16 * 12),
-        other => panic!(
-            "expected the cut to be reported, got {:?}",
-            other.map(|_| ())
-        ),
+        other => panic!("expected the cut to be reported, got {:?}", other.map(|_| ())),
     }
 }

@@ -15,7 +15,7 @@ pub use reference_cache::{ConvergedReference, converged_reference};
 
 use crate::codegen::{Frame, Numerics, Offset, Roots};
 use crate::gpu::{Gpu, RenderSettings};
-use crate::passes::{KernelChoice, PassOptions};
+use crate::passes::{KernelChoice, PassOptions, TableChoice};
 use crate::abi::Aov;
 use crate::{CompileOptions, Error};
 use std::collections::HashMap;
@@ -50,6 +50,8 @@ pub struct Setting {
     pub kernel: KernelChoice,
     /// Replaces the scene's min_weight.
     pub min_weight: Option<f64>,
+    /// Which repeated shapes share a routine and the table.
+    pub table: TableChoice,
 }
 
 impl Setting {
@@ -62,6 +64,7 @@ impl Setting {
             numerics: Numerics::default(),
             kernel: KernelChoice::Auto,
             min_weight: None,
+            table: TableChoice::Auto,
         }
     }
 }
@@ -86,6 +89,9 @@ pub fn sweep(quick: bool) -> Vec<Setting> {
         out.push(Setting { kernel, ..Setting::base(label) });
     }
     if !quick {
+        for (label, table) in [("table=always", TableChoice::Always), ("table=never", TableChoice::Never)] {
+            out.push(Setting { table, ..Setting::base(label) });
+        }
         for w in MIN_WEIGHTS {
             out.push(Setting { min_weight: Some(w), ..Setting::base(&format!("min_weight={w}")) });
         }
@@ -191,6 +197,7 @@ pub fn measure(
         scene_name: scene_name.to_string(),
         passes: PassOptions {
             kernel: setting.kernel,
+            table: if setting.renderer == Renderer::Unspecialized { TableChoice::Never } else { setting.table },
             ..if setting.renderer == Renderer::Unspecialized { PassOptions::none() } else { PassOptions::default() }
         },
         numerics: setting.numerics,

@@ -105,10 +105,7 @@ fn best_cut(boxes: &[Aabb], items: &mut [usize]) -> usize {
 }
 
 fn union(boxes: impl IntoIterator<Item = Aabb>) -> Aabb {
-    let mut out = Aabb {
-        min: [f64::INFINITY; 3],
-        max: [f64::NEG_INFINITY; 3],
-    };
+    let mut out = Aabb { min: [f64::INFINITY; 3], max: [f64::NEG_INFINITY; 3] };
     for b in boxes {
         for i in 0..3 {
             out.min[i] = out.min[i].min(b.min[i]);
@@ -120,11 +117,7 @@ fn union(boxes: impl IntoIterator<Item = Aabb>) -> Aabb {
 
 /// Half the surface area, which the heuristic only compares.
 fn area(b: &Aabb) -> f64 {
-    let e = [
-        b.max[0] - b.min[0],
-        b.max[1] - b.min[1],
-        b.max[2] - b.min[2],
-    ];
+    let e = [b.max[0] - b.min[0], b.max[1] - b.min[1], b.max[2] - b.min[2]];
     e[0] * e[1] + e[1] * e[2] + e[2] * e[0]
 }
 
@@ -133,10 +126,7 @@ mod tests {
     use super::*;
 
     fn cube(x: f64, y: f64, z: f64) -> Aabb {
-        Aabb {
-            min: [x, y, z],
-            max: [x + 1.0, y + 1.0, z + 1.0],
-        }
+        Aabb { min: [x, y, z], max: [x + 1.0, y + 1.0, z + 1.0] }
     }
 
     /// Walks the layout as the shader does, collecting the leaves whose
@@ -171,10 +161,7 @@ mod tests {
                 }
             }
         }
-        boxes.push(Aabb {
-            min: [0.0, 0.0, 0.0],
-            max: [3.5, 3.5, 0.5],
-        });
+        boxes.push(Aabb { min: [0.0, 0.0, 0.0], max: [3.5, 3.5, 0.5] });
         let nodes = build(&boxes, [100.0, 100.0, 100.0]);
         assert_eq!(nodes.len(), 2 * boxes.len() - 1);
         let mut items: Vec<usize> = nodes.iter().filter_map(|n| n.item).collect();
@@ -196,12 +183,7 @@ mod tests {
 
     #[test]
     fn the_heuristic_splits_two_clusters_apart() {
-        let boxes = [
-            cube(0.0, 0.0, 0.0),
-            cube(100.0, 0.0, 0.0),
-            cube(1.0, 0.0, 0.0),
-            cube(101.0, 0.0, 0.0),
-        ];
+        let boxes = [cube(0.0, 0.0, 0.0), cube(100.0, 0.0, 0.0), cube(1.0, 0.0, 0.0), cube(101.0, 0.0, 0.0)];
         let nodes = build(&boxes, [-5.0, 0.0, 0.0]);
         // Root, then the near cluster's subtree (3 nodes), then the far one's.
         assert_eq!(nodes[1].bounds.max[0], 2.0);

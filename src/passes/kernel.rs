@@ -202,6 +202,16 @@ pub fn ray_bound(module: &ir::Module, features: &ir::Features) -> f64 {
     total
 }
 
+/// Expressions of one object's nearest-crossing routine: its quadrics'
+/// spans, a comparison per root and an inside test per other quadric, and
+/// its box test if it has one.
+pub(super) fn object_size(forms: &[Form], boxed: bool) -> usize {
+    let n = forms.len();
+    let roots: usize = forms.iter().map(|f| if *f == Form::Plane { 1 } else { 2 }).sum();
+    let spans: usize = forms.iter().map(routine_size).sum();
+    spans + roots * (CANDIDATE + INSIDE_TEST * n.saturating_sub(1)) + if boxed { BOX_TEST } else { 0 }
+}
+
 /// Expressions of one intersection routine (span, candidates, inside tests).
 fn routine_size(form: &Form) -> usize {
     match form {
@@ -244,13 +254,7 @@ pub(super) fn decide(
     choice: KernelChoice,
     log: &mut Vec<PassEntry>,
 ) -> Kernel {
-    let routine = |oi: usize| -> usize {
-        let quadrics = &forms[oi];
-        let n = quadrics.len();
-        let roots: usize = quadrics.iter().map(|f| if *f == Form::Plane { 1 } else { 2 }).sum();
-        let spans: usize = quadrics.iter().map(routine_size).sum();
-        spans + roots * (CANDIDATE + INSIDE_TEST * n.saturating_sub(1)) + if bounds[oi].is_some() { BOX_TEST } else { 0 }
-    };
+    let routine = |oi: usize| object_size(&forms[oi], bounds[oi].is_some());
     // A tabulated object costs nothing of its own: its group's routine and
     // the walk of the hierarchy are counted once, at the first member.
     let walk = |oi: usize| -> usize {

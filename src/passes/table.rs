@@ -25,7 +25,8 @@ use crate::ir;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum TableChoice {
-    /// Groups of at least [`TABLE_MIN_MEMBERS`] objects.
+    /// Groups of at least [`TABLE_MIN_MEMBERS`] objects, when their literal
+    /// routines would come to [`TABLE_MIN_SIZE`] expressions.
     #[default]
     Auto,
     /// Every object that can join a group (`--table always`).
@@ -45,10 +46,19 @@ impl TableChoice {
     }
 }
 
-/// A group is tabulated, in the automatic choice, from this many members.
-/// Below it the literal routines compile in little time and run faster: a
-/// literal test is a few instructions, a tabulated one a walk and loads.
-pub const TABLE_MIN_MEMBERS: usize = 8;
+/// A group is tabulated, in the automatic choice, from this many members:
+/// its routine is then shared at least this many times.
+pub const TABLE_MIN_MEMBERS: usize = 2;
+
+/// The automatic choice makes a table only when the literal routines of
+/// the groups it would hold come to this many expressions (the kernel
+/// pass's estimate of one object's routine, summed): the walk and its
+/// pipeline cost a fixed amount, about 0.13 s of cold compile on lavapipe.
+/// Measured whole `render` processes, cold: 16 spheres (about 1,600
+/// expressions) took 0.27–0.33 s literal and 0.35–0.46 s tabulated; the
+/// anchors' 30 spheres, half cut by a slab (about 5,000), 0.43–0.60 s
+/// literal and 0.23–0.27 s tabulated.
+pub const TABLE_MIN_SIZE: usize = 3000;
 
 /// How one quadric of a tabulated object is intersected: the routine its
 /// record in the table feeds.
@@ -132,10 +142,7 @@ pub(super) fn decide(
     for (oi, object) in module.objects.iter().enumerate() {
         let ids = first..first + object.quadrics.len();
         first += object.quadrics.len();
-        if choice == TableChoice::Never
-            || inside_tests[oi]
-            || ids.clone().any(|q| refined.contains(&q))
-        {
+        if choice == TableChoice::Never || inside_tests[oi] || ids.clone().any(|q| refined.contains(&q)) {
             continue;
         }
         let kinds: Option<Vec<TableKind>> = forms[oi]
@@ -158,30 +165,33 @@ pub(super) fn decide(
             None => candidates.push((kinds, vec![oi])),
         }
     }
-    let min = if choice == TableChoice::Always {
-        1
-    } else {
-        TABLE_MIN_MEMBERS
+    let min = if choice == TableChoice::Always { 1 } else { TABLE_MIN_MEMBERS };
+    let size = |members: &[usize]| -> usize {
+        members.iter().map(|&oi| super::kernel::object_size(&forms[oi], false)).sum()
     };
+    let literal_size: usize = candidates.iter().filter(|(_, m)| m.len() >= min).map(|(_, m)| size(m)).sum();
+    if choice == TableChoice::Auto && literal_size < TABLE_MIN_SIZE {
+        log.push(PassEntry {
+            pass: "table",
+            subject: "repeated shapes".into(),
+            decision: format!(
+                "no table: their literal routines come to about {literal_size} expressions, under the \
+                 {TABLE_MIN_SIZE} that pay for a walk"
+            ),
+        });
+        return None;
+    }
     let mut groups = Vec::new();
     for (kinds, members) in candidates {
-        let shape = kinds
-            .iter()
-            .map(|k| k.name())
-            .collect::<Vec<_>>()
-            .join(" ∩ ");
+        let shape = kinds.iter().map(|k| k.name()).collect::<Vec<_>>().join(" ∩ ");
         let tabulated = members.len() >= min;
         log.push(PassEntry {
             pass: "table",
-            subject: format!(
-                "{} object{} of shape {shape}",
-                members.len(),
-                if members.len() == 1 { "" } else { "s" }
-            ),
+            subject: format!("{} object{} of shape {shape}", members.len(), if members.len() == 1 { "" } else { "s" }),
             decision: if tabulated {
                 "one routine, constants in the table, found through the hierarchy".into()
             } else {
-                format!("a literal routine each: fewer than {min}")
+                format!("a literal routine each: fewer than {min} objects")
             },
         });
         if tabulated {
@@ -191,14 +201,8 @@ pub(super) fn decide(
     if groups.is_empty() {
         return None;
     }
-    let objects: Vec<usize> = groups
-        .iter()
-        .flat_map(|g| g.members.iter().copied())
-        .collect();
-    let padded: Vec<Aabb> = objects
-        .iter()
-        .map(|&oi| pad(boxes[oi].expect("members are bounded")))
-        .collect();
+    let objects: Vec<usize> = groups.iter().flat_map(|g| g.members.iter().copied()).collect();
+    let padded: Vec<Aabb> = objects.iter().map(|&oi| pad(boxes[oi].expect("members are bounded"))).collect();
     let mut nodes = bvh::build(&padded, module.camera.eye.to_array());
     for node in &mut nodes {
         node.item = node.item.map(|i| objects[i]);
