@@ -45,7 +45,9 @@ fn stages(c: &mut Criterion) {
                 quadray::codegen::generate(ir, &spec, &CodegenOptions::default()).unwrap()
             })
         });
-        group.bench_with_input(BenchmarkId::new("naga", name), &shader.wgsl, |b, wgsl| {
+        // What `compile` hands naga: the text without QR_TABLE's rows.
+        let text = shader.without_table_rows().into_owned();
+        group.bench_with_input(BenchmarkId::new("naga", name), &text, |b, wgsl| {
             b.iter(|| quadray::validate::validate(wgsl, "bench.wgsl").unwrap())
         });
         group.bench_with_input(BenchmarkId::new("scene to validated WGSL", name), source, |b, s| {
