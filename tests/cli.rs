@@ -441,3 +441,32 @@ fn outputs_respect_what_the_path_is() {
     assert_eq!(code(&stdout), 0, "{}", stderr(&stdout));
     assert!(String::from_utf8_lossy(&stdout.stdout).contains("fn qr_main"));
 }
+
+/// `--table` decides whether crowd.ron's repeated shapes share routines
+/// through the table; a compiled shader file carries its table, and
+/// `render SHADER.wgsl` draws the same picture as the scene.
+#[test]
+fn table_flag_and_shader_files_with_a_table() {
+    let scene = root("scenes/crowd.ron");
+    let wgsl = |extra: &[&str]| {
+        let out = quadray(&[&["compile", &scene, "--width", "32", "--height", "24"], extra].concat());
+        assert_eq!(code(&out), 0, "{}", stderr(&out));
+        String::from_utf8_lossy(&out.stdout).into_owned()
+    };
+    let tabulated = wgsl(&[]);
+    assert!(tabulated.contains("const QR_TABLE = array<vec4f,") && tabulated.contains("fn table_search("));
+    let literal = wgsl(&["--table", "never"]);
+    assert!(!literal.contains("QR_TABLE") && literal.contains("fn o36_hit("), "every object literal");
+
+    let dir = temp_dir("table-file");
+    let shader = dir.join("crowd.wgsl");
+    std::fs::write(&shader, &tabulated).unwrap();
+    let (from_file, from_scene) = (dir.join("file.png"), dir.join("scene.png"));
+    let out = quadray(&["render", shader.to_str().unwrap(), "-o", from_file.to_str().unwrap()]);
+    assert_eq!(code(&out), 0, "{}", stderr(&out));
+    let out =
+        quadray(&["render", &scene, "--width", "32", "--height", "24", "-o", from_scene.to_str().unwrap()]);
+    assert_eq!(code(&out), 0, "{}", stderr(&out));
+    let (a, b) = (image::open(&from_file).unwrap().to_rgba8(), image::open(&from_scene).unwrap().to_rgba8());
+    assert_eq!(a.as_raw(), b.as_raw(), "the file's table is the compiler's");
+}
