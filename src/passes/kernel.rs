@@ -293,11 +293,13 @@ pub(super) fn decide(
     // Each unrolled level nests its child inside a loop and an if (a
     // dielectric's two branches) or one if (a mirror); the search and the
     // shading add a few levels of their own.
+    // The walk of a table nests its loop and the leaf's tests 3 deeper.
     let per_level = if features.dielectric { 2 } else { 1 };
+    let walk_nesting = if table.is_some() { 3 } else { 0 };
     let unrolled_size = level * levels as usize;
     let unrolled = Estimate {
         size: unrolled_size,
-        nesting: 4 + per_level * (levels - 1),
+        nesting: 4 + per_level * (levels - 1) + walk_nesting,
         pipeline_s: seconds(unrolled_size),
     };
     // Shadow rays as passes of the loop go through the path rays' search,
@@ -305,7 +307,7 @@ pub(super) fn decide(
     let shadow_saving_s = SECONDS_PER_KEXPR * shadow as f64 / 1000.0;
     let shadow_passes = features.shadows && shadow_saving_s >= SHADOW_PASS_SAVING_S;
     let looped_size = if shadow_passes { level - shadow } else { level } + LOOP_OVERHEAD;
-    let looped = Estimate { size: looped_size, nesting: 6, pipeline_s: seconds(looped_size) };
+    let looped = Estimate { size: looped_size, nesting: 6 + walk_nesting, pipeline_s: seconds(looped_size) };
     let stack = if features.dielectric { module.max_bounces } else { 0 };
     let rays = ray_bound(module, features) * f64::from(module.image.samples());
     let budget = ray_budget(module, table.is_some());
