@@ -99,16 +99,36 @@ fn cast_ray(o: vec3f, d: vec3f, t_max: f32, shadow: bool) -> Hit {
 {% endif %}
 {% if shadows and not cast %}
 
-// Whether any shadow-casting object lies on the ray before t_max; the
-// first blocker ends the search (one exit, see surface_normal).
-fn occluded(o: vec3f, d: vec3f, t_max: f32) -> bool {
-    var blocked = false;
-{% for object in casters %}
-    if !blocked { blocked = o{{ object.id }}_hit(o, d).t < t_max; } // "{{ object.name }}"
+{% if casters | length > 1 %}
+{% for chunk in casters %}
+
+// Whether a shadow caster of run {{ loop.index }} of {{ casters | length }} lies on the ray before t_max: at
+// most {{ max_cases }} early returns a function (each nests a level once inlined).
+fn occluded_{{ loop.index0 }}(o: vec3f, d: vec3f, t_max: f32) -> bool {
+{% for object in chunk %}
+    if o{{ object.id }}_hit(o, d).t < t_max { return true; } // "{{ object.name }}"
 {% endfor %}
-{% if table %}
-    if !blocked { blocked = table_search(o, d, Hit(t_max, 0u, 0u, 0u), true).object != 0u; }
+    return false;
+}
+{% endfor %}
 {% endif %}
-    return blocked;
+
+// Whether any shadow-casting object lies on the ray before t_max; the
+// first blocker ends the search. Early returns, which lavapipe runs faster
+// than a flag (textured.ron 13 → 9 ms a frame), in runs of at most {{ max_cases }}.
+fn occluded(o: vec3f, d: vec3f, t_max: f32) -> bool {
+{% if casters | length > 1 %}
+{% for chunk in casters %}
+    if occluded_{{ loop.index0 }}(o, d, t_max) { return true; }
+{% endfor %}
+{% else %}
+{% for object in casters | first | default([]) %}
+    if o{{ object.id }}_hit(o, d).t < t_max { return true; } // "{{ object.name }}"
+{% endfor %}
+{% endif %}
+{% if table %}
+    if table_search(o, d, Hit(t_max, 0u, 0u, 0u), true).object != 0u { return true; }
+{% endif %}
+    return false;
 }
 {% endif %}

@@ -280,7 +280,7 @@ fn scene(
         None,
         minijinja::context! {
             objects => Value::from_serialize(&objects),
-            casters => Value::from_serialize(&casters),
+            casters => Value::from_serialize(casters.chunks(MAX_SWITCH_CASES).collect::<Vec<_>>()),
             quadrics => switch_chunks(&quadrics),
             max_cases => MAX_SWITCH_CASES,
             table => spec.table.is_some(),
