@@ -179,7 +179,7 @@ pub fn compile(scene: &scene::Scene, options: &CompileOptions) -> Result<Compile
         ..Default::default()
     };
     let spec = passes::run(&traced, options.passes, options.numerics);
-    if let Some(why) = spec.kernel.refusal() {
+    if let Some(why) = spec.kernel.refusal().or_else(|| spec.table.as_ref().and_then(passes::Table::refusal)) {
         return Err(Error::Kernel(why));
     }
     let shader = codegen::generate(&traced, &spec, &codegen_options)?;

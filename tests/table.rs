@@ -198,6 +198,8 @@ fn the_shader_file_carries_its_table() {
     assert!(compiled.spec.table.is_some());
     let (validated, abi) = quadray::load_shader(&compiled.shader.wgsl, "random.wgsl").unwrap();
     let rows: Vec<u32> = compiled.shader.table.iter().flatten().map(|x| x.to_bits()).collect();
+    // The pass's count, which compile checks against the f32-exact limit.
+    assert_eq!(compiled.spec.table.as_ref().unwrap().rows(), compiled.shader.table.len());
     assert_eq!(abi.table.as_ref(), Some(&rows));
     assert_eq!(compiled.abi.table.as_ref(), Some(&rows));
     // Without the binding, or without the constant, the file is refused.

@@ -24,7 +24,7 @@ pub use kernel::{
 };
 pub use numerics::{Frame, Numerics, Offset, Roots};
 pub use principal::Principal;
-pub use table::{TABLE_MIN_MEMBERS, Table, TableChoice, TableGroup, TableKind};
+pub use table::{TABLE_MAX_ROWS, TABLE_MIN_MEMBERS, TABLE_MIN_SIZE, Table, TableChoice, TableGroup, TableKind};
 
 use crate::ir;
 

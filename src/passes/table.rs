@@ -115,7 +115,33 @@ pub struct Table {
     pub nodes: Vec<bvh::Node>,
 }
 
+/// Rows QR_TABLE may have: the shader reads row indices stored as f32,
+/// exact below 2^24.
+pub const TABLE_MAX_ROWS: usize = 1 << 24;
+
 impl Table {
+    /// QR_TABLE's rows: two per node, and per object a header and its
+    /// quadrics' records.
+    pub fn rows(&self) -> usize {
+        let records: usize = self
+            .groups
+            .iter()
+            .map(|g| g.members.len() * (1 + g.kinds.iter().map(|k| k.records()).sum::<usize>()))
+            .sum();
+        2 * self.nodes.len() + records
+    }
+
+    /// Why the table cannot be read exactly, if it cannot.
+    pub fn refusal(&self) -> Option<String> {
+        (self.rows() > TABLE_MAX_ROWS).then(|| {
+            format!(
+                "the scene's repeated shapes need {} table rows, more than the {TABLE_MAX_ROWS} whose indices an \
+                 f32 holds exactly: split the scene",
+                self.rows()
+            )
+        })
+    }
+
     /// Whether object `oi` is in the table.
     pub fn holds(&self, oi: usize) -> bool {
         self.groups.iter().any(|g| g.members.contains(&oi))
