@@ -113,6 +113,8 @@ pub struct Table {
     /// The hierarchy over every tabulated object; a leaf's item is an
     /// object index.
     pub nodes: Vec<bvh::Node>,
+    /// Per object of the scene, its group, if it is in the table.
+    pub group: Vec<Option<usize>>,
 }
 
 /// Rows QR_TABLE may have: the shader reads row indices stored as f32,
@@ -144,12 +146,12 @@ impl Table {
 
     /// Whether object `oi` is in the table.
     pub fn holds(&self, oi: usize) -> bool {
-        self.groups.iter().any(|g| g.members.contains(&oi))
+        self.group_of(oi).is_some()
     }
 
     /// The group of object `oi`, if it is in the table.
     pub fn group_of(&self, oi: usize) -> Option<usize> {
-        self.groups.iter().position(|g| g.members.contains(&oi))
+        self.group.get(oi).copied().flatten()
     }
 }
 
@@ -238,7 +240,13 @@ pub(super) fn decide(
         subject: "hierarchy".into(),
         decision: format!("{} nodes over {} objects", nodes.len(), objects.len()),
     });
-    Some(Table { groups, nodes })
+    let mut group = vec![None; module.objects.len()];
+    for (g, members) in groups.iter().map(|g| &g.members).enumerate() {
+        for &oi in members {
+            group[oi] = Some(g);
+        }
+    }
+    Some(Table { groups, nodes, group })
 }
 
 /// The box grown by a few f32 ulps of its magnitude, so that it still
