@@ -78,8 +78,9 @@ pub struct SceneOverrides {
     #[arg(long, value_enum, default_value_t = KernelArg::Auto)]
     pub kernel: KernelArg,
     /// Objects of one repeated shape share one routine, their constants in
-    /// a table found through a bounding hierarchy: in groups of 8 or more
-    /// (auto), every object that can (always), or none (never).
+    /// a table found through a bounding hierarchy: where the compile saved
+    /// pays for the walk (auto), every object that can (always), or none
+    /// (never).
     #[arg(long, value_enum, default_value_t = TableArg::Auto)]
     pub table: TableArg,
     /// Reflected and refracted rays whose path weight falls below this are
