@@ -188,33 +188,16 @@ pub fn compile(scene: &scene::Scene, options: &CompileOptions) -> Result<Compile
     // that the text spells the same values); a user's templates are
     // validated whole.
     let builtin = !options.templates.user && !shader.table.is_empty();
-    let text = if builtin {
-        shader.without_table_rows()
-    } else {
-        std::borrow::Cow::Borrowed(shader.wgsl.as_str())
-    };
+    let text = if builtin { shader.without_table_rows() } else { std::borrow::Cow::Borrowed(shader.wgsl.as_str()) };
     let validated = validate::validate(&text, "generated.wgsl")
         .map_err(|error| Error::generated(error, &shader, options.templates.user))?;
     let abi = if builtin {
-        abi::read_with_table(
-            &validated.module,
-            shader.table.iter().flatten().map(|x| x.to_bits()).collect(),
-        )
+        abi::read_with_table(&validated.module, shader.table.iter().flatten().map(|x| x.to_bits()).collect())
     } else {
         abi::read(&validated.module)
     }
-    .map_err(|error| Error::Abi {
-        error,
-        user: options.templates.user,
-    })?;
-    Ok(Compiled {
-        ir,
-        spec,
-        shader,
-        validated,
-        abi,
-        warnings,
-    })
+    .map_err(|error| Error::Abi { error, user: options.templates.user })?;
+    Ok(Compiled { ir, spec, shader, validated, abi, warnings })
 }
 
 /// A shader file (as `compile` wrote it, perhaps edited): validated, ABI read.
@@ -238,11 +221,7 @@ pub fn render_module(
 ) -> Result<image_io::FloatImage, Error> {
     let pixels = gpu::render(gpu, module, abi, settings)?;
     refuse_cut_trees(&pixels)?;
-    Ok(image_io::FloatImage {
-        width: abi.width,
-        height: abi.height,
-        pixels,
-    })
+    Ok(image_io::FloatImage { width: abi.width, height: abi.height, pixels })
 }
 
 /// An error when some pixel says its rays were cut (alpha 0: a ray tree

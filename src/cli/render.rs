@@ -76,18 +76,8 @@ pub fn run(args: RenderArgs) -> Result<(), Failure> {
         let compiled_in = started.elapsed();
         match open_gpu(&args)? {
             Some(gpu) if args.generic => {
-                let image = quadray::generic::render_generic(
-                    &gpu,
-                    &compiled.ir,
-                    RenderSettings { tile: args.tile },
-                )?;
-                report(
-                    &args.output,
-                    &compiled.abi,
-                    &format!("{} (generic shader)", gpu.describe()),
-                    compiled_in,
-                    started.elapsed() - compiled_in,
-                );
+                let image = quadray::generic::render_generic(&gpu, &compiled.ir, RenderSettings { tile: args.tile })?;
+                report(&args.output, &compiled.abi, &format!("{} (generic shader)", gpu.describe()), compiled_in, started.elapsed() - compiled_in);
                 gpu_output(image, None)
             }
             Some(gpu) => {

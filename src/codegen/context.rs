@@ -248,12 +248,7 @@ fn objects(module: &ir::Module, spec: &Specialization, names: &Names) -> Plan {
     plan
 }
 
-fn scene(
-    module: &ir::Module,
-    spec: &Specialization,
-    options: &CodegenOptions,
-    names: &Names,
-) -> (&'static str, Option<String>, Value) {
+fn scene(module: &ir::Module, spec: &Specialization, options: &CodegenOptions, names: &Names) -> (&'static str, Option<String>, Value) {
     let labels = surface_labels(module, spec);
     let named = |id: usize| NamedCtx {
         id,
@@ -320,12 +315,7 @@ fn marks_cuts(spec: &Specialization, options: &CodegenOptions) -> bool {
     (spec.kernel.form == KernelForm::Looped && options.aov.is_none()) || spec.kernel.table_steps > 0
 }
 
-fn shading(
-    module: &ir::Module,
-    spec: &Specialization,
-    options: &CodegenOptions,
-    names: &Names,
-) -> (&'static str, Option<String>, Value) {
+fn shading(module: &ir::Module, spec: &Specialization, options: &CodegenOptions, names: &Names) -> (&'static str, Option<String>, Value) {
     let features = spec.features;
     let dielectric = |o: &ir::Object| module.materials[o.material].ior;
     let outside_ior: Vec<OutsideIorCtx> = module

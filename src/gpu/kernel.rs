@@ -92,15 +92,8 @@ impl Prepared {
             .map(|e| e.workgroup_size)
             .ok_or_else(|| GpuError::Pipeline(format!("no compute entry point named {}", dispatch.entry_point)))?;
         // Only the entry point and workgroup matter to the pipeline.
-        let abi = Abi {
-            width: 1,
-            height: 1,
-            samples: 1,
-            entry_point: dispatch.entry_point.into(),
-            workgroup,
-            aov: None,
-            table: None,
-        };
+        let abi =
+            Abi { width: 1, height: 1, samples: 1, entry_point: dispatch.entry_point.into(), workgroup, aov: None, table: None };
         let pipeline = create_pipeline(gpu, module, &abi)?;
         let device = &gpu.device;
         let inputs: Vec<wgpu::Buffer> = dispatch
