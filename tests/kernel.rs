@@ -129,16 +129,10 @@ fn shadow_rays_as_loop_passes_render_the_same_picture() {
         r#"Scene(
             camera: (eye: (0.0137, 3.0, 4.0), look_at: (0.0, 0.0, -3.0)),
             max_bounces: 2,
-            lights: [Point(position: (-4.0, 8.0, 4.0), color: (1.0, 1.0, 1.0)), Directional(direction: (1.0, -1.0, -0.5), color: (0.3, 0.3, 0.3))],
-            materials: {{
-                "floor": (texture: Checker(a: (0.9, 0.9, 0.9), b: (0.2, 0.2, 0.2), size: 1.0)),
-                "red": (color: (0.8, 0.1, 0.1), specular: 0.3, shininess: 30.0),
-                "chrome": (color: (0.9, 0.9, 0.9), diffuse: 0.1, specular: 0.8, shininess: 200.0, mirror: 0.8),
-                "blue": (color: (0.1, 0.2, 0.8)),
-                "glass": (diffuse: 0.0, specular: 0.5, shininess: 200.0, ior: Some(1.5)),
-            }},
+            {}
             objects: [{objects}],
-        )"#
+        )"#,
+        common::LIGHTS_AND_MATERIALS,
     );
     let options = |kernel| CompileOptions {
         width: Some(160),

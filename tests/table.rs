@@ -95,15 +95,10 @@ fn random_scene(seed: u64, n: usize) -> String {
         r#"Scene(
             camera: (eye: (0.3, 3.0, 4.5), look_at: (0.0, 0.5, -2.0), fov_y: 55.0),
             max_bounces: 2,
-            lights: [Point(position: (-4.0, 8.0, 4.0), color: (1.0, 1.0, 1.0)), Directional(direction: (1.0, -1.0, -0.5), color: (0.3, 0.3, 0.3))],
-            materials: {{
-                "floor": (texture: Checker(a: (0.9, 0.9, 0.9), b: (0.2, 0.2, 0.2), size: 1.0)),
-                "red": (color: (0.8, 0.1, 0.1), specular: 0.3, shininess: 30.0),
-                "chrome": (color: (0.9, 0.9, 0.9), diffuse: 0.1, specular: 0.8, shininess: 200.0, mirror: 0.8),
-                "blue": (color: (0.1, 0.2, 0.8)),
-            }},
+            {}
             objects: [{objects}],
-        )"#
+        )"#,
+        common::LIGHTS_AND_MATERIALS,
     )
 }
 

@@ -97,6 +97,17 @@ pub fn scene_files() -> Vec<std::path::PathBuf> {
 /// object differs from the reference's.
 pub const ID_MISMATCH: f64 = 0.001;
 
+/// Two lights and the materials of the many-object test scenes (a
+/// checkered floor, plain red and blue, chrome), as RON fields.
+pub const LIGHTS_AND_MATERIALS: &str = r#"lights: [Point(position: (-4.0, 8.0, 4.0), color: (1.0, 1.0, 1.0)), Directional(direction: (1.0, -1.0, -0.5), color: (0.3, 0.3, 0.3))],
+            materials: {
+                "floor": (texture: Checker(a: (0.9, 0.9, 0.9), b: (0.2, 0.2, 0.2), size: 1.0)),
+                "red": (color: (0.8, 0.1, 0.1), specular: 0.3, shininess: 30.0),
+                "chrome": (color: (0.9, 0.9, 0.9), diffuse: 0.1, specular: 0.8, shininess: 200.0, mirror: 0.8),
+                "blue": (color: (0.1, 0.2, 0.8)),
+                "glass": (diffuse: 0.0, specular: 0.5, shininess: 200.0, ior: Some(1.5)),
+            },"#;
+
 /// Scenes measured above the thresholds: (scene, id mismatch limit, RMSE
 /// limit). docs/accuracy.md lists them. Silhouette and shadow edges, and
 /// (transformed.ron) the far floor at the horizon, where f32 hit points pick
