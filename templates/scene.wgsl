@@ -1,3 +1,8 @@
+{% macro nearer(object) %}
+    if c{{ object.id }}.t < hit.t {
+        hit = Hit(c{{ object.id }}.t, {{ object.id + 1 }}u, c{{ object.id }}.quadric, {{ object.surface }}u);
+    }
+{% endmacro %}
 
 {% if not cast %}
 // The nearest hit over every object, unrolled.
@@ -5,10 +10,7 @@ fn intersect_scene(o: vec3f, d: vec3f) -> Hit {
     var hit = Hit(T_FAR, 0u, 0u, 0u);
 {% for object in objects %}
     let c{{ object.id }} = o{{ object.id }}_hit(o, d); // "{{ object.name }}"
-    if c{{ object.id }}.t < hit.t {
-        hit = Hit(c{{ object.id }}.t, {{ object.id + 1 }}u, c{{ object.id }}.quadric, {{ object.surface }}u);
-    }
-{% endfor %}
+{{ nearer(object) }}{% endfor %}
 {% if table %}
     hit = table_search(o, d, hit, false);
 {% endif %}
@@ -87,10 +89,7 @@ fn cast_ray(o: vec3f, d: vec3f, t_max: f32, shadow: bool) -> Hit {
         c{{ object.id }} = o{{ object.id }}_hit(o, d);
     }
 {% endif %}
-    if c{{ object.id }}.t < hit.t {
-        hit = Hit(c{{ object.id }}.t, {{ object.id + 1 }}u, c{{ object.id }}.quadric, {{ object.surface }}u);
-    }
-{% endfor %}
+{{ nearer(object) }}{% endfor %}
 {% if table %}
     hit = table_search(o, d, hit, shadow);
 {% endif %}

@@ -89,8 +89,8 @@ pub fn sweep(quick: bool) -> Vec<Setting> {
         out.push(Setting { kernel, ..Setting::base(label) });
     }
     if !quick {
-        for (label, table) in [("table=always", TableChoice::Always), ("table=never", TableChoice::Never)] {
-            out.push(Setting { table, ..Setting::base(label) });
+        for table in [TableChoice::Always, TableChoice::Never] {
+            out.push(Setting { table, ..Setting::base(&format!("table={}", table.name())) });
         }
         for w in MIN_WEIGHTS {
             out.push(Setting { min_weight: Some(w), ..Setting::base(&format!("min_weight={w}")) });
