@@ -59,6 +59,13 @@ pub fn srgb8(linear: f32) -> u8 {
     code as u8
 }
 
+/// For k = 1..=255, the smallest linear value [`srgb8`] maps to k or more:
+/// the code of v is the number of these at or below it. The browser page
+/// converts with the same table, so its pixels are the PNG's.
+pub fn srgb8_thresholds() -> &'static [f32; 255] {
+    &srgb8_tables().0
+}
+
 /// f32 bit patterns per bucket: 2^15 of them, so [0, 1] takes 32,513 buckets.
 const BUCKET_SHIFT: u32 = 15;
 

@@ -3,7 +3,7 @@
 //!
 //! The stages, one module each: [`scene`] (RON -> scene types), [`lower`]
 //! (scene -> [`ir`]), [`codegen`] (IR -> WGSL), [`validate`] (naga),
-//! [`gpu`] (wgpu), [`image_io`] (PNG).
+//! [`gpu`] (wgpu), [`image_io`] (PNG), [`page`] (the browser page).
 //!
 //! ```no_run
 //! let source = std::fs::read_to_string("scenes/showcase.ron").unwrap();
@@ -28,6 +28,7 @@ pub mod inspect;
 pub mod ir;
 pub mod lower;
 pub mod metrics;
+pub mod page;
 pub mod passes;
 pub mod reference;
 pub mod scene;

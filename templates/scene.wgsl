@@ -98,36 +98,18 @@ fn cast_ray(o: vec3f, d: vec3f, t_max: f32, shadow: bool) -> Hit {
 {% endif %}
 {% if shadows and not cast %}
 
-{% if casters | length > 1 %}
-{% for chunk in casters %}
-
-// Whether a shadow caster of run {{ loop.index }} of {{ casters | length }} lies on the ray before t_max: at
-// most {{ max_cases }} early returns a function (each nests a level once inlined).
-fn occluded_{{ loop.index0 }}(o: vec3f, d: vec3f, t_max: f32) -> bool {
-{% for object in chunk %}
-    if o{{ object.id }}_hit(o, d).t < t_max { return true; } // "{{ object.name }}"
-{% endfor %}
-    return false;
-}
-{% endfor %}
-{% endif %}
-
-// Whether any shadow-casting object lies on the ray before t_max; the
-// first blocker ends the search. Early returns, which lavapipe runs faster
-// than a flag (textured.ron 13 → 9 ms a frame), in runs of at most {{ max_cases }}.
+// Whether any shadow-casting object lies on the ray before t_max; once one
+// does, the rest are skipped. A flag, not early returns: Tint and
+// SwiftShader took 43 s instead of 2 s to compile glass.ron with the
+// returns inlined into the ray loop (docs/browser.md).
 fn occluded(o: vec3f, d: vec3f, t_max: f32) -> bool {
-{% if casters | length > 1 %}
-{% for chunk in casters %}
-    if occluded_{{ loop.index0 }}(o, d, t_max) { return true; }
+    var blocked = false;
+{% for object in casters %}
+    blocked = blocked || o{{ object.id }}_hit(o, d).t < t_max; // "{{ object.name }}"
 {% endfor %}
-{% else %}
-{% for object in casters | first | default([]) %}
-    if o{{ object.id }}_hit(o, d).t < t_max { return true; } // "{{ object.name }}"
-{% endfor %}
-{% endif %}
 {% if table %}
-    if table_search(o, d, Hit(t_max, 0u, 0u, 0u), true).object != 0u { return true; }
+    blocked = blocked || table_search(o, d, Hit(t_max, 0u, 0u, 0u), true).object != 0u;
 {% endif %}
-    return false;
+    return blocked;
 }
 {% endif %}

@@ -7,6 +7,7 @@ mod diff;
 mod inspect;
 mod render;
 mod stress;
+mod watch;
 
 use clap::{Parser, Subcommand};
 use std::path::{Path, PathBuf};
@@ -33,6 +34,9 @@ pub enum Command {
     /// Run time against error: sweep the settings, time each on the GPU,
     /// compare each with a converged reference; table, CSV and plot.
     Bench(bench::BenchArgs),
+    /// Serve the scene's WebGPU page on 127.0.0.1; every save of the scene
+    /// recompiles it and the open pages render the new shader.
+    Watch(watch::WatchArgs),
     /// The stress suite: each scene of scenes/stress/ with the robust and the
     /// naive numerics against the f64 reference (id mismatch, RMSE, NaN, acne).
     Stress(stress::StressArgs),
@@ -182,6 +186,7 @@ pub fn run(args: Args) -> Result<(), Failure> {
         Command::Diff(a) => diff::run(a),
         Command::Bench(a) => bench::run(a),
         Command::Stress(a) => stress::run(a),
+        Command::Watch(a) => watch::run(a),
     }
 }
 
@@ -225,6 +230,17 @@ fn check_output(path: &Path) -> Result<(), Failure> {
 
 /// Parses and compiles a scene file with the flags' overrides.
 fn compile_scene(path: &Path, overrides: &SceneOverrides, aov: Option<quadray::Aov>) -> Result<quadray::Compiled, Failure> {
+    compile_scene_with(path, overrides, aov, true)
+}
+
+/// [`compile_scene`], printing the scene's warnings only when asked (a
+/// second compile of the same scene, for another AOV, does not).
+fn compile_scene_with(
+    path: &Path,
+    overrides: &SceneOverrides,
+    aov: Option<quadray::Aov>,
+    print_warnings: bool,
+) -> Result<quadray::Compiled, Failure> {
     let source = read_input(path)?;
     let templates = match &overrides.templates {
         Some(dir) => quadray::codegen::Templates::from_dir(dir).map_err(Failure::bad_input)?,
@@ -259,7 +275,7 @@ fn compile_scene(path: &Path, overrides: &SceneOverrides, aov: Option<quadray::A
         numerics: overrides.numerics(),
     };
     let compiled = quadray::compile_source(&source, &path.display().to_string(), &options)?;
-    for w in &compiled.warnings {
+    for w in compiled.warnings.iter().filter(|_| print_warnings) {
         eprint!("{}", w.render(&source, &path.display().to_string()));
     }
     Ok(compiled)

@@ -275,7 +275,7 @@ fn scene(module: &ir::Module, spec: &Specialization, options: &CodegenOptions, n
         None,
         minijinja::context! {
             objects => Value::from_serialize(&objects),
-            casters => Value::from_serialize(casters.chunks(MAX_SWITCH_CASES).collect::<Vec<_>>()),
+            casters => Value::from_serialize(&casters),
             quadrics => switch_chunks(&quadrics),
             max_cases => MAX_SWITCH_CASES,
             table => spec.table.is_some(),

@@ -1,0 +1,306 @@
+"use strict";
+// The quadray page's host: runs a compiled quadray shader with WebGPU
+// through the renderer's ABI (src/abi.rs) and draws it on the canvas.
+//
+// document.title says where it stands: "quadray: rendering",
+// "quadray: done" or "quadray: error: MESSAGE". window.quadray gives tests
+// the 8-bit pixels drawn, the id view and the WGSL compiler's messages.
+(() => {
+  const TILE = 64; // side of the tiles; one row of tiles is read back at a time
+  const SLOT = 256; // uniform and storage offset alignment (WebGPU's default limits)
+  const $ = (id) => document.getElementById(id);
+  const canvas = $("quadray");
+  const context2d = canvas.getContext("2d");
+
+  const state = {
+    data: null, // the PageData of the picture on screen (or being drawn)
+    device: null,
+    programs: new Map(), // "colour" | "id" -> { pipeline, table } for state.data
+    pixels: null, // the last finished frame, 8-bit sRGB RGBA
+    messages: [], // every WGSL compilation message the browser gave
+    generation: 0, // bumped by every new shader: older renders stop
+    times: {},
+  };
+
+  class Superseded extends Error {}
+
+  function setStatus(text, error) {
+    $("status").textContent = text;
+    $("status").className = error ? "error" : "";
+  }
+
+  function fail(message) {
+    setStatus(message, true);
+    document.title = "quadray: error: " + message;
+  }
+
+  // Linear to 8-bit sRGB with the PNG writer's table: the code is the
+  // number of thresholds at or below the clamped value (NaN gives 0).
+  function srgb8(v, thresholds) {
+    if (!(v > 0)) return 0;
+    if (v > 1) v = 1;
+    let lo = 0;
+    let hi = thresholds.length;
+    while (lo < hi) {
+      const mid = (lo + hi) >> 1;
+      if (thresholds[mid] <= v) lo = mid + 1;
+      else hi = mid;
+    }
+    return lo;
+  }
+
+  async function getDevice() {
+    if (state.device) return state.device;
+    if (!navigator.gpu) {
+      throw new Error("this browser has no WebGPU (navigator.gpu is missing); try a current Chrome or Edge, " +
+        "or Chromium with --enable-unsafe-webgpu");
+    }
+    const adapter = await navigator.gpu.requestAdapter();
+    if (!adapter) throw new Error("WebGPU is present but gave no adapter");
+    const info = adapter.info || {};
+    $("adapter").textContent =
+      [info.vendor, info.architecture, info.device, info.description].filter((s) => s).join(" ") || "unnamed";
+    const device = await adapter.requestDevice();
+    device.lost.then((lost) => {
+      state.device = null;
+      if (lost.reason !== "destroyed") fail("the WebGPU device was lost: " + lost.message);
+    });
+    state.device = device;
+    return device;
+  }
+
+  function tableBuffer(device, base64) {
+    if (base64 === null) return null;
+    const text = atob(base64);
+    const bytes = new Uint8Array(text.length);
+    for (let i = 0; i < text.length; i++) bytes[i] = text.charCodeAt(i);
+    const buffer = device.createBuffer({ size: bytes.length, usage: GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_DST });
+    device.queue.writeBuffer(buffer, 0, bytes);
+    return buffer;
+  }
+
+  // The pipeline of one of the page's shaders, made once per data.
+  async function program(kind) {
+    const data = state.data;
+    if (state.programs.has(kind)) return state.programs.get(kind);
+    const shader = data[kind];
+    const device = await getDevice();
+    const started = performance.now();
+    const module = device.createShaderModule({ label: data.scene + " (" + kind + ")", code: shader.wgsl });
+    const info = await module.getCompilationInfo();
+    const lines = info.messages.map((m) => m.type + " at line " + m.lineNum + ":" + m.linePos + ": " + m.message);
+    state.messages.push(...lines);
+    if (info.messages.some((m) => m.type === "error")) {
+      throw new Error("the browser's WGSL compiler refused the " + kind + " shader: " + lines.join("; "));
+    }
+    let pipeline;
+    try {
+      pipeline = await device.createComputePipelineAsync({
+        label: data.scene,
+        layout: "auto",
+        compute: { module, entryPoint: shader.entry },
+      });
+    } catch (e) {
+      throw new Error("the browser could not make the " + kind + " pipeline: " + e.message);
+    }
+    const made = { pipeline, table: tableBuffer(device, shader.table), ms: performance.now() - started };
+    if (data !== state.data) throw new Superseded();
+    state.programs.set(kind, made);
+    return made;
+  }
+
+  // Renders the pixels of rect with a program, one row of tiles per
+  // submission; onRows(rows done, linear RGBA of the rect) after each.
+  // Stops with Superseded when a newer shader arrives.
+  async function renderRect(kind, rect, onRows) {
+    const generation = state.generation;
+    const prog = await program(kind);
+    const device = await getDevice();
+    const workgroup = state.data[kind].workgroup;
+    const out = new Float32Array(rect.w * rect.h * 4);
+    for (let ty = 0; ty < rect.h; ty += TILE) {
+      if (generation !== state.generation) throw new Superseded();
+      const th = Math.min(TILE, rect.h - ty);
+      const tiles = [];
+      for (let tx = 0; tx < rect.w; tx += TILE) tiles.push([rect.x + tx, rect.y + ty, Math.min(TILE, rect.w - tx), th]);
+      const uniforms = new Uint32Array((SLOT / 4) * tiles.length);
+      tiles.forEach((t, i) => uniforms.set(t, (i * SLOT) / 4));
+      const uniform = device.createBuffer({ size: uniforms.byteLength, usage: GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST });
+      device.queue.writeBuffer(uniform, 0, uniforms);
+      const offsets = [];
+      let total = 0;
+      for (const t of tiles) {
+        offsets.push(total);
+        total += Math.ceil((t[2] * t[3] * 16) / SLOT) * SLOT;
+      }
+      const output = device.createBuffer({ size: total, usage: GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_SRC });
+      const readback = device.createBuffer({ size: total, usage: GPUBufferUsage.MAP_READ | GPUBufferUsage.COPY_DST });
+      const encoder = device.createCommandEncoder();
+      const pass = encoder.beginComputePass();
+      pass.setPipeline(prog.pipeline);
+      const layout = prog.pipeline.getBindGroupLayout(0);
+      tiles.forEach((t, i) => {
+        const entries = [
+          { binding: 0, resource: { buffer: uniform, offset: i * SLOT, size: 16 } },
+          { binding: 1, resource: { buffer: output, offset: offsets[i], size: t[2] * t[3] * 16 } },
+        ];
+        if (prog.table) entries.push({ binding: 2, resource: { buffer: prog.table } });
+        pass.setBindGroup(0, device.createBindGroup({ layout, entries }));
+        pass.dispatchWorkgroups(Math.ceil(t[2] / workgroup[0]), Math.ceil(t[3] / workgroup[1]), 1);
+      });
+      pass.end();
+      encoder.copyBufferToBuffer(output, 0, readback, 0, total);
+      device.pushErrorScope("validation");
+      device.queue.submit([encoder.finish()]);
+      const error = await device.popErrorScope();
+      if (error) throw new Error("the browser refused a dispatch: " + error.message);
+      await readback.mapAsync(GPUMapMode.READ);
+      const values = new Float32Array(readback.getMappedRange());
+      tiles.forEach((t, i) => {
+        const base = offsets[i] / 4;
+        for (let y = 0; y < t[3]; y++) {
+          const from = base + y * t[2] * 4;
+          out.set(values.subarray(from, from + t[2] * 4), ((ty + y) * rect.w + (t[0] - rect.x)) * 4);
+        }
+      });
+      readback.unmap();
+      for (const b of [uniform, output, readback]) b.destroy();
+      onRows(ty + th, out);
+    }
+    return out;
+  }
+
+  // Renders the colour picture of state.data onto the canvas, row by row.
+  async function renderColour() {
+    const data = state.data;
+    document.title = "quadray: rendering";
+    setStatus("compiling the shader");
+    $("pipeline-time").textContent = "-";
+    $("frame-time").textContent = "-";
+    const prog = await program("colour");
+    $("pipeline-time").textContent = prog.ms.toFixed(0) + " ms (shader module and compute pipeline)";
+    const { width, height } = data;
+    const image = context2d.createImageData(width, height);
+    if (state.pixels) image.data.set(state.pixels); // the old picture stays until rows are replaced
+    const started = performance.now();
+    let drawn = 0;
+    let cut = 0;
+    const linear = await renderRect("colour", { x: 0, y: 0, w: width, h: height }, (rows, values) => {
+      for (let i = drawn * width; i < rows * width; i++) {
+        for (let c = 0; c < 3; c++) image.data[i * 4 + c] = srgb8(values[i * 4 + c], data.srgb);
+        image.data[i * 4 + 3] = 255;
+        if (values[i * 4 + 3] === 0) cut++;
+      }
+      drawn = rows;
+      context2d.putImageData(image, 0, 0);
+      setStatus("rendering: " + rows + " of " + height + " rows");
+    });
+    const ms = performance.now() - started;
+    if (data !== state.data) throw new Superseded();
+    $("frame-time").textContent = ms.toFixed(0) + " ms (" + width + "×" + height + ", " + data.samples +
+      (data.samples === 1 ? " sample" : " samples") + ", read back included)";
+    state.times = { pipeline_ms: prog.ms, frame_ms: ms };
+    if (cut > 0) {
+      throw new Error(cut + " pixel(s) needed more rays than this device runs in one invocation, so the picture " +
+        "would be wrong there; raise min_weight or lower max_bounces or samples");
+    }
+    void linear;
+    state.pixels = new Uint8ClampedArray(image.data);
+    setStatus("done");
+    document.title = "quadray: done";
+  }
+
+  // The id view of a rect: object index + 1, or 0 at a miss.
+  async function ids(rect) {
+    const values = await renderRect("id", rect, () => {});
+    const out = new Uint32Array(rect.w * rect.h);
+    for (let i = 0; i < out.length; i++) out[i] = Math.round(values[i * 4]);
+    return out;
+  }
+
+  function nameOf(id) {
+    return id === 0 ? "background (no object)" : (state.data.names[id - 1] ?? "object " + id);
+  }
+
+  canvas.addEventListener("click", async (event) => {
+    const box = canvas.getBoundingClientRect();
+    const x = Math.floor(((event.clientX - box.left) / box.width) * canvas.width);
+    const y = Math.floor(((event.clientY - box.top) / box.height) * canvas.height);
+    if (x < 0 || y < 0 || x >= canvas.width || y >= canvas.height) return;
+    try {
+      const [id] = await ids({ x, y, w: 1, h: 1 });
+      $("picked").textContent = "(" + x + ", " + y + "): " + nameOf(id);
+    } catch (e) {
+      if (!(e instanceof Superseded)) $("picked").textContent = "(" + x + ", " + y + "): " + e.message;
+    }
+  });
+
+  // Shows a new shader's data and renders it; the old picture stays on
+  // screen until the new one draws over it.
+  async function show(data) {
+    state.generation++;
+    state.data = data;
+    state.programs = new Map();
+    $("diagnostic").textContent = "";
+    $("scene").textContent = data.scene + (data.watch ? " (watching, version " + data.version + ")" : "");
+    if (canvas.width !== data.width || canvas.height !== data.height) {
+      canvas.width = data.width;
+      canvas.height = data.height;
+      state.pixels = null;
+    }
+    $("wgsl").textContent = data.colour.wgsl;
+    $("wgsl-lines").textContent = String(data.colour.wgsl.split("\n").length - 1);
+    try {
+      await renderColour();
+    } catch (e) {
+      if (!(e instanceof Superseded)) fail(e.message);
+    }
+  }
+
+  // A broken edit: its diagnostic (the text `quadray check` prints) over
+  // the last good picture.
+  function showDiagnostic(message) {
+    state.generation++;
+    $("diagnostic").textContent = message.text;
+    $("scene").textContent = message.scene + " (watching, version " + message.version + ": not compiled)";
+    fail("the scene does not compile (the last good picture stays)");
+  }
+
+  function watch(initial) {
+    let version = initial.version;
+    const events = new EventSource("/events");
+    events.addEventListener("scene", (event) => {
+      const data = JSON.parse(event.data);
+      if (data.version > version) {
+        version = data.version;
+        show(data);
+      }
+    });
+    events.addEventListener("diagnostic", (event) => {
+      const message = JSON.parse(event.data);
+      if (message.version > version) {
+        version = message.version;
+        showDiagnostic(message);
+      }
+    });
+  }
+
+  window.quadray = {
+    // The 8-bit sRGB RGBA pixels of the last finished frame, row-major.
+    pixels: () => state.pixels,
+    // The id view of the whole picture (a Promise of a Uint32Array).
+    ids: () => ids({ x: 0, y: 0, w: state.data.width, h: state.data.height }),
+    // The name of the object at pixel (x, y) (a Promise).
+    objectAt: async (x, y) => nameOf((await ids({ x, y, w: 1, h: 1 }))[0]),
+    // Every message the browser's WGSL compiler gave (empty when clean).
+    messages: () => state.messages.slice(),
+    // Pipeline and frame times of the last picture, in ms.
+    times: () => ({ ...state.times }),
+    // The version of the shader on screen (watch).
+    version: () => state.data.version,
+  };
+
+  const initial = JSON.parse($("quadray-data").textContent);
+  if (initial.watch) watch(initial);
+  show(initial);
+})();

@@ -1,0 +1,170 @@
+//! The browser page: one self-contained HTML file that renders a compiled
+//! shader with WebGPU, offline from `file://` or served by `quadray watch`.
+//!
+//! Rust computes everything the page shows ([`PageData`]); `page.html`
+//! lays it out and `host.js` drives WebGPU through the same ABI as the
+//! renderer (tile uniform, output buffer, table buffer; see [`crate::abi`]).
+//! Scene text reaches the page only inside a JSON block that is never
+//! executed, with `<`, `>` and `&` escaped, and is put into the document
+//! as text, never as markup; a Content-Security-Policy lets only the host
+//! script run.
+
+use crate::Compiled;
+use serde::Serialize;
+
+/// Why a page could not be laid out.
+#[derive(Debug, thiserror::Error)]
+pub enum PageError {
+    /// The page template failed (a bug: it is built in).
+    #[error("laying out the page: {0}")]
+    Template(#[from] minijinja::Error),
+    /// The data did not serialise (a bug).
+    #[error("serialising the page data: {0}")]
+    Data(#[from] serde_json::Error),
+}
+
+/// One shader as the page runs it.
+#[derive(Debug, Clone, Serialize)]
+pub struct PageShader {
+    /// The compiled WGSL, exactly as `compile` writes it.
+    pub wgsl: String,
+    /// The compute entry point.
+    pub entry: String,
+    /// Its workgroup size.
+    pub workgroup: [u32; 3],
+    /// The table buffer's rows as little-endian f32 bytes in base64; None
+    /// without a table.
+    pub table: Option<String>,
+}
+
+impl PageShader {
+    /// The page's view of a compiled shader.
+    pub fn new(compiled: &Compiled) -> Self {
+        use base64::Engine;
+        let table = compiled.abi.table.as_ref().map(|rows| {
+            let bytes: Vec<u8> = rows.iter().flat_map(|bits| bits.to_le_bytes()).collect();
+            base64::engine::general_purpose::STANDARD.encode(bytes)
+        });
+        Self {
+            wgsl: compiled.shader.wgsl.clone(),
+            entry: compiled.abi.entry_point.clone(),
+            workgroup: compiled.abi.workgroup,
+            table,
+        }
+    }
+}
+
+/// Everything the page shows and runs.
+#[derive(Debug, Clone, Serialize)]
+pub struct PageData {
+    /// The scene's file name.
+    pub scene: String,
+    /// Image size in pixels.
+    pub width: u32,
+    /// Image height in pixels.
+    pub height: u32,
+    /// Samples per pixel.
+    pub samples: u32,
+    /// The colour shader.
+    pub colour: PageShader,
+    /// The id-AOV shader of the same scene: clicking a pixel names the
+    /// object there.
+    pub id: PageShader,
+    /// Object names in scene order (id k + 1 is `names[k]`).
+    pub names: Vec<String>,
+    /// [`crate::image_io::srgb8_thresholds`], as f64 (exactly the f32
+    /// values, which JSON's shortest f64 form carries without rounding).
+    pub srgb: Vec<f64>,
+    /// Which compile of a watched scene this is (1, 2, ...); 0 for a
+    /// `compile` page.
+    pub version: u64,
+    /// True when served by `quadray watch`: the page listens for new
+    /// shaders at `/events`.
+    pub watch: bool,
+}
+
+impl PageData {
+    /// The data of a scene compiled twice: for colour and for the id AOV.
+    pub fn new(scene: &str, colour: &Compiled, id: &Compiled) -> Self {
+        Self {
+            scene: scene.to_owned(),
+            width: colour.abi.width,
+            height: colour.abi.height,
+            samples: colour.abi.samples,
+            colour: PageShader::new(colour),
+            id: PageShader::new(id),
+            names: colour.ir.objects.iter().map(|o| o.name.clone()).collect(),
+            srgb: crate::image_io::srgb8_thresholds().iter().map(|&t| f64::from(t)).collect(),
+            version: 0,
+            watch: false,
+        }
+    }
+}
+
+/// The host script, run by the page; its hash is in the page's
+/// Content-Security-Policy, so no other script runs.
+const HOST_JS: &str = include_str!("host.js");
+const PAGE_HTML: &str = include_str!("page.html");
+
+/// The page: HTML with the data and the host script inline.
+pub fn build(data: &PageData) -> Result<String, PageError> {
+    let mut env = minijinja::Environment::new();
+    env.add_template("page.html", PAGE_HTML)?;
+    let template = env.get_template("page.html")?;
+    let html = template.render(minijinja::context! {
+        title => format!("quadray: {}", data.scene),
+        data => minijinja::Value::from_safe_string(script_json(data)?),
+        host => minijinja::Value::from_safe_string(HOST_JS.to_owned()),
+        script_hash => script_hash(HOST_JS),
+        connect => if data.watch { "'self'" } else { "'none'" },
+    })?;
+    Ok(html)
+}
+
+/// A value as JSON that may stand inside a `<script>` element: no `<`,
+/// `>` or `&` (so no `</script>` or `<!--`), and no U+2028/U+2029.
+pub fn script_json<T: Serialize>(value: &T) -> Result<String, serde_json::Error> {
+    let json = serde_json::to_string(value)?;
+    let mut out = String::with_capacity(json.len());
+    for c in json.chars() {
+        match c {
+            '<' => out.push_str("\\u003c"),
+            '>' => out.push_str("\\u003e"),
+            '&' => out.push_str("\\u0026"),
+            '\u{2028}' => out.push_str("\\u2028"),
+            '\u{2029}' => out.push_str("\\u2029"),
+            c => out.push(c),
+        }
+    }
+    Ok(out)
+}
+
+/// The CSP source of an inline script: `'sha256-…'` of its exact text.
+fn script_hash(script: &str) -> String {
+    use base64::Engine;
+    use sha2::Digest;
+    let digest = sha2::Sha256::digest(script.as_bytes());
+    format!("'sha256-{}'", base64::engine::general_purpose::STANDARD.encode(digest))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn script_json_has_nothing_that_ends_a_script() {
+        let name = "</script><script>alert(1)</script><!-- & \u{2028}";
+        let json = script_json(&name).unwrap();
+        for bad in ["<", ">", "&", "\u{2028}"] {
+            assert!(!json.contains(bad), "{json}");
+        }
+        // Still the same string to a JSON reader.
+        assert_eq!(serde_json::from_str::<String>(&json).unwrap(), name);
+    }
+
+    #[test]
+    fn script_hash_is_the_sha256_of_the_text() {
+        // sha256("") in base64, from the SHA-2 test vectors.
+        assert_eq!(script_hash(""), "'sha256-47DEQpj8HBSa+/TImW+5JCeuQeRkm5NMpJWZG3hi5FU='");
+    }
+}

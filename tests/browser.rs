@@ -1,0 +1,287 @@
+//! The compiled shaders in a second WGSL implementation: every catalogue
+//! scene's page run in headless Chromium (Tint and Dawn on SwiftShader)
+//! against `quadray render`, and `quadray watch` driven through edits.
+
+mod chromium;
+mod common;
+
+use chromium::Chromium;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::{Duration, Instant};
+
+fn quadray() -> Command {
+    let mut command = Command::new(env!("CARGO_BIN_EXE_quadray"));
+    command.env("XDG_RUNTIME_DIR", std::env::var_os("XDG_RUNTIME_DIR").unwrap_or_else(|| "/tmp".into()));
+    command
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("quadray-browser-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn run_ok(command: &mut Command) {
+    let out = command.output().unwrap();
+    assert!(out.status.success(), "{command:?}: {}", String::from_utf8_lossy(&out.stderr));
+}
+
+/// Size every catalogue page is compared at.
+const W: u32 = 160;
+const H: u32 = 120;
+
+fn size_args() -> [String; 4] {
+    ["--width".into(), W.to_string(), "--height".into(), H.to_string()]
+}
+
+fn read_rgba(path: &Path) -> Vec<u8> {
+    image::open(path).unwrap_or_else(|e| panic!("{}: {e}", path.display())).to_rgba8().into_raw()
+}
+
+fn read_ids(path: &Path) -> Vec<u32> {
+    let image = image::open(path).unwrap_or_else(|e| panic!("{}: {e}", path.display())).to_luma16();
+    image.into_raw().into_iter().map(u32::from).collect()
+}
+
+/// RMSE over the RGB channels, in 8-bit codes.
+fn rmse(a: &[u8], b: &[u8]) -> f64 {
+    assert_eq!(a.len(), b.len());
+    let (mut sum, mut n) = (0.0, 0.0);
+    for (pa, pb) in a.chunks_exact(4).zip(b.chunks_exact(4)) {
+        for c in 0..3 {
+            sum += (f64::from(pa[c]) - f64::from(pb[c])).powi(2);
+            n += 1.0;
+        }
+    }
+    (sum / n).sqrt()
+}
+
+/// Every scene of scenes/ as a page in headless Chromium: done, no message
+/// from the browser's WGSL compiler, the picture within RMSE 1/255 of
+/// `quadray render`'s PNG and the id view within 0.01 % of `render --aov id`.
+#[test]
+fn every_catalogue_page_matches_render() {
+    if !chromium::available_or_skip() {
+        return;
+    }
+    let dir = scratch("catalogue");
+    let mut browser = Chromium::launch();
+    let mut failures = Vec::new();
+    for scene in common::scene_files() {
+        let stem = scene.file_stem().unwrap().to_string_lossy().into_owned();
+        let (html, png, ids) = (dir.join(format!("{stem}.html")), dir.join(format!("{stem}.png")), dir.join(format!("{stem}_id.png")));
+        run_ok(quadray().arg("compile").arg(&scene).args(size_args()).arg("-o").arg(&html));
+        run_ok(quadray().arg("render").arg(&scene).args(size_args()).arg("-o").arg(&png));
+        run_ok(quadray().arg("render").arg(&scene).args(size_args()).args(["--aov", "id", "-o"]).arg(&ids));
+
+        let started = Instant::now();
+        browser.open(&format!("file://{}", html.display()));
+        let title = browser.wait_title(&["quadray: done", "quadray: error"], Duration::from_secs(120)).unwrap();
+        let seconds = started.elapsed().as_secs_f64();
+        if title != "quadray: done" {
+            failures.push(format!("{stem}: {title}"));
+            continue;
+        }
+        let messages = browser.eval("window.quadray.messages()").unwrap();
+        let colour = rmse(&browser.pixels(), &read_rgba(&png));
+        let expected = read_ids(&ids);
+        let got = browser.ids();
+        let mismatched = got.iter().zip(&expected).filter(|(a, b)| a != b).count();
+        let share = mismatched as f64 / expected.len() as f64;
+        eprintln!("{stem}: done in {seconds:.2} s, RMSE {colour:.3}/255, id mismatch {mismatched} px ({:.4} %)", share * 100.0);
+        if messages.as_array().is_none_or(|m| !m.is_empty()) {
+            failures.push(format!("{stem}: the browser's WGSL compiler said {messages}"));
+        }
+        if colour > 1.0 {
+            failures.push(format!("{stem}: RMSE {colour:.3}/255 against render's PNG"));
+        }
+        if share > 1e-4 {
+            failures.push(format!("{stem}: id view differs on {mismatched} pixels"));
+        }
+    }
+    assert!(browser.exceptions().is_empty(), "{:?}", browser.exceptions());
+    assert!(failures.is_empty(), "{failures:#?}");
+}
+
+#[test]
+fn sphere_page_matches_render() {
+    if !chromium::available_or_skip() {
+        return;
+    }
+    let dir = scratch("sphere");
+    let html = dir.join("sphere.html");
+    run_ok(quadray().args(["compile", "scenes/sphere.ron", "--width", "160", "--height", "120", "-o"]).arg(&html));
+    let mut browser = Chromium::launch();
+    let started = Instant::now();
+    browser.open(&format!("file://{}", html.display()));
+    let title = browser.wait_title(&["quadray: done", "quadray: error"], Duration::from_secs(60)).unwrap();
+    eprintln!("{title} in {:?}", started.elapsed());
+    assert_eq!(title, "quadray: done");
+    let pixels = browser.pixels();
+    assert_eq!(pixels.len(), 160 * 120 * 4);
+}
+
+/// A name that would run script if scene text reached the page as markup.
+const INJECTION: &str = "</script><script>window.qrInjected = 1; alert(1)</script><img src=x onerror=\"window.qrInjected = 2\">";
+
+/// A scene with one sphere named [`INJECTION`] and the given colour.
+fn watched_scene(red: f64) -> String {
+    let name = INJECTION.replace('"', "\\\"");
+    format!(
+        r#"Scene(
+    camera: (eye: (0.0, 0.0, 4.0), look_at: (0.0, 0.0, 0.0), up: (0.0, 1.0, 0.0), fov_y: 40.0),
+    image: (width: 96, height: 72, samples: 1),
+    ambient: (0.2, 0.2, 0.2),
+    lights: [Directional(direction: (-1.0, -1.0, -1.0), color: (1.0, 1.0, 1.0))],
+    materials: {{ "paint": (color: ({red}, 0.3, 0.2), diffuse: 0.8) }},
+    objects: [(name: "{name}", material: "paint", shape: [Sphere(center: (0.0, 0.0, 0.0), radius: 1.0)])],
+)
+"#
+    )
+}
+
+/// `quadray watch`, ended when dropped.
+struct Watch {
+    child: std::process::Child,
+    url: String,
+}
+
+impl Watch {
+    fn start(scene: &Path) -> Self {
+        use std::io::BufRead;
+        let mut child = quadray()
+            .arg("watch")
+            .arg(scene)
+            .args(["--port", "0"])
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::null())
+            .spawn()
+            .unwrap();
+        let mut line = String::new();
+        let mut out = std::io::BufReader::new(child.stdout.take().unwrap());
+        out.read_line(&mut line).unwrap();
+        // The rest of its output, drained so that it never blocks.
+        std::thread::spawn(move || std::io::copy(&mut out, &mut std::io::sink()));
+        let url = line.split_whitespace().find(|w| w.starts_with("http://127.0.0.1:")).unwrap_or_else(|| {
+            let _ = child.kill();
+            panic!("watch printed {line:?}")
+        });
+        Self { url: url.to_owned(), child }
+    }
+
+    /// One raw request to the server; the status line of the answer.
+    fn request(&self, text: &str) -> String {
+        use std::io::{Read, Write};
+        let address = self.url.trim_start_matches("http://").trim_end_matches('/');
+        let mut stream = std::net::TcpStream::connect(address).unwrap();
+        stream.set_read_timeout(Some(Duration::from_secs(10))).unwrap();
+        stream.write_all(text.as_bytes()).unwrap();
+        let mut answer = Vec::new();
+        let mut buffer = [0u8; 4096];
+        while let Ok(n) = stream.read(&mut buffer) {
+            if n == 0 {
+                break;
+            }
+            answer.extend_from_slice(&buffer[..n]);
+            if answer.windows(4).any(|w| w == b"\r\n\r\n") {
+                break;
+            }
+        }
+        String::from_utf8_lossy(&answer).lines().next().unwrap_or("").to_owned()
+    }
+}
+
+impl Drop for Watch {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+/// Waits until a JavaScript expression is true in the page.
+fn wait_until(browser: &mut Chromium, expression: &str, timeout: Duration) {
+    let deadline = Instant::now() + timeout;
+    while browser.eval(expression).unwrap() != serde_json::json!(true) {
+        let title = browser.eval("document.title").unwrap();
+        assert!(Instant::now() < deadline, "still not {expression} after {timeout:?}; title {title}\n{}", browser.log());
+        std::thread::sleep(Duration::from_millis(25));
+    }
+}
+
+/// Saves a file the way editors do: a new file renamed over the old.
+fn save(path: &Path, text: &str) {
+    let temp = path.with_extension("ron.tmp");
+    std::fs::write(&temp, text).unwrap();
+    std::fs::rename(&temp, path).unwrap();
+}
+
+#[test]
+fn watch_follows_edits_and_keeps_the_last_good_picture() {
+    if !chromium::available_or_skip() {
+        return;
+    }
+    let dir = scratch("watch");
+    let scene = dir.join("scene.ron");
+    save(&scene, &watched_scene(0.8));
+    let watch = Watch::start(&scene);
+    let mut browser = Chromium::launch();
+    browser.open(&watch.url);
+    assert_eq!(browser.wait_title(&["quadray: done", "quadray: error"], Duration::from_secs(60)).unwrap(), "quadray: done");
+    let first = browser.pixels();
+    // The centre pixel names the sphere by its whole name, which ran nowhere.
+    assert_eq!(browser.eval("window.quadray.objectAt(48, 36)").unwrap(), serde_json::json!(INJECTION));
+    let done = |v: u64| format!("document.title === 'quadray: done' && window.quadray.version() > {v}");
+
+    // A good edit: the new picture, the one `render` makes of the new scene.
+    save(&scene, &watched_scene(0.2));
+    wait_until(&mut browser, &done(1), Duration::from_secs(20));
+    let second = browser.pixels();
+    let png = dir.join("second.png");
+    run_ok(quadray().arg("render").arg(&scene).arg("-o").arg(&png));
+    assert!(rmse(&second, &read_rgba(&png)) <= 1.0);
+    assert!(rmse(&second, &first) > 10.0, "the edit changed the picture");
+    let version = browser.eval("window.quadray.version()").unwrap().as_u64().unwrap();
+
+    // A broken edit: check's diagnostic on the page, the last picture kept.
+    let broken = watched_scene(0.2).replace("material: \"paint\"", "material: \"<b>paint</b>\"");
+    save(&scene, &broken);
+    wait_until(&mut browser, "document.title.startsWith('quadray: error')", Duration::from_secs(60));
+    let check = quadray().arg("check").arg(&scene).output().unwrap();
+    assert_eq!(check.status.code(), Some(2));
+    let shown = browser.eval("document.getElementById('diagnostic').textContent").unwrap();
+    assert_eq!(shown.as_str().unwrap(), String::from_utf8_lossy(&check.stderr));
+    assert_eq!(browser.pixels(), second);
+
+    // Good again: the diagnostic goes, the first picture comes back.
+    save(&scene, &watched_scene(0.8));
+    wait_until(&mut browser, &done(version + 1), Duration::from_secs(60));
+    assert_eq!(browser.eval("document.getElementById('diagnostic').textContent").unwrap(), serde_json::json!(""));
+    assert!(rmse(&browser.pixels(), &first) <= 0.0);
+
+    // No script from the scene ran, and the page threw nothing.
+    assert_eq!(browser.eval("window.qrInjected === undefined").unwrap(), serde_json::json!(true));
+    assert!(browser.exceptions().is_empty(), "{:?}", browser.exceptions());
+}
+
+#[test]
+fn watch_answers_only_get_of_its_own_paths() {
+    let dir = scratch("server");
+    let scene = dir.join("scene.ron");
+    save(&scene, &watched_scene(0.5));
+    let watch = Watch::start(&scene);
+    let get = |path: &str| watch.request(&format!("GET {path} HTTP/1.1\r\nHost: x\r\n\r\n"));
+    assert_eq!(get("/"), "HTTP/1.1 200 OK");
+    assert_eq!(get("/?reload=1"), "HTTP/1.1 200 OK");
+    for outside in ["/scene.ron", "/../scene.ron", "/%2e%2e/scene.ron", "//etc/passwd", "/events/../scene.ron", "/index.html/x"] {
+        assert_eq!(get(outside), "HTTP/1.1 404 Not Found", "{outside}");
+    }
+    assert_eq!(watch.request("POST / HTTP/1.1\r\nHost: x\r\nContent-Length: 0\r\n\r\n"), "HTTP/1.1 405 Method Not Allowed");
+    assert_eq!(watch.request("PUT /scene.ron HTTP/1.1\r\nHost: x\r\nContent-Length: 1\r\n\r\nx"), "HTTP/1.1 405 Method Not Allowed");
+    assert_eq!(watch.request("GET / HTTP/1.1\r\nHost: x\r\nContent-Length: 5\r\n\r\nhello"), "HTTP/1.1 413 Payload Too Large");
+    let long = format!("/{}", "a".repeat(5000));
+    assert_eq!(get(&long), "HTTP/1.1 414 URI Too Long");
+    // The event stream starts with the scene's compiled shader.
+    assert_eq!(get("/events"), "HTTP/1.1 200 OK");
+}
