@@ -64,6 +64,11 @@ pub struct CompileOptions {
     pub passes: passes::PassOptions,
     /// Root solving, ray offsets and the tracing frame.
     pub numerics: codegen::Numerics,
+    /// Read colours, material factors, lights and the camera's axes from
+    /// the `qr_values` uniform ([`codegen::CodegenOptions::live_values`]).
+    /// Only `quadray watch` sets it, for its draft pipeline; the renderer
+    /// binds no such uniform.
+    pub live_values: bool,
 }
 
 impl Default for CompileOptions {
@@ -79,6 +84,7 @@ impl Default for CompileOptions {
             aov: None,
             passes: passes::PassOptions::default(),
             numerics: codegen::Numerics::default(),
+            live_values: false,
         }
     }
 }
@@ -177,6 +183,7 @@ pub fn compile(scene: &scene::Scene, options: &CompileOptions) -> Result<Compile
         aov: options.aov,
         numerics: options.numerics,
         frame_origin,
+        live_values: options.live_values,
         ..Default::default()
     };
     let spec = passes::run(&traced, options.passes, options.numerics);

@@ -21,6 +21,11 @@ struct QrTile {
 
 @group(0) @binding(0) var<uniform> qr_tile: QrTile;
 @group(0) @binding(1) var<storage, read_write> qr_output: array<vec4f>;
+{% if values %}
+// The values an edit most often changes, read here instead of baked in, so
+// that `quadray watch` draws such an edit with the pipeline it has.
+@group(0) @binding(3) var<uniform> qr_values: array<vec4f, {{ values }}>;
+{% endif %}
 
 const T_FAR: f32 = 1e30f;
 {% if cut %}

@@ -105,24 +105,6 @@ fn every_catalogue_page_matches_render() {
     assert!(failures.is_empty(), "{failures:#?}");
 }
 
-#[test]
-fn sphere_page_matches_render() {
-    if !chromium::available_or_skip() {
-        return;
-    }
-    let dir = scratch("sphere");
-    let html = dir.join("sphere.html");
-    run_ok(quadray().args(["compile", "scenes/sphere.ron", "--width", "160", "--height", "120", "-o"]).arg(&html));
-    let mut browser = Chromium::launch();
-    let started = Instant::now();
-    browser.open(&format!("file://{}", html.display()));
-    let title = browser.wait_title(&["quadray: done", "quadray: error"], Duration::from_secs(60)).unwrap();
-    eprintln!("{title} in {:?}", started.elapsed());
-    assert_eq!(title, "quadray: done");
-    let pixels = browser.pixels();
-    assert_eq!(pixels.len(), 160 * 120 * 4);
-}
-
 /// A name that would run script if scene text reached the page as markup.
 const INJECTION: &str = "</script><script>window.qrInjected = 1; alert(1)</script><img src=x onerror=\"window.qrInjected = 2\">";
 
@@ -242,6 +224,12 @@ fn watch_follows_edits_and_keeps_the_last_good_picture() {
     run_ok(quadray().arg("render").arg(&scene).arg("-o").arg(&png));
     assert!(rmse(&second, &read_rgba(&png)) <= 1.0);
     assert!(rmse(&second, &first) > 10.0, "the edit changed the picture");
+    // Only a colour changed, so the draft pipeline drew it first, and the
+    // draft is the baked picture.
+    assert_eq!(browser.eval("window.quadray.drafts()").unwrap(), serde_json::json!(1));
+    let draft = browser.eval("Array.from(window.quadray.draftPixels())").unwrap();
+    let draft: Vec<u8> = draft.as_array().unwrap().iter().map(|v| v.as_u64().unwrap() as u8).collect();
+    assert!(rmse(&draft, &second) <= 0.5, "draft against baked: {}", rmse(&draft, &second));
     let version = browser.eval("window.quadray.version()").unwrap().as_u64().unwrap();
 
     // A broken edit: check's diagnostic on the page, the last picture kept.

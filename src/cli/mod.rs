@@ -230,16 +230,18 @@ fn check_output(path: &Path) -> Result<(), Failure> {
 
 /// Parses and compiles a scene file with the flags' overrides.
 fn compile_scene(path: &Path, overrides: &SceneOverrides, aov: Option<quadray::Aov>) -> Result<quadray::Compiled, Failure> {
-    compile_scene_with(path, overrides, aov, true)
+    compile_scene_with(path, overrides, aov, true, false)
 }
 
 /// [`compile_scene`], printing the scene's warnings only when asked (a
-/// second compile of the same scene, for another AOV, does not).
+/// second compile of the same scene, for another AOV, does not), with the
+/// live values of `watch`'s draft shader when asked.
 fn compile_scene_with(
     path: &Path,
     overrides: &SceneOverrides,
     aov: Option<quadray::Aov>,
     print_warnings: bool,
+    live_values: bool,
 ) -> Result<quadray::Compiled, Failure> {
     let source = read_input(path)?;
     let templates = match &overrides.templates {
@@ -273,6 +275,7 @@ fn compile_scene_with(
             }
         },
         numerics: overrides.numerics(),
+        live_values,
     };
     let compiled = quadray::compile_source(&source, &path.display().to_string(), &options)?;
     for w in compiled.warnings.iter().filter(|_| print_warnings) {

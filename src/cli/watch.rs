@@ -7,7 +7,7 @@
 //! prints, and the page keeps the last good picture.
 
 use super::compile::{page, page_data};
-use super::{Failure, SceneOverrides};
+use super::{Failure, SceneOverrides, compile_scene_with};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::mpsc::{self, Receiver, RecvTimeoutError, Sender};
@@ -24,10 +24,19 @@ pub struct WatchArgs {
     /// Open the page in the system's browser.
     #[arg(long)]
     pub open: bool,
+    /// Send no draft: every edit waits for its fully baked pipeline (by
+    /// default an edit of colours, material factors, lights or the camera's
+    /// direction is drawn first with a pipeline that reads them from a
+    /// uniform, which the page has already).
+    #[arg(long)]
+    pub no_draft: bool,
     #[command(flatten)]
     pub overrides: SceneOverrides,
 }
 
+/// Rows of a draft's `qr_values` at most (16 bytes each, in WebGPU's
+/// default 64 KiB uniform binding); a scene with more gets no draft.
+const MAX_VALUES: usize = 4096;
 /// Open event streams at most; another gets 503.
 const MAX_CLIENTS: usize = 32;
 /// The longest request target the server reads; a longer one gets 414.
@@ -54,7 +63,7 @@ struct Shared {
 pub fn run(args: WatchArgs) -> Result<(), Failure> {
     // The first compile must succeed: the page needs a picture to start from.
     let mut version = 1;
-    let (event, page) = compiled_event(&args.scene, &args.overrides, version)?;
+    let (event, page) = compiled_event(&args, version)?;
     let shared = Arc::new(Shared { current: Mutex::new(Current { event, page }), clients: Mutex::new(Vec::new()) });
 
     let server = tiny_http::Server::http(("127.0.0.1", args.port))
@@ -79,7 +88,7 @@ pub fn run(args: WatchArgs) -> Result<(), Failure> {
         while saved.recv_timeout(SETTLE).is_ok() {}
         version += 1;
         let started = Instant::now();
-        let event = match compiled_event(&args.scene, &args.overrides, version) {
+        let event = match compiled_event(&args, version) {
             Ok((event, page)) => {
                 say(&format!("version {version}: compiled in {:.0} ms", started.elapsed().as_secs_f64() * 1e3));
                 shared.current.lock().map_err(|_| Failure::runtime("watch state poisoned"))?.page = page;
@@ -103,10 +112,16 @@ fn say(line: &str) {
 }
 
 /// The scene compiled: its `scene` event and its page.
-fn compiled_event(scene: &Path, overrides: &SceneOverrides, version: u64) -> Result<(String, String), Failure> {
-    let mut data = page_data(scene, overrides)?;
+fn compiled_event(args: &WatchArgs, version: u64) -> Result<(String, String), Failure> {
+    let mut data = page_data(&args.scene, &args.overrides)?;
     data.version = version;
     data.watch = true;
+    if !args.no_draft {
+        let draft = compile_scene_with(&args.scene, &args.overrides, None, false, true)?;
+        if draft.shader.values.len() <= MAX_VALUES {
+            data.draft = Some(quadray::page::PageShader::new(&draft));
+        }
+    }
     let json = serde_json::to_string(&data).map_err(Failure::runtime)?;
     Ok((format!("event: scene\ndata: {json}\n\n"), page(&data)?))
 }

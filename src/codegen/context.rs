@@ -106,25 +106,56 @@ struct CaseCtx {
 }
 
 /// Every section of the shader, in order, each from the passes' decisions.
+/// With `live_values`, also the rows of `qr_values`.
 pub(super) fn plan(
     module: &ir::Module,
     spec: &Specialization,
     options: &CodegenOptions,
     rows: &[Row],
-) -> Plan {
+) -> (Plan, Vec<[f32; 4]>) {
     let names = Names {
         objects: module.objects.iter().map(|o| comment_text(&o.name)).collect(),
         materials: module.materials.iter().map(|m| comment_text(&m.name)).collect(),
     };
-    let mut plan: Plan = vec![prelude(module, spec, options)];
+    let live = Live { on: options.live_values, rows: Default::default() };
+    let mut plan: Plan = Vec::new();
     plan.extend(quadrics(module, spec, options, &names));
     plan.extend(objects(module, spec, &names));
     plan.extend(table(module, spec, options, rows));
     plan.push(scene(module, spec, options, &names));
-    plan.push(shading(module, spec, options, &names));
-    plan.extend(trace(module, spec, options));
-    plan.push(entry(module, spec, options));
-    plan
+    plan.push(shading(module, spec, options, &names, &live));
+    plan.extend(trace(module, spec, options, &live));
+    plan.push(entry(module, spec, options, &live));
+    // The prelude declares qr_values, whose length is known only now.
+    let values = live.rows.into_inner();
+    plan.insert(0, prelude(module, spec, options, values.len()));
+    (plan, values)
+}
+
+/// Where the values an edit most often changes go (colours, diffuse,
+/// specular and shininess, lights, ambient, background, the camera's
+/// axes): literals, or with `live_values` rows of the `qr_values` uniform,
+/// so that a shader of the same structure takes new values without a new
+/// pipeline. Each value takes one row; the text names the row.
+struct Live {
+    on: bool,
+    rows: std::cell::RefCell<Vec<[f32; 4]>>,
+}
+
+impl Live {
+    fn row(&self, row: [f64; 3]) -> usize {
+        let mut rows = self.rows.borrow_mut();
+        rows.push([row[0] as f32, row[1] as f32, row[2] as f32, 0.0]);
+        rows.len() - 1
+    }
+
+    fn vec3(&self, v: glam::DVec3) -> String {
+        if self.on { format!("qr_values[{}].xyz", self.row(v.to_array())) } else { vec3_literal(v) }
+    }
+
+    fn scalar(&self, x: f64) -> String {
+        if self.on { format!("qr_values[{}].x", self.row([x, 0.0, 0.0])) } else { f32_literal(x) }
+    }
 }
 
 /// Object and material names as they may appear in comments.
@@ -133,7 +164,7 @@ struct Names {
     materials: Vec<String>,
 }
 
-fn prelude(module: &ir::Module, spec: &Specialization, options: &CodegenOptions) -> (&'static str, Option<String>, Value) {
+fn prelude(module: &ir::Module, spec: &Specialization, options: &CodegenOptions, values: usize) -> (&'static str, Option<String>, Value) {
     let forms = || spec.forms.iter().flatten();
     (
         "prelude.wgsl",
@@ -153,6 +184,7 @@ fn prelude(module: &ir::Module, spec: &Specialization, options: &CodegenOptions)
             bounds => spec.bounds.iter().any(Option::is_some),
             cut => marks_cuts(spec, options),
             aov_code => u32_literal(options.aov.map_or(0, |a| a.code())),
+            values => values,
         },
     )
 }
@@ -315,7 +347,13 @@ fn marks_cuts(spec: &Specialization, options: &CodegenOptions) -> bool {
     (spec.kernel.form == KernelForm::Looped && options.aov.is_none()) || spec.kernel.table_steps > 0
 }
 
-fn shading(module: &ir::Module, spec: &Specialization, options: &CodegenOptions, names: &Names) -> (&'static str, Option<String>, Value) {
+fn shading(
+    module: &ir::Module,
+    spec: &Specialization,
+    options: &CodegenOptions,
+    names: &Names,
+    live: &Live,
+) -> (&'static str, Option<String>, Value) {
     let features = spec.features;
     let dielectric = |o: &ir::Object| module.materials[o.material].ior;
     let outside_ior: Vec<OutsideIorCtx> = module
@@ -336,8 +374,8 @@ fn shading(module: &ir::Module, spec: &Specialization, options: &CodegenOptions,
                 .collect(),
         })
         .collect();
-    let lights: Vec<LightCtx> = module.lights.iter().map(light_ctx).collect();
-    let cases = surface_cases(module, spec, names, options.frame_origin);
+    let lights: Vec<LightCtx> = module.lights.iter().map(|l| light_ctx(l, live)).collect();
+    let cases = surface_cases(module, spec, names, options.frame_origin, live);
     (
         "shading.wgsl",
         None,
@@ -365,14 +403,14 @@ fn shading(module: &ir::Module, spec: &Specialization, options: &CodegenOptions,
 /// The trace sections of the kernel form the passes chose: one per level
 /// unrolled, or the one loop. An AOV shader has none: it writes the primary
 /// hit's quantity instead.
-fn trace(module: &ir::Module, spec: &Specialization, options: &CodegenOptions) -> Plan {
+fn trace(module: &ir::Module, spec: &Specialization, options: &CodegenOptions, live: &Live) -> Plan {
     if options.aov.is_some() {
         return Plan::new();
     }
     let features = spec.features;
     // The light a hit sends back before its children: ambient, and (unless
     // `cast` turns shadow rays into passes of the loop) every light.
-    let ambient = (module.ambient != glam::DVec3::ZERO).then(|| format!("{} * s.color", vec3_literal(module.ambient)));
+    let ambient = (module.ambient != glam::DVec3::ZERO).then(|| format!("{} * s.color", live.vec3(module.ambient)));
     let direct = features.shadows.then(|| "direct_light(p, o, n, d, s)".to_string());
     let local = match [ambient.clone(), direct].into_iter().flatten().collect::<Vec<_>>() {
         terms if terms.is_empty() => "vec3f(0.0)".to_string(),
@@ -384,7 +422,7 @@ fn trace(module: &ir::Module, spec: &Specialization, options: &CodegenOptions) -
         ambient => ambient,
         min_weight => f32_literal(module.min_weight),
         objects => !module.objects.is_empty(),
-        background => vec3_literal(module.background),
+        background => live.vec3(module.background),
         local => local,
         mirror => features.mirror,
         dielectric => features.dielectric,
@@ -415,7 +453,7 @@ fn trace(module: &ir::Module, spec: &Specialization, options: &CodegenOptions) -
     }
 }
 
-fn entry(module: &ir::Module, spec: &Specialization, options: &CodegenOptions) -> (&'static str, Option<String>, Value) {
+fn entry(module: &ir::Module, spec: &Specialization, options: &CodegenOptions, live: &Live) -> (&'static str, Option<String>, Value) {
     let cam = &module.camera;
     let (w, h) = (module.image.width as f64, module.image.height as f64);
     let k = module.image.samples_per_axis;
@@ -426,9 +464,9 @@ fn entry(module: &ir::Module, spec: &Specialization, options: &CodegenOptions) -
         minijinja::context! {
             x_scale => f32_literal(2.0 / w),
             y_scale => f32_literal(2.0 / h),
-            forward => vec3_literal(cam.forward),
-            right => vec3_literal(cam.right * (cam.tan_half_fov * w / h)),
-            up => vec3_literal(cam.up * cam.tan_half_fov),
+            forward => live.vec3(cam.forward),
+            right => live.vec3(cam.right * (cam.tan_half_fov * w / h)),
+            up => live.vec3(cam.up * cam.tan_half_fov),
             eye => vec3_literal(cam.eye),
             refine => !spec.refined.is_empty(),
             trace => if looped { "trace" } else { "trace_0" },
@@ -813,19 +851,19 @@ fn table_records(q: &ir::Quadric, form: &Form, principal: Option<&Principal>) ->
     }
 }
 
-fn light_ctx(light: &ir::Light) -> LightCtx {
+fn light_ctx(light: &ir::Light, live: &Live) -> LightCtx {
     match *light {
         ir::Light::Point { position, color } => LightCtx {
             point: true,
-            position: vec3_literal(position),
+            position: live.vec3(position),
             to_light: String::new(),
-            color: vec3_literal(color),
+            color: live.vec3(color),
         },
         ir::Light::Directional { to_light, color } => LightCtx {
             point: false,
             position: String::new(),
-            to_light: vec3_literal(to_light),
-            color: vec3_literal(color),
+            to_light: live.vec3(to_light),
+            color: live.vec3(color),
         },
     }
 }
@@ -840,7 +878,7 @@ fn empty_surface(features: &ir::Features) -> String {
 
 /// The colour expression of a material at hit point p, in a tracing frame
 /// whose origin is `origin` in world space.
-fn color_expr(surface: &Surface, origin: glam::DVec3) -> String {
+fn color_expr(surface: &Surface, origin: glam::DVec3, live: &Live) -> String {
     // Textures live in world space, p + origin. The whole cells of
     // origin / size only decide which colour is even, and its fraction is a
     // phase: both split off in f64 here, so the shader never adds the
@@ -852,7 +890,7 @@ fn color_expr(surface: &Surface, origin: glam::DVec3) -> String {
     };
     let ordered = |a, b, odd: bool| if odd { (b, a) } else { (a, b) };
     match *surface {
-        Surface::Solid(c) => vec3_literal(c),
+        Surface::Solid(c) => live.vec3(c),
         Surface::Checker { a, b, size } => {
             let (phase, odd) = split(origin, size);
             let (a, b) = ordered(a, b, odd);
@@ -861,8 +899,8 @@ fn color_expr(surface: &Surface, origin: glam::DVec3) -> String {
                 f32_literal(size * 1e-3),
                 f32_literal(size),
                 vec3_literal(phase),
-                vec3_literal(a),
-                vec3_literal(b)
+                live.vec3(a),
+                live.vec3(b)
             )
         }
         Surface::Stripes { a, b, width, axis } => {
@@ -876,8 +914,8 @@ fn color_expr(surface: &Surface, origin: glam::DVec3) -> String {
                 ["x", "y", "z"][axis],
                 f32_literal(width),
                 f32_literal(phase[axis]),
-                vec3_literal(a),
-                vec3_literal(b)
+                live.vec3(a),
+                live.vec3(b)
             )
         }
     }
@@ -885,7 +923,13 @@ fn color_expr(surface: &Surface, origin: glam::DVec3) -> String {
 
 /// One `switch` case per material, or per object for dielectrics whose
 /// outside index depends on the other dielectrics.
-fn surface_cases(module: &ir::Module, spec: &Specialization, names: &Names, origin: glam::DVec3) -> Vec<CaseCtx> {
+fn surface_cases(
+    module: &ir::Module,
+    spec: &Specialization,
+    names: &Names,
+    origin: glam::DVec3,
+    live: &Live,
+) -> Vec<CaseCtx> {
     let features = &spec.features;
     surface_groups(module, spec)
         .into_iter()
@@ -898,10 +942,10 @@ fn surface_cases(module: &ir::Module, spec: &Specialization, names: &Names, orig
                 objects.push(format!("{} in the table", in_table.len()));
             }
             let objects = objects.join(", ");
-            let mut fields = vec![color_expr(&m.surface, origin), f32_literal(m.diffuse)];
+            let mut fields = vec![color_expr(&m.surface, origin, live), live.scalar(m.diffuse)];
             if features.specular {
-                fields.push(f32_literal(m.specular));
-                fields.push(f32_literal(m.shininess));
+                fields.push(live.scalar(m.specular));
+                fields.push(live.scalar(m.shininess));
             }
             if features.mirror {
                 fields.push(f32_literal(m.mirror));

@@ -36,6 +36,12 @@ pub struct CodegenOptions {
     pub workgroup: [u32; 2],
     /// Emit a shader that writes this AOV instead of colour.
     pub aov: Option<crate::abi::Aov>,
+    /// Read the values an edit most often changes (colours, material
+    /// factors, lights, ambient, background, the camera's axes) from the
+    /// `qr_values` uniform instead of baking them ([`Shader::values`]):
+    /// `quadray watch` draws an edit of only those values with the
+    /// pipeline it has. Off for everything `compile` and `render` emit.
+    pub live_values: bool,
 }
 
 impl Default for CodegenOptions {
@@ -47,6 +53,7 @@ impl Default for CodegenOptions {
             frame_origin: glam::DVec3::ZERO,
             workgroup: [8, 8],
             aov: None,
+            live_values: false,
         }
     }
 }
@@ -61,6 +68,9 @@ pub struct Shader {
     /// The rows of its QR_TABLE, exactly the values the text spells (empty
     /// without a table).
     pub table: Vec<[f32; 4]>,
+    /// The rows of the `qr_values` uniform (group 0, binding 3), with
+    /// [`CodegenOptions::live_values`]; empty otherwise.
+    pub values: Vec<[f32; 4]>,
 }
 
 /// A run of generated lines rendered by one template.
@@ -143,13 +153,13 @@ pub fn generate(module: &ir::Module, spec: &Specialization, options: &CodegenOpt
         user: options.templates.user,
     })?;
     let rows = context::table_rows(module, spec);
-    let plan = context::plan(module, spec, options, &rows);
+    let (plan, values) = context::plan(module, spec, options, &rows);
     let mut out =
         Writer { wgsl: String::new(), lines: 1, sections: Vec::new(), env: &env, user: options.templates.user };
     for (template, subject, ctx) in plan {
         out.render(template, subject, ctx)?;
     }
-    Ok(Shader { wgsl: out.wgsl, sections: out.sections, table: rows.into_iter().map(|r| r.values).collect() })
+    Ok(Shader { wgsl: out.wgsl, sections: out.sections, table: rows.into_iter().map(|r| r.values).collect(), values })
 }
 
 fn source_name(err: &minijinja::Error) -> &'static str {

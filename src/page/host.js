@@ -15,7 +15,10 @@
   const state = {
     data: null, // the PageData of the picture on screen (or being drawn)
     device: null,
-    programs: new Map(), // "colour" | "id" -> { pipeline, table } for state.data
+    programs: new Map(), // "colour" | "id" | "draft" -> { pipeline, table, values, ms } for state.data
+    pipelines: new Map(), // WGSL text -> Promise of { pipeline, ms }: a shader seen before compiles once
+    drafts: 0, // draft pictures drawn
+    draftPixels: null,
     pixels: null, // the last finished frame, 8-bit sRGB RGBA
     messages: [], // every WGSL compilation message the browser gave
     generation: 0, // bumped by every new shader: older renders stop
@@ -69,42 +72,57 @@
     return device;
   }
 
-  function tableBuffer(device, base64) {
-    if (base64 === null) return null;
+  function buffer(device, base64, usage) {
+    if (base64 === null || base64 === undefined) return null;
     const text = atob(base64);
     const bytes = new Uint8Array(text.length);
     for (let i = 0; i < text.length; i++) bytes[i] = text.charCodeAt(i);
-    const buffer = device.createBuffer({ size: bytes.length, usage: GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_DST });
-    device.queue.writeBuffer(buffer, 0, bytes);
-    return buffer;
+    const made = device.createBuffer({ size: bytes.length, usage: usage | GPUBufferUsage.COPY_DST });
+    device.queue.writeBuffer(made, 0, bytes);
+    return made;
   }
 
-  // The pipeline of one of the page's shaders, made once per data.
+  // The compute pipeline of a WGSL text, made once however often it comes.
+  function pipelineOf(device, wgsl, entry, label) {
+    if (!state.pipelines.has(wgsl)) {
+      const made = (async () => {
+        const started = performance.now();
+        const module = device.createShaderModule({ label, code: wgsl });
+        const info = await module.getCompilationInfo();
+        const lines = info.messages.map((m) => m.type + " at line " + m.lineNum + ":" + m.linePos + ": " + m.message);
+        state.messages.push(...lines);
+        if (info.messages.some((m) => m.type === "error")) {
+          throw new Error("the browser's WGSL compiler refused the " + label + " shader: " + lines.join("; "));
+        }
+        try {
+          const pipeline = await device.createComputePipelineAsync({ label, layout: "auto", compute: { module, entryPoint: entry } });
+          return { pipeline, ms: performance.now() - started };
+        } catch (e) {
+          throw new Error("the browser could not make the " + label + " pipeline: " + e.message);
+        }
+      })();
+      state.pipelines.set(wgsl, made);
+      made.catch(() => state.pipelines.delete(wgsl));
+    }
+    return state.pipelines.get(wgsl);
+  }
+
+  // What renders one of the page's shaders: its pipeline and buffers.
   async function program(kind) {
     const data = state.data;
     if (state.programs.has(kind)) return state.programs.get(kind);
     const shader = data[kind];
     const device = await getDevice();
-    const started = performance.now();
-    const module = device.createShaderModule({ label: data.scene + " (" + kind + ")", code: shader.wgsl });
-    const info = await module.getCompilationInfo();
-    const lines = info.messages.map((m) => m.type + " at line " + m.lineNum + ":" + m.linePos + ": " + m.message);
-    state.messages.push(...lines);
-    if (info.messages.some((m) => m.type === "error")) {
-      throw new Error("the browser's WGSL compiler refused the " + kind + " shader: " + lines.join("; "));
-    }
-    let pipeline;
-    try {
-      pipeline = await device.createComputePipelineAsync({
-        label: data.scene,
-        layout: "auto",
-        compute: { module, entryPoint: shader.entry },
-      });
-    } catch (e) {
-      throw new Error("the browser could not make the " + kind + " pipeline: " + e.message);
-    }
-    const made = { pipeline, table: tableBuffer(device, shader.table), ms: performance.now() - started };
+    const reused = state.pipelines.has(shader.wgsl);
+    const { pipeline, ms } = await pipelineOf(device, shader.wgsl, shader.entry, data.scene + " (" + kind + ")");
     if (data !== state.data) throw new Superseded();
+    const made = {
+      pipeline,
+      ms: reused ? 0 : ms,
+      reused,
+      table: buffer(device, shader.table, GPUBufferUsage.STORAGE),
+      values: buffer(device, shader.values, GPUBufferUsage.UNIFORM),
+    };
     state.programs.set(kind, made);
     return made;
   }
@@ -145,6 +163,7 @@
           { binding: 1, resource: { buffer: output, offset: offsets[i], size: t[2] * t[3] * 16 } },
         ];
         if (prog.table) entries.push({ binding: 2, resource: { buffer: prog.table } });
+        if (prog.values) entries.push({ binding: 3, resource: { buffer: prog.values } });
         pass.setBindGroup(0, device.createBindGroup({ layout, entries }));
         pass.dispatchWorkgroups(Math.ceil(t[2] / workgroup[0]), Math.ceil(t[3] / workgroup[1]), 1);
       });
@@ -153,6 +172,7 @@
       device.pushErrorScope("validation");
       device.queue.submit([encoder.finish()]);
       const error = await device.popErrorScope();
+      if (generation !== state.generation) throw new Superseded();
       if (error) throw new Error("the browser refused a dispatch: " + error.message);
       await readback.mapAsync(GPUMapMode.READ);
       const values = new Float32Array(readback.getMappedRange());
@@ -170,22 +190,25 @@
     return out;
   }
 
-  // Renders the colour picture of state.data onto the canvas, row by row.
-  async function renderColour() {
+  // Renders the colour picture of state.data onto the canvas, row by row,
+  // with the fully baked shader ("colour") or watch's draft ("draft").
+  async function renderColour(kind) {
     const data = state.data;
     document.title = "quadray: rendering";
-    setStatus("compiling the shader");
+    setStatus(kind === "draft" ? "drawing the edit with the last pipeline" : "compiling the shader");
     $("pipeline-time").textContent = "-";
     $("frame-time").textContent = "-";
-    const prog = await program("colour");
-    $("pipeline-time").textContent = prog.ms.toFixed(0) + " ms (shader module and compute pipeline)";
+    const prog = await program(kind);
+    $("pipeline-time").textContent = prog.reused
+      ? "none: the " + (kind === "draft" ? "draft's" : "shader's") + " pipeline was made before"
+      : prog.ms.toFixed(0) + " ms (shader module and compute pipeline)";
     const { width, height } = data;
     const image = context2d.createImageData(width, height);
     if (state.pixels) image.data.set(state.pixels); // the old picture stays until rows are replaced
     const started = performance.now();
     let drawn = 0;
     let cut = 0;
-    const linear = await renderRect("colour", { x: 0, y: 0, w: width, h: height }, (rows, values) => {
+    const linear = await renderRect(kind, { x: 0, y: 0, w: width, h: height }, (rows, values) => {
       for (let i = drawn * width; i < rows * width; i++) {
         for (let c = 0; c < 3; c++) image.data[i * 4 + c] = srgb8(values[i * 4 + c], data.srgb);
         image.data[i * 4 + 3] = 255;
@@ -205,6 +228,14 @@
         "would be wrong there; raise min_weight or lower max_bounces or samples");
     }
     void linear;
+    if (kind === "draft") {
+      state.drafts++;
+      state.draftPixels = new Uint8ClampedArray(image.data);
+      state.pixels = state.draftPixels;
+      setStatus("draft drawn; compiling the fully baked shader");
+      document.title = "quadray: draft";
+      return;
+    }
     state.pixels = new Uint8ClampedArray(image.data);
     setStatus("done");
     document.title = "quadray: done";
@@ -240,6 +271,7 @@
   async function show(data) {
     state.generation++;
     state.data = data;
+    for (const prog of state.programs.values()) for (const b of [prog.table, prog.values]) if (b) b.destroy();
     state.programs = new Map();
     $("diagnostic").textContent = "";
     $("scene").textContent = data.scene + (data.watch ? " (watching, version " + data.version + ")" : "");
@@ -250,8 +282,24 @@
     }
     $("wgsl").textContent = data.colour.wgsl;
     $("wgsl-lines").textContent = String(data.colour.wgsl.split("\n").length - 1);
+    // Only the shaders of this data stay cached.
+    const keep = new Set([data.colour.wgsl, data.id.wgsl, data.draft && data.draft.wgsl]);
+    for (const wgsl of [...state.pipelines.keys()]) if (!keep.has(wgsl)) state.pipelines.delete(wgsl);
     try {
-      await renderColour();
+      // An edit of values only: the draft pipeline is there, the baked one
+      // is not. Draw the draft first, then the baked picture.
+      if (data.draft && state.pipelines.has(data.draft.wgsl) && !state.pipelines.has(data.colour.wgsl)) {
+        // The baked pipeline compiles while the draft draws.
+        const device = await getDevice();
+        pipelineOf(device, data.colour.wgsl, data.colour.entry, data.scene + " (colour)").catch(() => {});
+        await renderColour("draft");
+      }
+      await renderColour("colour");
+      // Ready for the next edit: the draft's pipeline, made while idle.
+      if (data.draft && !state.pipelines.has(data.draft.wgsl)) {
+        const device = await getDevice();
+        pipelineOf(device, data.draft.wgsl, data.draft.entry, data.scene + " (draft)").catch(() => {});
+      }
     } catch (e) {
       if (!(e instanceof Superseded)) fail(e.message);
     }
@@ -298,6 +346,9 @@
     times: () => ({ ...state.times }),
     // The version of the shader on screen (watch).
     version: () => state.data.version,
+    // Draft pictures drawn (watch: edits of values only), and the last one.
+    drafts: () => state.drafts,
+    draftPixels: () => state.draftPixels,
   };
 
   const initial = JSON.parse($("quadray-data").textContent);

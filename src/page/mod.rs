@@ -35,21 +35,26 @@ pub struct PageShader {
     /// The table buffer's rows as little-endian f32 bytes in base64; None
     /// without a table.
     pub table: Option<String>,
+    /// The `qr_values` uniform's rows, the same way; None when the shader
+    /// bakes every value.
+    pub values: Option<String>,
 }
 
 impl PageShader {
     /// The page's view of a compiled shader.
     pub fn new(compiled: &Compiled) -> Self {
         use base64::Engine;
-        let table = compiled.abi.table.as_ref().map(|rows| {
-            let bytes: Vec<u8> = rows.iter().flat_map(|bits| bits.to_le_bytes()).collect();
+        let encode = |floats: &mut dyn Iterator<Item = u32>| {
+            let bytes: Vec<u8> = floats.flat_map(u32::to_le_bytes).collect();
             base64::engine::general_purpose::STANDARD.encode(bytes)
-        });
+        };
+        let values = &compiled.shader.values;
         Self {
             wgsl: compiled.shader.wgsl.clone(),
             entry: compiled.abi.entry_point.clone(),
             workgroup: compiled.abi.workgroup,
-            table,
+            table: compiled.abi.table.as_ref().map(|rows| encode(&mut rows.iter().copied())),
+            values: (!values.is_empty()).then(|| encode(&mut values.iter().flatten().map(|x| x.to_bits()))),
         }
     }
 }
@@ -70,6 +75,11 @@ pub struct PageData {
     /// The id-AOV shader of the same scene: clicking a pixel names the
     /// object there.
     pub id: PageShader,
+    /// `quadray watch`'s draft: the colour shader with its often-edited
+    /// values in a uniform. An edit that changes only those values keeps
+    /// its text, so the page draws it at once with the pipeline it has, then
+    /// swaps in the fully baked one.
+    pub draft: Option<PageShader>,
     /// Object names in scene order (id k + 1 is `names[k]`).
     pub names: Vec<String>,
     /// [`crate::image_io::srgb8_thresholds`], as f64 (exactly the f32
@@ -93,6 +103,7 @@ impl PageData {
             samples: colour.abi.samples,
             colour: PageShader::new(colour),
             id: PageShader::new(id),
+            draft: None,
             names: colour.ir.objects.iter().map(|o| o.name.clone()).collect(),
             srgb: crate::image_io::srgb8_thresholds().iter().map(|&t| f64::from(t)).collect(),
             version: 0,
@@ -164,7 +175,7 @@ mod tests {
 
     #[test]
     fn script_hash_is_the_sha256_of_the_text() {
-        // sha256("") in base64, from the SHA-2 test vectors.
-        assert_eq!(script_hash(""), "'sha256-47DEQpj8HBSa+/TImW+5JCeuQeRkm5NMpJWZG3hi5FU='");
+        // sha256 of the empty input (e3b0c442…b855, the SHA-2 test vector) in base64.
+        assert_eq!(script_hash(""), "'sha256-47DEQpj8HBSa+/TImW+5JCeuQeRkm5NMpJWZG3hSuFU='");
     }
 }
