@@ -71,6 +71,15 @@ fn main() {
             Err(e) => println!("| {stem} | {} | {compile:.2} | {e} | | |", flags.join(" ")),
         }
         if let Some(path) = &screenshot {
+            // With the object under the picture's centre named.
+            let size = browser.eval("[document.getElementById('quadray').width, document.getElementById('quadray').height]").unwrap();
+            let (w, h) = (size[0].as_u64().unwrap() as u32, size[1].as_u64().unwrap() as u32);
+            browser.click_canvas(w / 2, h / 2);
+            let picked = format!("document.getElementById('picked').textContent.startsWith('({}, {})')", w / 2, h / 2);
+            let started = Instant::now();
+            while browser.eval(&picked).unwrap() != serde_json::json!(true) && started.elapsed() < Duration::from_secs(30) {
+                std::thread::sleep(Duration::from_millis(20));
+            }
             std::fs::write(path, browser.screenshot()).unwrap();
         }
     }

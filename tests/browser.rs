@@ -186,7 +186,7 @@ impl Drop for Watch {
 fn wait_until(browser: &mut Chromium, expression: &str, timeout: Duration) {
     let deadline = Instant::now() + timeout;
     while browser.eval(expression).unwrap() != serde_json::json!(true) {
-        let title = browser.eval("document.title").unwrap();
+        let title = browser.eval("[document.title, document.getElementById('status').textContent, document.getElementById('picked').textContent]").unwrap();
         assert!(Instant::now() < deadline, "still not {expression} after {timeout:?}; title {title}\n{}", browser.log());
         std::thread::sleep(Duration::from_millis(25));
     }
@@ -212,8 +212,14 @@ fn watch_follows_edits_and_keeps_the_last_good_picture() {
     browser.open(&watch.url);
     assert_eq!(browser.wait_title(&["quadray: done", "quadray: error"], Duration::from_secs(60)).unwrap(), "quadray: done");
     let first = browser.pixels();
-    // The centre pixel names the sphere by its whole name, which ran nowhere.
+    // The centre pixel names the sphere by its whole name, which ran nowhere;
+    // so does a click there, and a click on the background names none.
     assert_eq!(browser.eval("window.quadray.objectAt(48, 36)").unwrap(), serde_json::json!(INJECTION));
+    for (x, y, name) in [(48, 36, INJECTION), (2, 2, "background (no object)")] {
+        browser.click_canvas(x, y);
+        let picked = format!("document.getElementById('picked').textContent === {}", serde_json::json!(format!("({x}, {y}): {name}")));
+        wait_until(&mut browser, &picked, Duration::from_secs(20));
+    }
     let done = |v: u64| format!("document.title === 'quadray: done' && window.quadray.version() > {v}");
 
     // A good edit: the new picture, the one `render` makes of the new scene.
@@ -272,4 +278,26 @@ fn watch_answers_only_get_of_its_own_paths() {
     assert_eq!(get(&long), "HTTP/1.1 414 URI Too Long");
     // The event stream starts with the scene's compiled shader.
     assert_eq!(get("/events"), "HTTP/1.1 200 OK");
+}
+
+/// Without WebGPU the page says so, in its title and on the page.
+#[test]
+fn without_webgpu_the_page_says_so() {
+    if !chromium::available_or_skip() {
+        return;
+    }
+    let dir = scratch("no-webgpu");
+    let html = dir.join("sphere.html");
+    run_ok(quadray().args(["compile", "scenes/sphere.ron", "-o"]).arg(&html));
+    let out = Command::new(chromium::executable())
+        .args(["--headless=new", "--no-sandbox", "--disable-gpu", "--disable-features=WebGPU", "--no-first-run"])
+        .args(["--disable-background-networking", "--virtual-time-budget=5000", "--dump-dom"])
+        .arg(format!("--user-data-dir={}", dir.join("profile").display()))
+        .arg(format!("file://{}", html.display()))
+        .stderr(std::process::Stdio::null())
+        .output()
+        .unwrap();
+    let dom = String::from_utf8_lossy(&out.stdout);
+    assert!(dom.contains("<title>quadray: error: this browser has WebGPU but gave no adapter"), "{dom}");
+    assert!(dom.contains("<div id=\"status\" class=\"error\">this browser has WebGPU but gave no adapter"), "{dom}");
 }

@@ -59,7 +59,10 @@
         "or Chromium with --enable-unsafe-webgpu");
     }
     const adapter = await navigator.gpu.requestAdapter();
-    if (!adapter) throw new Error("WebGPU is present but gave no adapter");
+    if (!adapter) {
+      throw new Error("this browser has WebGPU but gave no adapter (WebGPU may be turned off, or this GPU blocked; " +
+        "Chromium on Linux needs --enable-unsafe-webgpu)");
+    }
     const info = adapter.info || {};
     $("adapter").textContent =
       [info.vendor, info.architecture, info.device, info.description].filter((s) => s).join(" ") || "unnamed";
@@ -254,9 +257,10 @@
   }
 
   canvas.addEventListener("click", async (event) => {
+    // The drawn pixels start inside the border and may be scaled.
     const box = canvas.getBoundingClientRect();
-    const x = Math.floor(((event.clientX - box.left) / box.width) * canvas.width);
-    const y = Math.floor(((event.clientY - box.top) / box.height) * canvas.height);
+    const x = Math.floor(((event.clientX - box.left - canvas.clientLeft) / canvas.clientWidth) * canvas.width);
+    const y = Math.floor(((event.clientY - box.top - canvas.clientTop) / canvas.clientHeight) * canvas.height);
     if (x < 0 || y < 0 || x >= canvas.width || y >= canvas.height) return;
     try {
       const [id] = await ids({ x, y, w: 1, h: 1 });

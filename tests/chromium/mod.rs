@@ -82,7 +82,7 @@ impl Chromium {
                 "--disable-component-update",
                 "--disable-sync",
                 "--disable-quic",
-                "--window-size=1000,900",
+                "--window-size=720,800",
             ])
             .arg(format!("--user-data-dir={}", profile.display()))
             .arg("about:blank")
@@ -207,6 +207,24 @@ impl Chromium {
     pub fn ids(&mut self) -> Vec<u32> {
         let value = self.eval("window.quadray.ids().then((ids) => Array.from(ids))").expect("the page's ids");
         value.as_array().expect("an array").iter().map(|v| v.as_u64().expect("an id") as u32).collect()
+    }
+
+    /// A mouse click on pixel (x, y) of the page's canvas.
+    pub fn click_canvas(&mut self, x: u32, y: u32) {
+        // The canvas may be drawn scaled: find the pixel's centre on screen.
+        let at = self
+            .eval(&format!(
+                "(() => {{ const c = document.getElementById('quadray'); const b = c.getBoundingClientRect();                  return [b.left + c.clientLeft + ({x} + 0.5) * c.clientWidth / c.width,                  b.top + c.clientTop + ({y} + 0.5) * c.clientHeight / c.height]; }})()"
+            ))
+            .expect("the canvas");
+        let (px, py) = (at[0].as_f64().expect("x"), at[1].as_f64().expect("y"));
+        for kind in ["mousePressed", "mouseReleased"] {
+            self.call(
+                "Input.dispatchMouseEvent",
+                json!({ "type": kind, "x": px, "y": py, "button": "left", "clickCount": 1 }),
+            )
+            .expect("a click");
+        }
     }
 
     /// A PNG of the page as shown.
