@@ -132,11 +132,16 @@ struct Watch {
 
 impl Watch {
     fn start(scene: &Path) -> Self {
+        Self::start_with(scene, &[])
+    }
+
+    fn start_with(scene: &Path, flags: &[&std::ffi::OsStr]) -> Self {
         use std::io::BufRead;
         let mut child = quadray()
             .arg("watch")
             .arg(scene)
             .args(["--port", "0"])
+            .args(flags)
             .stdout(std::process::Stdio::piped())
             .stderr(std::process::Stdio::null())
             .spawn()
@@ -278,6 +283,51 @@ fn watch_answers_only_get_of_its_own_paths() {
     assert_eq!(get(&long), "HTTP/1.1 414 URI Too Long");
     // The event stream starts with the scene's compiled shader.
     assert_eq!(get("/events"), "HTTP/1.1 200 OK");
+}
+
+/// Reads server-sent events until one whose text contains `needle`.
+fn next_event_with(stream: &mut std::io::BufReader<std::net::TcpStream>, needle: &str) -> String {
+    use std::io::BufRead;
+    let deadline = Instant::now() + Duration::from_secs(30);
+    let mut event = String::new();
+    loop {
+        assert!(Instant::now() < deadline, "no event with {needle:?}");
+        let mut line = String::new();
+        if stream.read_line(&mut line).unwrap() == 0 {
+            panic!("the stream ended");
+        }
+        if line == "\n" {
+            if event.contains(needle) {
+                return event;
+            }
+            event.clear();
+        } else {
+            event.push_str(&line);
+        }
+    }
+}
+
+/// A save of a template in `--templates DIR` is an edit too.
+#[test]
+fn watch_recompiles_when_a_template_changes() {
+    use std::io::Write;
+    let dir = scratch("templates");
+    let scene = dir.join("scene.ron");
+    save(&scene, &watched_scene(0.5));
+    let templates = dir.join("templates");
+    std::fs::create_dir_all(&templates).unwrap();
+    let entry = std::fs::read_to_string("templates/entry.wgsl").unwrap();
+    std::fs::write(templates.join("entry.wgsl"), format!("// first layout\n{entry}")).unwrap();
+    let watch = Watch::start_with(&scene, &["--templates".as_ref(), templates.as_os_str()]);
+    let address = watch.url.trim_start_matches("http://").trim_end_matches('/').to_owned();
+    let mut stream = std::net::TcpStream::connect(&address).unwrap();
+    stream.set_read_timeout(Some(Duration::from_secs(30))).unwrap();
+    stream.write_all(b"GET /events HTTP/1.1\r\nHost: x\r\n\r\n").unwrap();
+    let mut events = std::io::BufReader::new(stream);
+    next_event_with(&mut events, "// first layout");
+    std::fs::write(templates.join("entry.wgsl"), format!("// second layout\n{entry}")).unwrap();
+    let event = next_event_with(&mut events, "// second layout");
+    assert!(event.starts_with("event: scene\n"), "{event}");
 }
 
 /// Without WebGPU the page says so, in its title and on the page.
