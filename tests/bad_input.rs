@@ -368,6 +368,10 @@ proptest! {
         let showcase = include_bytes!("../scenes/showcase.ron").to_vec();
         let source = String::from_utf8_lossy(&apply(showcase, &edits)).into_owned();
         if let Err(e) = quadray::compile_source(&source, "showcase.ron", &Default::default()) {
+            // A mangled scene is the user's mistake; anything else (a
+            // generated shader naga refuses, an ABI the compiler got wrong)
+            // is a compiler bug.
+            prop_assert!(e.is_bad_input(), "an internal compiler error:\n{}", e.report());
             let _ = e.report();
         } else if let Ok(scene) = scene::parse(&source, "showcase.ron") {
             for w in quadray::lower::warnings(&scene) {

@@ -470,3 +470,160 @@ fn table_flag_and_shader_files_with_a_table() {
     let (a, b) = (image::open(&from_file).unwrap().to_rgba8(), image::open(&from_scene).unwrap().to_rgba8());
     assert_eq!(a.as_raw(), b.as_raw(), "the file's table is the compiler's");
 }
+
+/// A unit sphere at the origin seen from (0, 0, 4), lit from the eye's side:
+/// the pixel centre of a 41×41 image looks straight at its nearest point.
+const FACING_SPHERE: &str = r#"Scene(
+    camera: (eye: (0.0, 0.0, 4.0), look_at: (0.0, 0.0, 0.0), up: (0.0, 1.0, 0.0), fov_y: 40.0),
+    image: (width: 41, height: 41, samples: 1),
+    ambient: (0.1, 0.1, 0.1),
+    lights: [Directional(direction: (0.0, 0.0, -1.0), color: (1.0, 1.0, 1.0))],
+    materials: { "white": (color: (0.9, 0.9, 0.9), diffuse: 0.8) },
+    objects: [(name: "ball", material: "white", shape: [Sphere(center: (0.0, 0.0, 0.0), radius: 1.0)])],
+)"#;
+
+/// Every AOV through the command line: the file kind each is written as,
+/// and the value at the centre pixel, from the scene's geometry: id 1 (the
+/// first object), depth 3 (from z = 4 to the sphere's front at z = 1),
+/// normal (0, 0, 1), shadow share 1 (the one light reaches it); a corner
+/// pixel misses (0 in every AOV).
+#[test]
+fn render_writes_every_aov_with_its_values() {
+    let dir = temp_dir("aov");
+    let scene = dir.join("ball.ron");
+    std::fs::write(&scene, FACING_SPHERE).unwrap();
+    let at = |path: &Path, x: u32, y: u32| -> Vec<f32> {
+        match image::open(path).unwrap_or_else(|e| panic!("{}: {e}", path.display())) {
+            image::DynamicImage::ImageLuma16(img) => vec![f32::from(img.get_pixel(x, y)[0])],
+            image::DynamicImage::ImageLuma8(img) => vec![f32::from(img.get_pixel(x, y)[0]) / 255.0],
+            image::DynamicImage::ImageRgb32F(img) => img.get_pixel(x, y).0.to_vec(),
+            image::DynamicImage::ImageRgba32F(img) => img.get_pixel(x, y).0[..3].to_vec(),
+            other => panic!("{}: unexpected pixel type {:?}", path.display(), other.color()),
+        }
+    };
+    let cases: [(&str, &str, &[f32]); 4] =
+        [("id", "png", &[1.0]), ("depth", "exr", &[3.0, 3.0, 3.0]), ("normal", "exr", &[0.0, 0.0, 1.0]), ("shadow", "png", &[1.0])];
+    for (aov, ext, centre) in cases {
+        let out = dir.join(format!("{aov}.{ext}"));
+        let run = quadray(&["render", scene.to_str().unwrap(), "--aov", aov, "-o", out.to_str().unwrap()]);
+        assert_eq!(code(&run), 0, "{aov}: {}", stderr(&run));
+        let got = at(&out, 20, 20);
+        assert_eq!(got.len(), centre.len(), "{aov}");
+        for (g, e) in got.iter().zip(centre) {
+            assert!((g - e).abs() < 1e-4, "{aov} at the centre: {got:?}, expected {centre:?}");
+        }
+        assert!(at(&out, 0, 0).iter().all(|v| *v == 0.0), "{aov} at a corner: {:?}", at(&out, 0, 0));
+    }
+    let kinds = [
+        ("id", image::ColorType::L16),
+        ("shadow", image::ColorType::L8),
+    ];
+    for (aov, kind) in kinds {
+        assert_eq!(image::open(dir.join(format!("{aov}.png"))).unwrap().color(), kind, "{aov}");
+    }
+}
+
+/// `--device cpu` renders with the f64 reference, `--generic` with the
+/// generic shader, an adapter that is not there falls back to the CPU under
+/// `--device auto` (with a notice) and fails under `--device gpu`; all
+/// pictures of the scene agree.
+#[test]
+fn devices_and_the_generic_shader_render_the_same_picture() {
+    let dir = temp_dir("devices");
+    let scene = dir.join("ball.ron");
+    std::fs::write(&scene, FACING_SPHERE).unwrap();
+    let render = |name: &str, flags: &[&str]| -> (PathBuf, Output) {
+        let out = dir.join(format!("{name}.png"));
+        let mut args = vec!["render", scene.to_str().unwrap(), "-o", out.to_str().unwrap()];
+        args.extend_from_slice(flags);
+        let run = quadray(&args);
+        (out, run)
+    };
+    let (gpu, run) = render("gpu", &[]);
+    assert_eq!(code(&run), 0, "{}", stderr(&run));
+    let rmse = |a: &Path, b: &Path| -> f64 {
+        let run = quadray(&["diff", a.to_str().unwrap(), b.to_str().unwrap()]);
+        assert_eq!(code(&run), 0, "{}", stderr(&run));
+        String::from_utf8_lossy(&run.stdout).split_whitespace().nth(1).unwrap().parse().unwrap()
+    };
+    let (cpu, run) = render("cpu", &["--device", "cpu"]);
+    assert_eq!(code(&run), 0, "{}", stderr(&run));
+    assert!(rmse(&gpu, &cpu) < 1.0 / 255.0, "cpu: {}", rmse(&gpu, &cpu));
+    let (generic, run) = render("generic", &["--generic"]);
+    assert_eq!(code(&run), 0, "{}", stderr(&run));
+    assert!(rmse(&gpu, &generic) < 1.0 / 255.0, "generic: {}", rmse(&gpu, &generic));
+    let (fallback, run) = render("fallback", &["--adapter", "no adapter has this name"]);
+    assert_eq!(code(&run), 0, "{}", stderr(&run));
+    assert!(stderr(&run).contains("rendering with the CPU reference renderer instead"), "{}", stderr(&run));
+    assert!(rmse(&cpu, &fallback) == 0.0);
+    let (refused, run) = render("refused", &["--device", "gpu", "--adapter", "no adapter has this name"]);
+    assert_eq!(code(&run), 1, "{}", stderr(&run));
+    assert!(!refused.exists());
+}
+
+/// `--samples` and `--bounces` replace the scene's values: the report line
+/// says the samples, and a mirror scene without bounces loses its
+/// reflections (and gets them back with them).
+#[test]
+fn samples_and_bounces_override_the_scene() {
+    let dir = temp_dir("overrides");
+    let scene = root("scenes/mirrors.ron");
+    let render = |name: &str, flags: &[&str]| -> (PathBuf, Output) {
+        let out = dir.join(format!("{name}.png"));
+        let mut args = vec!["render", scene.as_str(), "--width", "80", "--height", "60", "-o", out.to_str().unwrap()];
+        args.extend_from_slice(flags);
+        (out.clone(), quadray(&args))
+    };
+    let (four, run) = render("four", &["--samples", "4"]);
+    assert_eq!(code(&run), 0, "{}", stderr(&run));
+    assert!(stderr(&run).contains("80×60, 4 sample(s)"), "{}", stderr(&run));
+    let (flat, run) = render("flat", &["--bounces", "0"]);
+    assert_eq!(code(&run), 0, "{}", stderr(&run));
+    let (deep, run) = render("deep", &["--bounces", "8"]);
+    assert_eq!(code(&run), 0, "{}", stderr(&run));
+    let differ = quadray(&["diff", flat.to_str().unwrap(), deep.to_str().unwrap(), "--max-rmse", "0.01"]);
+    assert_eq!(code(&differ), 3, "the mirrors show something only with bounces");
+    let (default, _) = render("default", &[]);
+    let same = quadray(&["diff", default.to_str().unwrap(), deep.to_str().unwrap(), "--max-rmse", "0.002"]);
+    assert_eq!(code(&same), 0, "mirrors.ron's own max_bounces is 8: {}", String::from_utf8_lossy(&same.stdout));
+    assert!(four.exists());
+    let bad = quadray(&["render", scene.as_str(), "--samples", "3", "-o", dir.join("bad.png").to_str().unwrap()]);
+    assert_eq!(code(&bad), 2, "3 samples is not a square: {}", stderr(&bad));
+}
+
+/// `--templates DIR` with a real folder: its files replace the built-in
+/// templates of the same name, and the others stay.
+#[test]
+fn a_templates_folder_replaces_its_templates_only() {
+    let dir = temp_dir("templates");
+    let entry = std::fs::read_to_string(root("templates/entry.wgsl")).unwrap();
+    std::fs::write(dir.join("entry.wgsl"), format!("// laid out by my own entry template\n{entry}")).unwrap();
+    let scene = root("scenes/sphere.ron");
+    let mine = quadray(&["compile", scene.as_str(), "--templates", dir.to_str().unwrap()]);
+    assert_eq!(code(&mine), 0, "{}", stderr(&mine));
+    let builtin = quadray(&["compile", scene.as_str()]);
+    let (mine, builtin) = (String::from_utf8_lossy(&mine.stdout), String::from_utf8_lossy(&builtin.stdout));
+    assert!(mine.contains("// laid out by my own entry template"));
+    assert_eq!(mine.replace("// laid out by my own entry template\n", ""), builtin.as_ref());
+}
+
+/// `diff --id` compares object ids: the share of pixels whose id differs.
+#[test]
+fn diff_id_counts_differing_ids() {
+    let dir = temp_dir("diff-id");
+    let (a, b) = (dir.join("a.png"), dir.join("b.png"));
+    let mut ids = image::ImageBuffer::<image::Luma<u16>, _>::from_pixel(10, 10, image::Luma([2u16]));
+    ids.save(&a).unwrap();
+    for x in 0..3 {
+        ids.put_pixel(x, 0, image::Luma([7u16]));
+    }
+    ids.save(&b).unwrap();
+    let same = quadray(&["diff", "--id", a.to_str().unwrap(), a.to_str().unwrap(), "--max-id-mismatch", "0"]);
+    assert_eq!(code(&same), 0, "{}", stderr(&same));
+    // 3 of 100 pixels: a share of 0.03.
+    let differ = quadray(&["diff", "--id", a.to_str().unwrap(), b.to_str().unwrap(), "--max-id-mismatch", "0.02"]);
+    assert_eq!(code(&differ), 3, "{}", String::from_utf8_lossy(&differ.stdout));
+    assert!(String::from_utf8_lossy(&differ.stdout).contains("3.0000%"), "{}", String::from_utf8_lossy(&differ.stdout));
+    let loose = quadray(&["diff", "--id", a.to_str().unwrap(), b.to_str().unwrap(), "--max-id-mismatch", "0.03"]);
+    assert_eq!(code(&loose), 0);
+}

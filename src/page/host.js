@@ -22,6 +22,7 @@
     pixels: null, // the last finished frame, 8-bit sRGB RGBA
     messages: [], // every WGSL compilation message the browser gave
     generation: 0, // bumped by every new shader: older renders stop
+    diagnostic: null, // set while the last save does not compile
     times: {},
   };
 
@@ -211,7 +212,7 @@
     const started = performance.now();
     let drawn = 0;
     let cut = 0;
-    const linear = await renderRect(kind, { x: 0, y: 0, w: width, h: height }, (rows, values) => {
+    await renderRect(kind, { x: 0, y: 0, w: width, h: height }, (rows, values) => {
       for (let i = drawn * width; i < rows * width; i++) {
         for (let c = 0; c < 3; c++) image.data[i * 4 + c] = srgb8(values[i * 4 + c], data.srgb);
         image.data[i * 4 + 3] = 255;
@@ -230,7 +231,6 @@
       throw new Error(cut + " pixel(s) needed more rays than this device runs in one invocation, so the picture " +
         "would be wrong there; raise min_weight or lower max_bounces or samples");
     }
-    void linear;
     if (kind === "draft") {
       state.drafts++;
       state.draftPixels = new Uint8ClampedArray(image.data);
@@ -240,6 +240,11 @@
       return;
     }
     state.pixels = new Uint8ClampedArray(image.data);
+    if (state.diagnostic) {
+      // A later save broke the scene while this picture was drawn.
+      fail(state.diagnostic);
+      return;
+    }
     setStatus("done");
     document.title = "quadray: done";
   }
@@ -274,6 +279,7 @@
   // screen until the new one draws over it.
   async function show(data) {
     state.generation++;
+    state.diagnostic = null;
     state.data = data;
     for (const prog of state.programs.values()) for (const b of [prog.table, prog.values]) if (b) b.destroy();
     state.programs = new Map();
@@ -312,10 +318,11 @@
   // A broken edit: its diagnostic (the text `quadray check` prints) over
   // the last good picture.
   function showDiagnostic(message) {
-    state.generation++;
+    // A picture being drawn is the last good one: it goes on.
+    state.diagnostic = "the scene does not compile (the last good picture stays)";
     $("diagnostic").textContent = message.text;
     $("scene").textContent = message.scene + " (watching, version " + message.version + ": not compiled)";
-    fail("the scene does not compile (the last good picture stays)");
+    fail(state.diagnostic);
   }
 
   function watch(initial) {

@@ -6,21 +6,25 @@ use quadray::gpu::Gpu;
 use quadray::image_io::FloatImage;
 use std::sync::OnceLock;
 
-/// The GPU, or None with a printed reason. With `CI` set, no adapter is a failure.
+/// The GPU. Without an adapter a GPU test fails, with how to get one,
+/// unless the person running the tests set `QUADRAY_SKIP_GPU` (never under
+/// `CI`): then None, and the test is skipped with a printed reason.
 pub fn gpu() -> Option<&'static Gpu> {
-    static GPU: OnceLock<Option<Gpu>> = OnceLock::new();
-    GPU.get_or_init(|| match Gpu::new(&Default::default()) {
-        Ok(gpu) => {
-            eprintln!("GPU tests on {}", gpu.describe());
-            Some(gpu)
-        }
-        Err(e) if std::env::var_os("CI").is_some() => panic!("CI is set but no GPU adapter: {e}"),
-        Err(e) => {
-            eprintln!("skipping GPU test: {e}");
+    static GPU: OnceLock<Result<Gpu, String>> = OnceLock::new();
+    let found = GPU.get_or_init(|| {
+        Gpu::new(&Default::default()).map_err(|e| e.to_string()).inspect(|gpu| eprintln!("GPU tests on {}", gpu.describe()))
+    });
+    match found {
+        Ok(gpu) => Some(gpu),
+        Err(e) if std::env::var_os("QUADRAY_SKIP_GPU").is_some() && std::env::var_os("CI").is_none() => {
+            eprintln!("skipping GPU test (QUADRAY_SKIP_GPU is set): {e}");
             None
         }
-    })
-    .as_ref()
+        Err(e) => panic!(
+            "no GPU adapter ({e}): install Mesa's lavapipe (apt-get install -y mesa-vulkan-drivers libvulkan1), \
+             or set QUADRAY_SKIP_GPU=1 to skip the GPU tests"
+        ),
+    }
 }
 
 /// Compiles RON and renders it on the GPU with the given tile size.
