@@ -2,6 +2,8 @@
 //! camera model of docs/semantics.md written out again independently.
 #![allow(dead_code)]
 
+pub mod random;
+
 use quadray::gpu::Gpu;
 use quadray::image_io::FloatImage;
 use std::sync::OnceLock;

@@ -1,0 +1,185 @@
+//! Random valid scenes for property tests: every shape kind with random
+//! transforms, materials (textures, mirrors, dielectrics) and lights, seen
+//! from z = 8 toward a point near the origin, at 64×48 with 4 samples.
+
+use proptest::prelude::*;
+use quadray::scene::{self, Axis, Light, Material, NamedMap, Object, Scene, Shape, Texture, Transform};
+
+fn number(lo: f64, hi: f64) -> impl Strategy<Value = f64> {
+    lo..hi
+}
+
+fn vec3(lo: f64, hi: f64) -> impl Strategy<Value = scene::Vec3> {
+    (number(lo, hi), number(lo, hi), number(lo, hi))
+}
+
+/// A vector at least `min` long in some component, so never zero.
+fn direction() -> impl Strategy<Value = scene::Vec3> {
+    (vec3(-1.0, 1.0), 0..3usize, prop::bool::ANY).prop_map(|(mut v, axis, negative)| {
+        let big = if negative { -1.0 } else { 1.0 };
+        match axis {
+            0 => v.0 = big,
+            1 => v.1 = big,
+            _ => v.2 = big,
+        }
+        v
+    })
+}
+
+fn color() -> impl Strategy<Value = scene::Vec3> {
+    vec3(0.0, 1.0)
+}
+
+fn axis() -> impl Strategy<Value = Axis> {
+    prop_oneof![Just(Axis::X), Just(Axis::Y), Just(Axis::Z)]
+}
+
+/// Scales of either sign, never near zero.
+fn scale() -> impl Strategy<Value = f64> {
+    (number(0.3, 3.0), prop::bool::ANY).prop_map(|(s, negative)| if negative { -s } else { s })
+}
+
+fn transform() -> impl Strategy<Value = Transform> {
+    (vec3(-3.0, 3.0), vec3(-180.0, 180.0), (scale(), scale(), scale()))
+        .prop_map(|(translate, rotate, scale)| Transform { translate, rotate, scale })
+}
+
+fn shape() -> impl Strategy<Value = Shape> {
+    let p = || vec3(-2.0, 2.0);
+    prop_oneof![
+        (p(), number(0.1, 2.0), transform()).prop_map(|(center, radius, transform)| Shape::Sphere {
+            center,
+            radius,
+            transform
+        }),
+        (p(), vec3(0.1, 2.0), transform()).prop_map(|(center, radii, transform)| Shape::Ellipsoid {
+            center,
+            radii,
+            transform
+        }),
+        (axis(), p(), number(0.1, 2.0), transform()).prop_map(|(axis, center, radius, transform)| Shape::Cylinder {
+            axis,
+            center,
+            radius,
+            transform
+        }),
+        (axis(), p(), number(1.0, 89.0), transform()).prop_map(|(axis, apex, half_angle, transform)| Shape::Cone {
+            axis,
+            apex,
+            half_angle,
+            transform
+        }),
+        (axis(), p(), number(0.05, 2.0), transform()).prop_map(|(axis, vertex, focal, transform)| Shape::Paraboloid {
+            axis,
+            vertex,
+            focal,
+            transform
+        }),
+        (axis(), p(), vec3(0.1, 2.0), 1..=2u8, transform()).prop_map(|(axis, center, radii, sheets, transform)| {
+            Shape::Hyperboloid { axis, center, radii, sheets, transform }
+        }),
+        (direction(), number(-2.0, 2.0), transform()).prop_map(|(normal, offset, transform)| Shape::Plane {
+            normal,
+            offset,
+            transform
+        }),
+        (direction(), number(-2.0, 0.0), number(0.1, 2.0), transform())
+            .prop_map(|(normal, min, width, transform)| Shape::Slab { normal, min, max: min + width, transform }),
+        (vec3(0.5, 2.0), vec3(-1.0, 1.0), vec3(-1.0, 1.0), number(-2.0, 0.0), transform()).prop_map(
+            |((xx, yy, zz), (xy, xz, yz), (x, y, z), c, transform)| Shape::Quadric {
+                xx,
+                yy,
+                zz,
+                xy,
+                xz,
+                yz,
+                x,
+                y,
+                z,
+                c,
+                transform
+            }
+        ),
+        prop::collection::vec(prop::collection::vec(number(-1.0, 1.0), 4), 4).prop_map(|mut rows| {
+            rows[0][0] = 1.0; // never all zero
+            Shape::Matrix(rows)
+        }),
+    ]
+}
+
+fn material() -> impl Strategy<Value = Material> {
+    let texture = prop_oneof![
+        (color(), color(), number(0.1, 2.0)).prop_map(|(a, b, size)| Texture::Checker { a, b, size }),
+        (color(), color(), number(0.1, 2.0), axis()).prop_map(|(a, b, width, axis)| Texture::Stripes {
+            a,
+            b,
+            width,
+            axis
+        }),
+    ];
+    let surface =
+        prop_oneof![Just((None, None)), color().prop_map(|c| (Some(c), None)), texture.prop_map(|t| (None, Some(t)))];
+    (
+        surface,
+        number(0.0, 1.0),
+        number(0.0, 1.0),
+        number(0.0, 300.0),
+        number(0.0, 1.0),
+        prop::option::of(number(1.0, 2.5)),
+    )
+        .prop_map(|((color, texture), diffuse, specular, shininess, mirror, ior)| Material {
+            color,
+            texture,
+            diffuse,
+            specular,
+            shininess,
+            mirror,
+            ior,
+        })
+}
+
+fn light() -> impl Strategy<Value = Light> {
+    prop_oneof![
+        (vec3(-5.0, 5.0), color()).prop_map(|(position, color)| Light::Point { position, color }),
+        (direction(), color()).prop_map(|(direction, color)| Light::Directional { direction, color }),
+    ]
+}
+
+pub fn valid_scene() -> impl Strategy<Value = Scene> {
+    let objects = prop::collection::vec((prop::collection::vec(shape(), 1..4), transform(), prop::bool::ANY), 1..4);
+    (
+        vec3(-2.0, 2.0),
+        number(10.0, 90.0),
+        prop::collection::vec(material(), 1..4),
+        prop::collection::vec(light(), 0..3),
+        objects,
+        0..6u32,
+        color(),
+    )
+        .prop_map(|(look_at, fov_y, materials, lights, objects, max_bounces, ambient)| {
+            let names: Vec<String> = (0..materials.len()).map(|i| format!("m{i}")).collect();
+            Scene {
+                // The view runs along −z, never along the up axis y.
+                camera: scene::Camera { eye: (look_at.0, look_at.1, 8.0), look_at, up: (0.0, 1.0, 0.0), fov_y },
+                image: scene::ImageSettings { width: 64, height: 48, samples: 4 },
+                max_bounces,
+                min_weight: scene::DEFAULT_MIN_WEIGHT,
+                ambient,
+                background: (0.1, 0.1, 0.1),
+                lights,
+                materials: NamedMap(names.iter().cloned().zip(materials).collect()),
+                objects: objects
+                    .into_iter()
+                    .enumerate()
+                    .map(|(i, (shape, transform, shadows))| Object {
+                        name: format!("o{i}"),
+                        material: names[i % names.len()].clone(),
+                        shape,
+                        transform,
+                        shadows,
+                    })
+                    .collect(),
+            }
+        })
+}
+
