@@ -80,3 +80,67 @@ proptest! {
         check(&scene)?;
     }
 }
+
+/// Points inside an object lie inside the box the bounds pass finds for it
+/// (`passes::object_box`, which the box tests and the table's hierarchy
+/// use): for each boxed object of a random scene, 20,000 points around the
+/// box (out to twice its size and a unit beyond) and 20,000 in a cube of
+/// side 40. The box is found for quadrics without cross terms only, so the
+/// scenes' rotations are taken out.
+fn boxes_hold_interiors(scene: &quadray::scene::Scene) -> Result<usize, TestCaseError> {
+    let mut scene = scene.clone();
+    for object in &mut scene.objects {
+        object.transform.rotate = (0.0, 0.0, 0.0);
+        for shape in &mut object.shape {
+            use quadray::scene::Shape::*;
+            match shape {
+                Sphere { transform, .. }
+                | Ellipsoid { transform, .. }
+                | Cylinder { transform, .. }
+                | Cone { transform, .. }
+                | Paraboloid { transform, .. }
+                | Hyperboloid { transform, .. }
+                | Plane { transform, .. }
+                | Slab { transform, .. }
+                | Quadric { transform, .. } => transform.rotate = (0.0, 0.0, 0.0),
+                Matrix(_) => {}
+            }
+        }
+    }
+    let module = quadray::lower::lower(&scene).map_err(|e| TestCaseError::fail(format!("{e:?}")))?;
+    let boxes: Vec<_> = module.objects.iter().map(quadray::passes::object_box).collect();
+    let mut state = 0x9e37_79b9_7f4a_7c15u64;
+    let mut unit = move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let mut checked = 0;
+    for (object, bounds) in module.objects.iter().zip(&boxes) {
+        let Some(b) = bounds else { continue };
+        let (lo, hi) = (glam::DVec3::from_array(b.min), glam::DVec3::from_array(b.max));
+        let (mid, half) = ((lo + hi) / 2.0, (hi - lo) / 2.0);
+        let slack = 1e-9 * (1.0 + lo.abs().max(hi.abs()).max_element());
+        for i in 0..40_000 {
+            let r = glam::DVec3::new(unit(), unit(), unit()) * 2.0 - 1.0;
+            let p = if i % 2 == 0 { mid + r * (half * 2.0 + 1.0) } else { r * 20.0 };
+            if object.quadrics.iter().all(|q| q.coeffs.eval(p) <= 0.0) {
+                checked += 1;
+                let outside = (p - lo).min_element() < -slack || (hi - p).min_element() < -slack;
+                prop_assert!(!outside, "object {:?}: {p} is inside it but outside its box {lo}..{hi}", object.name);
+            }
+        }
+    }
+    Ok(checked)
+}
+
+proptest! {
+    #![proptest_config(config(64, 0x626f_7865_735f_6f6b))]
+
+    #[test]
+    fn bounding_boxes_hold_every_sampled_interior_point(scene in common::random::valid_scene()) {
+        let checked = boxes_hold_interiors(&scene)?;
+        eprintln!("interior points checked: {checked}");
+    }
+}
