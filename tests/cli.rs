@@ -627,3 +627,42 @@ fn diff_id_counts_differing_ids() {
     let loose = quadray(&["diff", "--id", a.to_str().unwrap(), b.to_str().unwrap(), "--max-id-mismatch", "0.03"]);
     assert_eq!(code(&loose), 0);
 }
+
+/// Each numerics and pass flag reaches the shader in its own form, and
+/// `render` takes it: the textbook roots, the fixed offset, tracing from the
+/// world-space eye, the Newton step, and no specialised routines.
+#[test]
+fn numerics_and_pass_flags_reach_the_shader() {
+    let dir = temp_dir("numerics");
+    let compile = |scene: &str, flag: &str| -> String {
+        let mut args = vec!["compile", scene];
+        if !flag.is_empty() {
+            args.push(flag);
+        }
+        let run = quadray(&args);
+        assert_eq!(code(&run), 0, "{flag}: {}", stderr(&run));
+        String::from_utf8_lossy(&run.stdout).into_owned()
+    };
+    let (sphere, quadric) = (root("scenes/sphere.ron"), root("scenes/quadric.ron"));
+    // (flag, scene, text only the flag's shader has, text only the default's has)
+    let cases = [
+        ("--naive-roots", &quadric, "let disc = b * b - 4.0 * a * c;", "let disc = half_b * half_b - a * c;"),
+        ("--fixed-offset", &sphere, "a fixed 1e-3 off the surface", "proportional to\n// the magnitudes"),
+        // sphere.ron's eye is (0, 1.6, 5.5); the camera frame puts it at the origin.
+        ("--world-frame", &sphere, "trace(vec3f(0.0f, 1.6f, 5.5f), primary_direction", "trace(vec3f(0.0f, 0.0f, 0.0f), primary_direction"),
+        ("--newton", &quadric, "refined_hit_point(", "\u{0}"),
+        ("--no-specialize", &sphere, "\u{0}", "span_sphere("),
+    ];
+    for (flag, scene, only_flag, only_default) in cases {
+        let (with, without) = (compile(scene, flag), compile(scene, ""));
+        if only_flag != "\u{0}" {
+            assert!(with.contains(only_flag) && !without.contains(only_flag), "{flag}: {only_flag:?}");
+        }
+        if only_default != "\u{0}" {
+            assert!(!with.contains(only_default) && without.contains(only_default), "{flag}: {only_default:?}");
+        }
+        let out = dir.join("out.png");
+        let run = quadray(&["render", scene, flag, "--width", "32", "--height", "24", "-o", out.to_str().unwrap()]);
+        assert_eq!(code(&run), 0, "render {flag}: {}", stderr(&run));
+    }
+}
