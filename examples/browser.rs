@@ -27,8 +27,8 @@ fn main() {
         screenshot = Some(scenes.remove(i + 1));
         scenes.remove(i);
     }
+    let quadray = std::env::current_exe().unwrap().parent().unwrap().parent().unwrap().join("quadray");
     if let Some(i) = scenes.iter().position(|a| a == "--edit") {
-        let quadray = std::env::current_exe().unwrap().parent().unwrap().parent().unwrap().join("quadray");
         // Without and with the draft, one after the other in one run.
         for draft in [false, true, false, true] {
             let mut flags = flags.clone();
@@ -39,7 +39,6 @@ fn main() {
         }
         return;
     }
-    let quadray = std::env::current_exe().unwrap().parent().unwrap().parent().unwrap().join("quadray");
     let dir = std::env::temp_dir().join(format!("quadray-browser-example-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let mut browser = chromium::Chromium::launch();
