@@ -168,8 +168,35 @@ pub struct Object {
 pub struct Quadric {
     /// The scene shape it came from (`Sphere`, `Slab`, ...).
     pub source: &'static str,
-    /// World-space coefficients; every one finite and representable in f32.
+    /// Coefficients in the module's frame (world space as lowered); every
+    /// one finite and representable in f32. Always `shape.transformed(&placement)`.
     pub coeffs: Coeffs,
+    /// The shape about its own anchor (a sphere's centre, a cone's apex), so
+    /// that no offset of the scene is squared into its constant term.
+    pub shape: Coeffs,
+    /// Shape frame to the module's frame: object · shape transform · anchor.
+    pub placement: DMat4,
+}
+
+impl Quadric {
+    /// A quadric given by its coefficients in the module's frame.
+    pub fn new(source: &'static str, coeffs: Coeffs) -> Self {
+        Self { source, coeffs, shape: coeffs, placement: DMat4::IDENTITY }
+    }
+
+    /// Placed by `placement`: the coefficients are formed from the shape.
+    pub fn placed(source: &'static str, shape: Coeffs, placement: DMat4) -> Self {
+        Self { source, coeffs: shape.transformed(&placement), shape, placement }
+    }
+
+    /// The same surface in a frame `to` maps the current one into. The map
+    /// is composed into the placement before the coefficients are formed
+    /// again, so an offset shared by the scene and the frame cancels in the
+    /// placement's translation (one subtraction) instead of in coefficients
+    /// that hold its square.
+    pub fn moved(&self, to: &DMat4) -> Self {
+        Self::placed(self.source, self.shape, *to * self.placement)
+    }
 }
 
 /// f(p) = xx·x² + yy·y² + zz·z² + xy·xy + xz·xz + yz·yz + x·x + y·y + z·z + c.

@@ -106,3 +106,43 @@ fn no_acne_on_the_showcase() {
     eprint!("{}{}", quadray::stress::MARKDOWN_HEADER, markdown_row(&row));
     assert_eq!(row.acne, 0.0, "{:.4}% of lit diffuse pixels in shadow", row.acne * 100.0);
 }
+
+/// Every shape kind near the origin, at 1e6 and at 1e7 (the far scenes'
+/// offset both in transforms and in shape centres): the GPU's id image and
+/// the f64 reference's agree with an independent f64 caster
+/// (tests/common/caster.rs), which carries each ray into the shape's own
+/// frame, on all but MAX_ID_MISMATCH of the pixels. Measured: 0 pixels in
+/// each. Before the tracing frame and the shapes' anchors were composed into
+/// each placement, the GPU mismatched on 3.45% (1e6) and 3.97% (1e7) of the
+/// pixels, the reference on 0.031% and 0.70%.
+#[test]
+fn far_scenes_agree_with_an_independent_caster() {
+    let Some(gpu) = common::gpu() else { return };
+    let mut failures = Vec::new();
+    for name in ["far_shapes_1e6.ron", "far_shapes_1e7.ron", "far_1e5.ron"] {
+        let source = scene(name);
+        let parsed = quadray::scene::parse(&source, name).unwrap();
+        let cast = common::caster::id_image(&parsed, SIZE.0, SIZE.1);
+        let objects = cast.iter().collect::<std::collections::BTreeSet<_>>().len() - 1;
+        let truth: Vec<f32> = cast.into_iter().map(|id| id as f32).collect();
+        let options = quadray::CompileOptions {
+            width: Some(SIZE.0),
+            height: Some(SIZE.1),
+            aov: Some(quadray::Aov::Id),
+            ..Default::default()
+        };
+        let compiled = quadray::compile(&parsed, &options).unwrap();
+        let gpu_ids: Vec<f32> =
+            quadray::render(gpu, &compiled, Default::default()).unwrap().pixels.chunks(4).map(|p| p[0]).collect();
+        let cpu_ids = quadray::reference::render_aov(&compiled.ir, quadray::Aov::Id).data;
+        let (gpu, cpu) = (quadray::metrics::id_mismatch(&gpu_ids, &truth), quadray::metrics::id_mismatch(&cpu_ids, &truth));
+        eprintln!("{name}: {objects} objects seen; id mismatch GPU {:.4}%, reference {:.4}%", gpu * 100.0, cpu * 100.0);
+        assert!(objects + 1 >= parsed.objects.len().min(12), "{name}: only {objects} objects in the picture");
+        for (what, mismatch) in [("GPU", gpu), ("reference", cpu)] {
+            if mismatch > MAX_ID_MISMATCH {
+                failures.push(format!("{name}: {what} id mismatch {:.4}% against the caster", mismatch * 100.0));
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}

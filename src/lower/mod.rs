@@ -12,7 +12,7 @@ mod shapes;
 mod transform;
 
 pub use locate::locate;
-pub use shapes::shape_coeffs;
+pub use shapes::{shape_coeffs, shape_form};
 pub use transform::transform_matrix;
 
 use crate::ir;

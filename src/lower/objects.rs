@@ -1,7 +1,8 @@
 //! Objects: names checked, materials resolved, shapes moved to world space.
 
 use super::place::Place;
-use super::{LowerError, shape_coeffs, transform_matrix};
+use super::{LowerError, shape_form, transform_matrix};
+use glam::DMat4;
 use crate::ir::{self, Coeffs};
 use crate::scene::{Scene, suggest};
 
@@ -26,15 +27,16 @@ pub(super) fn objects(scene: &Scene, slot: &[usize]) -> Result<Vec<ir::Object>, 
         for (shape_index, shape) in object.shape.iter().enumerate() {
             let shape_place =
                 place.item("shape", shape_index, format!("shape {} ({})", shape_index + 1, shape.kind_name()));
-            let local = shape_coeffs(shape).map_err(|e| e.within(&shape_place))?;
+            let (local, anchor) = shape_form(shape).map_err(|e| e.within(&shape_place))?;
             let shape_matrix =
                 transform_matrix(&shape.transform()).map_err(|e| e.within(&shape_place.field("transform")))?;
-            let coeffs = local.transformed(&(object_matrix * shape_matrix));
-            check_coeffs(&coeffs).map_err(|m| {
+            let placement = object_matrix * shape_matrix * DMat4::from_translation(anchor);
+            let quadric = ir::Quadric::placed(shape.kind_name(), local, placement);
+            check_coeffs(&quadric.coeffs).map_err(|m| {
                 let moved = "moved by this transform";
                 shape_place.error(m).also(&shape_place.field("transform"), moved).also(&place.field("transform"), moved)
             })?;
-            quadrics.push(ir::Quadric { source: shape.kind_name(), coeffs });
+            quadrics.push(quadric);
         }
         objects.push(ir::Object {
             name: object.name.clone(),

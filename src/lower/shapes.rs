@@ -7,7 +7,7 @@ use super::check::{AXES, direction, number, positive, show, vector};
 use super::place::Place;
 use crate::ir::Coeffs;
 use crate::scene::{Axis, Shape, Vec3};
-use glam::DVec3;
+use glam::{DMat4, DVec3};
 
 fn unit(axis: usize) -> DVec3 {
     let mut e = DVec3::ZERO;
@@ -15,10 +15,10 @@ fn unit(axis: usize) -> DVec3 {
     e
 }
 
-/// Adds Σ over the axes other than `axis` of ((p_i − c_i)/r_i)².
-fn radial(q: &mut Coeffs, axis: Axis, center: DVec3, radii: DVec3) {
+/// Adds Σ over the axes other than `axis` of (p_i/r_i)².
+fn radial(q: &mut Coeffs, axis: Axis, radii: DVec3) {
     for i in (0..3).filter(|&i| i != axis.index()) {
-        q.add_square(1.0 / (radii[i] * radii[i]), unit(i), -center[i]);
+        q.add_square(1.0 / (radii[i] * radii[i]), unit(i), 0.0);
     }
 }
 
@@ -37,55 +37,65 @@ fn radii(place: &Place, r: Vec3) -> Result<DVec3, LowerError> {
 
 /// The quadric of `shape`, without its transform.
 pub fn shape_coeffs(shape: &Shape) -> Result<Coeffs, LowerError> {
+    let (q, anchor) = shape_form(shape)?;
+    Ok(if anchor == DVec3::ZERO { q } else { q.transformed(&DMat4::from_translation(anchor)) })
+}
+
+/// The quadric of `shape` about its anchor (a centre, apex or vertex; for a
+/// slab the point of its middle plane nearest the origin), and that anchor:
+/// the shape is the quadric moved by the anchor. Lowering composes the
+/// anchor into the placement, so that a large centre is never squared.
+pub fn shape_form(shape: &Shape) -> Result<(Coeffs, DVec3), LowerError> {
     let at = |field: &'static str| Place::root().field(field);
     let mut q = Coeffs::default();
+    let mut anchor = DVec3::ZERO;
     match *shape {
         Shape::Sphere { center, radius, .. } => {
-            let c = vector(&at("center"), center)?;
+            anchor = vector(&at("center"), center)?;
             let r = positive(&at("radius"), radius)?;
             for i in 0..3 {
-                q.add_square(1.0, unit(i), -c[i]);
+                q.add_square(1.0, unit(i), 0.0);
             }
             q.c -= r * r;
         }
         Shape::Ellipsoid { center, radii: r, .. } => {
-            let c = vector(&at("center"), center)?;
+            anchor = vector(&at("center"), center)?;
             let r = radii(&at("radii"), r)?;
             for i in 0..3 {
-                q.add_square(1.0 / (r[i] * r[i]), unit(i), -c[i]);
+                q.add_square(1.0 / (r[i] * r[i]), unit(i), 0.0);
             }
             q.c -= 1.0;
         }
         Shape::Cylinder { axis, center, radius, .. } => {
-            let c = vector(&at("center"), center)?;
+            anchor = vector(&at("center"), center)?;
             let r = positive(&at("radius"), radius)?;
-            radial(&mut q, axis, c, DVec3::ONE);
+            radial(&mut q, axis, DVec3::ONE);
             q.c -= r * r;
         }
         Shape::Cone { axis, apex, half_angle, .. } => {
-            let a = vector(&at("apex"), apex)?;
+            anchor = vector(&at("apex"), apex)?;
             let angle = number(&at("half_angle"), half_angle)?;
             if !(angle > 0.0 && angle < 90.0) {
                 return Err(at("half_angle").error(format!("{} is outside (0, 90) degrees", show(angle))));
             }
             let k = axis.index();
-            radial(&mut q, axis, a, DVec3::ONE);
+            radial(&mut q, axis, DVec3::ONE);
             let slope = angle.to_radians().tan();
-            q.add_square(-slope * slope, unit(k), -a[k]);
+            q.add_square(-slope * slope, unit(k), 0.0);
         }
         Shape::Paraboloid { axis, vertex, focal, .. } => {
-            let vtx = vector(&at("vertex"), vertex)?;
+            anchor = vector(&at("vertex"), vertex)?;
             let f = positive(&at("focal"), focal)?;
             let k = axis.index();
-            radial(&mut q, axis, vtx, DVec3::ONE);
-            q.add_linear(unit(k) * (-4.0 * f), 4.0 * f * vtx[k]);
+            radial(&mut q, axis, DVec3::ONE);
+            q.add_linear(unit(k) * (-4.0 * f), 0.0);
         }
         Shape::Hyperboloid { axis, center, radii: r, sheets, .. } => {
-            let c = vector(&at("center"), center)?;
+            anchor = vector(&at("center"), center)?;
             let r = radii(&at("radii"), r)?;
             let k = axis.index();
-            radial(&mut q, axis, c, r);
-            q.add_square(-1.0 / (r[k] * r[k]), unit(k), -c[k]);
+            radial(&mut q, axis, r);
+            q.add_square(-1.0 / (r[k] * r[k]), unit(k), 0.0);
             q.c += match sheets {
                 1 => -1.0,
                 2 => 1.0,
@@ -108,8 +118,10 @@ pub fn shape_coeffs(shape: &Shape) -> Result<Coeffs, LowerError> {
                 return Err(at("min").error(message).also(&at("max"), "max"));
             }
             // (n·p − lo)(n·p − hi) = (n·p − m)² − h², m the middle, h the half-width.
+            // The anchor a = n·middle/|n|² has n·a = middle.
             let (middle, half) = ((lo + hi) / 2.0, (hi - lo) / 2.0);
-            q.add_square(1.0, n, -middle);
+            anchor = n * (middle / n.length_squared());
+            q.add_square(1.0, n, 0.0);
             q.c -= half * half;
         }
         Shape::Quadric { xx, yy, zz, xy, xz, yz, x, y, z, c, .. } => {
@@ -141,5 +153,5 @@ pub fn shape_coeffs(shape: &Shape) -> Result<Coeffs, LowerError> {
             q = Coeffs::from_matrix(&m);
         }
     }
-    Ok(q)
+    Ok((q, anchor))
 }

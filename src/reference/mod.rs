@@ -35,6 +35,8 @@ impl Default for ReferenceOptions {
 
 /// The colour image: linear RGBA f32 (alpha 1), row-major, top row first,
 /// the unclamped average of the k×k samples, as the GPU's output buffer.
+/// Rays are traced in the frame centred on the eye, as the shader traces
+/// them, so that scenes far from the origin keep every digit.
 ///
 /// ```
 /// use quadray::reference::{ReferenceOptions, render};
@@ -58,7 +60,8 @@ pub fn render(module: &ir::Module, options: &ReferenceOptions) -> FloatImage {
         return FloatImage { width, height, pixels };
     }
     let k = samples_per_axis.max(1);
-    let tracer = Tracer { module };
+    let (module, origin) = &crate::passes::camera_centred(module);
+    let tracer = Tracer { module, origin: *origin };
     let progress = Progress::new(options.progress, height);
     pixels.par_chunks_mut(width as usize * 4).enumerate().for_each(|(py, row)| {
         for (px, out) in row.chunks_exact_mut(4).enumerate() {

@@ -98,6 +98,9 @@ pub fn light_reaches(module: &Module, light: &Light, p: DVec3, n: DVec3) -> Opti
 pub struct Tracer<'a> {
     /// The scene to trace; its `min_weight` prunes faint children (§7).
     pub module: &'a Module,
+    /// Where the module's frame has its origin in world space, where
+    /// textures are defined ([`crate::passes::camera_centred`]).
+    pub origin: DVec3,
 }
 
 impl Tracer<'_> {
@@ -117,7 +120,7 @@ impl Tracer<'_> {
         let n_out = hit.normal;
         let entering = n_out.dot(d) < 0.0;
         let n = if entering { n_out } else { -n_out };
-        let color = surface_color(&material.surface, p, n_out);
+        let color = surface_color(&material.surface, p + self.origin, n_out);
         let mut radiance = module.ambient * color + self.direct(material, color, p, n, d);
 
         if depth >= module.max_bounces {

@@ -55,7 +55,7 @@ fn object(material: usize, quadrics: &[Coeffs]) -> Object {
     Object {
         name: "o".into(),
         material,
-        quadrics: quadrics.iter().map(|&coeffs| Quadric { source: "Quadric", coeffs }).collect(),
+        quadrics: quadrics.iter().map(|&coeffs| Quadric::new("Quadric", coeffs)).collect(),
         shadows: true,
     }
 }
