@@ -9,8 +9,6 @@ use quadray::{Aov, CompileOptions};
 
 /// Largest share of pixels whose primary-hit object differs.
 const MAX_ID_MISMATCH: f64 = common::ID_MISMATCH;
-/// Largest colour RMSE, in [0, 1] units of 8-bit sRGB.
-const MAX_RMSE: f64 = 1.0 / 255.0;
 
 #[test]
 fn gpu_agrees_with_the_reference_on_every_scene() {
@@ -39,12 +37,11 @@ fn gpu_agrees_with_the_reference_on_every_scene() {
             c.max_abs,
             c.over_one_level * 100.0
         );
-        let (max_id, max_rmse) = common::KNOWN_EXCEEDANCES
-            .iter()
-            .find(|(scene, ..)| *scene == name)
-            .map_or((MAX_ID_MISMATCH, MAX_RMSE), |&(_, id, rmse)| (id, rmse));
-        if mismatch > max_id || c.rmse > max_rmse {
-            failures.push(format!("{name}: id mismatch {:.4}%, RMSE {:.3}/255", mismatch * 100.0, c.rmse * 255.0));
+        if mismatch > MAX_ID_MISMATCH {
+            failures.push(format!("{name}: id mismatch {:.4}%", mismatch * 100.0));
+        }
+        if let Err(e) = common::check_colour(&name, &gpu_color.to_srgb8(), &cpu_color.to_srgb8(), true) {
+            failures.push(e);
         }
     }
     assert!(failures.is_empty(), "above the thresholds:\n{}", failures.join("\n"));

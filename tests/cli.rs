@@ -270,6 +270,39 @@ fn stress_writes_its_table() {
     assert!(stderr(&missing).contains("no_such_scene.ron"), "{}", stderr(&missing));
 }
 
+/// Lights of 3e38 each (valid numbers) overflow f32 where two of them add
+/// up: `stress` counts the infinite values in its table, names them, still
+/// writes the table, and exits 1.
+#[test]
+fn stress_exits_1_on_non_finite_output() {
+    if common::gpu().is_none() {
+        return;
+    }
+    let dir = temp_dir("stress-nan");
+    let scene = dir.join("hot.ron");
+    std::fs::write(
+        &scene,
+        r#"Scene(
+            camera: (eye: (0.0, 0.0, 5.0), look_at: (0.0, 0.0, 0.0)),
+            lights: [
+                Directional(direction: (0.0, 0.0, -1.0), color: (3.0e38, 3.0e38, 3.0e38)),
+                Directional(direction: (0.0, 0.1, -1.0), color: (3.0e38, 3.0e38, 3.0e38)),
+            ],
+            materials: { "white": () },
+            objects: [(name: "ball", material: "white", shape: [Sphere(center: (0.0, 0.0, 0.0), radius: 1.0)])],
+        )"#,
+    )
+    .unwrap();
+    let table = dir.join("table.md");
+    let output = quadray(&["stress", "--quick", scene.to_str().unwrap(), "-o", table.to_str().unwrap()]);
+    assert_eq!(code(&output), 1, "{}", stderr(&output));
+    assert!(stderr(&output).contains("non-finite values in the output: hot.ron (robust)"), "{}", stderr(&output));
+    let written = std::fs::read_to_string(&table).unwrap();
+    let robust = written.lines().find(|l| l.starts_with("| hot.ron | robust |")).expect("a robust row");
+    let non_finite: usize = robust.split('|').nth(6).unwrap().trim().parse().unwrap();
+    assert!(non_finite > 0, "{robust}");
+}
+
 /// Ctrl-C during `bench` keeps the rows written so far under a name of their
 /// own, exits 130, and leaves the previous complete bench.csv as it was.
 #[test]

@@ -48,6 +48,9 @@ fn generic_agrees_with_the_compiled_shader_on_every_scene() {
         if c.rmse > max_rmse {
             failures.push(format!("{name}: RMSE {:.3}/255", c.rmse * 255.0));
         }
+        if max_rmse > MAX_RMSE && c.rmse <= MAX_RMSE {
+            failures.push(format!("{name}: RMSE {:.3}/255 without its exemption: remove it", c.rmse * 255.0));
+        }
     }
     assert!(failures.is_empty(), "above the thresholds:\n{}", failures.join("\n"));
 }

@@ -12,8 +12,6 @@ use quadray::{CompileOptions, Compiled};
 /// Colour RMSE between the two forms, in [0, 1] units of 8-bit sRGB: they
 /// compute the same sums in another order.
 const MAX_FORM_RMSE: f64 = 0.1 / 255.0;
-/// Against the reference: the accuracy suite's bound.
-const MAX_RMSE: f64 = 1.0 / 255.0;
 
 fn compile(source: &str, name: &str, options: &CompileOptions) -> Compiled {
     quadray::compile_source(source, name, options).unwrap_or_else(|e| panic!("{name}: {}", e.report()))
@@ -23,11 +21,6 @@ fn rmse_against_reference(gpu: &quadray::gpu::Gpu, compiled: &Compiled) -> f64 {
     let image = quadray::render(gpu, compiled, Default::default()).unwrap();
     let reference = quadray::reference::render(&compiled.ir, &Default::default());
     quadray::metrics::compare_rgba8(&image.to_srgb8(), &reference.to_srgb8()).unwrap().rmse
-}
-
-/// The accuracy suite's bound for the scene (its known exceedances included).
-fn bound_for(name: &str) -> f64 {
-    common::KNOWN_EXCEEDANCES.iter().find(|(scene, ..)| *scene == name).map_or(MAX_RMSE, |&(_, _, rmse)| rmse)
 }
 
 #[test]
@@ -51,11 +44,14 @@ fn both_forms_agree_with_each_other_and_the_reference_on_every_scene() {
         let b = quadray::render(gpu, &looped, Default::default()).unwrap();
         let between = quadray::metrics::compare_rgba8(&a.to_srgb8(), &b.to_srgb8()).unwrap().rmse;
         let reference = quadray::reference::render(&looped.ir, &Default::default()).to_srgb8();
-        let ra = quadray::metrics::compare_rgba8(&a.to_srgb8(), &reference).unwrap().rmse;
-        let rb = quadray::metrics::compare_rgba8(&b.to_srgb8(), &reference).unwrap().rmse;
-        eprintln!("{name:<20} unrolled↔looped {:.3}/255, unrolled {:.3}/255, looped {:.3}/255", between * 255.0, ra * 255.0, rb * 255.0);
-        if between > MAX_FORM_RMSE || ra > bound_for(&name) || rb > bound_for(&name) {
-            failures.push(format!("{name}: between {:.3}/255, unrolled {:.3}/255, looped {:.3}/255", between * 255.0, ra * 255.0, rb * 255.0));
+        eprintln!("{name:<20} unrolled↔looped {:.3}/255", between * 255.0);
+        if between > MAX_FORM_RMSE {
+            failures.push(format!("{name}: unrolled↔looped {:.3}/255", between * 255.0));
+        }
+        for (form, image) in [("unrolled", &a), ("looped", &b)] {
+            if let Err(e) = common::check_colour(&name, &image.to_srgb8(), &reference, false) {
+                failures.push(format!("{form}: {e}"));
+            }
         }
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
@@ -70,10 +66,11 @@ fn every_scene_at_32_bounces_agrees_with_the_reference() {
         let source = std::fs::read_to_string(&path).unwrap();
         let options = CompileOptions { width: Some(160), height: Some(120), bounces: Some(32), ..Default::default() };
         let compiled = compile(&source, &name, &options);
-        let rmse = rmse_against_reference(gpu, &compiled);
-        eprintln!("{name:<20} 32 bounces, {}: {:.3}/255", compiled.spec.kernel.form.name(), rmse * 255.0);
-        if rmse > bound_for(&name) {
-            failures.push(format!("{name}: {:.3}/255", rmse * 255.0));
+        let image = quadray::render(gpu, &compiled, Default::default()).unwrap().to_srgb8();
+        let reference = quadray::reference::render(&compiled.ir, &Default::default()).to_srgb8();
+        match common::check_colour(&name, &image, &reference, false) {
+            Ok(rmse) => eprintln!("{name:<20} 32 bounces, {}: {:.3}/255", compiled.spec.kernel.form.name(), rmse * 255.0),
+            Err(e) => failures.push(format!("32 bounces: {e}")),
         }
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
@@ -108,7 +105,7 @@ fn trees_past_the_ray_budget_are_reported_not_rendered() {
     assert!(matches!(refused, Err(quadray::Error::Kernel(_))), "the unrolled form cannot report a cut tree");
     // With the default min_weight the same view renders, and matches the reference.
     let fine = compile(&source, "core.ron", &CompileOptions { min_weight: None, ..options(KernelChoice::Auto) });
-    assert!(rmse_against_reference(gpu, &fine) < MAX_RMSE);
+    assert!(rmse_against_reference(gpu, &fine) < common::MAX_RMSE);
 }
 
 /// Enough spheres that the looped kernel casts shadow rays as passes of its
@@ -154,7 +151,7 @@ fn shadow_rays_as_loop_passes_render_the_same_picture() {
     let between = quadray::metrics::compare_rgba8(&a, &b).unwrap().rmse;
     assert!(between <= MAX_FORM_RMSE, "looped against unrolled: {:.3}/255", between * 255.0);
     let rmse = rmse_against_reference(gpu, &looped);
-    assert!(rmse <= MAX_RMSE, "looped against the reference: {:.3}/255", rmse * 255.0);
+    assert!(rmse <= common::MAX_RMSE, "looped against the reference: {:.3}/255", rmse * 255.0);
 }
 
 /// 90 spheres with a material each, every one a literal routine: the
@@ -195,5 +192,5 @@ fn kernels_past_80_switch_cases_render_right() {
     let compiled = compile(&source, "many.ron", &options);
     assert!(compiled.spec.table.is_none());
     let rmse = rmse_against_reference(gpu, &compiled);
-    assert!(rmse <= MAX_RMSE, "{:.3}/255", rmse * 255.0);
+    assert!(rmse <= common::MAX_RMSE, "{:.3}/255", rmse * 255.0);
 }

@@ -20,6 +20,8 @@
 //! The naive roots run on the same cases and are printed, not asserted, as
 //! is the backward error against |a|t² + 2|half_b||t| + |c|:
 //! `cargo test --test roots -- --nocapture` (`PROPTEST_CASES=N` for more cases).
+//! Seeds are random; a failing case is saved to
+//! tests/roots.proptest-regressions (commit it) and runs first next time.
 
 mod common;
 
@@ -32,18 +34,29 @@ use quadray::ir::Coeffs;
 use quadray::passes::PassOptions;
 use quadray::CompileOptions;
 use std::cell::RefCell;
+use std::collections::BTreeMap;
 use std::fmt::Write;
 
-/// Largest backward error accepted from the robust numerics. The
-/// frame-origin routine measured at most 1.48e-7 (1.24 f32 ε) over 500
-/// cases; the principal-frame routine that replaced it for axis-aligned and
-/// general quadrics (far better on small quadrics far from the eye:
-/// small_far.ron, docs/accuracy.md) measured at most 7.4e-6 over 400 cases
-/// and 4.4e-5 in one unlucky case: a nearly flat general quadric whose
-/// centre lies ~100 from rays that start near its surface, where f formed
-/// about the centre cancels. Which expansion point is better depends on the
-/// ray; docs/accuracy.md has the trade-off.
-const MAX_BACKWARD: f64 = 1e-4;
+/// Largest backward error accepted from the robust numerics, per routine
+/// (the names [`routine`] gives): three times the largest measured on
+/// lavapipe over 360 cases (60 + 300, `PROPTEST_CASES=300`, every asserted
+/// variant together), rounded up. Measured: plane 1.03e-7, sphere 1.31e-7,
+/// slab 1.60e-7, axis-aligned from the frame origin 1.14e-7 and in its
+/// principal frame 2.83e-7, general from the frame origin 1.66e-7 and in its
+/// principal frame 2.59e-6. The principal-frame routine (far better on small
+/// quadrics far from the eye: small_far.ron, docs/accuracy.md) keeps a
+/// bound of its own from an earlier session's one measured case of 4.4e-5:
+/// a nearly flat general quadric whose centre lies ~100 from rays that start
+/// near its surface, where f formed about the centre cancels.
+const MAX_BACKWARD: &[(&str, f64)] = &[
+    ("plane", 3.1e-7),
+    ("sphere", 4.0e-7),
+    ("slab", 4.8e-7),
+    ("axis-aligned, frame origin", 3.5e-7),
+    ("axis-aligned, principal", 8.5e-7),
+    ("general, frame origin", 5.0e-7),
+    ("general, principal", 1.0e-4),
+];
 /// A discriminant is "clearly away from zero" where it exceeds its
 /// first-order rounding error (f32 a, half_b and c each within ε of A, B
 /// and C) by 1 / DISC_MARGIN; at 0.5 no count was wrong either.
@@ -437,8 +450,8 @@ struct Stats {
     roots: usize,
     /// Infinite roots; NaN ones are counted as wrong crossings.
     non_finite: usize,
-    /// |f| / terms(t): the measure asserted.
-    backward: Max,
+    /// |f| / terms(t), the measure asserted, per routine.
+    backward: BTreeMap<&'static str, Max>,
     /// |f| / (|a|t² + 2|half_b||t| + |c|), printed only: where a, half_b or
     /// c cancel, their f32 rounding alone makes it large.
     backward_abc: Max,
@@ -455,7 +468,9 @@ impl Stats {
         self.rays += other.rays;
         self.roots += other.roots;
         self.non_finite += other.non_finite;
-        self.backward.merge(other.backward);
+        for (routine, max) in other.backward {
+            self.backward.entry(routine).or_default().merge(max);
+        }
         self.backward_abc.merge(other.backward_abc);
         self.backward_abc_primary.merge(other.backward_abc_primary);
         self.counts_checked += other.counts_checked;
@@ -467,14 +482,13 @@ impl Stats {
     fn print(&self, name: &str) {
         eprintln!(
             "{name}: {} rays, {} roots, {} non-finite\n  \
-             max backward error {:.3e}   (at {})\n  \
+             max backward error {}\n  \
              against |a|t²+2|b||t|+|c|: {:.3e}, on primary rays {:.3e}   (at {})\n  \
              crossing counts checked {}, wrong {}; points checked {}, wrong {}",
             self.rays,
             self.roots,
             self.non_finite,
-            self.backward.value,
-            self.backward.case,
+            self.backward.iter().map(|(r, m)| format!("{r} {:.3e}", m.value)).collect::<Vec<_>>().join(", "),
             self.backward_abc.value,
             self.backward_abc_primary.value,
             self.backward_abc_primary.case,
@@ -486,6 +500,21 @@ impl Stats {
         for line in self.count_mismatches.iter().chain(&self.point_mismatches).take(3) {
             eprintln!("    {line}");
         }
+    }
+}
+
+/// The routine the shader intersects object k's quadric with.
+fn routine(spec: &quadray::passes::Specialization, k: usize) -> &'static str {
+    use quadray::passes::Form;
+    let principal = spec.principal[k][0].is_some();
+    match spec.forms[k][0] {
+        Form::Plane => "plane",
+        Form::Sphere { .. } => "sphere",
+        Form::Slab { .. } => "slab",
+        Form::AxisAligned if principal => "axis-aligned, principal",
+        Form::AxisAligned => "axis-aligned, frame origin",
+        Form::General if principal => "general, principal",
+        Form::General => "general, frame origin",
     }
 }
 
@@ -502,6 +531,7 @@ fn run_variant(gpu: &Gpu, scene: &(Vec<Shape>, DVec3, Vec<RaySeed>), options: &C
     };
     let quadrics: Vec<Coeffs> = traced.objects.iter().map(|o| o.quadrics[0].coeffs).collect();
     assert_eq!(quadrics.len(), KINDS);
+    let routines: Vec<&'static str> = (0..KINDS).map(|k| routine(&compiled.spec, k)).collect();
     let world: Vec<Coeffs> = compiled.ir.objects.iter().map(|o| o.quadrics[0].coeffs).collect();
 
     let mut cases = Vec::new();
@@ -556,7 +586,7 @@ fn run_variant(gpu: &Gpu, scene: &(Vec<Shape>, DVec3, Vec<RaySeed>), options: &C
             stats.roots += 1;
             let f = case.f(t).abs();
             let at = || format!("t {t}: {}", describe());
-            stats.backward.record(f / case.terms_at(t), at);
+            stats.backward.entry(routines[case.ray.quadric as usize]).or_default().record(f / case.terms_at(t), at);
             stats.backward_abc.record(f / case.abc_abs_at(t), at);
             if case.primary {
                 stats.backward_abc_primary.record(f / case.abc_abs_at(t), at);
@@ -607,12 +637,27 @@ fn variants() -> Vec<(&'static str, CompileOptions, bool)> {
     ]
 }
 
+/// Failing cases are kept here and run first next time (commit them).
+const REGRESSIONS: &str = "tests/roots.proptest-regressions";
+
 #[test]
 fn emitted_roots_have_small_backward_error_and_the_right_inside() {
-    let Some(gpu) = common::gpu() else { return };
     // Few cases, many rays each: every case creates a pipeline per variant.
     let cases = std::env::var("PROPTEST_CASES").ok().and_then(|c| c.parse().ok()).unwrap_or(8);
-    let config = Config { cases, max_shrink_iters: 32, failure_persistence: None, ..Config::default() };
+    check_roots(cases);
+}
+
+/// The same over eight times the cases: the release tier.
+#[test]
+#[ignore]
+fn many_emitted_roots_have_small_backward_error_and_the_right_inside() {
+    check_roots(64);
+}
+
+fn check_roots(cases: u32) {
+    let Some(gpu) = common::gpu() else { return };
+    let persistence = proptest::test_runner::FileFailurePersistence::Direct(REGRESSIONS);
+    let config = Config { cases, max_shrink_iters: 32, failure_persistence: Some(Box::new(persistence)), ..Config::default() };
     let strategy = (shapes(), point(), prop::collection::vec(ray_seed(), KINDS * RAYS));
     let variants = variants();
     let totals = RefCell::new(variants.iter().map(|_| Stats::default()).collect::<Vec<_>>());
@@ -632,13 +677,18 @@ fn emitted_roots_have_small_backward_error_and_the_right_inside() {
                     return Err(fail("points on the wrong side", &stats.point_mismatches));
                 }
                 prop_assert_eq!(stats.non_finite, 0, "{}: infinite roots", name);
-                prop_assert!(
-                    stats.backward.value <= MAX_BACKWARD,
-                    "{}: backward error {:e} at {}",
-                    name,
-                    stats.backward.value,
-                    stats.backward.case
-                );
+                for (routine, max) in &stats.backward {
+                    let bound = MAX_BACKWARD.iter().find(|(r, _)| r == routine).map_or(0.0, |(_, b)| *b);
+                    prop_assert!(
+                        max.value <= bound,
+                        "{}: {} routine's backward error {:e} above {:e} at {}",
+                        name,
+                        routine,
+                        max.value,
+                        bound,
+                        max.case
+                    );
+                }
             }
             total.merge(stats);
         }

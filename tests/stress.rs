@@ -60,6 +60,9 @@ fn every_stress_scene_holds_with_the_robust_numerics() {
         if good.rmse > max_rmse {
             failures.push(format!("{name}: RMSE {:.3}/255 above {max_rmse}", good.rmse));
         }
+        if max_rmse > MAX_RMSE && good.rmse <= MAX_RMSE {
+            failures.push(format!("{name}: RMSE {:.3}/255 without its exemption: remove it", good.rmse));
+        }
         if good.acne > MAX_ACNE {
             failures.push(format!("{name}: acne {:.4}%", good.acne * 100.0));
         }

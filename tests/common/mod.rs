@@ -115,14 +115,65 @@ pub const LIGHTS_AND_MATERIALS: &str = r#"lights: [Point(position: (-4.0, 8.0, 4
                 "glass": (diffuse: 0.0, specular: 0.5, shininess: 200.0, ior: Some(1.5)),
             },"#;
 
-/// Scenes measured above the thresholds: (scene, id mismatch limit, RMSE
-/// limit). docs/accuracy.md lists them. Silhouette and shadow edges, and
-/// (transformed.ron) the far floor at the horizon, where f32 hit points pick
-/// the neighbouring checker cell. diffuse_only.ron (1.10/255) left the list
-/// with the texture phase and origin-aware offsets; cylinder.ron went from
-/// 1.36/255 to 1.02/255 with those and the principal-frame routine.
-pub const KNOWN_EXCEEDANCES: &[(&str, f64, f64)] = &[
-    ("cylinder.ron", ID_MISMATCH, 1.1 / 255.0),
-    ("transformed.ron", ID_MISMATCH, 5.0 / 255.0),
+/// The accuracy suite's bound on the colour RMSE, in [0, 1] units of 8-bit sRGB.
+pub const MAX_RMSE: f64 = 1.0 / 255.0;
+
+/// A catalogue scene measured above MAX_RMSE at 160×120, and the pixels that
+/// put it there: one row where the far floor meets the horizon, whose
+/// checker cells are a fraction of a pixel across, so that an f32 hit point
+/// picks the neighbouring cell. docs/accuracy.md lists them.
+pub struct Exemption {
+    pub scene: &'static str,
+    /// The image row (of 120) the excess lies in.
+    pub row: u32,
+    /// Most pixels of that row allowed to differ by more than one level.
+    pub pixels: usize,
+}
+
+/// Measured on lavapipe: cylinder.ron 3 pixels of row 8 (4 on GL
+/// llvmpipe), transformed.ron 64 of row 24; each limit has a margin of
+/// about 1.25× and at least 2 pixels. Every other pixel meets MAX_RMSE.
+pub const EXEMPTIONS: &[Exemption] = &[
+    Exemption { scene: "cylinder.ron", row: 8, pixels: 6 },
+    Exemption { scene: "transformed.ron", row: 24, pixels: 80 },
 ];
+
+/// Checks a GPU picture of a catalogue scene against the reference's with
+/// the accuracy suite's rule: RMSE at most MAX_RMSE, but for an exempted
+/// scene's row, where at most its share of pixels may differ by more than
+/// a level. With `owner` (the accuracy suite, which the list is measured
+/// by) an exemption the scene no longer needs (the whole picture within
+/// MAX_RMSE) fails, so that the list stays true. Returns the whole
+/// picture's RMSE.
+pub fn check_colour(name: &str, gpu: &image::RgbaImage, reference: &image::RgbaImage, owner: bool) -> Result<f64, String> {
+    let whole = quadray::metrics::compare_rgba8(gpu, reference)?.rmse;
+    let Some(exemption) = EXEMPTIONS.iter().find(|e| e.scene == name) else {
+        return if whole <= MAX_RMSE { Ok(whole) } else { Err(format!("{name}: RMSE {:.3}/255", whole * 255.0)) };
+    };
+    if whole <= MAX_RMSE {
+        if !owner {
+            return Ok(whole);
+        }
+        return Err(format!("{name}: RMSE {:.3}/255 without its exemption (row {}): remove it", whole * 255.0, exemption.row));
+    }
+    let (mut outside, mut outside_n, mut off_row) = (0.0f64, 0usize, 0usize);
+    for (x, y, a) in gpu.enumerate_pixels() {
+        let b = reference.get_pixel(x, y);
+        let diffs = [0, 1, 2].map(|c| a.0[c].abs_diff(b.0[c]));
+        if y == exemption.row {
+            off_row += usize::from(diffs.iter().any(|d| *d > 1));
+        } else {
+            outside += diffs.iter().map(|d| (f64::from(*d) / 255.0).powi(2)).sum::<f64>();
+            outside_n += 3;
+        }
+    }
+    let outside = (outside / outside_n.max(1) as f64).sqrt();
+    if outside > MAX_RMSE {
+        return Err(format!("{name}: RMSE {:.3}/255 outside its exempted row {}", outside * 255.0, exemption.row));
+    }
+    if off_row > exemption.pixels {
+        return Err(format!("{name}: {off_row} pixels of row {} off by more than a level (at most {})", exemption.row, exemption.pixels));
+    }
+    Ok(whole)
+}
 
