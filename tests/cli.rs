@@ -221,9 +221,11 @@ fn bench_writes_rows_and_a_plot() {
     let output = quadray(&["bench", &scene, "--quick", "--width", "32", "--height", "24", "-o", dir.to_str().unwrap()]);
     assert_eq!(code(&output), 0, "{}", stderr(&output));
     let csv = std::fs::read_to_string(dir.join("bench.csv")).unwrap();
-    assert!(csv.starts_with("# adapter: "), "no machine header:\n{csv}");
-    let lines: Vec<&str> = csv.lines().filter(|l| !l.starts_with('#')).collect();
+    // Plain CSV: the column names, then rows; the machine is in bench.md.
+    let lines: Vec<&str> = csv.lines().collect();
     assert_eq!(lines[0], quadray::bench::CSV_HEADER);
+    let md = std::fs::read_to_string(dir.join("bench.md")).unwrap();
+    assert!(md.starts_with("adapter: "), "no machine header:\n{md}");
     let settings = quadray::bench::sweep(true);
     assert_eq!(lines.len() - 1, settings.len(), "one row per setting:\n{csv}");
     let column = |name: &str| lines[0].split(',').position(|c| c == name).unwrap();
@@ -311,7 +313,7 @@ fn an_interrupted_bench_keeps_its_rows_and_the_old_csv() {
         return;
     }
     let dir = temp_dir("bench-interrupted");
-    let previous = "# an earlier complete run\nscene,setting\ntiny.ron,base\n";
+    let previous = "scene,setting\ntiny.ron,base\n";
     std::fs::write(dir.join("bench.csv"), previous).unwrap();
     let scene = root("tests/scenes/tiny.ron");
     // The full sweep at 1000 frames a setting is far from done when its first row lands.
@@ -322,7 +324,7 @@ fn an_interrupted_bench_keeps_its_rows_and_the_old_csv() {
         .spawn()
         .unwrap();
     let partial = dir.join("bench.csv.partial");
-    let data_rows = |text: &str| text.lines().filter(|l| !l.starts_with('#')).count().saturating_sub(1);
+    let data_rows = |text: &str| text.lines().count().saturating_sub(1);
     loop {
         if child.try_wait().unwrap().is_some() {
             let output = child.wait_with_output().unwrap();
@@ -340,11 +342,13 @@ fn an_interrupted_bench_keeps_its_rows_and_the_old_csv() {
     assert_eq!(output.status.code(), Some(130), "{}: {}", output.status, stderr(&output));
     assert_eq!(std::fs::read_to_string(dir.join("bench.csv")).unwrap(), previous, "the previous bench.csv changed");
     let kept = std::fs::read_to_string(dir.join("bench.interrupted.csv")).expect("the rows are kept");
-    let lines: Vec<&str> = kept.lines().filter(|l| !l.starts_with('#')).collect();
+    let lines: Vec<&str> = kept.lines().collect();
     assert_eq!(lines[0], quadray::bench::CSV_HEADER);
     assert!(lines.len() >= 2, "no row kept:\n{kept}");
     assert!(lines[1..].iter().all(|l| l.split(',').count() == lines[0].split(',').count()), "a partial row:\n{kept}");
-    assert!(kept.lines().last().unwrap().starts_with("# interrupted after "), "{kept}");
+    let note = std::fs::read_to_string(dir.join("bench.interrupted.md")).expect("the run's metadata is kept");
+    assert!(note.starts_with("adapter: "), "{note}");
+    assert_eq!(note.lines().last(), Some(format!("interrupted after {} row{}", lines.len() - 1, if lines.len() == 2 { "" } else { "s" }).as_str()), "{note}");
     assert!(!partial.exists());
     assert!(stderr(&output).contains("bench.interrupted.csv"), "{}", stderr(&output));
 }

@@ -1,6 +1,9 @@
 //! The bench CSV while it is written: rows land in `bench.csv.partial` as
 //! they finish; a complete run renames it to `bench.csv`, an interrupted one
 //! to a name of its own, so the previous complete CSV is never clobbered.
+//! The CSV is plain (a header line, then rows) so that any CSV reader takes
+//! it; the run's metadata goes to bench.md, or for an interrupted run to the
+//! `.md` beside its CSV.
 
 use std::fs::File;
 use std::io::Write;
@@ -11,6 +14,8 @@ pub struct PartialCsv {
     file: File,
     dir: PathBuf,
     rows: usize,
+    /// The run's metadata, for an interrupted run's `.md`.
+    header: String,
 }
 
 impl PartialCsv {
@@ -19,15 +24,12 @@ impl PartialCsv {
         dir.join("bench.csv.partial")
     }
 
-    /// Starts `bench.csv.partial` in `dir`: `header` as `#` comment lines,
-    /// then the column names.
+    /// Starts `bench.csv.partial` in `dir` with the column names; `header`
+    /// (the run's metadata) is kept for [`PartialCsv::interrupt`].
     pub fn create(dir: &Path, header: &str, columns: &str) -> std::io::Result<Self> {
         let mut file = File::create(Self::path(dir))?;
-        let mut text: String = header.lines().map(|line| format!("# {line}\n")).collect();
-        text.push_str(columns);
-        text.push('\n');
-        file.write_all(text.as_bytes())?;
-        Ok(Self { file, dir: dir.to_path_buf(), rows: 0 })
+        file.write_all(format!("{columns}\n").as_bytes())?;
+        Ok(Self { file, dir: dir.to_path_buf(), rows: 0, header: header.to_owned() })
     }
 
     /// Appends one row in a single write, so a reader never sees half of it.
@@ -50,18 +52,20 @@ impl PartialCsv {
         Ok(path)
     }
 
-    /// Ends an interrupted run: a last comment line says so, and the file is
-    /// renamed to the first free name of `bench.interrupted.csv`,
-    /// `bench.interrupted-2.csv`, ..., never to `bench.csv`. Returns the path.
-    pub fn interrupt(mut self) -> std::io::Result<PathBuf> {
+    /// Ends an interrupted run: the file is renamed to the first free name
+    /// of `bench.interrupted.csv`, `bench.interrupted-2.csv`, ..., never to
+    /// `bench.csv`, and the `.md` of the same name gets the run's metadata
+    /// and how many rows it has. Returns the CSV's path.
+    pub fn interrupt(self) -> std::io::Result<PathBuf> {
         let rows = self.rows;
-        self.file.write_all(format!("# interrupted after {rows} row{}\n", if rows == 1 { "" } else { "s" }).as_bytes())?;
         self.file.sync_all()?;
         let path = (1..)
             .map(|n| self.dir.join(if n == 1 { "bench.interrupted.csv".into() } else { format!("bench.interrupted-{n}.csv") }))
-            .find(|p| !p.exists())
+            .find(|p| !p.exists() && !p.with_extension("md").exists())
             .expect("an unbounded range has a free name");
         std::fs::rename(Self::path(&self.dir), &path)?;
+        let note = format!("{}\ninterrupted after {rows} row{}\n", self.header.trim_end(), if rows == 1 { "" } else { "s" });
+        std::fs::write(path.with_extension("md"), note)?;
         Ok(path)
     }
 }
@@ -84,7 +88,7 @@ mod tests {
         let mut csv = PartialCsv::create(&dir, "machine\ndate", "a,b").unwrap();
         csv.push("1,2").unwrap();
         assert_eq!(csv.finish().unwrap(), dir.join("bench.csv"));
-        assert_eq!(std::fs::read_to_string(dir.join("bench.csv")).unwrap(), "# machine\n# date\na,b\n1,2\n");
+        assert_eq!(std::fs::read_to_string(dir.join("bench.csv")).unwrap(), "a,b\n1,2\n");
         assert!(!PartialCsv::path(&dir).exists());
     }
 
@@ -97,7 +101,9 @@ mod tests {
             csv.push("1,2").unwrap();
             assert_eq!(csv.interrupt().unwrap(), dir.join(expected));
             let text = std::fs::read_to_string(dir.join(expected)).unwrap();
-            assert_eq!(text, "# machine\na,b\n1,2\n# interrupted after 1 row\n");
+            assert_eq!(text, "a,b\n1,2\n");
+            let note = std::fs::read_to_string(dir.join(expected).with_extension("md")).unwrap();
+            assert_eq!(note, "machine\ninterrupted after 1 row\n");
         }
         assert_eq!(std::fs::read_to_string(dir.join("bench.csv")).unwrap(), "old");
     }
