@@ -188,39 +188,9 @@ fn material_features(m: &ir::Material) -> Vec<String> {
 }
 
 fn feature_lists(ir: &ir::Module, f: &ir::Features) -> (Vec<String>, Vec<(String, String)>) {
-    let reflective = ir.materials.iter().any(|m| m.reflects());
-    let dielectrics = ir.objects.iter().filter(|o| ir.materials[o.material].ior.is_some()).count();
-    let bounce_reason = if reflective { "max_bounces is 0" } else { "no material is a mirror or dielectric" };
-    let entries: Vec<(&str, bool, String)> = vec![
-        ("point lights", f.point_lights, "no point light".into()),
-        ("directional lights", f.directional_lights, "no directional light".into()),
-        ("shadow rays", f.shadows, "the scene has no lights".into()),
-        (
-            "specular term",
-            f.specular,
-            if f.shadows { "no material has specular > 0".into() } else { "no lights".into() },
-        ),
-        ("mirror reflection", f.mirror, if ir.max_bounces == 0 { bounce_reason.into() } else { "no material has mirror > 0".into() }),
-        (
-            "refraction and Fresnel",
-            f.dielectric,
-            if ir.max_bounces == 0 && dielectrics > 0 { bounce_reason.into() } else { "no dielectric material".into() },
-        ),
-        (
-            "ior of enclosing dielectrics",
-            f.nested_dielectrics,
-            format!("{dielectrics} dielectric object(s): the outside is always ior 1"),
-        ),
-        ("checker texture", f.checker, "no material uses it".into()),
-        ("stripes texture", f.stripes, "no material uses it".into()),
-        (
-            "trace levels beyond 0",
-            f.trace_levels > 1,
-            format!("{bounce_reason}: no secondary ray is ever spawned"),
-        ),
-    ];
-    let used = entries.iter().filter(|e| e.1).map(|e| e.0.to_string()).collect();
-    let left = entries.into_iter().filter(|e| !e.1).map(|e| (e.0.to_string(), e.2)).collect();
+    let notes = crate::passes::feature_notes(ir, f);
+    let used = notes.iter().filter(|n| n.left_out.is_none()).map(|n| n.feature.to_string()).collect();
+    let left = notes.into_iter().filter_map(|n| Some((n.feature.to_string(), n.left_out?))).collect();
     (used, left)
 }
 

@@ -355,10 +355,6 @@ impl Coeffs {
 /// What a scene needs from the shader; codegen emits nothing else.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct Features {
-    /// Some light is a point light.
-    pub point_lights: bool,
-    /// Some light is directional.
-    pub directional_lights: bool,
     /// Some light exists, so shadow rays are traced.
     pub shadows: bool,
     /// Some light exists and some material has specular > 0.
@@ -382,8 +378,6 @@ impl Module {
     /// The features the scene's materials and lights use.
     pub fn features(&self) -> Features {
         let used = |f: &dyn Fn(&Material) -> bool| self.materials.iter().any(f);
-        let point_lights = self.lights.iter().any(|l| matches!(l, Light::Point { .. }));
-        let directional_lights = self.lights.iter().any(|l| matches!(l, Light::Directional { .. }));
         let lit = !self.lights.is_empty();
         let mirror = used(&|m| m.mirror > 0.0);
         let dielectrics = self.materials.iter().filter(|m| m.ior.is_some()).count();
@@ -391,8 +385,6 @@ impl Module {
             self.objects.iter().filter(|o| self.materials[o.material].ior.is_some()).count();
         let bounces = (mirror || dielectrics > 0) && self.max_bounces > 0;
         Features {
-            point_lights,
-            directional_lights,
             shadows: lit,
             specular: lit && used(&|m| m.specular > 0.0),
             mirror: mirror && self.max_bounces > 0,

@@ -22,15 +22,13 @@ pub struct ValidateError {
     pub rendered: String,
     /// 1-based line of the first labelled span, when naga gives one.
     pub line: Option<usize>,
-    /// Whether the shader parsed (so the failure is in validation).
-    pub parsed: bool,
 }
 
 /// Parses and validates WGSL; `path` names the file in diagnostics.
 ///
 /// ```
 /// let error = quadray::validate::validate("fn f() -> f32 { return 1u; }", "bad.wgsl").unwrap_err();
-/// assert!(error.parsed); // it parses; the return type is wrong
+/// assert!(error.rendered.contains("bad.wgsl")); // the return type is wrong
 /// assert_eq!(error.line, Some(1));
 /// assert!(quadray::validate::validate("fn f() -> f32 { return 1.0; }", "good.wgsl").is_ok());
 /// ```
@@ -39,7 +37,6 @@ pub fn validate(source: &str, path: &str) -> Result<Validated, ValidateError> {
         message: e.message().to_string(),
         rendered: e.emit_to_string_with_path(source, path),
         line: e.location(source).map(|l| l.line_number as usize),
-        parsed: false,
     })?;
     let info = Validator::new(ValidationFlags::all(), Capabilities::default()).validate(&module).map_err(|e| {
         let line = e.location(source).map(|l| l.line_number as usize);
@@ -47,7 +44,6 @@ pub fn validate(source: &str, path: &str) -> Result<Validated, ValidateError> {
             message: e.as_inner().to_string(),
             rendered: e.emit_to_string_with_path(source, path),
             line,
-            parsed: true,
         }
     })?;
     Ok(Validated { module, info })

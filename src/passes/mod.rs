@@ -17,6 +17,7 @@ mod table;
 
 pub use bounds::{Aabb, object_box};
 pub use classify::Form;
+pub use prune::{FeatureNote, notes as feature_notes};
 pub use frame::camera_centred;
 pub use kernel::{
     Estimate, Kernel, KernelChoice, KernelForm, LANES, LOOP_ITERATIONS, SHADOW_PASS_SAVING_S,

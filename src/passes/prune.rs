@@ -5,38 +5,63 @@ use super::PassEntry;
 use crate::ir::{self, Features};
 
 pub(super) fn prune(module: &ir::Module, enabled: bool, log: &mut Vec<PassEntry>) -> Features {
-    let used = module.features();
     if !enabled {
         return everything(module);
     }
-    let mut note = |subject: &str, kept: bool, why: &str| {
-        log.push(PassEntry {
-            pass: "prune",
-            subject: subject.to_string(),
-            decision: if kept { "kept".to_string() } else { format!("left out: {why}") },
-        });
-    };
-    let reflective = module.materials.iter().any(|m| m.reflects());
-    let no_bounce = if reflective { "max_bounces is 0" } else { "no mirror or dielectric material" };
-    note("point lights", used.point_lights, "no point light");
-    note("directional lights", used.directional_lights, "no directional light");
-    note("shadow rays", used.shadows, "the scene has no lights");
-    note("specular term", used.specular, "no lit material has specular > 0");
-    note("mirror reflection", used.mirror, if module.max_bounces == 0 { no_bounce } else { "no material has mirror > 0" });
-    note("refraction and Fresnel", used.dielectric, if module.max_bounces == 0 && reflective { no_bounce } else { "no dielectric material" });
-    note("ior of enclosing dielectrics", used.nested_dielectrics, "fewer than two dielectric objects");
-    note("checker texture", used.checker, "no material uses it");
-    note("stripes texture", used.stripes, "no material uses it");
-    let levels = format!("trace levels 1..={}", module.max_bounces);
-    note(&levels, used.trace_levels > 1, no_bounce);
+    let used = module.features();
+    for note in notes(module, &used) {
+        let decision = match note.left_out {
+            None => "kept".to_string(),
+            Some(why) => format!("left out: {why}"),
+        };
+        log.push(PassEntry { pass: "prune", subject: note.feature.to_string(), decision });
+    }
     used
+}
+
+/// One feature of the shader, and why it was left out if it was.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FeatureNote {
+    /// What the feature is, e.g. "mirror reflection".
+    pub feature: &'static str,
+    /// None when the shader has it; else the reason it does not.
+    pub left_out: Option<String>,
+}
+
+/// The table of features and why each is out: the one place that words it,
+/// for the prune pass's log and for `inspect`.
+pub fn notes(module: &ir::Module, f: &Features) -> Vec<FeatureNote> {
+    let reflective = module.materials.iter().any(|m| m.reflects());
+    let dielectrics = module.objects.iter().filter(|o| module.materials[o.material].ior.is_some()).count();
+    let no_bounce = if reflective { "max_bounces is 0" } else { "no material is a mirror or dielectric" };
+    let at_zero = module.max_bounces == 0;
+    let entries: [(&'static str, bool, String); 8] = [
+        ("shadow rays", f.shadows, "the scene has no lights".into()),
+        ("specular term", f.specular, if f.shadows { "no material has specular > 0".into() } else { "no lights".into() }),
+        ("mirror reflection", f.mirror, if at_zero { no_bounce.into() } else { "no material has mirror > 0".into() }),
+        (
+            "refraction and Fresnel",
+            f.dielectric,
+            if at_zero && dielectrics > 0 { no_bounce.into() } else { "no dielectric material".into() },
+        ),
+        (
+            "ior of enclosing dielectrics",
+            f.nested_dielectrics,
+            format!("{dielectrics} dielectric object(s): the outside is always ior 1"),
+        ),
+        ("checker texture", f.checker, "no material uses it".into()),
+        ("stripes texture", f.stripes, "no material uses it".into()),
+        ("trace levels beyond 0", f.trace_levels > 1, format!("{no_bounce}: no secondary ray is ever spawned")),
+    ];
+    entries
+        .into_iter()
+        .map(|(feature, kept, why)| FeatureNote { feature, left_out: (!kept).then_some(why) })
+        .collect()
 }
 
 /// Every feature, as a generic shader would carry it.
 fn everything(module: &ir::Module) -> Features {
     Features {
-        point_lights: true,
-        directional_lights: true,
         shadows: true,
         specular: true,
         mirror: module.max_bounces > 0,
