@@ -46,3 +46,30 @@ fn gpu_agrees_with_the_reference_on_every_scene() {
     }
     assert!(failures.is_empty(), "above the thresholds:\n{}", failures.join("\n"));
 }
+
+/// At 640×480 and 16 samples the colour agrees within half a level (RMSE)
+/// on every catalogue scene: the far floor at the horizon, where the
+/// primary ray's small component used to cancel, included. Measured on
+/// lavapipe: at most 0.31/255 (mirrors.ron), transformed.ron 0.065/255;
+/// 0.56/255 and 0.69/255 before the components were written about their
+/// zero lines. The release tier (the reference takes minutes).
+#[test]
+#[ignore]
+fn sixteen_samples_agree_within_half_a_level() {
+    let Some(gpu) = common::gpu() else { return };
+    let mut failures = Vec::new();
+    for path in common::scene_files() {
+        let name = path.file_name().unwrap().to_string_lossy().into_owned();
+        let source = std::fs::read_to_string(&path).unwrap();
+        let options = CompileOptions { width: Some(640), height: Some(480), samples: Some(16), ..Default::default() };
+        let color = quadray::compile_source(&source, &name, &options).unwrap();
+        let gpu_color = quadray::render(gpu, &color, Default::default()).unwrap().to_srgb8();
+        let cpu_color = quadray::reference::render(&color.ir, &Default::default()).to_srgb8();
+        let rmse = quadray::metrics::compare_rgba8(&gpu_color, &cpu_color).unwrap().rmse * 255.0;
+        eprintln!("{name:<20} 16 samples: RMSE {rmse:.3}/255");
+        if rmse > 0.5 {
+            failures.push(format!("{name}: RMSE {rmse:.3}/255 at 16 samples"));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}

@@ -464,6 +464,8 @@ fn entry(module: &ir::Module, spec: &Specialization, options: &CodegenOptions, l
         minijinja::context! {
             x_scale => f32_literal(2.0 / w),
             y_scale => f32_literal(2.0 / h),
+            // A draft's camera is live: it keeps the form of forward, right and up.
+            components => (!live.on).then(|| spec.primary.components.map(|c| component_expr(&c))),
             forward => live.vec3(cam.forward),
             right => live.vec3(cam.right * (cam.tan_half_fov * w / h)),
             up => live.vec3(cam.up * cam.tan_half_fov),
@@ -480,6 +482,33 @@ fn entry(module: &ir::Module, spec: &Specialization, options: &CodegenOptions, l
             lights => module.lights.len(),
         },
     )
+}
+
+/// One component of the primary direction, about its zero line
+/// (passes::primary): `px` and `s` are the template's pixel and offset.
+fn component_expr(c: &crate::passes::Component) -> String {
+    // `base - v` written with the sign folded in.
+    let minus = |base: String, v: f64| match v {
+        0.0 => base,
+        v if v < 0.0 => format!("({base} + {})", f32_literal(-v)),
+        v => format!("({base} - {})", f32_literal(v)),
+    };
+    let difference = |axis: &str, (whole, fraction): (f64, f64)| {
+        format!("({} + {})", minus(format!("f32(px.{axis})"), whole), minus(format!("s.{axis}"), fraction))
+    };
+    let mut text = String::new();
+    for (coefficient, axis, at) in [(c.alpha, "x", c.x0), (c.beta, "y", c.y0)] {
+        if coefficient != 0.0 {
+            let sign = if text.is_empty() { "" } else { " + " };
+            text += &format!("{sign}{} * {}", f32_literal(coefficient), difference(axis, at));
+        }
+    }
+    match (text.is_empty(), c.value) {
+        (true, v) => f32_literal(v),
+        (false, 0.0) => text,
+        (false, v) if v < 0.0 => format!("{text} - {}", f32_literal(-v)),
+        (false, v) => format!("{text} + {}", f32_literal(v)),
+    }
 }
 
 fn quadric_ctx(

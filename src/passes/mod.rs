@@ -11,12 +11,14 @@ mod frame;
 mod kernel;
 mod numerics;
 pub mod principal;
+mod primary;
 mod prune;
 mod routines;
 mod table;
 
 pub use bounds::{Aabb, object_box};
 pub use classify::Form;
+pub use primary::{Component, PrimaryRay};
 pub use prune::{FeatureNote, notes as feature_notes};
 pub use frame::camera_centred;
 pub use kernel::{
@@ -98,6 +100,8 @@ pub struct Specialization {
     /// The groups of objects that share a routine, their constants in a
     /// table, and the hierarchy over them; None when no group is tabulated.
     pub table: Option<Table>,
+    /// The primary ray's direction, each component about its zero line.
+    pub primary: PrimaryRay,
 }
 
 /// One line of a pass's log.
@@ -158,5 +162,6 @@ pub fn run(module: &ir::Module, options: PassOptions, numerics: Numerics) -> Spe
         inside_tests: routines.inside_tests,
         refined: routines.refined,
         table,
+        primary: primary::primary_ray(module),
     }
 }

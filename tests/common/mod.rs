@@ -130,13 +130,13 @@ pub struct Exemption {
     pub pixels: usize,
 }
 
-/// Measured on lavapipe: cylinder.ron 3 pixels of row 8 (4 on GL
-/// llvmpipe), transformed.ron 64 of row 24; each limit has a margin of
-/// about 1.25× and at least 2 pixels. Every other pixel meets MAX_RMSE.
-pub const EXEMPTIONS: &[Exemption] = &[
-    Exemption { scene: "cylinder.ron", row: 8, pixels: 6 },
-    Exemption { scene: "transformed.ron", row: 24, pixels: 80 },
-];
+/// Measured on lavapipe: transformed.ron 88 pixels of row 24, whose centres
+/// lie 0.006 pixels below the horizon (the floor is hit 1e5 and more away,
+/// where no precision picks the same cell twice); the limit has a margin of
+/// 1.25×. Every other pixel meets MAX_RMSE. cylinder.ron (3 pixels of its
+/// horizon row 8) left the list when the primary ray's components were
+/// written about their zero lines.
+pub const EXEMPTIONS: &[Exemption] = &[Exemption { scene: "transformed.ron", row: 24, pixels: 110 }];
 
 /// Checks a GPU picture of a catalogue scene against the reference's with
 /// the accuracy suite's rule: RMSE at most MAX_RMSE, but for an exempted
