@@ -7,16 +7,12 @@ mod common;
 
 use quadray::CompileOptions;
 
-/// Largest colour RMSE, in [0, 1] units of 8-bit sRGB.
-const MAX_RMSE: f64 = 1.0 / 255.0;
-
-/// Scenes measured above MAX_RMSE: (scene, RMSE limit), the limit just
-/// above what lavapipe gives. crowd.ron measured 1.248/255: three pixels
-/// where the generic shader's ten-coefficient routine misses cone tips
-/// and mirror edges that the compiled shader's centred routine and the
-/// f64 reference agree on (at 160×120 against the reference: compiled
-/// 0.52/255, generic 1.35/255).
-const KNOWN_EXCEEDANCES: &[(&str, f64)] = &[("crowd.ron", 1.3 / 255.0)];
+// The thresholds are the accuracy suite's (common::check_colour): RMSE
+// 1/255 but for transformed.ron's horizon row, where the floor is hit 1e5
+// and more away and no two f32 renderers pick the same checker cells.
+// crowd.ron (1.25/255 from three pixels of cone tips and mirror edges)
+// needed its own limit until both shaders wrote the primary ray about its
+// zero lines: 0.56/255 since.
 
 #[test]
 fn generic_agrees_with_the_compiled_shader_on_every_scene() {
@@ -43,13 +39,8 @@ fn generic_agrees_with_the_compiled_shader_on_every_scene() {
             c.over_one_level * 100.0,
             linear_max
         );
-        let max_rmse =
-            KNOWN_EXCEEDANCES.iter().find(|(scene, _)| *scene == name).map_or(MAX_RMSE, |&(_, rmse)| rmse);
-        if c.rmse > max_rmse {
-            failures.push(format!("{name}: RMSE {:.3}/255", c.rmse * 255.0));
-        }
-        if max_rmse > MAX_RMSE && c.rmse <= MAX_RMSE {
-            failures.push(format!("{name}: RMSE {:.3}/255 without its exemption: remove it", c.rmse * 255.0));
+        if let Err(e) = common::check_colour(&name, &generic.to_srgb8(), &ours.to_srgb8(), false) {
+            failures.push(e);
         }
     }
     assert!(failures.is_empty(), "above the thresholds:\n{}", failures.join("\n"));
@@ -94,6 +85,6 @@ fn generic_follows_samples_and_bounces() {
         let generic = quadray::generic::render_generic(gpu, &compiled.ir, Default::default()).unwrap();
         let c = quadray::metrics::compare_rgba8(&ours.to_srgb8(), &generic.to_srgb8()).unwrap();
         eprintln!("{scene} samples {samples} bounces {bounces}: RMSE {:.3}/255 max {:.0}/255", c.rmse * 255.0, c.max_abs);
-        assert!(c.rmse <= MAX_RMSE, "{scene}, samples {samples}, bounces {bounces}: RMSE {:.3}/255", c.rmse * 255.0);
+        assert!(c.rmse <= common::MAX_RMSE, "{scene}, samples {samples}, bounces {bounces}: RMSE {:.3}/255", c.rmse * 255.0);
     }
 }

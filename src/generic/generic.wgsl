@@ -55,6 +55,11 @@ struct Header {
     offset_scale: f32,
     // A child ray is traced while its path weight is positive and at least this.
     min_weight: f32,
+    // The primary direction's components about their zero lines, as the
+    // compiled shader writes them: per component (α, β, value, 0) and
+    // (X₀ whole, X₀ fraction, Y₀ whole, Y₀ fraction).
+    slope: array<vec4f, 3>,
+    zero: array<vec4f, 3>,
 }
 
 // A quadric as its symmetric 4×4 matrix A = [[Q, l], [lᵀ, c]], by rows:
@@ -540,11 +545,20 @@ fn trace(eye: vec3f, dir: vec3f) -> vec3f {
     return total;
 }
 
-// The primary ray through sample offset s of pixel px (docs/semantics.md).
+// The primary ray through sample offset s of pixel px (docs/semantics.md),
+// each component α·(X − X₀) + β·(Y − Y₀) + value about a pixel where it
+// vanishes, so that the differences are exact and a small component (a
+// floor's at its horizon) keeps its digits.
 fn primary_direction(px: vec2u, s: vec2f) -> vec3f {
-    let x = (f32(px.x) + s.x) * header.x_scale - 1.0;
-    let y = 1.0 - (f32(px.y) + s.y) * header.y_scale;
-    return normalize(header.forward + x * header.right + y * header.up);
+    var d: vec3f;
+    for (var k = 0; k < 3; k++) {
+        let slope = header.slope[k];
+        let zero = header.zero[k];
+        let dx = (f32(px.x) - zero.x) + (s.x - zero.y);
+        let dy = (f32(px.y) - zero.z) + (s.y - zero.w);
+        d[k] = slope.x * dx + slope.y * dy + slope.z;
+    }
+    return normalize(d);
 }
 
 @compute @workgroup_size(8, 8, 1)

@@ -88,6 +88,11 @@ pub struct Header {
     pub min_weight: f32,
     /// offset 132: padding to the struct's 16-byte alignment.
     pub _pad: [f32; 3],
+    /// offset 144: the primary direction's components about their zero
+    /// lines ([`crate::passes::PrimaryRay`]), per component (α, β, value, 0).
+    pub slope: [[f32; 4]; 3],
+    /// offset 192: per component (X₀ whole, X₀ fraction, Y₀ whole, Y₀ fraction).
+    pub zero: [[f32; 4]; 3],
 }
 
 /// A quadric as the rows of its symmetric matrix A = [[Q, l], [lᵀ, c]]
@@ -177,7 +182,7 @@ pub struct GpuLight {
 
 const _: () = {
     assert!(STACK_SIZE >= crate::lower::MAX_BOUNCES);
-    assert!(size_of::<Header>() == 144);
+    assert!(size_of::<Header>() == 240);
     assert!(size_of::<GpuQuadric>() == 64);
     assert!(size_of::<GpuObject>() == 16);
     assert!(size_of::<GpuMaterial>() == 64);
@@ -251,6 +256,7 @@ pub fn pack_in_frame(world: &ir::Module, frame: Frame) -> Packed {
     let cam = &module.camera;
     let (w, h) = (module.image.width as f64, module.image.height as f64);
     let k = module.image.samples_per_axis;
+    let primary = crate::passes::primary_ray(module);
     let header = Header {
         eye: v3(cam.eye),
         width: module.image.width,
@@ -272,6 +278,8 @@ pub fn pack_in_frame(world: &ir::Module, frame: Frame) -> Packed {
         offset_scale: crate::codegen::SCALED_OFFSET as f32,
         min_weight: module.min_weight as f32,
         _pad: [0.0; 3],
+        slope: primary.components.map(|c| [c.alpha as f32, c.beta as f32, c.value as f32, 0.0]),
+        zero: primary.components.map(|c| [c.x0.0 as f32, c.x0.1 as f32, c.y0.0 as f32, c.y0.1 as f32]),
     };
 
     let mut quadrics = Vec::new();

@@ -18,7 +18,7 @@ mod table;
 
 pub use bounds::{Aabb, object_box};
 pub use classify::Form;
-pub use primary::{Component, PrimaryRay};
+pub use primary::{Component, PrimaryRay, primary_ray};
 pub use prune::{FeatureNote, notes as feature_notes};
 pub use frame::camera_centred;
 pub use kernel::{
