@@ -484,6 +484,8 @@ mod tests {
                 ("origin", offset_of!(Header, origin)),
                 ("offset_scale", offset_of!(Header, offset_scale)),
                 ("min_weight", offset_of!(Header, min_weight)),
+                ("slope", offset_of!(Header, slope)),
+                ("zero", offset_of!(Header, zero)),
             ],
         );
         check(

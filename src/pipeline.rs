@@ -1,0 +1,208 @@
+//! The compile pipeline: scene → IR → passes → WGSL → naga → ABI, and
+//! rendering what it made. Each stage is its own module; this one only
+//! runs them in order and carries the options they share.
+
+use crate::codegen::{self, CodegenOptions, Templates};
+use crate::{Aov, Error, abi, gpu, image_io, ir, lower, passes, scene, validate};
+
+/// What to compile, beyond the scene itself. Overrides replace the scene's values.
+#[derive(Debug, Clone)]
+pub struct CompileOptions {
+    /// Replaces `image.width`.
+    pub width: Option<u32>,
+    /// Replaces `image.height`.
+    pub height: Option<u32>,
+    /// Replaces `image.samples` (a square).
+    pub samples: Option<u32>,
+    /// Replaces `max_bounces`.
+    pub bounces: Option<u32>,
+    /// Replaces `min_weight`.
+    pub min_weight: Option<f64>,
+    /// The templates the shader is laid out with.
+    pub templates: Templates,
+    /// The scene's file name, for the shader's header and diagnostics.
+    pub scene_name: String,
+    /// Render this AOV instead of colour.
+    pub aov: Option<Aov>,
+    /// Specialisation passes; `PassOptions::none()` is `--no-specialize`.
+    pub passes: passes::PassOptions,
+    /// Root solving, ray offsets and the tracing frame.
+    pub numerics: codegen::Numerics,
+    /// Read colours, material factors, lights and the camera's axes from
+    /// the `qr_values` uniform ([`codegen::CodegenOptions::live_values`]).
+    /// Only `quadray watch` sets it, for its draft pipeline; the renderer
+    /// binds no such uniform.
+    pub live_values: bool,
+}
+
+impl Default for CompileOptions {
+    fn default() -> Self {
+        Self {
+            width: None,
+            height: None,
+            samples: None,
+            bounces: None,
+            min_weight: None,
+            templates: Templates::builtin(),
+            scene_name: "scene".into(),
+            aov: None,
+            passes: passes::PassOptions::default(),
+            numerics: codegen::Numerics::default(),
+            live_values: false,
+        }
+    }
+}
+
+impl CompileOptions {
+    /// The scene with this compile's overrides applied.
+    pub fn apply(&self, scene: &scene::Scene) -> scene::Scene {
+        let mut scene = scene.clone();
+        for (_, value) in self.overrides() {
+            match value {
+                Override::Width(v) => scene.image.width = v,
+                Override::Height(v) => scene.image.height = v,
+                Override::Samples(v) => scene.image.samples = v,
+                Override::Bounces(v) => scene.max_bounces = v,
+                Override::MinWeight(v) => scene.min_weight = v,
+            }
+        }
+        scene
+    }
+
+    /// Whether the scene value at `path` (field names from the root) comes
+    /// from an override rather than the file.
+    pub fn overrides_path(&self, path: &scene::ValuePath) -> bool {
+        self.overrides().into_iter().any(|(fields, _)| *path == scene::ValuePath::fields(fields))
+    }
+
+    /// The overrides set, each with the scene path it replaces: the one list
+    /// both [`CompileOptions::apply`] and error locating read.
+    fn overrides(&self) -> Vec<(&'static [&'static str], Override)> {
+        let mut out: Vec<(&'static [&'static str], Override)> = Vec::new();
+        if let Some(v) = self.width {
+            out.push((&["image", "width"], Override::Width(v)));
+        }
+        if let Some(v) = self.height {
+            out.push((&["image", "height"], Override::Height(v)));
+        }
+        if let Some(v) = self.samples {
+            out.push((&["image", "samples"], Override::Samples(v)));
+        }
+        if let Some(v) = self.bounces {
+            out.push((&["max_bounces"], Override::Bounces(v)));
+        }
+        if let Some(v) = self.min_weight {
+            out.push((&["min_weight"], Override::MinWeight(v)));
+        }
+        out
+    }
+}
+
+/// A scene value a compile option replaces.
+#[derive(Debug, Clone, Copy)]
+enum Override {
+    Width(u32),
+    Height(u32),
+    Samples(u32),
+    Bounces(u32),
+    MinWeight(f64),
+}
+
+/// A compiled scene: every stage's output.
+#[derive(Debug)]
+pub struct Compiled {
+    /// The lowered scene, in world space (what the reference renders).
+    pub ir: ir::Module,
+    /// What the specialisation passes decided (in the tracing frame).
+    pub spec: passes::Specialization,
+    /// The generated WGSL and where each line came from.
+    pub shader: codegen::Shader,
+    /// The naga module the GPU runs.
+    pub validated: validate::Validated,
+    /// The shader's interface, read back from the module.
+    pub abi: abi::Abi,
+    /// Remarks about the scene that did not stop compilation.
+    pub warnings: Vec<lower::Warning>,
+}
+
+/// Parses RON source and compiles it.
+pub fn compile_source(source: &str, path: &str, options: &CompileOptions) -> Result<Compiled, Error> {
+    let scene = scene::parse(source, path)?;
+    compile(&scene, options).map_err(|e| e.locate(source, path, options))
+}
+
+/// Compiles a scene to validated WGSL.
+pub fn compile(scene: &scene::Scene, options: &CompileOptions) -> Result<Compiled, Error> {
+    let scene = options.apply(scene);
+    let warnings = lower::warnings(&scene);
+    let ir = lower::lower(&scene)?;
+    // The shader traces in its own frame; the IR kept stays in world space.
+    let (traced, frame_origin) = match options.numerics.frame {
+        codegen::Frame::Camera => passes::camera_centred(&ir),
+        codegen::Frame::World => (ir.clone(), glam::DVec3::ZERO),
+    };
+    let codegen_options = CodegenOptions {
+        templates: options.templates.clone(),
+        scene_name: options.scene_name.clone(),
+        aov: options.aov,
+        numerics: options.numerics,
+        frame_origin,
+        live_values: options.live_values,
+        ..Default::default()
+    };
+    let spec = passes::run(&traced, options.passes, options.numerics);
+    if let Some(why) = spec.kernel.refusal().or_else(|| spec.table.as_ref().and_then(passes::Table::refusal)) {
+        return Err(Error::Kernel(why));
+    }
+    let shader = codegen::generate(&traced, &spec, &codegen_options)?;
+    // The built-in templates' QR_TABLE rows go to the buffer as codegen
+    // computed them, without naga reading them again (tests/table.rs checks
+    // that the text spells the same values); a user's templates are
+    // validated whole.
+    let builtin = !options.templates.user && !shader.table.is_empty();
+    let text = if builtin { shader.without_table_rows() } else { std::borrow::Cow::Borrowed(shader.wgsl.as_str()) };
+    let validated = validate::validate(&text, "generated.wgsl")
+        .map_err(|error| Error::generated(error, &shader, options.templates.user))?;
+    let abi = if builtin {
+        abi::read_with_table(&validated.module, shader.table.iter().flatten().map(|x| x.to_bits()).collect())
+    } else {
+        abi::read(&validated.module)
+    }
+    .map_err(|error| Error::Abi { error, user: options.templates.user })?;
+    Ok(Compiled { ir, spec, shader, validated, abi, warnings })
+}
+
+/// A shader file (as `compile` wrote it, perhaps edited): validated, ABI read.
+pub fn load_shader(source: &str, path: &str) -> Result<(validate::Validated, abi::Abi), Error> {
+    let validated = validate::validate(source, path).map_err(Error::ShaderFile)?;
+    let abi = abi::read(&validated.module).map_err(|error| Error::Abi { error, user: true })?;
+    Ok((validated, abi))
+}
+
+/// Renders a compiled scene on the GPU.
+pub fn render(gpu: &gpu::Gpu, compiled: &Compiled, settings: gpu::RenderSettings) -> Result<image_io::FloatImage, Error> {
+    render_module(gpu, &compiled.validated.module, &compiled.abi, settings)
+}
+
+/// Renders any validated quadray shader on the GPU.
+pub fn render_module(
+    gpu: &gpu::Gpu,
+    module: &naga::Module,
+    abi: &abi::Abi,
+    settings: gpu::RenderSettings,
+) -> Result<image_io::FloatImage, Error> {
+    let pixels = gpu::render(gpu, module, abi, settings)?;
+    refuse_cut_trees(&pixels)?;
+    Ok(image_io::FloatImage { width: abi.width, height: abi.height, pixels })
+}
+
+/// An error when some pixel says its rays were cut (alpha 0: a ray tree
+/// past the looped kernel's budget, or walks of the table past theirs):
+/// its value would be wrong.
+pub fn refuse_cut_trees(pixels: &[f32]) -> Result<(), Error> {
+    let cut = pixels.chunks_exact(4).filter(|p| p[3] == 0.0).count();
+    if cut > 0 {
+        return Err(Error::RaysCut { pixels: cut });
+    }
+    Ok(())
+}
