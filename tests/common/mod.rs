@@ -2,6 +2,7 @@
 //! camera model of docs/semantics.md written out again independently.
 #![allow(dead_code)]
 
+pub mod povray;
 pub mod random;
 
 use quadray::gpu::Gpu;

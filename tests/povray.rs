@@ -1,0 +1,157 @@
+//! POV-Ray 3.7 as an anchor: the scenes of tests/povray/ (every shape kind,
+//! cylinders and cones on each axis, shape and object transforms, objects
+//! far from the origin) rendered flat by POV-Ray, which intersects
+//! quadrics, planes and their intersections in double precision with its
+//! own code, against quadray's id AOV on the GPU. The conversion to
+//! POV-Ray's language (tests/common/povray.rs) writes each shape's
+//! polynomial again from docs/semantics.md and leaves the transforms to
+//! POV-Ray; it calls nothing of quadray's lowering.
+//!
+//! `cargo test --test povray -- --nocapture` prints the agreement per
+//! scene as the table of docs/accuracy.md. A failing scene leaves POV-Ray's
+//! source and both id pictures in the temporary folder (it says where);
+//! `QUADRAY_POVRAY_KEEP=1` keeps them for every scene.
+
+mod common;
+
+use common::povray;
+use quadray::{Aov, CompileOptions};
+use std::path::{Path, PathBuf};
+
+/// Smallest share of pixels whose object (or background) must agree.
+const MIN_AGREEMENT: f64 = 0.9999;
+
+/// Fewest pixels each object must cover in POV-Ray's picture, so that no
+/// object passes by being out of sight in both.
+const MIN_OBJECT_PIXELS: usize = 500;
+
+fn scenes() -> Vec<PathBuf> {
+    quadray::scene::files(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/povray").as_ref()).unwrap()
+}
+
+/// This run's folder in the temporary folder.
+fn work_root() -> PathBuf {
+    std::env::temp_dir().join(format!("quadray-povray-{}", std::process::id()))
+}
+
+fn work_dir(name: &str) -> PathBuf {
+    let dir = work_root().join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+/// Removes this run's folder when nothing was kept in it.
+fn tidy() {
+    let _ = std::fs::remove_dir(work_root());
+}
+
+/// Object ids as a picture, in POV-Ray's palette, for looking at a failure;
+/// pixels where `highlight` differs are magenta.
+fn write_ids(path: &Path, ids: &[u32], width: u32, height: u32, highlight: Option<&[u32]>) {
+    let image = image::RgbImage::from_fn(width, height, |x, y| {
+        let i = (y * width + x) as usize;
+        if highlight.is_some_and(|other| other[i] != ids[i]) {
+            return image::Rgb([255, 0, 255]);
+        }
+        image::Rgb(povray::rgb8(ids[i]))
+    });
+    image.save(path).unwrap();
+}
+
+#[test]
+fn quadray_agrees_with_povray_on_every_scene() {
+    let Some(gpu) = common::gpu() else { return };
+    if !povray::available() {
+        return;
+    }
+    // QUADRAY_POVRAY_KEEP keeps the pictures of every scene, to look at.
+    let keep = std::env::var_os("QUADRAY_POVRAY_KEEP").is_some();
+    let mut rows = Vec::new();
+    let mut failures = Vec::new();
+    for path in scenes() {
+        let name = path.file_stem().unwrap().to_string_lossy().into_owned();
+        let source = std::fs::read_to_string(&path).unwrap();
+        let scene = quadray::scene::parse(&source, &name).unwrap_or_else(|e| panic!("{name}: {e:?}"));
+        let (width, height) = (scene.image.width, scene.image.height);
+        let dir = work_dir(&name);
+        let theirs = povray::render_ids(&dir, &name, &scene);
+
+        let options = CompileOptions { aov: Some(Aov::Id), ..Default::default() };
+        let compiled = quadray::compile_source(&source, &name, &options).unwrap_or_else(|e| panic!("{}", e.report()));
+        let image = quadray::render(gpu, &compiled, Default::default()).unwrap();
+        let ours: Vec<u32> = image.pixels.chunks(4).map(|p| p[0] as u32).collect();
+
+        let differing = ours.iter().zip(&theirs).filter(|(a, b)| a != b).count();
+        let agreement = 1.0 - differing as f64 / ours.len() as f64;
+        rows.push(format!(
+            "| {name}.ron | {} | {width}×{height} | {differing} | {:.4} % |",
+            scene.objects.len(),
+            agreement * 100.0
+        ));
+        let hidden: Vec<_> = (0..scene.objects.len())
+            .filter(|k| theirs.iter().filter(|&&id| id == *k as u32 + 1).count() < MIN_OBJECT_PIXELS)
+            .map(|k| scene.objects[k].name.as_str())
+            .collect();
+        let failed = agreement < MIN_AGREEMENT || !hidden.is_empty();
+        if failed || keep {
+            write_ids(&dir.join("povray_ids.png"), &theirs, width, height, None);
+            write_ids(&dir.join("quadray_ids.png"), &ours, width, height, Some(&theirs));
+        }
+        if failed {
+            failures.push(format!(
+                "{name}: {differing} pixels differ ({:.4} % agree), objects under {MIN_OBJECT_PIXELS} pixels: {hidden:?}; \
+                 pictures in {}",
+                agreement * 100.0,
+                dir.display()
+            ));
+        } else if !keep {
+            let _ = std::fs::remove_dir_all(&dir);
+        }
+    }
+    tidy();
+    eprintln!("\n| scene | objects | size | pixels differing | agreement |\n|---|---|---|---|---|");
+    for row in &rows {
+        eprintln!("{row}");
+    }
+    assert!(failures.is_empty(), "quadray and POV-Ray disagree:\n{}", failures.join("\n"));
+}
+
+/// The pixel-sampling assumption of tests/common/povray.rs, kept true: a
+/// box's right and top edges put where a sample at the pixel centre, and
+/// only there, gives a known count of covered columns and rows. With
+/// `right` 4 wide over 20 columns and `up` 2 high over 10 rows, screen
+/// position u = 0.2·(x + s) − 2 and v = 1 − 0.2·(y + s) for a sample at
+/// offset s in the pixel, on the plane z = −1 the box's face lies on.
+#[test]
+fn povray_samples_pixel_centres() {
+    if !povray::available() {
+        return;
+    }
+    let dir = work_dir("centres");
+    // Column x is covered when x + s <= edge, row y when y + s >= edge − 6.
+    // Sampled at s = 0.5, edge 10.45 covers columns 0..=9 and rows 4..=9,
+    // edge 10.55 columns 0..=10 and rows 5..=9; together they hold only for
+    // 0.45 < s <= 0.55 in x and 0.45 <= s < 0.55 in y (a corner sample,
+    // s = 0 or 1, fails one of them).
+    for (edge, columns, rows) in [(10.45, 10, 6), (10.55, 11, 5)] {
+        let (x, y) = (0.2 * edge - 2.0, 1.0 - 0.2 * (edge - 6.0));
+        let source = format!(
+            "#version 3.7;\nglobal_settings {{ assumed_gamma 1.0 }}\nbackground {{ rgb 0 }}\n\
+             camera {{ perspective location <0, 0, 0> direction <0, 0, -1> right <4, 0, 0> up <0, 2, 0> }}\n\
+             box {{ <-10, -10, -2>, <{x}, {y}, -1> pigment {{ rgb 1 }} finish {{ ambient 1 diffuse 0 }} }}\n"
+        );
+        let picture = povray::render_source(&dir, "edge", &source, 20, 10);
+        let lit = |x: u32, y: u32| picture.get_pixel(x, y).0[0] > 128;
+        let covered_columns = (0..20).filter(|&x| lit(x, 9)).count();
+        let covered_rows = (0..10).filter(|&y| lit(0, y)).count();
+        assert_eq!(
+            (covered_columns, covered_rows),
+            (columns, rows),
+            "edge at {edge}: POV-Ray no longer samples the pixel centres"
+        );
+        // Row 0 is the top of the picture (+up), column 0 its left (−right).
+        assert!(lit(0, 9) && !lit(19, 0));
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+    tidy();
+}
