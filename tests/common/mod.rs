@@ -3,6 +3,7 @@
 #![allow(dead_code)]
 
 pub mod caster;
+pub mod povray;
 pub mod random;
 
 use quadray::gpu::Gpu;
