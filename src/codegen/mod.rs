@@ -8,7 +8,7 @@ pub mod literal;
 mod templates;
 
 pub use crate::passes::{Frame, Numerics, Offset, Roots};
-pub use templates::{NAMES as TEMPLATE_NAMES, Templates};
+pub use templates::{NAMES as TEMPLATE_NAMES, Templates, builtin_definition};
 
 use crate::ir;
 use crate::passes::Specialization;

@@ -144,19 +144,9 @@ const BOUNCES: bool = true;
 // this true for such scenes, whose light term has no loop: 270 → 240 ms.
 const ONE_LIGHT: bool = false;
 
-// The part of a ray inside one quadric: [lo, hi], or everything but
-// (lo, hi) when `outside` is set. lo = hi = -1 encodes all or nothing.
-struct Span {
-    lo: f32,
-    hi: f32,
-    outside: bool,
-}
+// shared: Span
 
-// The nearest boundary crossing of one object, and the quadric crossed.
-struct Candidate {
-    t: f32,
-    quadric: u32,
-}
+// shared: Candidate
 
 // The nearest hit of a ray; object is 1-based, 0 for a miss.
 struct Hit {
@@ -165,35 +155,13 @@ struct Hit {
     quadric: u32,
 }
 
-fn in_span(s: Span, t: f32) -> bool {
-    return (t >= s.lo && t <= s.hi) != s.outside;
-}
+// shared: in_span
 
-// Inside of 2·half_b·t + c <= 0, a half-line (or all / nothing).
-fn span_linear(half_b: f32, c: f32) -> Span {
-    if half_b == 0.0 {
-        return Span(-1.0, -1.0, c <= 0.0);
-    }
-    let root = -c / (2.0 * half_b);
-    return Span(root, T_FAR, half_b > 0.0);
-}
+// shared: span_linear
 
-// Inside of a·t² + 2·half_b·t + c <= 0: between the roots when a > 0, the
-// two pieces outside them when a < 0. Roots in the form without
-// cancellation: q = -(half_b + sign(half_b)·sqrt(disc)), t = q/a and c/q.
-fn span_quadratic(a: f32, half_b: f32, c: f32) -> Span {
-    if a == 0.0 {
-        return span_linear(half_b, c);
-    }
-    let disc = half_b * half_b - a * c;
-    if disc < 0.0 {
-        return Span(-1.0, -1.0, a < 0.0);
-    }
-    let q = -(half_b + select(-1.0, 1.0, half_b >= 0.0) * sqrt(disc));
-    let t0 = q / a;
-    let t1 = select(c / q, 0.0, q == 0.0);
-    return Span(min(t0, t1), max(t0, t1), a < 0.0);
-}
+// shared: span_quadratic
+
+// shared: span_roots
 
 // Q p + l = ∇f(p)/2, the outward (unnormalised) normal.
 fn quadric_grad(q: Quadric, p: vec3f) -> vec3f {
@@ -426,22 +394,7 @@ fn direct_light(p: vec3f, o: vec3f, n: vec3f, d: vec3f, s: Surface) -> vec3f {
     return sum;
 }
 
-// Exact unpolarised Fresnel reflectance for a ray d meeting a surface with
-// normal n (facing the ray) from index n1 into n2; 1 under total internal
-// reflection. Returns (F, refracted direction).
-fn fresnel(d: vec3f, n: vec3f, n1: f32, n2: f32) -> vec4f {
-    let cos_i = min(-dot(d, n), 1.0);
-    let eta = n1 / n2;
-    let sin2_t = eta * eta * max(0.0, 1.0 - cos_i * cos_i);
-    if sin2_t >= 1.0 {
-        return vec4f(1.0, 0.0, 0.0, 0.0);
-    }
-    let cos_t = sqrt(1.0 - sin2_t);
-    let rs = (n1 * cos_i - n2 * cos_t) / (n1 * cos_i + n2 * cos_t);
-    let rp = (n1 * cos_t - n2 * cos_i) / (n1 * cos_t + n2 * cos_i);
-    let refracted = eta * d + (eta * cos_i - cos_t) * n;
-    return vec4f(0.5 * (rs * rs + rp * rp), refracted);
-}
+// shared: fresnel
 
 // A ray of the tree with the product of the weights on its path from the
 // primary ray; it contributes weight · (its local shading).

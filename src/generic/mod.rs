@@ -31,10 +31,25 @@ use crate::image_io::FloatImage;
 use crate::ir::{self, Light, Surface};
 use crate::validate::{ValidateError, Validated};
 use bytemuck::{Pod, Zeroable};
-use std::sync::OnceLock;
+use std::sync::{LazyLock, OnceLock};
 
-/// The generic shader's source.
-pub const GENERIC_WGSL: &str = include_str!("generic.wgsl");
+/// The generic shader's source: `generic.wgsl`, where each `// shared: NAME`
+/// line stands for the helper of that name as the built-in templates define
+/// it ([`crate::codegen::builtin_definition`]), so that the two shaders
+/// share one text of the span, root and Fresnel helpers.
+pub static GENERIC_WGSL: LazyLock<String> = LazyLock::new(|| {
+    const MARK: &str = "// shared: ";
+    include_str!("generic.wgsl")
+        .lines()
+        .map(|line| match line.strip_prefix(MARK) {
+            Some(name) => crate::codegen::builtin_definition(name)
+                .unwrap_or_else(|| panic!("generic.wgsl shares {name}, which no built-in template defines")),
+            None => line.to_string(),
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+        + "\n"
+});
 
 /// Entries of the shader's stack of pending rays (`STACK_SIZE` in the WGSL).
 /// A ray with two children continues with the heavier and pushes the other,
@@ -350,7 +365,7 @@ fn pack_material(m: &ir::Material) -> GpuMaterial {
 
 /// Parses and validates [`GENERIC_WGSL`] with naga.
 pub fn validate_generic() -> Result<Validated, ValidateError> {
-    crate::validate::validate(GENERIC_WGSL, "src/generic/generic.wgsl")
+    crate::validate::validate(&GENERIC_WGSL, "src/generic/generic.wgsl")
 }
 
 /// The validated generic module for `module`, parsed once per process for
@@ -429,6 +444,18 @@ mod tests {
         let entry = &validated.module.entry_points;
         assert_eq!(entry.len(), 1);
         assert_eq!(entry[0].name, "qr_main");
+    }
+
+    /// Every shared helper came from the templates, once, word for word.
+    #[test]
+    fn shared_helpers_are_the_templates_own() {
+        assert!(!GENERIC_WGSL.contains("// shared:"));
+        for name in ["Span", "Candidate", "in_span", "span_linear", "span_quadratic", "span_roots", "fresnel"] {
+            let text = crate::codegen::builtin_definition(name).unwrap();
+            assert_eq!(GENERIC_WGSL.matches(&text).count(), 1, "{name}");
+        }
+        // The stable roots, not the textbook ones.
+        assert!(crate::codegen::builtin_definition("span_quadratic").unwrap().contains("span_roots"));
     }
 
     #[test]
