@@ -28,29 +28,23 @@ struct QrTile {
 @group(0) @binding(0) var<uniform> qr_tile: QrTile;
 @group(0) @binding(1) var<storage, read_write> qr_output: array<vec4f>;
 
-// Camera, image and scene-wide values. right and up are pre-scaled:
-// right·tan(fov/2)·W/H and up·tan(fov/2); x_scale = 2/W, y_scale = 2/H.
+// Camera, image and scene-wide values.
 struct Header {
     eye: vec3f,
     width: u32,
-    forward: vec3f,
-    height: u32,
-    right: vec3f,
-    samples_per_axis: u32,
-    up: vec3f,
-    max_bounces: u32,
     ambient: vec3f,
-    object_count: u32,
+    height: u32,
     background: vec3f,
-    light_count: u32,
-    x_scale: f32,
-    y_scale: f32,
-    inv_k: f32,
-    inv_samples: f32,
+    samples_per_axis: u32,
     // The tracing frame's origin in world space: the scene is traced with
     // the eye at the origin (quadrics and lights moved on the host, in f64),
     // textures are evaluated at world positions p + origin.
     origin: vec3f,
+    max_bounces: u32,
+    object_count: u32,
+    light_count: u32,
+    inv_k: f32,
+    inv_samples: f32,
     // Secondary-ray origin offset, relative to max(1, |p|∞).
     offset_scale: f32,
     // A child ray is traced while its path weight is positive and at least this.

@@ -58,7 +58,7 @@ pub static GENERIC_WGSL: LazyLock<String> = LazyLock::new(|| {
 /// child of a dielectric hit would be dropped.
 pub const STACK_SIZE: u32 = 32;
 
-/// The uniform header (WGSL `Header`, group 0 binding 2). 144 bytes.
+/// The uniform header (WGSL `Header`, group 0 binding 2). 192 bytes.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
 pub struct Header {
@@ -66,47 +66,37 @@ pub struct Header {
     pub eye: [f32; 3],
     /// offset 12
     pub width: u32,
-    /// offset 16: unit vector toward look_at.
-    pub forward: [f32; 3],
+    /// offset 16
+    pub ambient: [f32; 3],
     /// offset 28
     pub height: u32,
-    /// offset 32: right · tan(fov/2) · W/H.
-    pub right: [f32; 3],
+    /// offset 32
+    pub background: [f32; 3],
     /// offset 44: k of the k×k sample grid.
     pub samples_per_axis: u32,
-    /// offset 48: up · tan(fov/2).
-    pub up: [f32; 3],
+    /// offset 48: where the tracing frame's origin (the eye) lies in world
+    /// space; textures are evaluated at p + origin.
+    pub origin: [f32; 3],
     /// offset 60
     pub max_bounces: u32,
     /// offset 64
-    pub ambient: [f32; 3],
-    /// offset 76
     pub object_count: u32,
-    /// offset 80
-    pub background: [f32; 3],
-    /// offset 92
+    /// offset 68
     pub light_count: u32,
-    /// offset 96: 2/W.
-    pub x_scale: f32,
-    /// offset 100: 2/H.
-    pub y_scale: f32,
-    /// offset 104: 1/k.
+    /// offset 72: 1/k.
     pub inv_k: f32,
-    /// offset 108: 1/k².
+    /// offset 76: 1/k².
     pub inv_samples: f32,
-    /// offset 112: where the tracing frame's origin (the eye) lies in world
-    /// space; textures are evaluated at p + origin.
-    pub origin: [f32; 3],
-    /// offset 124: secondary-ray origin offset relative to max(1, |p|∞).
+    /// offset 80: secondary-ray origin offset relative to max(1, |p|∞).
     pub offset_scale: f32,
-    /// offset 128: the scene's min_weight.
+    /// offset 84: the scene's min_weight.
     pub min_weight: f32,
-    /// offset 132: padding to the struct's 16-byte alignment.
-    pub _pad: [f32; 3],
-    /// offset 144: the primary direction's components about their zero
+    /// offset 88: padding to the arrays' 16-byte alignment.
+    pub _pad: [f32; 2],
+    /// offset 96: the primary direction's components about their zero
     /// lines ([`crate::passes::PrimaryRay`]), per component (α, β, value, 0).
     pub slope: [[f32; 4]; 3],
-    /// offset 192: per component (X₀ whole, X₀ fraction, Y₀ whole, Y₀ fraction).
+    /// offset 144: per component (X₀ whole, X₀ fraction, Y₀ whole, Y₀ fraction).
     pub zero: [[f32; 4]; 3],
 }
 
@@ -197,7 +187,7 @@ pub struct GpuLight {
 
 const _: () = {
     assert!(STACK_SIZE >= crate::lower::MAX_BOUNCES);
-    assert!(size_of::<Header>() == 240);
+    assert!(size_of::<Header>() == 192);
     assert!(size_of::<GpuQuadric>() == 64);
     assert!(size_of::<GpuObject>() == 16);
     assert!(size_of::<GpuMaterial>() == 64);
@@ -269,30 +259,24 @@ pub fn pack_in_frame(world: &ir::Module, frame: Frame) -> Packed {
     };
     let module = &traced;
     let cam = &module.camera;
-    let (w, h) = (module.image.width as f64, module.image.height as f64);
     let k = module.image.samples_per_axis;
     let primary = crate::passes::primary_ray(module);
     let header = Header {
         eye: v3(cam.eye),
         width: module.image.width,
-        forward: v3(cam.forward),
-        height: module.image.height,
-        right: v3(cam.right * (cam.tan_half_fov * w / h)),
-        samples_per_axis: k,
-        up: v3(cam.up * cam.tan_half_fov),
-        max_bounces: module.max_bounces,
         ambient: v3(module.ambient),
-        object_count: module.objects.len() as u32,
+        height: module.image.height,
         background: v3(module.background),
+        samples_per_axis: k,
+        origin: v3(origin),
+        max_bounces: module.max_bounces,
+        object_count: module.objects.len() as u32,
         light_count: module.lights.len() as u32,
-        x_scale: (2.0 / w) as f32,
-        y_scale: (2.0 / h) as f32,
         inv_k: (1.0 / k as f64) as f32,
         inv_samples: (1.0 / (k * k) as f64) as f32,
-        origin: v3(origin),
         offset_scale: crate::codegen::SCALED_OFFSET as f32,
         min_weight: module.min_weight as f32,
-        _pad: [0.0; 3],
+        _pad: [0.0; 2],
         slope: primary.components.map(|c| [c.alpha as f32, c.beta as f32, c.value as f32, 0.0]),
         zero: primary.components.map(|c| [c.x0.0 as f32, c.x0.1 as f32, c.y0.0 as f32, c.y0.1 as f32]),
     };
@@ -494,21 +478,16 @@ mod tests {
             &[
                 ("eye", offset_of!(Header, eye)),
                 ("width", offset_of!(Header, width)),
-                ("forward", offset_of!(Header, forward)),
-                ("height", offset_of!(Header, height)),
-                ("right", offset_of!(Header, right)),
-                ("samples_per_axis", offset_of!(Header, samples_per_axis)),
-                ("up", offset_of!(Header, up)),
-                ("max_bounces", offset_of!(Header, max_bounces)),
                 ("ambient", offset_of!(Header, ambient)),
-                ("object_count", offset_of!(Header, object_count)),
+                ("height", offset_of!(Header, height)),
                 ("background", offset_of!(Header, background)),
+                ("samples_per_axis", offset_of!(Header, samples_per_axis)),
+                ("origin", offset_of!(Header, origin)),
+                ("max_bounces", offset_of!(Header, max_bounces)),
+                ("object_count", offset_of!(Header, object_count)),
                 ("light_count", offset_of!(Header, light_count)),
-                ("x_scale", offset_of!(Header, x_scale)),
-                ("y_scale", offset_of!(Header, y_scale)),
                 ("inv_k", offset_of!(Header, inv_k)),
                 ("inv_samples", offset_of!(Header, inv_samples)),
-                ("origin", offset_of!(Header, origin)),
                 ("offset_scale", offset_of!(Header, offset_scale)),
                 ("min_weight", offset_of!(Header, min_weight)),
                 ("slope", offset_of!(Header, slope)),
