@@ -45,7 +45,7 @@ struct Header {
     light_count: u32,
     inv_k: f32,
     inv_samples: f32,
-    // Secondary-ray origin offset, relative to max(1, |p|∞).
+    // Secondary-ray origin offset, relative to max(|p|∞, |o|∞).
     offset_scale: f32,
     // A child ray is traced while its path weight is positive and at least this.
     min_weight: f32,

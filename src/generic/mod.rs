@@ -87,7 +87,7 @@ pub struct Header {
     pub inv_k: f32,
     /// offset 76: 1/k².
     pub inv_samples: f32,
-    /// offset 80: secondary-ray origin offset relative to max(1, |p|∞).
+    /// offset 80: secondary-ray origin offset relative to max(|p|∞, |o|∞).
     pub offset_scale: f32,
     /// offset 84: the scene's min_weight.
     pub min_weight: f32,
@@ -247,8 +247,8 @@ pub fn pack(world: &ir::Module) -> Packed {
 /// compiled shader of that [`Frame`] traces it: [`Frame::Camera`] moves the
 /// quadrics and point lights (in f64, by [`crate::passes::camera_centred`])
 /// so the eye is the origin, and textures are looked up at p + the frame's
-/// origin. Secondary rays start [`crate::codegen::SCALED_OFFSET`]·max(1,
-/// |p|∞) off the surface, in the frame traced, and roots are solved in the
+/// origin. Secondary rays start [`crate::codegen::SCALED_OFFSET`]·max(|p|∞,
+/// |o|∞) off the surface, in the frame traced, and roots are solved in the
 /// stable form (the compiled shader's default offsets and roots). Every
 /// number is rounded from f64 to f32 once, from the same f64 value the code
 /// generator formats as a literal.

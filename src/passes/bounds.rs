@@ -1,4 +1,5 @@
-//! Bounds: a world-space box around each bounded object's interior,
+//! Bounds: an axis-aligned box around each bounded object's interior, in the
+//! frame the shader traces in (the module it is given: the eye's frame),
 //! computed at compile time, so rays that miss it skip the object's quadrics.
 //!
 //! Interval propagation over quadrics without cross terms: on the inside,

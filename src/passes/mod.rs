@@ -76,7 +76,7 @@ impl PassOptions {
 pub struct Specialization {
     /// Per object, per quadric: the routine that intersects it.
     pub forms: Vec<Vec<Form>>,
-    /// Per object: a world-space box containing its interior, if tested.
+    /// Per object: a box containing its interior, in the tracing frame, if tested.
     pub bounds: Vec<Option<Aabb>>,
     /// The features the shader contains.
     pub features: ir::Features,
