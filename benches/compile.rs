@@ -38,7 +38,9 @@ fn stages(c: &mut Criterion) {
         group.bench_with_input(BenchmarkId::new("parse", name), source, |b, s| {
             b.iter(|| quadray::scene::parse(s, "bench.ron").unwrap())
         });
-        group.bench_with_input(BenchmarkId::new("lower", name), &scene, |b, s| b.iter(|| quadray::lower::lower(s).unwrap()));
+        group.bench_with_input(BenchmarkId::new("lower", name), &scene, |b, s| {
+            b.iter(|| quadray::lower::lower(s).unwrap())
+        });
         group.bench_with_input(BenchmarkId::new("passes+codegen", name), &ir, |b, ir| {
             b.iter(|| {
                 let spec = quadray::passes::run(ir, Default::default(), Default::default());

@@ -12,8 +12,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut scenes: Vec<_> = std::fs::read_dir("scenes")?.filter_map(|e| e.ok().map(|e| e.path())).collect();
     scenes.retain(|p| p.extension().is_some_and(|e| e == "ron"));
     scenes.sort();
-    println!("Adapter: {}; {width}×{height}, the scenes' own samples and bounces; {} CPU threads.\n", gpu.describe(), rayon::current_num_threads());
-    println!("| scene | id mismatch | RMSE (1/255) | max error (1/255) | pixels > 1/255 | NaN/Inf (GPU, CPU) | GPU render | CPU reference |");
+    println!(
+        "Adapter: {}; {width}×{height}, the scenes' own samples and bounces; {} CPU threads.\n",
+        gpu.describe(),
+        rayon::current_num_threads()
+    );
+    println!(
+        "| scene | id mismatch | RMSE (1/255) | max error (1/255) | pixels > 1/255 | NaN/Inf (GPU, CPU) | GPU render | CPU reference |"
+    );
     println!("|---|---|---|---|---|---|---|---|");
     for path in scenes {
         let name = path.file_name().unwrap_or_default().to_string_lossy().into_owned();
@@ -26,7 +32,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let started = Instant::now();
         let gpu_color = quadray::render(&gpu, &color, Default::default())?;
         let gpu_time = started.elapsed();
-        let gpu_ids: Vec<f32> = quadray::render(&gpu, &ids, Default::default())?.pixels.chunks(4).map(|p| p[0]).collect();
+        let gpu_ids: Vec<f32> =
+            quadray::render(&gpu, &ids, Default::default())?.pixels.chunks(4).map(|p| p[0]).collect();
         let started = Instant::now();
         let cpu_color = quadray::reference::render(&color.ir, &Default::default());
         let cpu_time = started.elapsed();

@@ -21,9 +21,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let ranges = std::fs::read(dir.join("generic_competent.ranges.bin"))?;
     let competent = quadray::validate::validate(&competent_src, "generic_competent.wgsl").map_err(|e| e.rendered)?;
     let scene = std::fs::read_to_string(dir.join("lens_diffuse.ron"))?;
-    let compiled = quadray::compile_source(&scene, "lens_diffuse.ron", &CompileOptions::default()).map_err(|e| e.report())?;
+    let compiled =
+        quadray::compile_source(&scene, "lens_diffuse.ron", &CompileOptions::default()).map_err(|e| e.report())?;
     let (w, h) = (compiled.abi.width, compiled.abi.height);
-    println!("Adapter: {}; lens_diffuse.ron at {w}×{h}; per round each renderer: pipeline, one dispatch dropped, median of 5; the table: median over {ROUNDS} rounds.\n", gpu.describe());
+    println!(
+        "Adapter: {}; lens_diffuse.ron at {w}×{h}; per round each renderer: pipeline, one dispatch dropped, median of 5; the table: median over {ROUNDS} rounds.\n",
+        gpu.describe()
+    );
 
     let inputs = [(1, quads.as_slice()), (2, ranges.as_slice())];
     let dispatch = Dispatch {
@@ -38,7 +42,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     for _ in 0..ROUNDS {
         a.push(time_dispatch(&gpu, &competent.module, &dispatch, 0, 5)?.0.median());
         b.push(time_generic(&gpu, &compiled.ir, RenderSettings::default(), bench)?.timing.median());
-        c.push(time_render(&gpu, &compiled.validated.module, &compiled.abi, RenderSettings::default(), 1, 5)?.timing.median());
+        c.push(
+            time_render(&gpu, &compiled.validated.module, &compiled.abi, RenderSettings::default(), 1, 5)?
+                .timing
+                .median(),
+        );
     }
     let median = |mut v: Vec<f64>| {
         v.sort_by(f64::total_cmp);

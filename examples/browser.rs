@@ -52,7 +52,14 @@ fn main() {
             // A page made already: timed as it is.
             html = std::path::absolute(scene).unwrap();
         } else {
-            let out = std::process::Command::new(&quadray).arg("compile").arg(scene).args(&flags).arg("-o").arg(&html).output().unwrap();
+            let out = std::process::Command::new(&quadray)
+                .arg("compile")
+                .arg(scene)
+                .args(&flags)
+                .arg("-o")
+                .arg(&html)
+                .output()
+                .unwrap();
             assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
         }
         let compile = started.elapsed().as_secs_f64();
@@ -64,19 +71,28 @@ fn main() {
         let ms = |k: &str| times[k].as_f64().map_or("-".into(), |v| format!("{v:.0}"));
         match title {
             Ok(t) if t == "quadray: done" => {
-                println!("| {stem} | {} | {compile:.2} | {} | {} | {load:.2} |", flags.join(" "), ms("pipeline_ms"), ms("frame_ms"))
+                println!(
+                    "| {stem} | {} | {compile:.2} | {} | {} | {load:.2} |",
+                    flags.join(" "),
+                    ms("pipeline_ms"),
+                    ms("frame_ms")
+                )
             }
             Ok(t) => println!("| {stem} | {} | {compile:.2} | {t} | | |", flags.join(" ")),
             Err(e) => println!("| {stem} | {} | {compile:.2} | {e} | | |", flags.join(" ")),
         }
         if let Some(path) = &screenshot {
             // With the object under the picture's centre named.
-            let size = browser.eval("[document.getElementById('quadray').width, document.getElementById('quadray').height]").unwrap();
+            let size = browser
+                .eval("[document.getElementById('quadray').width, document.getElementById('quadray').height]")
+                .unwrap();
             let (w, h) = (size[0].as_u64().unwrap() as u32, size[1].as_u64().unwrap() as u32);
             browser.click_canvas(w / 2, h / 2);
             let picked = format!("document.getElementById('picked').textContent.startsWith('({}, {})')", w / 2, h / 2);
             let started = Instant::now();
-            while browser.eval(&picked).unwrap() != serde_json::json!(true) && started.elapsed() < Duration::from_secs(30) {
+            while browser.eval(&picked).unwrap() != serde_json::json!(true)
+                && started.elapsed() < Duration::from_secs(30)
+            {
                 std::thread::sleep(Duration::from_millis(20));
             }
             std::fs::write(path, browser.screenshot()).unwrap();
@@ -144,9 +160,17 @@ fn edit_to_picture(quadray: &std::path::Path, scene: &str, flags: &[String]) {
     }
     let _ = watch.kill();
     let _ = watch.wait();
-    for (what, times) in [("first picture (the draft where there is one)", &mut times), ("fully baked picture", &mut finals)] {
+    for (what, times) in
+        [("first picture (the draft where there is one)", &mut times), ("fully baked picture", &mut finals)]
+    {
         times.sort_by(f64::total_cmp);
-        println!("edit to {what}: median {:.2} s, {:.2}–{:.2} s over {} edits", times[times.len() / 2], times[0], times[times.len() - 1], times.len());
+        println!(
+            "edit to {what}: median {:.2} s, {:.2}–{:.2} s over {} edits",
+            times[times.len() / 2],
+            times[0],
+            times[times.len() - 1],
+            times.len()
+        );
     }
     for (label, cold) in [("cold", true), ("warm", false), ("warm", false)] {
         if cold {

@@ -21,7 +21,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let runs = take("--runs", 5);
     let tile = take("--tile", 256) as u32;
     let gpu = Gpu::new(&Default::default())?;
-    println!("Adapter: {}; median of {runs} rounds, one frame per shader per round, after one warm-up.\n", gpu.describe());
+    println!(
+        "Adapter: {}; median of {runs} rounds, one frame per shader per round, after one warm-up.\n",
+        gpu.describe()
+    );
     let shaders: Vec<_> = args
         .iter()
         .map(|path| {

@@ -59,7 +59,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let base = rows[0].1.timing.median();
     let reference = image(&rows[0].1);
     println!("time source: {:?}\n", rows[0].1.timing.source);
-    println!("| renderer | pipeline creation | per frame, median of {RUNS} | min .. max | / compiled | RMSE vs compiled (1/255) |");
+    println!(
+        "| renderer | pipeline creation | per frame, median of {RUNS} | min .. max | / compiled | RMSE vs compiled (1/255) |"
+    );
     println!("|---|---|---|---|---|---|");
     for (label, r) in &rows {
         let t = &r.timing;

@@ -31,9 +31,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     unsafe { std::env::set_var("MESA_SHADER_CACHE_DISABLE", "true") };
     let gpu = if sizes_only { None } else { Some(Gpu::new(&Default::default())?) };
     if let Some(gpu) = &gpu {
-        println!("Adapter: {}; Mesa's shader cache off (every pipeline cold); frame: median of 3 after 1 warm-up, 640×480.\n", gpu.describe());
+        println!(
+            "Adapter: {}; Mesa's shader cache off (every pipeline cold); frame: median of 3 after 1 warm-up, 640×480.\n",
+            gpu.describe()
+        );
     }
-    println!("| scene | bounces | form | estimated size | measured size | est. nesting | measured nesting | est. pipeline s | pipeline s | frame ms |");
+    println!(
+        "| scene | bounces | form | estimated size | measured size | est. nesting | measured nesting | est. pipeline s | pipeline s | frame ms |"
+    );
     println!("|---|---|---|---|---|---|---|---|---|---|");
     for path in &scenes {
         let name = std::path::Path::new(path).file_name().unwrap_or_default().to_string_lossy().into_owned();
@@ -57,7 +62,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                     .unwrap_or_default();
                 let (pipeline, frame) = match &gpu {
                     Some(gpu) => {
-                        let timed = time_render(gpu, &compiled.validated.module, &compiled.abi, RenderSettings::default(), 1, 3)?;
+                        let timed = time_render(
+                            gpu,
+                            &compiled.validated.module,
+                            &compiled.abi,
+                            RenderSettings::default(),
+                            1,
+                            3,
+                        )?;
                         (format!("{:.3}", timed.timing.pipeline_seconds), format!("{:.1}", timed.timing.median() * 1e3))
                     }
                     None => ("".into(), "".into()),

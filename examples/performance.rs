@@ -14,8 +14,14 @@ const WARMUP: usize = 2;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let gpu = Gpu::new(&Default::default())?;
-    println!("Adapter: {}; median of {RUNS} frames after {WARMUP} warm-up frames, timestamp queries: {}.\n", gpu.describe(), gpu.has_timestamps());
-    println!("| scene | size | compiled ms | --no-specialize ms | --generic ms | no-specialize / compiled | generic / compiled |");
+    println!(
+        "Adapter: {}; median of {RUNS} frames after {WARMUP} warm-up frames, timestamp queries: {}.\n",
+        gpu.describe(),
+        gpu.has_timestamps()
+    );
+    println!(
+        "| scene | size | compiled ms | --no-specialize ms | --generic ms | no-specialize / compiled | generic / compiled |"
+    );
     println!("|---|---|---|---|---|---|---|");
     let mut scenes: Vec<_> = std::fs::read_dir("scenes")?.filter_map(|e| e.ok().map(|e| e.path())).collect();
     scenes.retain(|p| p.extension().is_some_and(|e| e == "ron"));
@@ -27,7 +33,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let source = std::fs::read_to_string(&path)?;
         let options = CompileOptions { width: Some(width), height: Some(height), ..Default::default() };
         let compiled = quadray::compile_source(&source, &name, &options)?;
-        let general = quadray::compile_source(&source, &name, &CompileOptions { passes: PassOptions::none(), ..options })?;
+        let general =
+            quadray::compile_source(&source, &name, &CompileOptions { passes: PassOptions::none(), ..options })?;
         let settings = RenderSettings::default();
         let time = |c: &quadray::Compiled| -> Result<f64, quadray::Error> {
             Ok(time_render(&gpu, &c.validated.module, &c.abi, settings, WARMUP, RUNS)?.timing.median())

@@ -25,8 +25,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     // Set before the device exists, so that every first compile is cold.
     unsafe { std::env::set_var("MESA_SHADER_CACHE_DIR", &cache) };
     let gpu = Gpu::new(&Default::default())?;
-    println!("Adapter: {}; 640×480; cold: the first pipeline of the shader in a fresh MESA_SHADER_CACHE_DIR, warm: the same again.\n", gpu.describe());
-    println!("| scene | objects | tabulated | WGSL lines (table rows) | scene → WGSL ms | of it naga ms | pipeline cold s | warm s | compiled frame ms | `--generic` frame ms | generic / compiled |");
+    println!(
+        "Adapter: {}; 640×480; cold: the first pipeline of the shader in a fresh MESA_SHADER_CACHE_DIR, warm: the same again.\n",
+        gpu.describe()
+    );
+    println!(
+        "| scene | objects | tabulated | WGSL lines (table rows) | scene → WGSL ms | of it naga ms | pipeline cold s | warm s | compiled frame ms | `--generic` frame ms | generic / compiled |"
+    );
     println!("|---|---|---|---|---|---|---|---|---|---|---|");
     for n in [30, 100, 300, 1000] {
         let path = std::path::Path::new(&anchors).join(format!("scenes/spheres_{n}.ron"));
@@ -37,7 +42,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let mut compiled = None;
         for _ in 0..5 {
             let started = Instant::now();
-            compiled = Some(quadray::compile_source(&source, &name, &CompileOptions::default()).map_err(|e| e.report())?);
+            compiled =
+                Some(quadray::compile_source(&source, &name, &CompileOptions::default()).map_err(|e| e.report())?);
             compiles.push(started.elapsed().as_secs_f64());
         }
         let compiled = compiled.expect("compiled five times");

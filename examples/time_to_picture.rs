@@ -30,7 +30,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     let scratch = std::env::temp_dir().join(format!("quadray-ttp-{}", std::process::id()));
     std::fs::create_dir_all(&scratch)?;
-    println!("Whole `quadray render` process at the scene's size, median of {RUNS} runs; cold: an empty MESA_SHADER_CACHE_DIR.\n");
+    println!(
+        "Whole `quadray render` process at the scene's size, median of {RUNS} runs; cold: an empty MESA_SHADER_CACHE_DIR.\n"
+    );
     println!("| scene | kernel | `render` cold s | warm s | `--device cpu` s |");
     println!("|---|---|---|---|---|");
     for scene in &scenes {
@@ -51,7 +53,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 }
 
 /// Seconds of one `render` process.
-fn render(quadray: &Path, scene: &str, scratch: &Path, cache: &PathBuf, extra: &[&str]) -> Result<f64, Box<dyn std::error::Error>> {
+fn render(
+    quadray: &Path,
+    scene: &str,
+    scratch: &Path,
+    cache: &PathBuf,
+    extra: &[&str],
+) -> Result<f64, Box<dyn std::error::Error>> {
     let started = Instant::now();
     let out = Command::new(quadray)
         .args(["render", scene, "-o"])

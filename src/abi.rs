@@ -162,12 +162,7 @@ pub fn read_with_table(module: &Module, rows: Vec<u32>) -> Result<Abi, AbiError>
 }
 
 fn read_table_from(module: &Module, given: Option<Vec<u32>>) -> Result<Abi, AbiError> {
-    let find = |name: &'static str| {
-        module
-            .constants
-            .iter()
-            .find(|(_, c)| c.name.as_deref() == Some(name))
-    };
+    let find = |name: &'static str| module.constants.iter().find(|(_, c)| c.name.as_deref() == Some(name));
     let constant = |name: &'static str| -> Result<u32, AbiError> {
         let (_, c) = find(name).ok_or(AbiError::MissingConstant(name))?;
         match module.global_expressions[c.init] {
@@ -177,9 +172,7 @@ fn read_table_from(module: &Module, given: Option<Vec<u32>>) -> Result<Abi, AbiE
     };
     let aov = match find(AOV).map(|(_, c)| &module.global_expressions[c.init]) {
         None | Some(Expression::Literal(Literal::U32(0))) => None,
-        Some(Expression::Literal(Literal::U32(code))) => {
-            Some(Aov::from_code(*code).ok_or(AbiError::BadConstant(AOV))?)
-        }
+        Some(Expression::Literal(Literal::U32(code))) => Some(Aov::from_code(*code).ok_or(AbiError::BadConstant(AOV))?),
         Some(_) => return Err(AbiError::BadConstant(AOV)),
     };
     let width = constant(WIDTH)?;
@@ -198,16 +191,18 @@ fn read_table_from(module: &Module, given: Option<Vec<u32>>) -> Result<Abi, AbiE
         many => return Err(AbiError::SeveralEntryPoints(many.len())),
     };
     for (what, (group, binding)) in [("tile uniform", TILE_BINDING), ("output buffer", OUTPUT_BINDING)] {
-        let found = module.global_variables.iter().any(|(_, g)| {
-            g.binding.as_ref().is_some_and(|b| b.group == group && b.binding == binding)
-        });
+        let found = module
+            .global_variables
+            .iter()
+            .any(|(_, g)| g.binding.as_ref().is_some_and(|b| b.group == group && b.binding == binding));
         if !found {
             return Err(AbiError::MissingBinding(what, group, binding));
         }
     }
-    let output = module.global_variables.iter().find(|(_, g)| {
-        g.binding.as_ref().is_some_and(|b| (b.group, b.binding) == OUTPUT_BINDING)
-    });
+    let output = module
+        .global_variables
+        .iter()
+        .find(|(_, g)| g.binding.as_ref().is_some_and(|b| (b.group, b.binding) == OUTPUT_BINDING));
     if let Some((_, g)) = output {
         if !matches!(g.space, naga::AddressSpace::Storage { access } if access.contains(naga::StorageAccess::STORE)) {
             return Err(AbiError::OutputNotBuffer);
@@ -219,15 +214,9 @@ fn read_table_from(module: &Module, given: Option<Vec<u32>>) -> Result<Abi, AbiE
             let mut values = Vec::new();
             flatten(module, c.init, &mut values).ok_or(AbiError::BadTable)?;
             let rows = match module.types[c.ty].inner {
-                naga::TypeInner::Array {
-                    base,
-                    size: naga::ArraySize::Constant(n),
-                    ..
-                } if module.types[base].inner
-                    == (naga::TypeInner::Vector {
-                        size: naga::VectorSize::Quad,
-                        scalar: naga::Scalar::F32,
-                    }) =>
+                naga::TypeInner::Array { base, size: naga::ArraySize::Constant(n), .. }
+                    if module.types[base].inner
+                        == (naga::TypeInner::Vector { size: naga::VectorSize::Quad, scalar: naga::Scalar::F32 }) =>
                 {
                     n.get() as usize
                 }
@@ -240,25 +229,16 @@ fn read_table_from(module: &Module, given: Option<Vec<u32>>) -> Result<Abi, AbiE
         }
         None => None,
     };
-    let bound = module.global_variables.iter().find(|(_, g)| {
-        g.binding
-            .as_ref()
-            .is_some_and(|b| (b.group, b.binding) == TABLE_BINDING)
-    });
+    let bound = module
+        .global_variables
+        .iter()
+        .find(|(_, g)| g.binding.as_ref().is_some_and(|b| (b.group, b.binding) == TABLE_BINDING));
     match (bound, &table) {
         (None, None) => {}
         (Some((_, g)), Some(_)) if matches!(g.space, naga::AddressSpace::Storage { .. }) => {}
         _ => return Err(AbiError::BadTable),
     }
-    Ok(Abi {
-        width,
-        height,
-        samples,
-        entry_point: entry.name.clone(),
-        workgroup: entry.workgroup_size,
-        aov,
-        table,
-    })
+    Ok(Abi { width, height, samples, entry_point: entry.name.clone(), workgroup: entry.workgroup_size, aov, table })
 }
 
 /// The f32 values of a constant expression made of vectors and arrays of

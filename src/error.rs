@@ -123,7 +123,9 @@ impl Error {
                 if *user_templates {
                     out.push_str("error: a shader generated with your templates (--templates) is invalid\n");
                 } else {
-                    out.push_str("error: internal compiler error: quadray generated invalid WGSL (please report this)\n");
+                    out.push_str(
+                        "error: internal compiler error: quadray generated invalid WGSL (please report this)\n",
+                    );
                 }
                 if let Some((n, text)) = line {
                     out.push_str(&format!("  generated line {n}: {}\n", text.trim()));

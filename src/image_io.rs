@@ -29,11 +29,7 @@ impl FloatImage {
 
     /// Clamped to [0, 1] and sRGB-encoded to 8 bits per channel.
     pub fn to_srgb8(&self) -> image::RgbaImage {
-        let bytes = self
-            .pixels
-            .chunks_exact(4)
-            .flat_map(|p| [srgb8(p[0]), srgb8(p[1]), srgb8(p[2]), 255])
-            .collect();
+        let bytes = self.pixels.chunks_exact(4).flat_map(|p| [srgb8(p[0]), srgb8(p[1]), srgb8(p[2]), 255]).collect();
         image::RgbaImage::from_raw(self.width, self.height, bytes).unwrap_or_default()
     }
 }
@@ -197,7 +193,14 @@ pub fn write_png(path: &Path, image: &FloatImage) -> std::io::Result<()> {
 /// An AOV as a file: id as 16-bit grayscale PNG, depth and normal as 32-bit
 /// float OpenEXR (depth repeated in R, G and B), shadow as 8-bit grayscale PNG.
 /// `values` holds `channels` floats per pixel.
-pub fn write_aov(path: &Path, aov: crate::abi::Aov, width: u32, height: u32, values: &[f32], channels: usize) -> std::io::Result<()> {
+pub fn write_aov(
+    path: &Path,
+    aov: crate::abi::Aov,
+    width: u32,
+    height: u32,
+    values: &[f32],
+    channels: usize,
+) -> std::io::Result<()> {
     let pixel = |i: usize| &values[i * channels..i * channels + channels];
     let count = (width * height) as usize;
     let mut bytes = Vec::new();
@@ -210,7 +213,8 @@ pub fn write_aov(path: &Path, aov: crate::abi::Aov, width: u32, height: u32, val
         }
         crate::abi::Aov::Shadow => {
             let shares: Vec<u8> = (0..count).map(|i| (pixel(i)[0].clamp(0.0, 1.0) * 255.0).round() as u8).collect();
-            image::GrayImage::from_raw(width, height, shares).map(|img| img.write_to(&mut cursor, image::ImageFormat::Png))
+            image::GrayImage::from_raw(width, height, shares)
+                .map(|img| img.write_to(&mut cursor, image::ImageFormat::Png))
         }
         crate::abi::Aov::Depth | crate::abi::Aov::Normal => {
             let rgb: Vec<f32> = (0..count)
@@ -219,7 +223,8 @@ pub fn write_aov(path: &Path, aov: crate::abi::Aov, width: u32, height: u32, val
                     if aov == crate::abi::Aov::Depth { [p[0]; 3] } else { [p[0], p[1], p[2]] }
                 })
                 .collect();
-            image::Rgb32FImage::from_raw(width, height, rgb).map(|img| img.write_to(&mut cursor, image::ImageFormat::OpenExr))
+            image::Rgb32FImage::from_raw(width, height, rgb)
+                .map(|img| img.write_to(&mut cursor, image::ImageFormat::OpenExr))
         }
     };
     match result {

@@ -137,7 +137,8 @@ pub fn report(compiled: &Compiled, unspecialized: Option<&Compiled>, scene: &str
                 .collect(),
         })
         .collect();
-    let materials = ir.materials.iter().map(|m| MaterialReport { name: m.name.clone(), features: material_features(m) }).collect();
+    let materials =
+        ir.materials.iter().map(|m| MaterialReport { name: m.name.clone(), features: material_features(m) }).collect();
     let lights = ir
         .lights
         .iter()
@@ -238,7 +239,11 @@ impl std::fmt::Display for Report {
             "  measured  {} inlined expressions, nesting {} (the form emitted)",
             self.shader.inlined.expressions, self.shader.inlined.nesting
         )?;
-        writeln!(out, "features used: {}", if self.features_used.is_empty() { "none".into() } else { self.features_used.join(", ") })?;
+        writeln!(
+            out,
+            "features used: {}",
+            if self.features_used.is_empty() { "none".into() } else { self.features_used.join(", ") }
+        )?;
         writeln!(out, "left out:")?;
         for (feature, why) in &self.features_left_out {
             writeln!(out, "  {feature}: {why}")?;

@@ -381,8 +381,7 @@ impl Module {
         let lit = !self.lights.is_empty();
         let mirror = used(&|m| m.mirror > 0.0);
         let dielectrics = self.materials.iter().filter(|m| m.ior.is_some()).count();
-        let dielectric_objects =
-            self.objects.iter().filter(|o| self.materials[o.material].ior.is_some()).count();
+        let dielectric_objects = self.objects.iter().filter(|o| self.materials[o.material].ior.is_some()).count();
         let bounces = (mirror || dielectrics > 0) && self.max_bounces > 0;
         Features {
             shadows: lit,

@@ -40,4 +40,6 @@ pub mod validate;
 
 pub use abi::Aov;
 pub use error::Error;
-pub use pipeline::{CompileOptions, Compiled, compile, compile_source, load_shader, refuse_cut_trees, render, render_module};
+pub use pipeline::{
+    CompileOptions, Compiled, compile, compile_source, load_shader, refuse_cut_trees, render, render_module,
+};

@@ -20,13 +20,7 @@ pub struct Comparison {
 /// Compares two 8-bit images; an error when their sizes differ.
 pub fn compare_rgba8(a: &RgbaImage, b: &RgbaImage) -> Result<Comparison, String> {
     if a.dimensions() != b.dimensions() {
-        return Err(format!(
-            "images differ in size: {}×{} vs {}×{}",
-            a.width(),
-            a.height(),
-            b.width(),
-            b.height()
-        ));
+        return Err(format!("images differ in size: {}×{} vs {}×{}", a.width(), a.height(), b.width(), b.height()));
     }
     let (mut sum_sq, mut max_abs, mut over) = (0.0f64, 0u8, 0usize);
     for (pa, pb) in a.pixels().zip(b.pixels()) {

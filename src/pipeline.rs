@@ -180,7 +180,11 @@ pub fn load_shader(source: &str, path: &str) -> Result<(validate::Validated, abi
 }
 
 /// Renders a compiled scene on the GPU.
-pub fn render(gpu: &gpu::Gpu, compiled: &Compiled, settings: gpu::RenderSettings) -> Result<image_io::FloatImage, Error> {
+pub fn render(
+    gpu: &gpu::Gpu,
+    compiled: &Compiled,
+    settings: gpu::RenderSettings,
+) -> Result<image_io::FloatImage, Error> {
     render_module(gpu, &compiled.validated.module, &compiled.abi, settings)
 }
 

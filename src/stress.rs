@@ -6,10 +6,10 @@
 //! variant then costs three pipelines (colour, id and shadow AOVs), which
 //! [`measure`] builds and compares.
 
+use crate::abi::Aov;
 use crate::codegen::Numerics;
 use crate::gpu::{Gpu, RenderSettings};
 use crate::image_io::FloatImage;
-use crate::abi::Aov;
 use crate::{CompileOptions, Error};
 
 /// A numerics variant of the stress table.
@@ -99,8 +99,7 @@ pub fn measure(gpu: &Gpu, source: &str, name: &str, variant: Variant, reference:
     let shadow = first_channel(&shadow_image);
     let comparison = crate::metrics::compare_rgba8(&color.to_srgb8(), &reference.image.to_srgb8())
         .map_err(|e| Error::Gpu(crate::gpu::GpuError::Pipeline(e)))?;
-    let non_finite = color.non_finite()
-        + ids.iter().chain(&shadow).filter(|v| !v.is_finite()).count();
+    let non_finite = color.non_finite() + ids.iter().chain(&shadow).filter(|v| !v.is_finite()).count();
     let (acne, leaks) = shadow_errors(&reference.ir, &reference.ids, &ids, &reference.shadow, &shadow);
     Ok(Row {
         scene: name.to_string(),
@@ -122,7 +121,13 @@ fn first_channel(image: &FloatImage) -> Vec<f32> {
 /// the reference sees some light, the share where the GPU sees less. Leaks:
 /// among pixels the reference has partly in shadow, the share the GPU lights
 /// more. Shadow edges contribute a little to both; acne shows as an excess.
-fn shadow_errors(ir: &crate::ir::Module, ref_ids: &[f32], gpu_ids: &[f32], ref_shadow: &[f32], gpu_shadow: &[f32]) -> (f64, f64) {
+fn shadow_errors(
+    ir: &crate::ir::Module,
+    ref_ids: &[f32],
+    gpu_ids: &[f32],
+    ref_shadow: &[f32],
+    gpu_shadow: &[f32],
+) -> (f64, f64) {
     let diffuse = |id: f32| -> bool {
         let k = id as usize;
         k > 0 && ir.objects.get(k - 1).and_then(|o| ir.materials.get(o.material)).is_some_and(|m| m.diffuse > 0.0)

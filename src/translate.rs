@@ -43,10 +43,8 @@ pub fn translate(validated: &Validated, language: Language) -> Result<Vec<u8>, T
             words.iter().flat_map(|w| w.to_le_bytes()).collect()
         }
         Language::Glsl => {
-            let options = naga::back::glsl::Options {
-                version: naga::back::glsl::Version::Desktop(450),
-                ..Default::default()
-            };
+            let options =
+                naga::back::glsl::Options { version: naga::back::glsl::Version::Desktop(450), ..Default::default() };
             let pipeline = naga::back::glsl::PipelineOptions {
                 shader_stage: naga::ShaderStage::Compute,
                 entry_point,
@@ -68,7 +66,10 @@ pub fn translate(validated: &Validated, language: Language) -> Result<Vec<u8>, T
         Language::Msl => {
             let options = naga::back::msl::Options::default();
             let pipeline = naga::back::msl::PipelineOptions::default();
-            naga::back::msl::write_string(module, info, &options, &pipeline).map_err(|e| fail(e.to_string()))?.0.into_bytes()
+            naga::back::msl::write_string(module, info, &options, &pipeline)
+                .map_err(|e| fail(e.to_string()))?
+                .0
+                .into_bytes()
         }
         Language::Hlsl => {
             let options = naga::back::hlsl::Options::default();

@@ -40,11 +40,7 @@ pub fn validate(source: &str, path: &str) -> Result<Validated, ValidateError> {
     })?;
     let info = Validator::new(ValidationFlags::all(), Capabilities::default()).validate(&module).map_err(|e| {
         let line = e.location(source).map(|l| l.line_number as usize);
-        ValidateError {
-            message: e.as_inner().to_string(),
-            rendered: e.emit_to_string_with_path(source, path),
-            line,
-        }
+        ValidateError { message: e.as_inner().to_string(), rendered: e.emit_to_string_with_path(source, path), line }
     })?;
     Ok(Validated { module, info })
 }

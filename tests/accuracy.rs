@@ -22,7 +22,8 @@ fn gpu_agrees_with_the_reference_on_every_scene() {
         let ids = quadray::compile_source(&source, &name, &CompileOptions { aov: Some(Aov::Id), ..options }).unwrap();
 
         let gpu_color = quadray::render(gpu, &color, Default::default()).unwrap();
-        let gpu_ids: Vec<f32> = quadray::render(gpu, &ids, Default::default()).unwrap().pixels.chunks(4).map(|p| p[0]).collect();
+        let gpu_ids: Vec<f32> =
+            quadray::render(gpu, &ids, Default::default()).unwrap().pixels.chunks(4).map(|p| p[0]).collect();
         let cpu_color = quadray::reference::render(&color.ir, &Default::default());
         let cpu_ids = quadray::reference::render_aov(&color.ir, Aov::Id).data;
 

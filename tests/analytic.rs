@@ -45,7 +45,8 @@ fn scene(objects: &str, lights: &str) -> String {
 fn aov(source: &str, aov: Aov) -> Vec<[f32; 4]> {
     let gpu = common::gpu().expect("a GPU adapter");
     let options = CompileOptions { aov: Some(aov), ..Default::default() };
-    let compiled = quadray::compile_source(source, "analytic.ron", &options).unwrap_or_else(|e| panic!("{}", e.report()));
+    let compiled =
+        quadray::compile_source(source, "analytic.ron", &options).unwrap_or_else(|e| panic!("{}", e.report()));
     let image = quadray::render(gpu, &compiled, Default::default()).unwrap();
     image.pixels.chunks(4).map(|p| [p[0], p[1], p[2], p[3]]).collect()
 }

@@ -71,7 +71,8 @@ fn every_catalogue_page_matches_render() {
     let mut failures = Vec::new();
     for scene in common::scene_files() {
         let stem = scene.file_stem().unwrap().to_string_lossy().into_owned();
-        let (html, png, ids) = (dir.join(format!("{stem}.html")), dir.join(format!("{stem}.png")), dir.join(format!("{stem}_id.png")));
+        let (html, png, ids) =
+            (dir.join(format!("{stem}.html")), dir.join(format!("{stem}.png")), dir.join(format!("{stem}_id.png")));
         run_ok(quadray().arg("compile").arg(&scene).args(size_args()).arg("-o").arg(&html));
         run_ok(quadray().arg("render").arg(&scene).args(size_args()).arg("-o").arg(&png));
         run_ok(quadray().arg("render").arg(&scene).args(size_args()).args(["--aov", "id", "-o"]).arg(&ids));
@@ -90,7 +91,10 @@ fn every_catalogue_page_matches_render() {
         let got = browser.ids();
         let mismatched = got.iter().zip(&expected).filter(|(a, b)| a != b).count();
         let share = mismatched as f64 / expected.len() as f64;
-        eprintln!("{stem}: done in {seconds:.2} s, RMSE {colour:.3}/255, id mismatch {mismatched} px ({:.4} %)", share * 100.0);
+        eprintln!(
+            "{stem}: done in {seconds:.2} s, RMSE {colour:.3}/255, id mismatch {mismatched} px ({:.4} %)",
+            share * 100.0
+        );
         if messages.as_array().is_none_or(|m| !m.is_empty()) {
             failures.push(format!("{stem}: the browser's WGSL compiler said {messages}"));
         }
@@ -106,7 +110,8 @@ fn every_catalogue_page_matches_render() {
 }
 
 /// A name that would run script if scene text reached the page as markup.
-const INJECTION: &str = "</script><script>window.qrInjected = 1; alert(1)</script><img src=x onerror=\"window.qrInjected = 2\">";
+const INJECTION: &str =
+    "</script><script>window.qrInjected = 1; alert(1)</script><img src=x onerror=\"window.qrInjected = 2\">";
 
 /// A scene with one sphere named [`INJECTION`] and the given colour.
 fn watched_scene(red: f64) -> String {
@@ -192,7 +197,11 @@ fn wait_until(browser: &mut Chromium, expression: &str, timeout: Duration) {
     let deadline = Instant::now() + timeout;
     while browser.eval(expression).unwrap() != serde_json::json!(true) {
         let title = browser.eval("[document.title, document.getElementById('status').textContent, document.getElementById('picked').textContent]").unwrap();
-        assert!(Instant::now() < deadline, "still not {expression} after {timeout:?}; title {title}\n{}", browser.log());
+        assert!(
+            Instant::now() < deadline,
+            "still not {expression} after {timeout:?}; title {title}\n{}",
+            browser.log()
+        );
         std::thread::sleep(Duration::from_millis(25));
     }
 }
@@ -215,14 +224,20 @@ fn watch_follows_edits_and_keeps_the_last_good_picture() {
     let watch = Watch::start(&scene);
     let mut browser = Chromium::launch();
     browser.open(&watch.url);
-    assert_eq!(browser.wait_title(&["quadray: done", "quadray: error"], Duration::from_secs(60)).unwrap(), "quadray: done");
+    assert_eq!(
+        browser.wait_title(&["quadray: done", "quadray: error"], Duration::from_secs(60)).unwrap(),
+        "quadray: done"
+    );
     let first = browser.pixels();
     // The centre pixel names the sphere by its whole name, which ran nowhere;
     // so does a click there, and a click on the background names none.
     assert_eq!(browser.eval("window.quadray.objectAt(48, 36)").unwrap(), serde_json::json!(INJECTION));
     for (x, y, name) in [(48, 36, INJECTION), (2, 2, "background (no object)")] {
         browser.click_canvas(x, y);
-        let picked = format!("document.getElementById('picked').textContent === {}", serde_json::json!(format!("({x}, {y}): {name}")));
+        let picked = format!(
+            "document.getElementById('picked').textContent === {}",
+            serde_json::json!(format!("({x}, {y}): {name}"))
+        );
         wait_until(&mut browser, &picked, Duration::from_secs(20));
     }
     let done = |v: u64| format!("document.title === 'quadray: done' && window.quadray.version() > {v}");
@@ -273,12 +288,23 @@ fn watch_answers_only_get_of_its_own_paths() {
     let get = |path: &str| watch.request(&format!("GET {path} HTTP/1.1\r\nHost: x\r\n\r\n"));
     assert_eq!(get("/"), "HTTP/1.1 200 OK");
     assert_eq!(get("/?reload=1"), "HTTP/1.1 200 OK");
-    for outside in ["/scene.ron", "/../scene.ron", "/%2e%2e/scene.ron", "//etc/passwd", "/events/../scene.ron", "/index.html/x"] {
+    for outside in
+        ["/scene.ron", "/../scene.ron", "/%2e%2e/scene.ron", "//etc/passwd", "/events/../scene.ron", "/index.html/x"]
+    {
         assert_eq!(get(outside), "HTTP/1.1 404 Not Found", "{outside}");
     }
-    assert_eq!(watch.request("POST / HTTP/1.1\r\nHost: x\r\nContent-Length: 0\r\n\r\n"), "HTTP/1.1 405 Method Not Allowed");
-    assert_eq!(watch.request("PUT /scene.ron HTTP/1.1\r\nHost: x\r\nContent-Length: 1\r\n\r\nx"), "HTTP/1.1 405 Method Not Allowed");
-    assert_eq!(watch.request("GET / HTTP/1.1\r\nHost: x\r\nContent-Length: 5\r\n\r\nhello"), "HTTP/1.1 413 Payload Too Large");
+    assert_eq!(
+        watch.request("POST / HTTP/1.1\r\nHost: x\r\nContent-Length: 0\r\n\r\n"),
+        "HTTP/1.1 405 Method Not Allowed"
+    );
+    assert_eq!(
+        watch.request("PUT /scene.ron HTTP/1.1\r\nHost: x\r\nContent-Length: 1\r\n\r\nx"),
+        "HTTP/1.1 405 Method Not Allowed"
+    );
+    assert_eq!(
+        watch.request("GET / HTTP/1.1\r\nHost: x\r\nContent-Length: 5\r\n\r\nhello"),
+        "HTTP/1.1 413 Payload Too Large"
+    );
     let long = format!("/{}", "a".repeat(5000));
     assert_eq!(get(&long), "HTTP/1.1 414 URI Too Long");
     // The event stream starts with the scene's compiled shader.

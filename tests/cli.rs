@@ -348,7 +348,11 @@ fn an_interrupted_bench_keeps_its_rows_and_the_old_csv() {
     assert!(lines[1..].iter().all(|l| l.split(',').count() == lines[0].split(',').count()), "a partial row:\n{kept}");
     let note = std::fs::read_to_string(dir.join("bench.interrupted.md")).expect("the run's metadata is kept");
     assert!(note.starts_with("adapter: "), "{note}");
-    assert_eq!(note.lines().last(), Some(format!("interrupted after {} row{}", lines.len() - 1, if lines.len() == 2 { "" } else { "s" }).as_str()), "{note}");
+    assert_eq!(
+        note.lines().last(),
+        Some(format!("interrupted after {} row{}", lines.len() - 1, if lines.len() == 2 { "" } else { "s" }).as_str()),
+        "{note}"
+    );
     assert!(!partial.exists());
     assert!(stderr(&output).contains("bench.interrupted.csv"), "{}", stderr(&output));
 }
@@ -376,7 +380,10 @@ fn a_killed_render_leaves_the_old_file_intact() {
         let bytes = std::fs::read(&out).unwrap();
         let intact = bytes == b"the previous picture";
         let complete = image::load_from_memory(&bytes).is_ok_and(|i| i.width() == 800 && i.height() == 600);
-        assert!(intact || complete, "killed after {delay_ms} ms: the output is neither the old file nor a whole new one");
+        assert!(
+            intact || complete,
+            "killed after {delay_ms} ms: the output is neither the old file nor a whole new one"
+        );
     }
 }
 
@@ -393,7 +400,8 @@ fn diff_exits_3_past_a_threshold() {
     let same = quadray(&["diff", a.to_str().unwrap(), a.to_str().unwrap(), "--max-rmse", "0"]);
     assert_eq!(code(&same), 0, "{}", stderr(&same));
     let out = dir.join("d.png");
-    let differ = quadray(&["diff", a.to_str().unwrap(), b.to_str().unwrap(), "--max-rmse", "0.01", "-o", out.to_str().unwrap()]);
+    let differ =
+        quadray(&["diff", a.to_str().unwrap(), b.to_str().unwrap(), "--max-rmse", "0.01", "-o", out.to_str().unwrap()]);
     assert_eq!(code(&differ), 3);
     let report = String::from_utf8_lossy(&differ.stdout);
     // One channel of one pixel of 64 off by 190 levels: RMSE = 190/255/sqrt(192).
@@ -429,7 +437,16 @@ fn kernel_and_min_weight_flags() {
     let dir = temp_dir("kernel-refused");
     let png = dir.join("out.png");
     let refused = quadray(&[
-        "render", &scene, "--kernel", "unrolled", "--bounces", "22", "--min-weight", "0", "-o", png.to_str().unwrap(),
+        "render",
+        &scene,
+        "--kernel",
+        "unrolled",
+        "--bounces",
+        "22",
+        "--min-weight",
+        "0",
+        "-o",
+        png.to_str().unwrap(),
     ]);
     assert_eq!(code(&refused), 2, "{}", stderr(&refused));
     assert!(stderr(&refused).contains("--kernel looped"), "{}", stderr(&refused));
@@ -501,8 +518,7 @@ fn table_flag_and_shader_files_with_a_table() {
     let (from_file, from_scene) = (dir.join("file.png"), dir.join("scene.png"));
     let out = quadray(&["render", shader.to_str().unwrap(), "-o", from_file.to_str().unwrap()]);
     assert_eq!(code(&out), 0, "{}", stderr(&out));
-    let out =
-        quadray(&["render", &scene, "--width", "32", "--height", "24", "-o", from_scene.to_str().unwrap()]);
+    let out = quadray(&["render", &scene, "--width", "32", "--height", "24", "-o", from_scene.to_str().unwrap()]);
     assert_eq!(code(&out), 0, "{}", stderr(&out));
     let (a, b) = (image::open(&from_file).unwrap().to_rgba8(), image::open(&from_scene).unwrap().to_rgba8());
     assert_eq!(a.as_raw(), b.as_raw(), "the file's table is the compiler's");
@@ -538,8 +554,12 @@ fn render_writes_every_aov_with_its_values() {
             other => panic!("{}: unexpected pixel type {:?}", path.display(), other.color()),
         }
     };
-    let cases: [(&str, &str, &[f32]); 4] =
-        [("id", "png", &[1.0]), ("depth", "exr", &[3.0, 3.0, 3.0]), ("normal", "exr", &[0.0, 0.0, 1.0]), ("shadow", "png", &[1.0])];
+    let cases: [(&str, &str, &[f32]); 4] = [
+        ("id", "png", &[1.0]),
+        ("depth", "exr", &[3.0, 3.0, 3.0]),
+        ("normal", "exr", &[0.0, 0.0, 1.0]),
+        ("shadow", "png", &[1.0]),
+    ];
     for (aov, ext, centre) in cases {
         let out = dir.join(format!("{aov}.{ext}"));
         let run = quadray(&["render", scene.to_str().unwrap(), "--aov", aov, "-o", out.to_str().unwrap()]);
@@ -551,10 +571,7 @@ fn render_writes_every_aov_with_its_values() {
         }
         assert!(at(&out, 0, 0).iter().all(|v| *v == 0.0), "{aov} at a corner: {:?}", at(&out, 0, 0));
     }
-    let kinds = [
-        ("id", image::ColorType::L16),
-        ("shadow", image::ColorType::L8),
-    ];
+    let kinds = [("id", image::ColorType::L16), ("shadow", image::ColorType::L8)];
     for (aov, kind) in kinds {
         assert_eq!(image::open(dir.join(format!("{aov}.png"))).unwrap().color(), kind, "{aov}");
     }
@@ -686,7 +703,12 @@ fn numerics_and_pass_flags_reach_the_shader() {
         ("--naive-roots", &quadric, "let disc = b * b - 4.0 * a * c;", "let disc = half_b * half_b - a * c;"),
         ("--fixed-offset", &sphere, "a fixed 1e-3 off the surface", "proportional to\n// the magnitudes"),
         // sphere.ron's eye is (0, 1.6, 5.5); the camera frame puts it at the origin.
-        ("--world-frame", &sphere, "trace(vec3f(0.0f, 1.6f, 5.5f), primary_direction", "trace(vec3f(0.0f, 0.0f, 0.0f), primary_direction"),
+        (
+            "--world-frame",
+            &sphere,
+            "trace(vec3f(0.0f, 1.6f, 5.5f), primary_direction",
+            "trace(vec3f(0.0f, 0.0f, 0.0f), primary_direction",
+        ),
         ("--newton", &quadric, "refined_hit_point(", "\u{0}"),
         ("--no-specialize", &sphere, "\u{0}", "span_sphere("),
     ];

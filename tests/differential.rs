@@ -32,7 +32,12 @@ fn compare(scene: &quadray::scene::Scene) -> Result<(f64, f64, f64), String> {
         Err(quadray::Error::RaysCut { .. }) => return Ok((0.0, 0.0, 0.0)),
         Err(e) => return Err(e.report()),
     };
-    let gpu_ids: Vec<f32> = quadray::render(gpu, &ids, Default::default()).map_err(|e| e.report())?.pixels.chunks(4).map(|p| p[0]).collect();
+    let gpu_ids: Vec<f32> = quadray::render(gpu, &ids, Default::default())
+        .map_err(|e| e.report())?
+        .pixels
+        .chunks(4)
+        .map(|p| p[0])
+        .collect();
     let cpu_color = quadray::reference::render(&color.ir, &Default::default());
     let cpu_ids = quadray::reference::render_aov(&color.ir, Aov::Id).data;
     if gpu_color.non_finite() > 0 {
@@ -52,7 +57,12 @@ fn check(scene: &quadray::scene::Scene) -> Result<(), TestCaseError> {
     // pictures with something in them count.
     prop_assume!(hits >= 0.05, "{:.1}% of the pixels hit an object", hits * 100.0);
     eprintln!("hits {:.0}%, id mismatch {:.3}%, RMSE {:.2}/255", hits * 100.0, mismatch * 100.0, rmse * 255.0);
-    prop_assert!(mismatch <= MAX_ID_MISMATCH, "id mismatch {:.3}% over {:.3}%", mismatch * 100.0, MAX_ID_MISMATCH * 100.0);
+    prop_assert!(
+        mismatch <= MAX_ID_MISMATCH,
+        "id mismatch {:.3}% over {:.3}%",
+        mismatch * 100.0,
+        MAX_ID_MISMATCH * 100.0
+    );
     prop_assert!(rmse <= MAX_RMSE, "RMSE {:.2}/255 over {:.2}/255", rmse * 255.0, MAX_RMSE * 255.0);
     Ok(())
 }

@@ -84,7 +84,15 @@ fn generic_follows_samples_and_bounces() {
         let ours = quadray::render(gpu, &compiled, Default::default()).unwrap();
         let generic = quadray::generic::render_generic(gpu, &compiled.ir, Default::default()).unwrap();
         let c = quadray::metrics::compare_rgba8(&ours.to_srgb8(), &generic.to_srgb8()).unwrap();
-        eprintln!("{scene} samples {samples} bounces {bounces}: RMSE {:.3}/255 max {:.0}/255", c.rmse * 255.0, c.max_abs);
-        assert!(c.rmse <= common::MAX_RMSE, "{scene}, samples {samples}, bounces {bounces}: RMSE {:.3}/255", c.rmse * 255.0);
+        eprintln!(
+            "{scene} samples {samples} bounces {bounces}: RMSE {:.3}/255 max {:.0}/255",
+            c.rmse * 255.0,
+            c.max_abs
+        );
+        assert!(
+            c.rmse <= common::MAX_RMSE,
+            "{scene}, samples {samples}, bounces {bounces}: RMSE {:.3}/255",
+            c.rmse * 255.0
+        );
     }
 }

@@ -191,7 +191,8 @@ fn the_largest_image_renders() {
     let Some(gpu) = gpu() else { return };
     let side = quadray::lower::MAX_IMAGE_SIDE;
     let source = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/scenes/tiny.ron")).unwrap();
-    let options = quadray::CompileOptions { width: Some(side), height: Some(side), bounces: Some(0), ..Default::default() };
+    let options =
+        quadray::CompileOptions { width: Some(side), height: Some(side), bounces: Some(0), ..Default::default() };
     let compiled = quadray::compile_source(&source, "tiny.ron", &options).unwrap();
     let image = quadray::render(gpu, &compiled, quadray::gpu::RenderSettings { tile: 1024 }).unwrap();
     assert_eq!((image.width, image.height), (side, side));

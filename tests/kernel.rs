@@ -69,7 +69,9 @@ fn every_scene_at_32_bounces_agrees_with_the_reference() {
         let image = quadray::render(gpu, &compiled, Default::default()).unwrap().to_srgb8();
         let reference = quadray::reference::render(&compiled.ir, &Default::default()).to_srgb8();
         match common::check_colour(&name, &image, &reference, false) {
-            Ok(rmse) => eprintln!("{name:<20} 32 bounces, {}: {:.3}/255", compiled.spec.kernel.form.name(), rmse * 255.0),
+            Ok(rmse) => {
+                eprintln!("{name:<20} 32 bounces, {}: {:.3}/255", compiled.spec.kernel.form.name(), rmse * 255.0)
+            }
             Err(e) => failures.push(format!("32 bounces: {e}")),
         }
     }
@@ -114,7 +116,8 @@ fn trees_past_the_ray_budget_are_reported_not_rendered() {
 #[test]
 fn shadow_rays_as_loop_passes_render_the_same_picture() {
     let Some(gpu) = common::gpu() else { return };
-    let mut objects = String::from(r#"(name: "floor", material: "floor", shape: [Plane(normal: (0.0, 1.0, 0.0), offset: 0.0)]),"#);
+    let mut objects =
+        String::from(r#"(name: "floor", material: "floor", shape: [Plane(normal: (0.0, 1.0, 0.0), offset: 0.0)]),"#);
     for i in 0..36 {
         let (x, z) = (f64::from(i % 6) - 2.5, -f64::from(i / 6) - 1.0);
         let material = ["red", "chrome", "blue", "glass"][i as usize % 4];
@@ -135,11 +138,7 @@ fn shadow_rays_as_loop_passes_render_the_same_picture() {
         width: Some(160),
         height: Some(120),
         // Literal routines: a table would leave too little to save.
-        passes: PassOptions {
-            kernel,
-            table: TableChoice::Never,
-            ..Default::default()
-        },
+        passes: PassOptions { kernel, table: TableChoice::Never, ..Default::default() },
         ..Default::default()
     };
     let looped = compile(&source, "spheres.ron", &options(KernelChoice::Looped));
@@ -164,10 +163,7 @@ fn kernels_past_80_switch_cases_render_right() {
     for i in 0..90 {
         let (x, z) = (f64::from(i % 10) - 4.5, -f64::from(i / 10) - 1.0);
         let c = f64::from(i) / 90.0;
-        materials += &format!(
-            r#""m{i}": (color: ({c:.3}, {:.3}, 0.5), specular: 0.3, shininess: 20.0),"#,
-            1.0 - c
-        );
+        materials += &format!(r#""m{i}": (color: ({c:.3}, {:.3}, 0.5), specular: 0.3, shininess: 20.0),"#, 1.0 - c);
         objects += &format!(
             r#"(name: "s{i}", material: "m{i}", shape: [Sphere(center: ({x:.2}, 0.4, {z:.2}), radius: 0.4)]),"#
         );
@@ -183,10 +179,7 @@ fn kernels_past_80_switch_cases_render_right() {
     let options = CompileOptions {
         width: Some(64),
         height: Some(48),
-        passes: PassOptions {
-            table: TableChoice::Never,
-            ..Default::default()
-        },
+        passes: PassOptions { table: TableChoice::Never, ..Default::default() },
         ..Default::default()
     };
     let compiled = compile(&source, "many.ron", &options);

@@ -66,7 +66,9 @@ fn cylinders_on_each_axis() {
     // distance to that line is 0.8, at any height.
     let (r, c) = (0.8, v(0.5, 1.0, 2.0));
     let (cos, sin) = (40f64.to_radians().cos(), 40f64.to_radians().sin());
-    for (axis, along, u, w) in [("X", DVec3::X, DVec3::Y, DVec3::Z), ("Y", DVec3::Y, DVec3::Z, DVec3::X), ("Z", DVec3::Z, DVec3::X, DVec3::Y)] {
+    for (axis, along, u, w) in
+        [("X", DVec3::X, DVec3::Y, DVec3::Z), ("Y", DVec3::Y, DVec3::Z, DVec3::X), ("Z", DVec3::Z, DVec3::X, DVec3::Y)]
+    {
         let q = lowered(&format!("Cylinder(axis: {axis}, center: (0.5, 1.0, 2.0), radius: 0.8)"), "");
         check(
             &format!("cylinder along {axis}"),
@@ -84,12 +86,18 @@ fn cones_at_30_degrees_on_each_axis() {
     // h·tan 30° = h/√3, on both nappes.
     let apex = v(1.0, 2.0, 3.0);
     let t = 1.0 / 3.0f64.sqrt();
-    for (axis, along, u, w) in [("X", DVec3::X, DVec3::Y, DVec3::Z), ("Y", DVec3::Y, DVec3::Z, DVec3::X), ("Z", DVec3::Z, DVec3::X, DVec3::Y)] {
+    for (axis, along, u, w) in
+        [("X", DVec3::X, DVec3::Y, DVec3::Z), ("Y", DVec3::Y, DVec3::Z, DVec3::X), ("Z", DVec3::Z, DVec3::X, DVec3::Y)]
+    {
         let q = lowered(&format!("Cone(axis: {axis}, apex: (1.0, 2.0, 3.0), half_angle: 30.0)"), "");
         check(
             &format!("cone along {axis}"),
             &q,
-            &[apex + along * 2.0 + u * 2.0 * t, apex - along * 3.0 + w * 3.0 * t, apex + along * 1.5 - (u + w).normalize() * 1.5 * t],
+            &[
+                apex + along * 2.0 + u * 2.0 * t,
+                apex - along * 3.0 + w * 3.0 * t,
+                apex + along * 1.5 - (u + w).normalize() * 1.5 * t,
+            ],
             &[apex + along * 2.0 + u * 0.5, apex - along * 4.0 - w * 2.0],
             &[apex + along * 2.0 + u * 1.5, apex + u * 0.5, apex - along * 1.0 + w * 0.7],
         );
@@ -100,12 +108,19 @@ fn cones_at_30_degrees_on_each_axis() {
 fn paraboloids_with_focal_length_0_7() {
     // radial² = 4·0.7·(axial − vertex) = 2.8·(axial − vertex).
     let vertex = v(0.5, -1.0, 2.0);
-    for (axis, along, u, w) in [("X", DVec3::X, DVec3::Y, DVec3::Z), ("Y", DVec3::Y, DVec3::Z, DVec3::X), ("Z", DVec3::Z, DVec3::X, DVec3::Y)] {
+    for (axis, along, u, w) in
+        [("X", DVec3::X, DVec3::Y, DVec3::Z), ("Y", DVec3::Y, DVec3::Z, DVec3::X), ("Z", DVec3::Z, DVec3::X, DVec3::Y)]
+    {
         let q = lowered(&format!("Paraboloid(axis: {axis}, vertex: (0.5, -1.0, 2.0), focal: 0.7)"), "");
         check(
             &format!("paraboloid along {axis}"),
             &q,
-            &[vertex, vertex + along + u * 2.8f64.sqrt(), vertex + along * 0.5 - w * 1.4f64.sqrt(), vertex + along * 10.0 + (u + w) * 14.0f64.sqrt()],
+            &[
+                vertex,
+                vertex + along + u * 2.8f64.sqrt(),
+                vertex + along * 0.5 - w * 1.4f64.sqrt(),
+                vertex + along * 10.0 + (u + w) * 14.0f64.sqrt(),
+            ],
             &[vertex + along * 0.5, vertex + along + u * 1.6],
             &[vertex - along * 0.1, vertex + along + u * 1.7, vertex + w * 0.1],
         );

@@ -28,11 +28,11 @@ mod common;
 use glam::DVec3;
 use proptest::prelude::*;
 use proptest::test_runner::{Config, TestCaseError, TestRunner};
+use quadray::CompileOptions;
 use quadray::codegen::{Frame, Numerics, Roots};
 use quadray::gpu::{Dispatch, Gpu};
 use quadray::ir::Coeffs;
 use quadray::passes::PassOptions;
-use quadray::CompileOptions;
 use std::cell::RefCell;
 use std::collections::BTreeMap;
 use std::fmt::Write;
@@ -555,7 +555,8 @@ fn run_variant(gpu: &Gpu, scene: &(Vec<Shape>, DVec3, Vec<RaySeed>), options: &C
     let workgroups = [cases.len().div_ceil(64) as u32, 1, 1];
     let output_len = cases.len() * size_of::<ProbeOut>();
     let inputs = [(PROBE_IN, bytemuck::cast_slice(&input))];
-    let dispatch = Dispatch { entry_point: "probe", inputs: &inputs, output_binding: PROBE_OUT, output_len, workgroups };
+    let dispatch =
+        Dispatch { entry_point: "probe", inputs: &inputs, output_binding: PROBE_OUT, output_len, workgroups };
     let bytes = quadray::gpu::run_kernel(gpu, &module, &dispatch).unwrap();
     let outputs: Vec<ProbeOut> = bytemuck::pod_collect_to_vec(&bytes);
 
@@ -657,7 +658,8 @@ fn many_emitted_roots_have_small_backward_error_and_the_right_inside() {
 fn check_roots(cases: u32) {
     let Some(gpu) = common::gpu() else { return };
     let persistence = proptest::test_runner::FileFailurePersistence::Direct(REGRESSIONS);
-    let config = Config { cases, max_shrink_iters: 32, failure_persistence: Some(Box::new(persistence)), ..Config::default() };
+    let config =
+        Config { cases, max_shrink_iters: 32, failure_persistence: Some(Box::new(persistence)), ..Config::default() };
     let strategy = (shapes(), point(), prop::collection::vec(ray_seed(), KINDS * RAYS));
     let variants = variants();
     let totals = RefCell::new(variants.iter().map(|_| Stats::default()).collect::<Vec<_>>());

@@ -19,7 +19,9 @@ fn compile(scene: &str, passes: PassOptions) -> quadray::Compiled {
 
 fn uses_math(module: &Module, wanted: MathFunction) -> bool {
     let functions = module.functions.iter().map(|(_, f)| f).chain(module.entry_points.iter().map(|e| &e.function));
-    functions.into_iter().any(|f| f.expressions.iter().any(|(_, e)| matches!(e, Expression::Math { fun, .. } if *fun == wanted)))
+    functions
+        .into_iter()
+        .any(|f| f.expressions.iter().any(|(_, e)| matches!(e, Expression::Math { fun, .. } if *fun == wanted)))
 }
 
 /// Calls `visit` for every call statement in `block`, nested blocks included.
@@ -45,7 +47,8 @@ fn for_each_call(block: &naga::Block, visit: &mut dyn FnMut(naga::Handle<naga::F
 /// How many call statements in the module target each function.
 fn call_counts(module: &Module) -> std::collections::HashMap<naga::Handle<naga::Function>, usize> {
     let mut counts = std::collections::HashMap::new();
-    let bodies = module.functions.iter().map(|(_, f)| &f.body).chain(module.entry_points.iter().map(|e| &e.function.body));
+    let bodies =
+        module.functions.iter().map(|(_, f)| &f.body).chain(module.entry_points.iter().map(|e| &e.function.body));
     for body in bodies {
         for_each_call(body, &mut |f| *counts.entry(f).or_default() += 1);
     }
@@ -158,7 +161,11 @@ fn passes_do_not_change_the_picture() {
                 error * 255.0,
                 general_error * 255.0
             );
-            assert!(apart <= 1.0 / 255.0 || error <= general_error, "{name} with {pass}: RMSE {:.3}/255", apart * 255.0);
+            assert!(
+                apart <= 1.0 / 255.0 || error <= general_error,
+                "{name} with {pass}: RMSE {:.3}/255",
+                apart * 255.0
+            );
         }
     }
 }

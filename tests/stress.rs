@@ -138,7 +138,8 @@ fn far_scenes_agree_with_an_independent_caster() {
         let gpu_ids: Vec<f32> =
             quadray::render(gpu, &compiled, Default::default()).unwrap().pixels.chunks(4).map(|p| p[0]).collect();
         let cpu_ids = quadray::reference::render_aov(&compiled.ir, quadray::Aov::Id).data;
-        let (gpu, cpu) = (quadray::metrics::id_mismatch(&gpu_ids, &truth), quadray::metrics::id_mismatch(&cpu_ids, &truth));
+        let (gpu, cpu) =
+            (quadray::metrics::id_mismatch(&gpu_ids, &truth), quadray::metrics::id_mismatch(&cpu_ids, &truth));
         eprintln!("{name}: {objects} objects seen; id mismatch GPU {:.4}%, reference {:.4}%", gpu * 100.0, cpu * 100.0);
         assert!(objects + 1 >= parsed.objects.len().min(12), "{name}: only {objects} objects in the picture");
         for (what, mismatch) in [("GPU", gpu), ("reference", cpu)] {

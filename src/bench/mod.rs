@@ -13,10 +13,10 @@ pub use partial::PartialCsv;
 pub use plot::plot;
 pub use reference_cache::{ConvergedReference, converged_reference};
 
+use crate::abi::Aov;
 use crate::codegen::{Frame, Numerics, Offset, Roots};
 use crate::gpu::{Gpu, RenderSettings};
 use crate::passes::{KernelChoice, PassOptions, TableChoice};
-use crate::abi::Aov;
 use crate::{CompileOptions, Error};
 use std::collections::HashMap;
 use std::time::Instant;
@@ -212,7 +212,14 @@ pub fn measure(
     let settings = RenderSettings::default();
     let timed = match setting.renderer {
         Renderer::Generic => time_generic(gpu, &compiled.ir, settings, options)?,
-        _ => crate::gpu::time_render(gpu, &compiled.validated.module, &compiled.abi, settings, options.warmup, options.runs)?,
+        _ => crate::gpu::time_render(
+            gpu,
+            &compiled.validated.module,
+            &compiled.abi,
+            settings,
+            options.warmup,
+            options.runs,
+        )?,
     };
     if setting.renderer != Renderer::Generic {
         crate::refuse_cut_trees(&timed.pixels)?;
@@ -228,7 +235,8 @@ pub fn measure(
     let id_mismatch = match setting.renderer {
         Renderer::Generic => None,
         _ => {
-            let shader = crate::compile_source(source, scene_name, &CompileOptions { aov: Some(Aov::Id), ..compile_options })?;
+            let shader =
+                crate::compile_source(source, scene_name, &CompileOptions { aov: Some(Aov::Id), ..compile_options })?;
             let wgsl = &shader.shader.wgsl;
             if !ids.0.contains_key(wgsl) {
                 let image = crate::render(gpu, &shader, settings)?;
@@ -270,8 +278,9 @@ pub fn time_generic(
     options: BenchOptions,
 ) -> Result<crate::gpu::TimedRender, Error> {
     let started = Instant::now();
-    let module = crate::generic::generic_module(ir)
-        .map_err(|e| Error::Gpu(crate::gpu::GpuError::Pipeline(format!("the generic shader is invalid: {}", e.message))))?;
+    let module = crate::generic::generic_module(ir).map_err(|e| {
+        Error::Gpu(crate::gpu::GpuError::Pipeline(format!("the generic shader is invalid: {}", e.message)))
+    })?;
     let pipeline = crate::gpu::GenericPipeline::new(gpu, module)?;
     let packed = crate::generic::pack(ir);
     let one_pixel = crate::gpu::GenericScene { width: 1, height: 1, ..packed.scene() };

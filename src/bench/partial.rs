@@ -60,11 +60,18 @@ impl PartialCsv {
         let rows = self.rows;
         self.file.sync_all()?;
         let path = (1..)
-            .map(|n| self.dir.join(if n == 1 { "bench.interrupted.csv".into() } else { format!("bench.interrupted-{n}.csv") }))
+            .map(|n| {
+                self.dir.join(if n == 1 {
+                    "bench.interrupted.csv".into()
+                } else {
+                    format!("bench.interrupted-{n}.csv")
+                })
+            })
             .find(|p| !p.exists() && !p.with_extension("md").exists())
             .expect("an unbounded range has a free name");
         std::fs::rename(Self::path(&self.dir), &path)?;
-        let note = format!("{}\ninterrupted after {rows} row{}\n", self.header.trim_end(), if rows == 1 { "" } else { "s" });
+        let note =
+            format!("{}\ninterrupted after {rows} row{}\n", self.header.trim_end(), if rows == 1 { "" } else { "s" });
         std::fs::write(path.with_extension("md"), note)?;
         Ok(path)
     }

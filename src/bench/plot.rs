@@ -63,7 +63,11 @@ pub fn plot(rows: &[Row], title: &str) -> Result<Vec<u8>, String> {
                 .draw_series(points.iter().zip(&labels).enumerate().map(|(i, (&p, label))| {
                     let stacked = points[..i].iter().filter(|q| near(**q, p)).count() as i32;
                     EmptyElement::at(p)
-                        + Text::new(label.to_string(), (8, -6 + 12 * stacked), ("sans-serif", 12).into_font().color(&color))
+                        + Text::new(
+                            label.to_string(),
+                            (8, -6 + 12 * stacked),
+                            ("sans-serif", 12).into_font().color(&color),
+                        )
                 }))
                 .map_err(|e| e.to_string())?;
             chart.draw_series(LineSeries::new(pareto(&points), color.stroke_width(2))).map_err(|e| e.to_string())?;

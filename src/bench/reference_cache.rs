@@ -3,9 +3,9 @@
 //! not traced. Cached on disk, keyed by the scene's text, the image size and
 //! the quadray version, so it is computed once.
 
-use crate::image_io::FloatImage;
 use crate::Error;
 use crate::abi::Aov;
+use crate::image_io::FloatImage;
 use std::hash::{Hash, Hasher};
 use std::path::Path;
 
@@ -25,7 +25,13 @@ pub struct ConvergedReference {
 }
 
 /// Loads the converged reference from `cache_dir`, or renders and stores it.
-pub fn converged_reference(source: &str, name: &str, width: u32, height: u32, cache_dir: &Path) -> Result<ConvergedReference, Error> {
+pub fn converged_reference(
+    source: &str,
+    name: &str,
+    width: u32,
+    height: u32,
+    cache_dir: &Path,
+) -> Result<ConvergedReference, Error> {
     // DefaultHasher::new() has fixed keys: the same text hashes the same way
     // in every run of one build; the version in the key covers the rest.
     let mut hasher = std::collections::hash_map::DefaultHasher::new();
@@ -34,7 +40,8 @@ pub fn converged_reference(source: &str, name: &str, width: u32, height: u32, ca
     let count = (width * height) as usize;
     if let Ok(bytes) = std::fs::read(&path) {
         if bytes.len() == count * 5 * 4 {
-            let floats: Vec<f32> = bytes.chunks_exact(4).map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]])).collect();
+            let floats: Vec<f32> =
+                bytes.chunks_exact(4).map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]])).collect();
             let (pixels, ids) = floats.split_at(count * 4);
             let image = FloatImage { width, height, pixels: pixels.to_vec() };
             return Ok(ConvergedReference { image, ids: ids.to_vec() });

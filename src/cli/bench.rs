@@ -149,11 +149,13 @@ fn exit_now(code: i32) -> ! {
 }
 
 fn write(path: &Path, bytes: &[u8]) -> Result<(), Failure> {
-    quadray::image_io::write_atomic(path, bytes).map_err(|e| Failure::runtime(format!("cannot write {}: {e}", path.display())))
+    quadray::image_io::write_atomic(path, bytes)
+        .map_err(|e| Failure::runtime(format!("cannot write {}: {e}", path.display())))
 }
 
 fn catalogue() -> Result<Vec<PathBuf>, Failure> {
-    quadray::scene::files("scenes".as_ref()).map_err(|e| Failure::bad_input(format!("scenes/: {e} (name scenes to bench)")))
+    quadray::scene::files("scenes".as_ref())
+        .map_err(|e| Failure::bad_input(format!("scenes/: {e} (name scenes to bench)")))
 }
 
 /// What every output starts with, so results from two machines are never confused.
@@ -205,7 +207,8 @@ fn markdown(header: &str, rows: &[Row]) -> String {
     out.push_str("\n| scene | setting | GPU ms (median) | spread ms | vs base | codegen ms | naga ms | pipeline ms | RMSE (1/255) | PSNR dB | mean FLIP | id mismatch |\n");
     out.push_str("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     for row in rows {
-        let base = rows.iter().find(|r| r.scene == row.scene && r.setting == "base").map_or(f64::NAN, |b| b.gpu_median_s);
+        let base =
+            rows.iter().find(|r| r.scene == row.scene && r.setting == "base").map_or(f64::NAN, |b| b.gpu_median_s);
         out.push_str(&format!(
             "| {} | {} | {:.2} | {:.2}–{:.2} | {:.2}× | {:.2} | {:.2} | {:.0} | {:.3} | {:.1} | {:.4} | {} |\n",
             row.scene,

@@ -37,7 +37,9 @@ pub fn run(args: CompileArgs) -> Result<(), Failure> {
 /// Whether an output path names a page (by its extension, as naga's
 /// command line picks its back end).
 fn is_page(path: &Path) -> bool {
-    path.extension().and_then(|e| e.to_str()).is_some_and(|e| e.eq_ignore_ascii_case("html") || e.eq_ignore_ascii_case("htm"))
+    path.extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("html") || e.eq_ignore_ascii_case("htm"))
 }
 
 /// The page's data for a scene: compiled for colour and for the id view.

@@ -61,7 +61,8 @@ pub fn run(args: DiffArgs) -> Result<(), Failure> {
         let diff = quadray::metrics::difference_image(&a8, &b8);
         let mut bytes = Vec::new();
         diff.write_to(&mut std::io::Cursor::new(&mut bytes), image::ImageFormat::Png).map_err(Failure::runtime)?;
-        quadray::image_io::write_atomic(out, &bytes).map_err(|e| Failure::runtime(format!("cannot write {}: {e}", out.display())))?;
+        quadray::image_io::write_atomic(out, &bytes)
+            .map_err(|e| Failure::runtime(format!("cannot write {}: {e}", out.display())))?;
     }
     if over {
         return Err(Failure { code: 3, report: "difference above the threshold\n".into() });

@@ -37,7 +37,8 @@ pub fn run(args: InspectArgs) -> Result<(), Failure> {
     let compiled = compile_scene(&args.scene, &args.overrides, None)?;
     let report = || -> Result<quadray::inspect::Report, Failure> {
         let general = SceneOverrides { no_specialize: true, ..args.overrides.clone() };
-        let unspecialized = (!args.overrides.no_specialize).then(|| compile_scene(&args.scene, &general, None)).transpose()?;
+        let unspecialized =
+            (!args.overrides.no_specialize).then(|| compile_scene(&args.scene, &general, None)).transpose()?;
         Ok(quadray::inspect::report(&compiled, unspecialized.as_ref(), &args.scene.display().to_string()))
     };
     let bytes = match args.emit {

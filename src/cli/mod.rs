@@ -194,7 +194,10 @@ pub fn run(args: Args) -> Result<(), Failure> {
 /// measured table starts with, so results from two machines are not confused.
 fn adapter_line(gpu: &quadray::gpu::Gpu) -> String {
     let info = &gpu.info;
-    format!("adapter: {} ({:?}, {:?}), driver: {} {}", info.name, info.backend, info.device_type, info.driver, info.driver_info)
+    format!(
+        "adapter: {} ({:?}, {:?}), driver: {} {}",
+        info.name, info.backend, info.device_type, info.driver, info.driver_info
+    )
 }
 
 /// The progress bar of the long-running commands: `len` steps, a message each.
@@ -229,7 +232,11 @@ fn check_output(path: &Path) -> Result<(), Failure> {
 }
 
 /// Parses and compiles a scene file with the flags' overrides.
-fn compile_scene(path: &Path, overrides: &SceneOverrides, aov: Option<quadray::Aov>) -> Result<quadray::Compiled, Failure> {
+fn compile_scene(
+    path: &Path,
+    overrides: &SceneOverrides,
+    aov: Option<quadray::Aov>,
+) -> Result<quadray::Compiled, Failure> {
     compile_scene_with(path, overrides, aov, true, false)
 }
 
@@ -266,11 +273,7 @@ fn compile_scene_with(
             quadray::passes::PassOptions {
                 kernel: overrides.kernel.into(),
                 // --no-specialize tabulates nothing unless asked to.
-                table: if overrides.table == TableArg::Auto {
-                    base.table
-                } else {
-                    overrides.table.into()
-                },
+                table: if overrides.table == TableArg::Auto { base.table } else { overrides.table.into() },
                 ..base
             }
         },

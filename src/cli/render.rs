@@ -77,7 +77,13 @@ pub fn run(args: RenderArgs) -> Result<(), Failure> {
         match open_gpu(&args)? {
             Some(gpu) if args.generic => {
                 let image = quadray::generic::render_generic(&gpu, &compiled.ir, RenderSettings { tile: args.tile })?;
-                report(&args.output, &compiled.abi, &format!("{} (generic shader)", gpu.describe()), compiled_in, started.elapsed() - compiled_in);
+                report(
+                    &args.output,
+                    &compiled.abi,
+                    &format!("{} (generic shader)", gpu.describe()),
+                    compiled_in,
+                    started.elapsed() - compiled_in,
+                );
                 gpu_output(image, None)
             }
             Some(gpu) => {
@@ -163,7 +169,13 @@ fn gpu_output(image: quadray::image_io::FloatImage, aov: Option<Aov>) -> Rendere
     }
 }
 
-fn report(output: &Path, abi: &quadray::abi::Abi, device: &str, compile: std::time::Duration, render: std::time::Duration) {
+fn report(
+    output: &Path,
+    abi: &quadray::abi::Abi,
+    device: &str,
+    compile: std::time::Duration,
+    render: std::time::Duration,
+) {
     eprintln!(
         "{}: {}×{}, {} sample(s) on {device} (compile {compile:.2?}, render {render:.2?})",
         output.display(),

@@ -136,7 +136,11 @@ fn diagnostic_event(scene: &Path, version: u64, report: &str) -> String {
 /// Watches the scene's folder (editors often save by renaming a new file
 /// over the old) and the templates folder; sends () for every change to
 /// either.
-fn watch_files(scene: &Path, templates: Option<&Path>, saves: Sender<()>) -> Result<notify::RecommendedWatcher, Failure> {
+fn watch_files(
+    scene: &Path,
+    templates: Option<&Path>,
+    saves: Sender<()>,
+) -> Result<notify::RecommendedWatcher, Failure> {
     use notify::{RecursiveMode, Watcher};
     let absolute = |p: &Path| std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf());
     let scene = absolute(scene);

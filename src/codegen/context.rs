@@ -164,7 +164,12 @@ struct Names {
     materials: Vec<String>,
 }
 
-fn prelude(module: &ir::Module, spec: &Specialization, options: &CodegenOptions, values: usize) -> (&'static str, Option<String>, Value) {
+fn prelude(
+    module: &ir::Module,
+    spec: &Specialization,
+    options: &CodegenOptions,
+    values: usize,
+) -> (&'static str, Option<String>, Value) {
     let forms = || spec.forms.iter().flatten();
     (
         "prelude.wgsl",
@@ -261,7 +266,11 @@ fn objects(module: &ir::Module, spec: &Specialization, names: &Names) -> Plan {
             // A plane's span ends at T_FAR, which is never a hit.
             let roots: &[&str] = if spec.forms[oi][li] == Form::Plane { &["lo"] } else { &["lo", "hi"] };
             for root in roots {
-                candidates.push(CandidateCtx { root: format!("s{li}.{root}"), quadric: ids[li], inside: others.clone() });
+                candidates.push(CandidateCtx {
+                    root: format!("s{li}.{root}"),
+                    quadric: ids[li],
+                    inside: others.clone(),
+                });
             }
         }
         let ctx = ObjectCtx {
@@ -271,16 +280,20 @@ fn objects(module: &ir::Module, spec: &Specialization, names: &Names) -> Plan {
             quadrics: ids,
             candidates,
             with_inside: spec.inside_tests[oi],
-            bounds: spec.bounds[oi].map(|b| {
-                [vec3_literal(glam::DVec3::from_array(b.min)), vec3_literal(glam::DVec3::from_array(b.max))]
-            }),
+            bounds: spec.bounds[oi]
+                .map(|b| [vec3_literal(glam::DVec3::from_array(b.min)), vec3_literal(glam::DVec3::from_array(b.max))]),
         };
         plan.push(("object.wgsl", Some(object.name.clone()), Value::from_serialize(&ctx)));
     }
     plan
 }
 
-fn scene(module: &ir::Module, spec: &Specialization, options: &CodegenOptions, names: &Names) -> (&'static str, Option<String>, Value) {
+fn scene(
+    module: &ir::Module,
+    spec: &Specialization,
+    options: &CodegenOptions,
+    names: &Names,
+) -> (&'static str, Option<String>, Value) {
     let labels = surface_labels(module, spec);
     let named = |id: usize| NamedCtx {
         id,
@@ -290,10 +303,7 @@ fn scene(module: &ir::Module, spec: &Specialization, options: &CodegenOptions, n
     };
     let literal = || (0..module.objects.len()).filter(|&oi| !tabulated(spec, oi));
     let objects: Vec<NamedCtx> = literal().map(named).collect();
-    let casters: Vec<NamedCtx> = literal()
-        .filter(|&id| module.objects[id].shadows)
-        .map(named)
-        .collect();
+    let casters: Vec<NamedCtx> = literal().filter(|&id| module.objects[id].shadows).map(named).collect();
     let mut quadrics = Vec::new();
     let mut first = 0;
     for (oi, object) in module.objects.iter().enumerate() {
@@ -329,9 +339,7 @@ const MAX_SWITCH_CASES: usize = 32;
 
 /// Ascending ids in runs of at most [`MAX_SWITCH_CASES`], one switch each.
 fn switch_chunks(ids: &[usize]) -> Vec<Vec<usize>> {
-    ids.chunks(MAX_SWITCH_CASES)
-        .map(<[usize]>::to_vec)
-        .collect()
+    ids.chunks(MAX_SWITCH_CASES).map(<[usize]>::to_vec).collect()
 }
 
 /// Whether the kernel sends shadow rays through the same `cast_ray` as path
@@ -370,7 +378,11 @@ fn shading(
                 .enumerate()
                 .rev()
                 .filter(|&(j, o)| j != id && spec.inside_tests[j] && dielectric(o).is_some())
-                .map(|(j, o)| OtherDielectric { id: j, name: names.objects[j].clone(), ior: f32_literal(dielectric(o).unwrap_or(1.0)) })
+                .map(|(j, o)| OtherDielectric {
+                    id: j,
+                    name: names.objects[j].clone(),
+                    ior: f32_literal(dielectric(o).unwrap_or(1.0)),
+                })
                 .collect(),
         })
         .collect();
@@ -453,7 +465,12 @@ fn trace(module: &ir::Module, spec: &Specialization, options: &CodegenOptions, l
     }
 }
 
-fn entry(module: &ir::Module, spec: &Specialization, options: &CodegenOptions, live: &Live) -> (&'static str, Option<String>, Value) {
+fn entry(
+    module: &ir::Module,
+    spec: &Specialization,
+    options: &CodegenOptions,
+    live: &Live,
+) -> (&'static str, Option<String>, Value) {
     let cam = &module.camera;
     let (w, h) = (module.image.width as f64, module.image.height as f64);
     let k = module.image.samples_per_axis;
@@ -558,7 +575,7 @@ fn quadric_ctx(
             ctx.to_principal = mat(pr.rotation.transpose());
             ctx.from_principal = mat(pr.rotation);
         }
-    
+
         return ctx;
     }
     match *form {
@@ -664,16 +681,9 @@ pub(super) fn table_rows(module: &ir::Module, spec: &Specialization) -> Vec<Row>
         return Vec::new();
     };
     let labels = surface_labels(module, spec);
-    let row = |v: [f64; 4], comment: Option<String>| Row {
-        values: v.map(|x| x as f32),
-        comment,
-    };
+    let row = |v: [f64; 4], comment: Option<String>| Row { values: v.map(|x| x as f32), comment };
     let record_rows = |oi: usize| -> usize {
-        1 + table.groups[table.group_of(oi).expect("tabulated")]
-            .kinds
-            .iter()
-            .map(|k| k.records())
-            .sum::<usize>()
+        1 + table.groups[table.group_of(oi).expect("tabulated")].kinds.iter().map(|k| k.records()).sum::<usize>()
     };
     // Where each leaf's record starts: after every node, in leaf order.
     let mut next = 2 * table.nodes.len();
@@ -697,16 +707,8 @@ pub(super) fn table_rows(module: &ir::Module, spec: &Specialization) -> Vec<Row>
         let Some(oi) = node.item else { continue };
         let object = &module.objects[oi];
         let group = table.group_of(oi).expect("tabulated");
-        let header = [
-            group as f64,
-            (oi + 1) as f64,
-            f64::from(labels[oi]),
-            f64::from(u8::from(object.shadows)),
-        ];
-        rows.push(row(
-            header,
-            Some(format!("\"{}\"", comment_text(&object.name))),
-        ));
+        let header = [group as f64, (oi + 1) as f64, f64::from(labels[oi]), f64::from(u8::from(object.shadows))];
+        rows.push(row(header, Some(format!("\"{}\"", comment_text(&object.name)))));
         for (si, (q, form)) in object.quadrics.iter().zip(&spec.forms[oi]).enumerate() {
             for values in table_records(q, form, spec.principal[oi][si].as_ref()) {
                 rows.push(row(values, None));
@@ -718,30 +720,18 @@ pub(super) fn table_rows(module: &ir::Module, spec: &Specialization) -> Vec<Row>
 
 /// The table's sections: QR_TABLE's rows, then one routine per group and
 /// the walk of the hierarchy.
-fn table(
-    module: &ir::Module,
-    spec: &Specialization,
-    options: &CodegenOptions,
-    rows: &[Row],
-) -> Plan {
+fn table(module: &ir::Module, spec: &Specialization, options: &CodegenOptions, rows: &[Row]) -> Plan {
     let Some(table) = &spec.table else {
         return Plan::new();
     };
     let rows: Vec<RowCtx> = rows
         .iter()
         .map(|r| RowCtx {
-            values: format!(
-                "vec4f({})",
-                r.values.map(|x| f32_literal(f64::from(x))).join(", ")
-            ),
+            values: format!("vec4f({})", r.values.map(|x| f32_literal(f64::from(x))).join(", ")),
             comment: r.comment.clone(),
         })
         .collect();
-    let mut kinds: Vec<TableKind> = table
-        .groups
-        .iter()
-        .flat_map(|g| g.kinds.iter().copied())
-        .collect();
+    let mut kinds: Vec<TableKind> = table.groups.iter().flat_map(|g| g.kinds.iter().copied()).collect();
     kinds.sort_by_key(|k| kind_nibble(*k));
     kinds.dedup();
     let groups: Vec<GroupCtx> = table
@@ -756,11 +746,7 @@ fn table(
                 at += kind.records();
             }
             let row = |k: usize| {
-                if offsets[k] == 0 {
-                    "r".to_string()
-                } else {
-                    format!("r + {}u", offsets[k])
-                }
+                if offsets[k] == 0 { "r".to_string() } else { format!("r + {}u", offsets[k]) }
             };
             let spans = group
                 .kinds
@@ -770,15 +756,8 @@ fn table(
                 .collect();
             let mut candidates = Vec::new();
             for (k, kind) in group.kinds.iter().enumerate() {
-                let others: Vec<String> = (0..group.kinds.len())
-                    .filter(|&j| j != k)
-                    .map(|j| format!("s{j}"))
-                    .collect();
-                let roots: &[&str] = if *kind == TableKind::Plane {
-                    &["lo"]
-                } else {
-                    &["lo", "hi"]
-                };
+                let others: Vec<String> = (0..group.kinds.len()).filter(|&j| j != k).map(|j| format!("s{j}")).collect();
+                let roots: &[&str] = if *kind == TableKind::Plane { &["lo"] } else { &["lo", "hi"] };
                 for root in roots {
                     candidates.push(TableCandidateCtx {
                         root: format!("s{k}.{root}"),
@@ -787,34 +766,15 @@ fn table(
                     });
                 }
             }
-            let shape = group
-                .kinds
-                .iter()
-                .map(|k| k.name())
-                .collect::<Vec<_>>()
-                .join(" ∩ ");
-            GroupCtx {
-                id,
-                shape,
-                members: group.members.len(),
-                spans,
-                candidates,
-            }
+            let shape = group.kinds.iter().map(|k| k.name()).collect::<Vec<_>>().join(" ∩ ");
+            GroupCtx { id, shape, members: group.members.len(), spans, candidates }
         })
         .collect();
     let kinds: Vec<KindCtx> = kinds
         .into_iter()
-        .map(|k| KindCtx {
-            name: k.name(),
-            nibble: kind_nibble(k),
-            code: format!("0x{:x}u", kind_nibble(k) << 28),
-        })
+        .map(|k| KindCtx { name: k.name(), nibble: kind_nibble(k), code: format!("0x{:x}u", kind_nibble(k) << 28) })
         .collect();
-    let non_casters = table
-        .groups
-        .iter()
-        .flat_map(|g| &g.members)
-        .any(|&oi| !module.objects[oi].shadows);
+    let non_casters = table.groups.iter().flat_map(|g| &g.members).any(|&oi| !module.objects[oi].shadows);
     let objects: usize = table.groups.iter().map(|g| g.members.len()).sum();
     vec![
         (
@@ -840,33 +800,15 @@ fn table(
 /// The rows of one tabulated quadric (see templates/table.wgsl).
 fn table_records(q: &ir::Quadric, form: &Form, principal: Option<&Principal>) -> Vec<[f64; 4]> {
     match (*form, principal) {
-        (
-            Form::Sphere {
-                center: c,
-                radius_sq,
-                ..
-            },
-            _,
-        ) => vec![[c[0], c[1], c[2], radius_sq]],
-        (
-            Form::Slab {
-                normal: n,
-                middle,
-                half,
-            },
-            _,
-        ) => vec![[n[0] / half, n[1] / half, n[2] / half, middle / half]],
+        (Form::Sphere { center: c, radius_sq, .. }, _) => vec![[c[0], c[1], c[2], radius_sq]],
+        (Form::Slab { normal: n, middle, half }, _) => vec![[n[0] / half, n[1] / half, n[2] / half, middle / half]],
         (Form::Plane, _) => {
             let c = &q.coeffs;
             vec![[c.x / 2.0, c.y / 2.0, c.z / 2.0, c.c]]
         }
         (_, Some(pr)) => {
             // Only General quadrics turn; AxisAligned ones keep the axes.
-            let rt = if *form == Form::General {
-                pr.rotation.transpose()
-            } else {
-                glam::DMat3::IDENTITY
-            };
+            let rt = if *form == Form::General { pr.rotation.transpose() } else { glam::DMat3::IDENTITY };
             let (c, s, l) = (pr.centre, pr.scales, pr.linear);
             vec![
                 [rt.x_axis.x, rt.x_axis.y, rt.x_axis.z, c.x],
@@ -882,25 +824,20 @@ fn table_records(q: &ir::Quadric, form: &Form, principal: Option<&Principal>) ->
 
 fn light_ctx(light: &ir::Light, live: &Live) -> LightCtx {
     match *light {
-        ir::Light::Point { position, color } => LightCtx {
-            point: true,
-            position: live.vec3(position),
-            to_light: String::new(),
-            color: live.vec3(color),
-        },
-        ir::Light::Directional { to_light, color } => LightCtx {
-            point: false,
-            position: String::new(),
-            to_light: live.vec3(to_light),
-            color: live.vec3(color),
-        },
+        ir::Light::Point { position, color } => {
+            LightCtx { point: true, position: live.vec3(position), to_light: String::new(), color: live.vec3(color) }
+        }
+        ir::Light::Directional { to_light, color } => {
+            LightCtx { point: false, position: String::new(), to_light: live.vec3(to_light), color: live.vec3(color) }
+        }
     }
 }
 
 /// `Surface(...)` arguments for a scene with no objects.
 fn empty_surface(features: &ir::Features) -> String {
     let mut fields = vec!["vec3f(0.0)".to_string(), "0.0".to_string()];
-    let count = 2 * usize::from(features.specular) + usize::from(features.mirror) + 2 * usize::from(features.dielectric);
+    let count =
+        2 * usize::from(features.specular) + usize::from(features.mirror) + 2 * usize::from(features.dielectric);
     fields.extend(std::iter::repeat_n("0.0".to_string(), count));
     fields.join(", ")
 }

@@ -100,7 +100,10 @@ mod tests {
 
     #[test]
     fn combinations_fold_signs_and_units() {
-        assert_eq!(linear_combination(&[(1.0, "p.x"), (-2.0, "p.y"), (0.0, "p.z"), (0.5, "")]), "p.x - 2.0f * p.y + 0.5f");
+        assert_eq!(
+            linear_combination(&[(1.0, "p.x"), (-2.0, "p.y"), (0.0, "p.z"), (0.5, "")]),
+            "p.x - 2.0f * p.y + 0.5f"
+        );
         assert_eq!(linear_combination(&[(-1.0, "d.x")]), "-d.x");
         assert_eq!(linear_combination(&[]), "0.0f");
     }
@@ -133,7 +136,12 @@ mod tests {
                 naga::Expression::Literal(naga::Literal::F32(x)) => x,
                 ref other => panic!("{name} is {other:?}"),
             };
-            assert_eq!(parsed.to_bits(), if *v == 0.0 { 0 } else { v.to_bits() }, "{v:?} -> {}", f32_literal(*v as f64));
+            assert_eq!(
+                parsed.to_bits(),
+                if *v == 0.0 { 0 } else { v.to_bits() },
+                "{v:?} -> {}",
+                f32_literal(*v as f64)
+            );
         }
     }
 

@@ -90,11 +90,7 @@ impl Shader {
     /// [`Shader::table`] instead of parsing them again: naga spends most of
     /// a large scene's compile reading such numbers.
     pub fn without_table_rows(&self) -> std::borrow::Cow<'_, str> {
-        let Some(rows) = self
-            .sections
-            .iter()
-            .find(|s| s.template == "table_rows.wgsl")
-        else {
+        let Some(rows) = self.sections.iter().find(|s| s.template == "table_rows.wgsl") else {
             return std::borrow::Cow::Borrowed(&self.wgsl);
         };
         let mut out = String::with_capacity(self.wgsl.len() / 2);

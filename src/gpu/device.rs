@@ -112,7 +112,10 @@ impl Gpu {
 
     /// "name (backend, device type)", for messages and benchmark headers.
     pub fn describe(&self) -> String {
-        format!("{} ({:?}, {:?}, driver {})", self.info.name, self.info.backend, self.info.device_type, self.info.driver_info)
+        format!(
+            "{} ({:?}, {:?}, driver {})",
+            self.info.name, self.info.backend, self.info.device_type, self.info.driver_info
+        )
     }
 
     /// Whether the device writes timestamp queries (used to time frames).
@@ -132,7 +135,10 @@ fn pick(adapters: Vec<wgpu::Adapter>, wanted: Option<&str>) -> Result<wgpu::Adap
         let needle = wanted.to_lowercase();
         return adapters.into_iter().find(|a| a.get_info().name.to_lowercase().contains(&needle)).ok_or_else(|| {
             GpuError::NoAdapter {
-                detail: format!(" named like \"{wanted}\" (adapters: {})", if names.is_empty() { "none".into() } else { names.join(", ") }),
+                detail: format!(
+                    " named like \"{wanted}\" (adapters: {})",
+                    if names.is_empty() { "none".into() } else { names.join(", ") }
+                ),
             }
         });
     }

@@ -3,9 +3,9 @@
 use super::readback::read_floats;
 use super::timing::{TileTimer, TimeSource};
 use super::{Gpu, GpuError};
-use std::time::Instant;
 use crate::abi::Abi;
 use std::borrow::Cow;
+use std::time::Instant;
 
 /// How a render is split up on the device.
 #[derive(Debug, Clone, Copy)]
@@ -26,16 +26,7 @@ pub fn render(gpu: &Gpu, module: &naga::Module, abi: &Abi, settings: RenderSetti
     let pipeline = create_pipeline(gpu, module, abi)?;
     let table = table_buffer(gpu, abi);
     let extra = table_entry(table.as_ref());
-    let frame = run_tiles(
-        gpu,
-        &pipeline,
-        abi.workgroup,
-        abi.width,
-        abi.height,
-        settings,
-        &extra,
-        None,
-    )?;
+    let frame = run_tiles(gpu, &pipeline, abi.workgroup, abi.width, abi.height, settings, &extra, None)?;
     Ok(frame.pixels)
 }
 
@@ -43,22 +34,18 @@ pub fn render(gpu: &Gpu, module: &naga::Module, abi: &Abi, settings: RenderSetti
 fn table_buffer(gpu: &Gpu, abi: &Abi) -> Option<wgpu::Buffer> {
     use wgpu::util::DeviceExt;
     abi.table.as_ref().map(|rows| {
-        gpu.device
-            .create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some("qr_table"),
-                contents: bytemuck::cast_slice(rows),
-                usage: wgpu::BufferUsages::STORAGE,
-            })
+        gpu.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("qr_table"),
+            contents: bytemuck::cast_slice(rows),
+            usage: wgpu::BufferUsages::STORAGE,
+        })
     })
 }
 
 /// The bind group entry of the table buffer, if any.
 fn table_entry(buffer: Option<&wgpu::Buffer>) -> Vec<wgpu::BindGroupEntry<'_>> {
     buffer
-        .map(|b| wgpu::BindGroupEntry {
-            binding: crate::abi::TABLE_BINDING.1,
-            resource: b.as_entire_binding(),
-        })
+        .map(|b| wgpu::BindGroupEntry { binding: crate::abi::TABLE_BINDING.1, resource: b.as_entire_binding() })
         .into_iter()
         .collect()
 }
@@ -181,7 +168,11 @@ pub(crate) fn run_tiles(
                     },
                 ];
                 entries.extend(extra.iter().cloned());
-                device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some("quadray"), layout: &layout, entries: &entries })
+                device.create_bind_group(&wgpu::BindGroupDescriptor {
+                    label: Some("quadray"),
+                    layout: &layout,
+                    entries: &entries,
+                })
             })
             .collect();
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("tiles") });

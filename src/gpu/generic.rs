@@ -87,8 +87,16 @@ impl GenericPipeline {
     /// Renders a packed scene: the full image as linear RGBA f32, row-major.
     pub fn render(&self, gpu: &Gpu, scene: &GenericScene<'_>, settings: RenderSettings) -> Result<Vec<f32>, GpuError> {
         let buffers = SceneBuffers::new(gpu, scene);
-        let frame =
-            run_tiles(gpu, &self.pipeline, self.workgroup, scene.width, scene.height, settings, &buffers.entries(), None)?;
+        let frame = run_tiles(
+            gpu,
+            &self.pipeline,
+            self.workgroup,
+            scene.width,
+            scene.height,
+            settings,
+            &buffers.entries(),
+            None,
+        )?;
         Ok(frame.pixels)
     }
 

@@ -92,8 +92,15 @@ impl Prepared {
             .map(|e| e.workgroup_size)
             .ok_or_else(|| GpuError::Pipeline(format!("no compute entry point named {}", dispatch.entry_point)))?;
         // Only the entry point and workgroup matter to the pipeline.
-        let abi =
-            Abi { width: 1, height: 1, samples: 1, entry_point: dispatch.entry_point.into(), workgroup, aov: None, table: None };
+        let abi = Abi {
+            width: 1,
+            height: 1,
+            samples: 1,
+            entry_point: dispatch.entry_point.into(),
+            workgroup,
+            aov: None,
+            table: None,
+        };
         let pipeline = create_pipeline(gpu, module, &abi)?;
         let device = &gpu.device;
         let inputs: Vec<wgpu::Buffer> = dispatch
@@ -117,7 +124,10 @@ impl Prepared {
             .inputs
             .iter()
             .zip(&inputs)
-            .map(|((binding, _), buffer)| wgpu::BindGroupEntry { binding: *binding, resource: buffer.as_entire_binding() })
+            .map(|((binding, _), buffer)| wgpu::BindGroupEntry {
+                binding: *binding,
+                resource: buffer.as_entire_binding(),
+            })
             .collect();
         entries.push(wgpu::BindGroupEntry { binding: dispatch.output_binding, resource: output.as_entire_binding() });
         let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
@@ -129,7 +139,14 @@ impl Prepared {
         if let Some(error) = pollster::block_on(scope.pop()) {
             return Err(GpuError::Pipeline(error.to_string()));
         }
-        Ok(Self { pipeline, bind_group, _inputs: inputs, output, output_len: dispatch.output_len, workgroups: dispatch.workgroups })
+        Ok(Self {
+            pipeline,
+            bind_group,
+            _inputs: inputs,
+            output,
+            output_len: dispatch.output_len,
+            workgroups: dispatch.workgroups,
+        })
     }
 
     /// One dispatch, submitted and waited for.

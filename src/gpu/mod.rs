@@ -12,6 +12,6 @@ mod timing;
 
 pub use device::{AdapterChoice, Gpu, GpuError};
 pub use dispatch::{Frame, RenderSettings, TimedRender, Timing, render, time_render};
-pub use timing::TimeSource;
 pub use generic::{GenericPipeline, GenericScene};
 pub use kernel::{Dispatch, run_kernel, time_dispatch};
+pub use timing::TimeSource;

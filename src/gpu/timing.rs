@@ -66,8 +66,10 @@ impl TileTimer {
     /// Nanoseconds between the two timestamps of the last submitted pass.
     pub(super) fn read_ns(&self, gpu: &Gpu) -> Result<f64, String> {
         let bytes = super::readback::read_buffer(gpu, &self.readback)?;
-        let ticks: Vec<u64> =
-            bytes.chunks_exact(8).map(|b| u64::from_le_bytes([b[0], b[1], b[2], b[3], b[4], b[5], b[6], b[7]])).collect();
+        let ticks: Vec<u64> = bytes
+            .chunks_exact(8)
+            .map(|b| u64::from_le_bytes([b[0], b[1], b[2], b[3], b[4], b[5], b[6], b[7]]))
+            .collect();
         match ticks.as_slice() {
             [start, end] => Ok(end.saturating_sub(*start) as f64 * self.period_ns),
             _ => Err("timestamp readback has the wrong size".into()),

@@ -74,9 +74,7 @@ pub fn lower(scene: &Scene) -> Result<ir::Module, LowerError> {
             .error(format!("{} is above the limit of {MAX_BOUNCES}", scene.max_bounces)));
     }
     if !(0.0..=1.0).contains(&scene.min_weight) {
-        return Err(Place::root()
-            .field("min_weight")
-            .error(format!("{} is not a weight in 0..=1", scene.min_weight)));
+        return Err(Place::root().field("min_weight").error(format!("{} is not a weight in 0..=1", scene.min_weight)));
     }
     let ambient = check::color(&Place::root().field("ambient"), scene.ambient)?;
     let background = check::color(&Place::root().field("background"), scene.background)?;
@@ -93,7 +91,17 @@ pub fn lower(scene: &Scene) -> Result<ir::Module, LowerError> {
         }
     }
     let objects = objects::objects(scene, &slot)?;
-    Ok(ir::Module { camera, image, max_bounces: scene.max_bounces, min_weight: scene.min_weight, ambient, background, lights, materials, objects })
+    Ok(ir::Module {
+        camera,
+        image,
+        max_bounces: scene.max_bounces,
+        min_weight: scene.min_weight,
+        ambient,
+        background,
+        lights,
+        materials,
+        objects,
+    })
 }
 
 /// Remarks that do not stop compilation: unused materials, and objects or

@@ -2,9 +2,9 @@
 
 use super::place::Place;
 use super::{LowerError, shape_form, transform_matrix};
-use glam::DMat4;
 use crate::ir::{self, Coeffs};
 use crate::scene::{Scene, suggest};
+use glam::DMat4;
 
 /// The objects of `scene`; `slot[i]` is the IR index of material i.
 pub(super) fn objects(scene: &Scene, slot: &[usize]) -> Result<Vec<ir::Object>, LowerError> {

@@ -99,7 +99,19 @@ pub fn object_box(object: &ir::Object) -> Option<Aabb> {
 
 /// min of q·x² + l·x over x in [lo, hi] (bounds may be infinite).
 fn term_min(q: f64, l: f64, lo: f64, hi: f64) -> f64 {
-    let at = |x: f64| if x.is_infinite() { if q > 0.0 || (q == 0.0 && l * x > 0.0) { f64::INFINITY } else if q == 0.0 && l == 0.0 { 0.0 } else { f64::NEG_INFINITY } } else { q * x * x + l * x };
+    let at = |x: f64| {
+        if x.is_infinite() {
+            if q > 0.0 || (q == 0.0 && l * x > 0.0) {
+                f64::INFINITY
+            } else if q == 0.0 && l == 0.0 {
+                0.0
+            } else {
+                f64::NEG_INFINITY
+            }
+        } else {
+            q * x * x + l * x
+        }
+    };
     let mut best = at(lo).min(at(hi));
     if q > 0.0 {
         let vertex = -l / (2.0 * q);

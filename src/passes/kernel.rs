@@ -157,11 +157,7 @@ pub const LOOP_ITERATIONS: u32 = 65_000;
 pub fn ray_budget(module: &ir::Module, table: bool) -> u32 {
     let k = module.image.samples_per_axis.max(1);
     let per_ray = 1 + module.lights.len() as u32;
-    let share = if table {
-        LOOP_ITERATIONS / 4
-    } else {
-        LOOP_ITERATIONS
-    };
+    let share = if table { LOOP_ITERATIONS / 4 } else { LOOP_ITERATIONS };
     (share.saturating_sub(k * k + k) / per_ray).max(1)
 }
 
@@ -259,17 +255,9 @@ pub(super) fn decide(
     // the walk of the hierarchy are counted once, at the first member.
     let walk = |oi: usize| -> usize {
         let Some(table) = table else { return 0 };
-        let firsts = table
-            .groups
-            .iter()
-            .filter(|g| g.members.first() == Some(&oi));
+        let firsts = table.groups.iter().filter(|g| g.members.first() == Some(&oi));
         let groups: usize = firsts.map(|g| routine(g.members[0]) + TABLE_RECORD).sum();
-        groups
-            + if table.groups[0].members[0] == oi {
-                TABLE_WALK
-            } else {
-                0
-            }
+        groups + if table.groups[0].members[0] == oi { TABLE_WALK } else { 0 }
     };
     let object_size = |oi: usize| -> usize {
         match table {
@@ -358,7 +346,9 @@ pub(super) fn decide(
             decision: if shadow_passes {
                 format!("passes of the trace loop, through its one search: saves about {saving:.2} s of compile")
             } else {
-                format!("a shadow test of their own: the loop would save only {saving:.2} s of compile and slow the frame")
+                format!(
+                    "a shadow test of their own: the loop would save only {saving:.2} s of compile and slow the frame"
+                )
             },
         });
     }
@@ -439,7 +429,10 @@ mod tests {
         let module = crate::lower::lower(&scene).unwrap();
         let options = crate::passes::PassOptions { kernel: KernelChoice::Unrolled, ..Default::default() };
         let spec = crate::passes::run(&module, options, Default::default());
-        assert!(spec.kernel.refusal().unwrap().contains("more than 64998 rays"), "no light: one iteration per ray, two for the grid");
+        assert!(
+            spec.kernel.refusal().unwrap().contains("more than 64998 rays"),
+            "no light: one iteration per ray, two for the grid"
+        );
         scene.min_weight = 1.0 / 1024.0;
         let spec = crate::passes::run(&crate::lower::lower(&scene).unwrap(), options, Default::default());
         assert_eq!(spec.kernel.refusal(), None);
@@ -462,9 +455,6 @@ mod budget_tests {
         // One sample: the grid loops 1 + 1 times; no light: one iteration per ray.
         assert_eq!(super::ray_budget(&scene("", 1), false), 64_998);
         // Two lights: three iterations per ray. 16 samples: 16 + 4 for the grid.
-        assert_eq!(
-            super::ray_budget(&scene(&format!("{light}, {light}"), 16), false),
-            (65_000 - 20) / 3
-        );
+        assert_eq!(super::ray_budget(&scene(&format!("{light}, {light}"), 16), false), (65_000 - 20) / 3);
     }
 }

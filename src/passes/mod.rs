@@ -10,23 +10,23 @@ mod classify;
 mod frame;
 mod kernel;
 mod numerics;
-pub mod principal;
 mod primary;
+pub mod principal;
 mod prune;
 mod routines;
 mod table;
 
 pub use bounds::{Aabb, object_box};
 pub use classify::Form;
-pub use primary::{Component, PrimaryRay, primary_ray};
-pub use prune::{FeatureNote, notes as feature_notes};
 pub use frame::camera_centred;
 pub use kernel::{
-    Estimate, Kernel, KernelChoice, KernelForm, LANES, LOOP_ITERATIONS, SHADOW_PASS_SAVING_S,
-    UNROLLED_BUDGET_S, ray_bound, ray_budget, table_steps,
+    Estimate, Kernel, KernelChoice, KernelForm, LANES, LOOP_ITERATIONS, SHADOW_PASS_SAVING_S, UNROLLED_BUDGET_S,
+    ray_bound, ray_budget, table_steps,
 };
 pub use numerics::{Frame, Numerics, Offset, Roots};
+pub use primary::{Component, PrimaryRay, primary_ray};
 pub use principal::Principal;
+pub use prune::{FeatureNote, notes as feature_notes};
 pub use table::{TABLE_MAX_ROWS, TABLE_MIN_MEMBERS, TABLE_MIN_SIZE, Table, TableChoice, TableGroup, TableKind};
 
 use crate::ir;
@@ -48,26 +48,14 @@ pub struct PassOptions {
 
 impl Default for PassOptions {
     fn default() -> Self {
-        Self {
-            classify: true,
-            bounds: true,
-            prune: true,
-            kernel: KernelChoice::Auto,
-            table: TableChoice::Auto,
-        }
+        Self { classify: true, bounds: true, prune: true, kernel: KernelChoice::Auto, table: TableChoice::Auto }
     }
 }
 
 impl PassOptions {
     /// The unspecialised form.
     pub fn none() -> Self {
-        Self {
-            classify: false,
-            bounds: false,
-            prune: false,
-            kernel: KernelChoice::Auto,
-            table: TableChoice::Never,
-        }
+        Self { classify: false, bounds: false, prune: false, kernel: KernelChoice::Auto, table: TableChoice::Never }
     }
 }
 
@@ -125,14 +113,7 @@ pub fn run(module: &ir::Module, options: PassOptions, numerics: Numerics) -> Spe
     let forms = classify::classify(module, options.classify, &mut log);
     let bounds = bounds::bound(module, options.bounds, &mut log);
     let features = prune::prune(module, options.prune, &mut log);
-    let routines = routines::decide(
-        module,
-        &forms,
-        &features,
-        options.classify,
-        &numerics,
-        &mut log,
-    );
+    let routines = routines::decide(module, &forms, &features, options.classify, &numerics, &mut log);
     let table = table::decide(
         module,
         &forms,
@@ -142,15 +123,7 @@ pub fn run(module: &ir::Module, options: PassOptions, numerics: Numerics) -> Spe
         options.table,
         &mut log,
     );
-    let kernel = kernel::decide(
-        module,
-        &forms,
-        &bounds,
-        table.as_ref(),
-        &features,
-        options.kernel,
-        &mut log,
-    );
+    let kernel = kernel::decide(module, &forms, &bounds, table.as_ref(), &features, options.kernel, &mut log);
     Specialization {
         forms,
         bounds,

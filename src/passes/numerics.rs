@@ -57,4 +57,3 @@ pub enum Frame {
     /// World coordinates as written.
     World,
 }
-

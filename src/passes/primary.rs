@@ -87,7 +87,10 @@ mod tests {
         let ray = primary_ray(&m);
         for (x, y) in [(0.0, 0.0), (640.0, 0.0), (0.0, 480.0), (640.0, 480.0), (320.5, 240.5)] {
             let cam = &m.camera;
-            let (u, v) = ((x / 640.0 * 2.0 - 1.0) * cam.tan_half_fov * 640.0 / 480.0, (1.0 - y / 480.0 * 2.0) * cam.tan_half_fov);
+            let (u, v) = (
+                (x / 640.0 * 2.0 - 1.0) * cam.tan_half_fov * 640.0 / 480.0,
+                (1.0 - y / 480.0 * 2.0) * cam.tan_half_fov,
+            );
             let d = cam.forward + u * cam.right + v * cam.up;
             for (k, c) in ray.components.iter().enumerate() {
                 let got = c.value + c.alpha * ((x - c.x0.0) - c.x0.1) + c.beta * ((y - c.y0.0) - c.y0.1);

@@ -34,11 +34,8 @@ pub fn principal(q: &Coeffs, axis_aligned: bool) -> Principal {
         DVec3::new(q.xy / 2.0, q.yy, q.yz / 2.0),
         DVec3::new(q.xz / 2.0, q.yz / 2.0, q.zz),
     );
-    let (rotation, mut scales) = if axis_aligned {
-        (DMat3::IDENTITY, DVec3::new(q.xx, q.yy, q.zz))
-    } else {
-        symmetric_eigen(quadratic)
-    };
+    let (rotation, mut scales) =
+        if axis_aligned { (DMat3::IDENTITY, DVec3::new(q.xx, q.yy, q.zz)) } else { symmetric_eigen(quadratic) };
     let largest = scales.abs().max_element();
     let linear_world = DVec3::new(q.x, q.y, q.z) / 2.0;
     let l = rotation.transpose() * linear_world;
@@ -144,9 +141,9 @@ mod tests {
     fn the_principal_form_is_the_same_function() {
         let cases = [
             coeffs([2.0, 3.0, 5.0, 0.7, -0.4, 1.1, 0.3, -2.0, 4.0, -7.0]), // general, definite
-            coeffs([1.0, -1.0, 0.0, 0.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0]),   // saddle: one zero axis, linear term
-            coeffs([1.0, 1.0, 0.0, 0.6, 0.0, 0.0, 0.0, 0.0, 0.0, -0.25]),   // cylinder-like, rotated
-            coeffs([1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, -4.0, 0.0, 2.0]),    // paraboloid along y
+            coeffs([1.0, -1.0, 0.0, 0.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0]),  // saddle: one zero axis, linear term
+            coeffs([1.0, 1.0, 0.0, 0.6, 0.0, 0.0, 0.0, 0.0, 0.0, -0.25]),  // cylinder-like, rotated
+            coeffs([1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, -4.0, 0.0, 2.0]),   // paraboloid along y
         ];
         // A rotated cylinder 40 away: its constant must stay -r², not pick up
         // the rotation's rounding along the axis.
@@ -158,8 +155,15 @@ mod tests {
             x * x + q.z * q.z - 0.015 * 0.015
         };
         let rod = coeffs([
-            c30 * c30, s30 * s30, 1.0, 2.0 * c30 * s30, 0.0, 0.0,
-            -2.0 * (c30 * c30 * 0.12 + c30 * s30 * 0.05), -2.0 * (s30 * s30 * 0.05 + c30 * s30 * 0.12), 80.0,
+            c30 * c30,
+            s30 * s30,
+            1.0,
+            2.0 * c30 * s30,
+            0.0,
+            0.0,
+            -2.0 * (c30 * c30 * 0.12 + c30 * s30 * 0.05),
+            -2.0 * (s30 * s30 * 0.05 + c30 * s30 * 0.12),
+            80.0,
             axis_free(DVec3::ZERO),
         ]);
         let pr = principal(&rod, false);

@@ -37,7 +37,11 @@ pub fn notes(module: &ir::Module, f: &Features) -> Vec<FeatureNote> {
     let at_zero = module.max_bounces == 0;
     let entries: [(&'static str, bool, String); 8] = [
         ("shadow rays", f.shadows, "the scene has no lights".into()),
-        ("specular term", f.specular, if f.shadows { "no material has specular > 0".into() } else { "no lights".into() }),
+        (
+            "specular term",
+            f.specular,
+            if f.shadows { "no material has specular > 0".into() } else { "no lights".into() },
+        ),
         ("mirror reflection", f.mirror, if at_zero { no_bounce.into() } else { "no material has mirror > 0".into() }),
         (
             "refraction and Fresnel",
@@ -53,10 +57,7 @@ pub fn notes(module: &ir::Module, f: &Features) -> Vec<FeatureNote> {
         ("stripes texture", f.stripes, "no material uses it".into()),
         ("trace levels beyond 0", f.trace_levels > 1, format!("{no_bounce}: no secondary ray is ever spawned")),
     ];
-    entries
-        .into_iter()
-        .map(|(feature, kept, why)| FeatureNote { feature, left_out: (!kept).then_some(why) })
-        .collect()
+    entries.into_iter().map(|(feature, kept, why)| FeatureNote { feature, left_out: (!kept).then_some(why) }).collect()
 }
 
 /// Every feature, as a generic shader would carry it.

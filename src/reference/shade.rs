@@ -111,8 +111,7 @@ impl Tracer<'_> {
         let Some(hit) = intersect(module, ray, 0.0) else {
             return module.background;
         };
-        let Some(material) = module.objects.get(hit.object).and_then(|o| module.materials.get(o.material))
-        else {
+        let Some(material) = module.objects.get(hit.object).and_then(|o| module.materials.get(o.material)) else {
             return DVec3::ZERO; // not valid IR: every object names a material
         };
         let d = ray.dir;
@@ -168,8 +167,7 @@ impl Tracer<'_> {
                 continue;
             };
             let n_dot_h = n.dot((l - d).normalize_or_zero());
-            let highlight =
-                if n_dot_h > 0.0 { material.specular * n_dot_h.powf(material.shininess) } else { 0.0 };
+            let highlight = if n_dot_h > 0.0 { material.specular * n_dot_h.powf(material.shininess) } else { 0.0 };
             sum += light_color * (material.diffuse * n_dot_l * color + DVec3::splat(highlight));
         }
         sum

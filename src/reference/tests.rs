@@ -402,7 +402,16 @@ mod properties {
 
     fn coeffs() -> impl Strategy<Value = Coeffs> {
         prop::array::uniform10(-2.0f64..2.0).prop_map(|k| Coeffs {
-            xx: k[0], yy: k[1], zz: k[2], xy: k[3], xz: k[4], yz: k[5], x: k[6], y: k[7], z: k[8], c: k[9],
+            xx: k[0],
+            yy: k[1],
+            zz: k[2],
+            xy: k[3],
+            xz: k[4],
+            yz: k[5],
+            x: k[6],
+            y: k[7],
+            z: k[8],
+            c: k[9],
         })
     }
 

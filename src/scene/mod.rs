@@ -13,8 +13,8 @@ pub mod suggest;
 
 pub use material::{Material, Texture};
 pub use named::NamedMap;
-pub use shape::{Axis, Object, Shape, Transform};
 pub use parse::{ParseError, from_str, parse};
+pub use shape::{Axis, Object, Shape, Transform};
 pub use spans::{Step, ValuePath};
 
 /// Every `.ron` file in `dir`, in file-name order: the scenes a folder holds

@@ -241,7 +241,9 @@ impl Chromium {
             match e["method"].as_str() {
                 Some("Runtime.consoleAPICalled") => lines.push(format!("console: {}", e["params"]["args"])),
                 Some("Log.entryAdded") => lines.push(format!("log: {}", e["params"]["entry"]["text"])),
-                Some("Runtime.exceptionThrown") => lines.push(format!("exception: {}", e["params"]["exceptionDetails"])),
+                Some("Runtime.exceptionThrown") => {
+                    lines.push(format!("exception: {}", e["params"]["exceptionDetails"]))
+                }
                 _ => {}
             }
         }

@@ -127,14 +127,24 @@ fn shape(s: &Shape) -> (Sym, V) {
             let (middle, half) = ((min + max) / 2.0, (max - min) / 2.0);
             let nn: f64 = n.iter().map(|x| x * x).sum();
             let q = std::array::from_fn(|r| {
-                std::array::from_fn(|c| if r < 3 && c < 3 { n[r] * n[c] } else if r == 3 && c == 3 { -half * half } else { 0.0 })
+                std::array::from_fn(|c| {
+                    if r < 3 && c < 3 {
+                        n[r] * n[c]
+                    } else if r == 3 && c == 3 {
+                        -half * half
+                    } else {
+                        0.0
+                    }
+                })
             });
             (q, n.map(|x| x * middle / nn))
         }
         Shape::Quadric { xx, yy, zz, xy, xz, yz, x, y, z, c, .. } => {
             (coefficients(*xx, *yy, *zz, *xy, *xz, *yz, *x, *y, *z, *c), [0.0; 3])
         }
-        Shape::Matrix(rows) => (std::array::from_fn(|r| std::array::from_fn(|c| (rows[r][c] + rows[c][r]) / 2.0)), [0.0; 3]),
+        Shape::Matrix(rows) => {
+            (std::array::from_fn(|r| std::array::from_fn(|c| (rows[r][c] + rows[c][r]) / 2.0)), [0.0; 3])
+        }
     }
 }
 
@@ -148,7 +158,9 @@ struct Along {
 impl Along {
     fn new(q: &Sym, o: V, d: V) -> Self {
         let (oh, dh) = ([o[0], o[1], o[2], 1.0], [d[0], d[1], d[2], 0.0]);
-        let form = |x: [f64; 4], y: [f64; 4]| -> f64 { (0..4).map(|r| (0..4).map(|c| x[r] * q[r][c] * y[c]).sum::<f64>()).sum() };
+        let form = |x: [f64; 4], y: [f64; 4]| -> f64 {
+            (0..4).map(|r| (0..4).map(|c| x[r] * q[r][c] * y[c]).sum::<f64>()).sum()
+        };
         Self { a: form(dh, dh), b: form(dh, oh), c: form(oh, oh) }
     }
 
@@ -207,10 +219,8 @@ fn placed(scene: &Scene) -> Vec<Vec<Placed>> {
 
 /// The first t > 0 at which the ray crosses the boundary of the object (§2.2).
 fn object_hit(quadrics: &[Placed], d: V) -> Option<f64> {
-    let along: Vec<Along> = quadrics
-        .iter()
-        .map(|p| Along::new(&p.q, p.eye, Affine::linear(p.inverse).apply_linear(d)))
-        .collect();
+    let along: Vec<Along> =
+        quadrics.iter().map(|p| Along::new(&p.q, p.eye, Affine::linear(p.inverse).apply_linear(d))).collect();
     let mut best: Option<f64> = None;
     for (i, g) in along.iter().enumerate() {
         for t in g.roots() {

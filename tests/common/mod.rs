@@ -16,7 +16,9 @@ use std::sync::OnceLock;
 pub fn gpu() -> Option<&'static Gpu> {
     static GPU: OnceLock<Result<Gpu, String>> = OnceLock::new();
     let found = GPU.get_or_init(|| {
-        Gpu::new(&Default::default()).map_err(|e| e.to_string()).inspect(|gpu| eprintln!("GPU tests on {}", gpu.describe()))
+        Gpu::new(&Default::default())
+            .map_err(|e| e.to_string())
+            .inspect(|gpu| eprintln!("GPU tests on {}", gpu.describe()))
     });
     match found {
         Ok(gpu) => Some(gpu),
@@ -33,7 +35,8 @@ pub fn gpu() -> Option<&'static Gpu> {
 
 /// Compiles RON and renders it on the GPU with the given tile size.
 pub fn render_tiled(gpu: &Gpu, ron: &str, tile: u32) -> FloatImage {
-    let compiled = quadray::compile_source(ron, "test.ron", &Default::default()).unwrap_or_else(|e| panic!("{}", e.report()));
+    let compiled =
+        quadray::compile_source(ron, "test.ron", &Default::default()).unwrap_or_else(|e| panic!("{}", e.report()));
     quadray::render(gpu, &compiled, quadray::gpu::RenderSettings { tile }).unwrap()
 }
 
@@ -72,7 +75,15 @@ impl Camera {
         let forward = unit(sub(look_at, eye));
         let right = unit(cross(forward, up));
         let up = cross(right, forward);
-        Self { eye, forward, right, up, tan: (fov_y.to_radians() / 2.0).tan(), width: width as f64, height: height as f64 }
+        Self {
+            eye,
+            forward,
+            right,
+            up,
+            tan: (fov_y.to_radians() / 2.0).tan(),
+            width: width as f64,
+            height: height as f64,
+        }
     }
 
     /// The direction through image position (x, y) in pixels (pixel centres at +0.5).
@@ -146,7 +157,12 @@ pub const EXEMPTIONS: &[Exemption] = &[Exemption { scene: "transformed.ron", row
 /// by) an exemption the scene no longer needs (the whole picture within
 /// MAX_RMSE) fails, so that the list stays true. Returns the whole
 /// picture's RMSE.
-pub fn check_colour(name: &str, gpu: &image::RgbaImage, reference: &image::RgbaImage, owner: bool) -> Result<f64, String> {
+pub fn check_colour(
+    name: &str,
+    gpu: &image::RgbaImage,
+    reference: &image::RgbaImage,
+    owner: bool,
+) -> Result<f64, String> {
     let whole = quadray::metrics::compare_rgba8(gpu, reference)?.rmse;
     let Some(exemption) = EXEMPTIONS.iter().find(|e| e.scene == name) else {
         return if whole <= MAX_RMSE { Ok(whole) } else { Err(format!("{name}: RMSE {:.3}/255", whole * 255.0)) };
@@ -155,7 +171,11 @@ pub fn check_colour(name: &str, gpu: &image::RgbaImage, reference: &image::RgbaI
         if !owner {
             return Ok(whole);
         }
-        return Err(format!("{name}: RMSE {:.3}/255 without its exemption (row {}): remove it", whole * 255.0, exemption.row));
+        return Err(format!(
+            "{name}: RMSE {:.3}/255 without its exemption (row {}): remove it",
+            whole * 255.0,
+            exemption.row
+        ));
     }
     let (mut outside, mut outside_n, mut off_row) = (0.0f64, 0usize, 0usize);
     for (x, y, a) in gpu.enumerate_pixels() {
@@ -173,8 +193,10 @@ pub fn check_colour(name: &str, gpu: &image::RgbaImage, reference: &image::RgbaI
         return Err(format!("{name}: RMSE {:.3}/255 outside its exempted row {}", outside * 255.0, exemption.row));
     }
     if off_row > exemption.pixels {
-        return Err(format!("{name}: {off_row} pixels of row {} off by more than a level (at most {})", exemption.row, exemption.pixels));
+        return Err(format!(
+            "{name}: {off_row} pixels of row {} off by more than a level (at most {})",
+            exemption.row, exemption.pixels
+        ));
     }
     Ok(whole)
 }
-

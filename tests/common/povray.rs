@@ -264,14 +264,13 @@ fn shape(shape: &Shape) -> String {
             let constant = if *sheets == 1 { -1.0 } else { 1.0 };
             Poly::centred(*center, w, [0.0; 3], constant).pov(t)
         }
-        Shape::Plane { normal, offset, transform: t } => format!("object {{ {}{} }}", plane(*normal, *offset), transform(t)),
+        Shape::Plane { normal, offset, transform: t } => {
+            format!("object {{ {}{} }}", plane(*normal, *offset), transform(t))
+        }
         // (n·p − a)(n·p − b) <= 0: a <= n·p <= b, two half-spaces
-        Shape::Slab { normal: n, min, max, transform: t } => format!(
-            "intersection {{ {} {}{} }}",
-            plane(*n, *max),
-            plane((-n.0, -n.1, -n.2), -min),
-            transform(t)
-        ),
+        Shape::Slab { normal: n, min, max, transform: t } => {
+            format!("intersection {{ {} {}{} }}", plane(*n, *max), plane((-n.0, -n.1, -n.2), -min), transform(t))
+        }
         &Shape::Quadric { xx, yy, zz, xy, xz, yz, x, y, z, c, transform: ref t } => {
             Poly { sq: [xx, yy, zz], mixed: [xy, xz, yz], lin: [x, y, z], c }.pov(t)
         }

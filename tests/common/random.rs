@@ -182,4 +182,3 @@ pub fn valid_scene() -> impl Strategy<Value = Scene> {
             }
         })
 }
-
