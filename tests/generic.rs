@@ -7,12 +7,13 @@ mod common;
 
 use quadray::CompileOptions;
 
-// The thresholds are the accuracy suite's (common::check_colour): RMSE
-// 1/255 but for transformed.ron's horizon row, where the floor is hit 1e5
-// and more away and no two f32 renderers pick the same checker cells.
-// crowd.ron (1.25/255 from three pixels of cone tips and mirror edges)
-// needed its own limit until both shaders wrote the primary ray about its
-// zero lines: 0.56/255 since.
+/// Share of pixels allowed to differ by more than a level between the two
+/// shaders (common::check_same_picture), but for transformed.ron's horizon
+/// row: at most 0.031% measured (6 of 19,200: mirrors.ron and
+/// paraboloid.ron, on lavapipe and on GL llvmpipe alike), where the generic
+/// shader's ten-coefficient routine and the compiled shader's centred ones
+/// put an edge or a cone tip on different sides of a pixel centre.
+const MAX_DIFFERING: f64 = 0.0005;
 
 #[test]
 fn generic_agrees_with_the_compiled_shader_on_every_scene() {
@@ -39,7 +40,7 @@ fn generic_agrees_with_the_compiled_shader_on_every_scene() {
             c.over_one_level * 100.0,
             linear_max
         );
-        if let Err(e) = common::check_colour(&name, &generic.to_srgb8(), &ours.to_srgb8(), false) {
+        if let Err(e) = common::check_same_picture(&name, &generic.to_srgb8(), &ours.to_srgb8(), MAX_DIFFERING) {
             failures.push(e);
         }
     }

@@ -200,3 +200,39 @@ pub fn check_colour(
     }
     Ok(whole)
 }
+
+/// Two f32 GPU pictures of one scene that compute the same sums (two
+/// kernel forms, two shaders) agree up to pixels whose rounding lands an
+/// edge or a far checker cell on the other side: at most `max_share` of the
+/// pixels may differ by more than one level, not counting an exempted row
+/// (where at most its own number may). A count, not an RMSE: at 160×120 one
+/// pixel 175 levels off is an RMSE of 0.7/255. Returns the count.
+pub fn check_same_picture(
+    name: &str,
+    a: &image::RgbaImage,
+    b: &image::RgbaImage,
+    max_share: f64,
+) -> Result<usize, String> {
+    let exemption = EXEMPTIONS.iter().find(|e| e.scene == name);
+    let (mut off, mut in_row) = (0usize, 0usize);
+    for (x, y, pa) in a.enumerate_pixels() {
+        let pb = b.get_pixel(x, y);
+        if (0..3).any(|c| pa.0[c].abs_diff(pb.0[c]) > 1) {
+            match exemption {
+                Some(e) if e.row == y => in_row += 1,
+                _ => off += 1,
+            }
+        }
+    }
+    let limit = (max_share * f64::from(a.width() * a.height())).floor() as usize;
+    if off > limit {
+        return Err(format!("{name}: {off} pixels off by more than a level (at most {limit})"));
+    }
+    if let Some(e) = exemption.filter(|e| in_row > e.pixels) {
+        return Err(format!(
+            "{name}: {in_row} pixels of row {} off by more than a level (at most {})",
+            e.row, e.pixels
+        ));
+    }
+    Ok(off)
+}
