@@ -95,7 +95,7 @@ pub struct Specialization {
 /// One line of a pass's log.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct PassEntry {
-    /// The pass's name: `classify`, `bounds`, `prune`, `routines`, `table` or `kernel`.
+    /// The pass's name: `classify`, `bounds`, `prune`, `routines`, `table`, `kernel` or `primary`.
     pub pass: &'static str,
     /// What it decided about: a quadric, an object or a feature.
     pub subject: String,
@@ -124,6 +124,8 @@ pub fn run(module: &ir::Module, options: PassOptions, numerics: Numerics) -> Spe
         &mut log,
     );
     let kernel = kernel::decide(module, &forms, &bounds, table.as_ref(), &features, options.kernel, &mut log);
+    let primary = primary::primary_ray(module);
+    primary::log(&primary, &mut log);
     Specialization {
         forms,
         bounds,
@@ -135,6 +137,6 @@ pub fn run(module: &ir::Module, options: PassOptions, numerics: Numerics) -> Spe
         inside_tests: routines.inside_tests,
         refined: routines.refined,
         table,
-        primary: primary::primary_ray(module),
+        primary,
     }
 }

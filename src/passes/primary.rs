@@ -37,6 +37,23 @@ pub struct PrimaryRay {
     pub components: [Component; 3],
 }
 
+/// What [`primary_ray`] decided, one line per component, for `inspect`.
+pub(super) fn log(ray: &PrimaryRay, log: &mut Vec<super::PassEntry>) {
+    for (axis, c) in ["x", "y", "z"].into_iter().zip(&ray.components) {
+        let at = |(whole, fraction): (f64, f64)| whole + fraction;
+        let decision = if c.value != 0.0 {
+            "no zero near the picture: about its centre".to_string()
+        } else if c.alpha == 0.0 {
+            format!("zero on row {:.4}: written about it", at(c.y0))
+        } else if c.beta == 0.0 {
+            format!("zero on column {:.4}: written about it", at(c.x0))
+        } else {
+            format!("zero through pixel ({:.4}, {:.4}): written about it", at(c.x0), at(c.y0))
+        };
+        log.push(super::PassEntry { pass: "primary", subject: format!("direction {axis}"), decision });
+    }
+}
+
 /// The primary ray of `module`'s camera and image.
 pub fn primary_ray(module: &ir::Module) -> PrimaryRay {
     let cam = &module.camera;
