@@ -241,22 +241,6 @@ fn ray_seed() -> impl Strategy<Value = RaySeed> {
         .prop_map(|(aim, distance, u, v, tilt, fracs)| RaySeed { aim, distance, u, v, tilt, fracs })
 }
 
-/// The f64 roots of a·t² + 2·half_b·t + c, ascending (empty when complex
-/// or when the equation is constant).
-fn roots64((a, half_b, c): (f64, f64, f64)) -> Vec<f64> {
-    if a == 0.0 {
-        return if half_b == 0.0 { vec![] } else { vec![-c / (2.0 * half_b)] };
-    }
-    let disc = half_b * half_b - a * c;
-    if disc < 0.0 {
-        return vec![];
-    }
-    let q = -(half_b + half_b.signum() * disc.sqrt());
-    let mut r = if q == 0.0 { vec![0.0, 0.0] } else { vec![q / a, c / q] };
-    r.sort_by(f64::total_cmp);
-    r
-}
-
 /// A world-space ray for one seed: random, aimed at the shape, or nearly
 /// tangent to its surface (through a surface point found in f64).
 fn world_ray(q: &Coeffs, shape: &Shape, seed: &RaySeed, eye: DVec3) -> (DVec3, DVec3) {
@@ -272,7 +256,7 @@ fn world_ray(q: &Coeffs, shape: &Shape, seed: &RaySeed, eye: DVec3) -> (DVec3, D
         3 => aim_from(eye),
         _ => {
             // A surface point on the line through the shape's centre along v.
-            let roots = roots64(along(q, shape.center, seed.v));
+            let roots = common::roots64(along(q, shape.center, seed.v));
             let Some(&t) = roots.iter().min_by(|a, b| a.abs().total_cmp(&b.abs())) else { return aimed() };
             let p = shape.center + t * seed.v;
             let Some(n) = q.half_gradient(p).try_normalize() else { return aimed() };
@@ -543,7 +527,7 @@ fn run_variant(gpu: &Gpu, scene: &(Vec<Shape>, DVec3, Vec<RaySeed>), options: &C
             let abc = along(&quadrics[k], o64, d64);
             let terms = along(&abs_coeffs(&quadrics[k]), o64.abs(), d64.abs());
             let reach = 2.0 * (seed.distance + shape.size);
-            let t = probe_points(&roots64(abc), seed, reach);
+            let t = probe_points(&common::roots64(abc), seed, reach);
             let ray = ProbeRay { o: o.to_array(), quadric: k as u32, d: d.to_array(), pad: 0, t };
             cases.push(Case { ray, abc, terms, primary: seed.aim == 3 });
         }

@@ -1,6 +1,6 @@
 //! A primary-hit caster in f64 written from docs/semantics.md (§1–§3) alone:
-//! its own shape polynomials, transforms and roots, nothing of quadray but
-//! the parsed scene. Each shape is kept about its own anchor (a centre, apex
+//! its own shape polynomials and transforms, the tests' f64 roots
+//! ([`super::roots64`]), nothing of quadray but the parsed scene. Each shape is kept about its own anchor (a centre, apex
 //! or vertex) and the ray is carried into that frame, where the eye's offset
 //! from the shape cancels in one subtraction, so that the caster stays exact
 //! at any distance from the origin.
@@ -167,20 +167,6 @@ impl Along {
     fn at(&self, t: f64) -> f64 {
         (self.a * t + 2.0 * self.b) * t + self.c
     }
-
-    /// The real roots, by the cancellation-free form.
-    fn roots(&self) -> Vec<f64> {
-        let Self { a, b, c } = *self;
-        if a == 0.0 {
-            return if b == 0.0 { vec![] } else { vec![-c / (2.0 * b)] };
-        }
-        let disc = b * b - a * c;
-        if disc < 0.0 {
-            return vec![];
-        }
-        let q = -(b + b.signum() * disc.sqrt());
-        if q == 0.0 { vec![0.0] } else { vec![q / a, c / q] }
-    }
 }
 
 /// Every object's quadrics: the polynomial and the map from the tracing
@@ -223,7 +209,7 @@ fn object_hit(quadrics: &[Placed], d: V) -> Option<f64> {
         quadrics.iter().map(|p| Along::new(&p.q, p.eye, Affine::linear(p.inverse).apply_linear(d))).collect();
     let mut best: Option<f64> = None;
     for (i, g) in along.iter().enumerate() {
-        for t in g.roots() {
+        for t in super::roots64((g.a, g.b, g.c)) {
             let inside = along.iter().enumerate().all(|(j, h)| j == i || h.at(t) <= 0.0);
             if t > 0.0 && inside && best.is_none_or(|b| t < b) {
                 best = Some(t);

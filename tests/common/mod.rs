@@ -59,6 +59,22 @@ fn unit(a: V) -> V {
     [a[0] / l, a[1] / l, a[2] / l]
 }
 
+/// The f64 roots of a·t² + 2·half_b·t + c, ascending (empty when complex
+/// or when the equation is constant).
+pub fn roots64((a, half_b, c): (f64, f64, f64)) -> Vec<f64> {
+    if a == 0.0 {
+        return if half_b == 0.0 { vec![] } else { vec![-c / (2.0 * half_b)] };
+    }
+    let disc = half_b * half_b - a * c;
+    if disc < 0.0 {
+        return vec![];
+    }
+    let q = -(half_b + half_b.signum() * disc.sqrt());
+    let mut r = if q == 0.0 { vec![0.0, 0.0] } else { vec![q / a, c / q] };
+    r.sort_by(f64::total_cmp);
+    r
+}
+
 /// A pinhole camera as docs/semantics.md defines it.
 pub struct Camera {
     pub eye: V,
