@@ -66,13 +66,51 @@ pub const TILE_BINDING: (u32, u32) = (0, 0);
 /// as the whole shading of a simple scene.
 pub const OUTPUT_BINDING: (u32, u32) = (0, 1);
 /// Optional: the `array<vec4f, N>` constant whose rows the renderer copies
-/// into the table buffer ([`TABLE_BINDING`]) before dispatch.
+/// into `qr_table` ([`TABLE_BINDING`]) before dispatch.
 pub const TABLE: &str = "QR_TABLE";
-/// (group, binding) of the read-only storage buffer `qr_table:
-/// array<vec4f>`, present exactly when [`TABLE`] is. The shader reads the
-/// buffer, not the constant: naga's SPIR-V back end copies a constant
-/// array indexed at run time into every invocation.
+/// (group, binding) of `qr_table`, present exactly when [`TABLE`] is, in
+/// the [`TableMemory`] its row count asks for. The shader reads `qr_table`,
+/// not the constant: naga's SPIR-V back end copies a constant array indexed
+/// at run time into every invocation.
 pub const TABLE_BINDING: (u32, u32) = (0, 2);
+/// Bytes of one uniform buffer binding that every WebGPU implementation
+/// offers by default (maxUniformBufferBindingSize): 64 KiB.
+pub const UNIFORM_BINDING_BYTES: usize = 1 << 16;
+/// Rows a table may have in a uniform buffer.
+pub const TABLE_UNIFORM_ROWS: usize = UNIFORM_BINDING_BYTES / 16;
+/// Texels per row of a table in a texture; row r of the table is the
+/// texel (r mod width, r / width).
+pub const TABLE_TEXTURE_WIDTH: u32 = 4096;
+
+/// Where a shader's table lives, fixed by its row count.
+///
+/// Not a storage buffer: lavapipe reads a storage buffer at lane-varying
+/// indices one lane and one component at a time, in a loop with a bounds
+/// test per element, while uniform and texel loads are vector gathers. The
+/// anchors' 30 spheres, one frame at 640×480: 124 ms from a storage buffer,
+/// 69 ms from a texture, 42 ms from a uniform buffer (docs/performance.md).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum TableMemory {
+    /// `var<uniform> qr_table: array<vec4f, N>`, N the rows.
+    Uniform,
+    /// `var qr_table: texture_2d<f32>`, rgba32float, [`TABLE_TEXTURE_WIDTH`]
+    /// texels wide and as many rows high as the table needs.
+    Texture,
+}
+
+impl TableMemory {
+    /// The memory of a table of `rows` rows: a uniform buffer while it
+    /// fits one, else a texture.
+    pub fn for_rows(rows: usize) -> TableMemory {
+        if rows <= TABLE_UNIFORM_ROWS { TableMemory::Uniform } else { TableMemory::Texture }
+    }
+
+    /// The texture's height in texel rows for a table of `rows` rows.
+    pub fn texture_height(rows: usize) -> u32 {
+        rows.div_ceil(TABLE_TEXTURE_WIDTH as usize).max(1) as u32
+    }
+}
 
 /// What a shader says about the image it renders.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -119,10 +157,13 @@ pub enum AbiError {
     )]
     OutputNotBuffer,
     /// QR_TABLE is not an array of vec4f built from f32 constants, or it
-    /// and the qr_table binding do not come together.
+    /// and the qr_table binding do not come together in the memory its
+    /// rows ask for.
     #[error(
         "`QR_TABLE` must be a constant `array<vec4f, N>` of numbers, and the shader must declare it exactly when it \
-         binds `var<storage, read> qr_table: array<vec4f>` at group 0, binding 2"
+         binds qr_table at group 0, binding 2: `var<uniform> qr_table: array<vec4f, N>` for N up to {TABLE_UNIFORM_ROWS} rows, \
+         `var qr_table: texture_2d<f32>` beyond (a shader with a storage buffer there is from an older quadray: \
+         compile its scene again)"
     )]
     BadTable,
 }
@@ -235,10 +276,27 @@ fn read_table_from(module: &Module, given: Option<Vec<u32>>) -> Result<Abi, AbiE
         .find(|(_, g)| g.binding.as_ref().is_some_and(|b| (b.group, b.binding) == TABLE_BINDING));
     match (bound, &table) {
         (None, None) => {}
-        (Some((_, g)), Some(_)) if matches!(g.space, naga::AddressSpace::Storage { .. }) => {}
+        (Some((_, g)), Some(rows)) if declares(module, g, TableMemory::for_rows(rows.len() / 4), rows.len() / 4) => {}
         _ => return Err(AbiError::BadTable),
     }
     Ok(Abi { width, height, samples, entry_point: entry.name.clone(), workgroup: entry.workgroup_size, aov, table })
+}
+
+/// Whether `qr_table` is declared as the table's memory asks.
+fn declares(module: &Module, global: &naga::GlobalVariable, memory: TableMemory, rows: usize) -> bool {
+    let vec4f = naga::TypeInner::Vector { size: naga::VectorSize::Quad, scalar: naga::Scalar::F32 };
+    match (memory, global.space, &module.types[global.ty].inner) {
+        (TableMemory::Uniform, naga::AddressSpace::Uniform, naga::TypeInner::Array { base, size, .. }) => {
+            module.types[*base].inner == vec4f
+                && matches!(size, naga::ArraySize::Constant(n) if n.get() as usize == rows)
+        }
+        (TableMemory::Texture, naga::AddressSpace::Handle, naga::TypeInner::Image { dim, arrayed, class }) => {
+            *dim == naga::ImageDimension::D2
+                && !arrayed
+                && matches!(class, naga::ImageClass::Sampled { kind: naga::ScalarKind::Float, multi: false })
+        }
+        _ => false,
+    }
 }
 
 /// The f32 values of a constant expression made of vectors and arrays of

@@ -1,5 +1,19 @@
 
-@group(0) @binding(2) var<storage, read> qr_table: array<vec4f>;
+{% if memory == "uniform" %}
+@group(0) @binding(2) var<uniform> qr_table: array<vec4f, {{ rows }}>;
+
+// Row r of the table.
+fn qr_row(r: u32) -> vec4f {
+    return qr_table[r];
+}
+{% else %}
+@group(0) @binding(2) var qr_table: texture_2d<f32>;
+
+// Row r of the table: texel (r mod width, r / width).
+fn qr_row(r: u32) -> vec4f {
+    return textureLoad(qr_table, vec2u(r & {{ texture_mask }}, r >> {{ texture_shift }}), 0);
+}
+{% endif %}
 
 const TABLE_NODES: u32 = {{ nodes }}u;
 
@@ -19,7 +33,7 @@ var<private> qr_steps: u32 = 0u;
 {% if kind.name == "sphere" %}
 
 fn table_sphere_span(o: vec3f, d: vec3f, r: u32) -> Span {
-    let q = qr_table[r];
+    let q = qr_row(r);
     let oc = o - q.xyz;
 {% if naive_roots %}
     return span_quadratic(dot(d, d), dot(oc, d), dot(oc, oc) - q.w);
@@ -31,14 +45,14 @@ fn table_sphere_span(o: vec3f, d: vec3f, r: u32) -> Span {
 
 // |n·p − m| <= 1, the normal and middle divided by the half width.
 fn table_slab_span(o: vec3f, d: vec3f, r: u32) -> Span {
-    let q = qr_table[r];
+    let q = qr_row(r);
     return span_slab(dot(q.xyz, d), dot(q.xyz, o) - q.w, 1.0);
 }
 {% elif kind.name == "plane" %}
 
 // 2·l·p + c <= 0.
 fn table_plane_span(o: vec3f, d: vec3f, r: u32) -> Span {
-    let q = qr_table[r];
+    let q = qr_row(r);
     return span_linear(dot(q.xyz, d), 2.0 * dot(q.xyz, o) + q.w);
 }
 {% else %}
@@ -46,11 +60,11 @@ fn table_plane_span(o: vec3f, d: vec3f, r: u32) -> Span {
 // Rows: the rotation into the principal frame by columns with the centre
 // in w, then (scales, constant) and (linear part, 0).
 fn table_centred_span(o: vec3f, d: vec3f, r: u32) -> Span {
-    let a = qr_table[r];
-    let b = qr_table[r + 1u];
-    let c = qr_table[r + 2u];
-    let s = qr_table[r + 3u];
-    let l = qr_table[r + 4u];
+    let a = qr_row(r);
+    let b = qr_row(r + 1u);
+    let c = qr_row(r + 2u);
+    let s = qr_row(r + 3u);
+    let l = qr_row(r + 4u);
     let m = mat3x3f(a.xyz, b.xyz, c.xyz);
     return span_centred(m * (o - vec3f(a.w, b.w, c.w)), m * d, s.xyz, l.xyz, s.w);
 }
@@ -100,8 +114,8 @@ fn table_search(o: vec3f, d: vec3f, nearest: Hit, shadow: bool) -> Hit {
             break;
         }
 {% endif %}
-        let lo = qr_table[2u * i];
-        let hi = qr_table[2u * i + 1u];
+        let lo = qr_row(2u * i);
+        let hi = qr_row(2u * i + 1u);
         let record = u32(hi.w);
         let entered = box_entry(o, inv_d, lo.xyz, hi.xyz) < hit.t;
         if entered && record == 0u {
@@ -112,7 +126,7 @@ fn table_search(o: vec3f, d: vec3f, nearest: Hit, shadow: bool) -> Hit {
         if !entered {
             continue;
         }
-        let head = qr_table[record];
+        let head = qr_row(record);
 {% if non_casters %}
         if shadow && head.w == 0.0 {
             continue;
@@ -142,7 +156,7 @@ fn table_search(o: vec3f, d: vec3f, nearest: Hit, shadow: bool) -> Hit {
 // as surface_normal).
 fn table_grad(id: u32, p: vec3f) -> vec3f {
     let r = id & 0x0fffffffu;
-    let a = qr_table[r];
+    let a = qr_row(r);
     var g: vec3f;
     switch id >> 28u {
 {% for kind in kinds %}
@@ -154,9 +168,9 @@ fn table_grad(id: u32, p: vec3f) -> vec3f {
 {% elif kind.name == "plane" %}
             g = a.xyz;
 {% else %}
-            let m = mat3x3f(a.xyz, qr_table[r + 1u].xyz, qr_table[r + 2u].xyz);
-            let u = m * (p - vec3f(a.w, qr_table[r + 1u].w, qr_table[r + 2u].w));
-            g = (qr_table[r + 3u].xyz * u + qr_table[r + 4u].xyz) * m;
+            let m = mat3x3f(a.xyz, qr_row(r + 1u).xyz, qr_row(r + 2u).xyz);
+            let u = m * (p - vec3f(a.w, qr_row(r + 1u).w, qr_row(r + 2u).w));
+            g = (qr_row(r + 3u).xyz * u + qr_row(r + 4u).xyz) * m;
 {% endif %}
         }
 {% endfor %}

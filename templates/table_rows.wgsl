@@ -1,7 +1,7 @@
 
 // The table: {{ nodes }} nodes of a bounding hierarchy over {{ objects }} objects, then one
 // record per object. The renderer fills qr_table (group 0, binding 2) with
-// QR_TABLE; the shader reads only the buffer, since a const array indexed at
+// QR_TABLE; the shader reads only qr_table, since a const array indexed at
 // run time is copied into every invocation.
 //
 // Node i: rows 2i and 2i + 1, (min, miss) and (max, record): the box, the

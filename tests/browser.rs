@@ -70,41 +70,85 @@ fn every_catalogue_page_matches_render() {
     let mut browser = Chromium::launch();
     let mut failures = Vec::new();
     for scene in common::scene_files() {
-        let stem = scene.file_stem().unwrap().to_string_lossy().into_owned();
-        let (html, png, ids) =
-            (dir.join(format!("{stem}.html")), dir.join(format!("{stem}.png")), dir.join(format!("{stem}_id.png")));
-        run_ok(quadray().arg("compile").arg(&scene).args(size_args()).arg("-o").arg(&html));
-        run_ok(quadray().arg("render").arg(&scene).args(size_args()).arg("-o").arg(&png));
-        run_ok(quadray().arg("render").arg(&scene).args(size_args()).args(["--aov", "id", "-o"]).arg(&ids));
-
-        let started = Instant::now();
-        browser.open(&format!("file://{}", html.display()));
-        let title = browser.wait_title(&["quadray: done", "quadray: error"], Duration::from_secs(120)).unwrap();
-        let seconds = started.elapsed().as_secs_f64();
-        if title != "quadray: done" {
-            failures.push(format!("{stem}: {title}"));
-            continue;
-        }
-        let messages = browser.eval("window.quadray.messages()").unwrap();
-        let colour = rmse(&browser.pixels(), &read_rgba(&png));
-        let expected = read_ids(&ids);
-        let got = browser.ids();
-        let mismatched = got.iter().zip(&expected).filter(|(a, b)| a != b).count();
-        let share = mismatched as f64 / expected.len() as f64;
-        eprintln!(
-            "{stem}: done in {seconds:.2} s, RMSE {colour:.3}/255, id mismatch {mismatched} px ({:.4} %)",
-            share * 100.0
-        );
-        if messages.as_array().is_none_or(|m| !m.is_empty()) {
-            failures.push(format!("{stem}: the browser's WGSL compiler said {messages}"));
-        }
-        if colour > 1.0 {
-            failures.push(format!("{stem}: RMSE {colour:.3}/255 against render's PNG"));
-        }
-        if share > 1e-4 {
-            failures.push(format!("{stem}: id view differs on {mismatched} pixels"));
-        }
+        failures.extend(compare_page(&mut browser, &scene, &dir));
     }
+    assert!(browser.exceptions().is_empty(), "{:?}", browser.exceptions());
+    assert!(failures.is_empty(), "{failures:#?}");
+}
+
+/// The page of `scene` in the browser against `quadray render` of it, at
+/// [`W`]×[`H`]: what differs, in words (nothing when all agrees).
+fn compare_page(browser: &mut Chromium, scene: &Path, dir: &Path) -> Vec<String> {
+    let mut failures = Vec::new();
+    let stem = scene.file_stem().unwrap().to_string_lossy().into_owned();
+    let (html, png, ids) =
+        (dir.join(format!("{stem}.html")), dir.join(format!("{stem}.png")), dir.join(format!("{stem}_id.png")));
+    run_ok(quadray().arg("compile").arg(scene).args(size_args()).arg("-o").arg(&html));
+    run_ok(quadray().arg("render").arg(scene).args(size_args()).arg("-o").arg(&png));
+    run_ok(quadray().arg("render").arg(scene).args(size_args()).args(["--aov", "id", "-o"]).arg(&ids));
+
+    let started = Instant::now();
+    browser.open(&format!("file://{}", html.display()));
+    let title = browser.wait_title(&["quadray: done", "quadray: error"], Duration::from_secs(120)).unwrap();
+    let seconds = started.elapsed().as_secs_f64();
+    if title != "quadray: done" {
+        return vec![format!("{stem}: {title}")];
+    }
+    let messages = browser.eval("window.quadray.messages()").unwrap();
+    let colour = rmse(&browser.pixels(), &read_rgba(&png));
+    let expected = read_ids(&ids);
+    let got = browser.ids();
+    let mismatched = got.iter().zip(&expected).filter(|(a, b)| a != b).count();
+    let share = mismatched as f64 / expected.len() as f64;
+    eprintln!(
+        "{stem}: done in {seconds:.2} s, RMSE {colour:.3}/255, id mismatch {mismatched} px ({:.4} %)",
+        share * 100.0
+    );
+    if messages.as_array().is_none_or(|m| !m.is_empty()) {
+        failures.push(format!("{stem}: the browser's WGSL compiler said {messages}"));
+    }
+    if colour > 1.0 {
+        failures.push(format!("{stem}: RMSE {colour:.3}/255 against render's PNG"));
+    }
+    if share > 1e-4 {
+        failures.push(format!("{stem}: id view differs on {mismatched} pixels"));
+    }
+    failures
+}
+
+/// 800 spheres: more table rows than a uniform buffer holds, so the page
+/// uploads the table as a texture (the catalogue's crowd.ron has a uniform
+/// one); the browser must draw what `render` draws.
+#[test]
+fn a_table_in_a_texture_matches_render() {
+    if !chromium::available_or_skip() {
+        return;
+    }
+    let dir = scratch("texture");
+    let mut objects = String::new();
+    for i in 0..800u32 {
+        let (x, z) = (f64::from(i % 40) * 0.5 - 10.0, -f64::from(i / 40) * 0.5 - 2.0);
+        objects += &format!(
+            r#"(name: "s{i}", material: "{}", shape: [Sphere(center: ({x:.2}, 0.2, {z:.2}), radius: 0.2)]),"#,
+            ["red", "white"][i as usize % 2]
+        );
+    }
+    let scene = dir.join("spheres_800.ron");
+    std::fs::write(
+        &scene,
+        format!(
+            r#"Scene(camera: (eye: (0.0, 4.0, 4.0), look_at: (0.0, 0.0, -6.0)),
+                lights: [Point(position: (-4.0, 9.0, 4.0), color: (1.0, 1.0, 1.0))],
+                materials: {{ "red": (color: (0.8, 0.1, 0.1)), "white": () }},
+                objects: [(name: "floor", material: "white", shape: [Plane(normal: (0.0, 1.0, 0.0), offset: 0.0)]),
+                          {objects}])"#
+        ),
+    )
+    .unwrap();
+    let inspect = quadray().args(["inspect"]).arg(&scene).output().unwrap();
+    assert!(String::from_utf8_lossy(&inspect.stdout).contains("in a texture"), "the table must be a texture");
+    let mut browser = Chromium::launch();
+    let failures = compare_page(&mut browser, &scene, &dir);
     assert!(browser.exceptions().is_empty(), "{:?}", browser.exceptions());
     assert!(failures.is_empty(), "{failures:#?}");
 }

@@ -168,6 +168,10 @@ fn a_thousand_objects_render_specialised() {
     let table = color.spec.table.as_ref().expect("tabulated");
     assert_eq!(table.groups.iter().map(|g| g.members.len()).sum::<usize>(), 1000);
     assert_eq!(table.nodes.len(), 1999);
+    // More rows than a uniform buffer holds: the table is read from a texture.
+    assert!(color.shader.table.len() > 4096, "{} rows", color.shader.table.len());
+    assert_eq!(table.memory(), quadray::abi::TableMemory::Texture);
+    assert!(color.shader.wgsl.contains("@group(0) @binding(2) var qr_table: texture_2d<f32>;"));
     assert!(color.ir.objects.len() == 1001);
     // The shader does not grow with the objects: one routine per shape.
     assert!(
@@ -197,12 +201,22 @@ fn the_shader_file_carries_its_table() {
     assert_eq!(compiled.spec.table.as_ref().unwrap().rows(), compiled.shader.table.len());
     assert_eq!(abi.table.as_ref(), Some(&rows));
     assert_eq!(compiled.abi.table.as_ref(), Some(&rows));
-    // Without the binding, or without the constant, the file is refused.
-    let unbound =
-        compiled.shader.wgsl.replace("@group(0) @binding(2) var<storage, read> qr_table", "var<private> qr_table");
-    let unbound = unbound.replace("var<private> qr_table: array<vec4f>;", "var<private> qr_table: array<vec4f, 4>;");
-    let error = quadray::load_shader(&unbound, "unbound.wgsl").unwrap_err();
-    assert!(error.report().contains("QR_TABLE"), "{}", error.report());
+    // A table of this size is read from a uniform buffer of exactly its rows.
+    let rows_n = compiled.shader.table.len();
+    assert!(rows_n <= 4096, "{rows_n} rows");
+    assert_eq!(compiled.spec.table.as_ref().unwrap().memory(), quadray::abi::TableMemory::Uniform);
+    let declared = format!("@group(0) @binding(2) var<uniform> qr_table: array<vec4f, {rows_n}>;");
+    assert!(compiled.shader.wgsl.contains(&declared));
+    // Without the binding, with another length, or in a storage buffer (an
+    // older quadray's), the file is refused.
+    for wrong in [
+        format!("var<private> qr_table: array<vec4f, {rows_n}>;"),
+        format!("@group(0) @binding(2) var<uniform> qr_table: array<vec4f, {}>;", rows_n + 1),
+        "@group(0) @binding(2) var<storage, read> qr_table: array<vec4f>;".to_string(),
+    ] {
+        let error = quadray::load_shader(&compiled.shader.wgsl.replace(&declared, &wrong), "wrong.wgsl").unwrap_err();
+        assert!(error.report().contains("QR_TABLE"), "{wrong}: {}", error.report());
+    }
     let Some(gpu) = common::gpu() else { return };
     let from_file = quadray::render_module(gpu, &validated.module, &abi, Default::default()).unwrap().to_srgb8();
     let in_process = quadray::render(gpu, &compiled, Default::default()).unwrap().to_srgb8();

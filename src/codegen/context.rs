@@ -2,6 +2,7 @@
 
 use super::CodegenOptions;
 use super::literal::{comment_text, f32_literal, linear_combination, u32_literal, vec3_literal};
+use crate::abi;
 use crate::ir::{self, Coeffs, Surface};
 use crate::passes::{Form, KernelForm, Principal, Specialization, TableKind};
 use minijinja::Value;
@@ -787,6 +788,10 @@ fn table(module: &ir::Module, spec: &Specialization, options: &CodegenOptions, r
             None,
             minijinja::context! {
                 nodes => table.nodes.len(),
+                memory => Value::from_serialize(table.memory()),
+                rows => table.rows(),
+                texture_mask => u32_literal(abi::TABLE_TEXTURE_WIDTH - 1),
+                texture_shift => u32_literal(abi::TABLE_TEXTURE_WIDTH.trailing_zeros()),
                 kinds => Value::from_serialize(&kinds),
                 groups => Value::from_serialize(&groups),
                 non_casters => non_casters,

@@ -109,6 +109,9 @@ struct Light {
 }
 
 @group(0) @binding(2) var<uniform> header: Header;
+// The host loads a module with these four in uniform buffers of fixed
+// length for scenes that fit them (lavapipe reads a storage buffer one lane
+// and one component at a time, a uniform buffer in vector gathers).
 @group(0) @binding(3) var<storage, read> quadrics: array<Quadric>;
 @group(0) @binding(4) var<storage, read> objects: array<Object>;
 @group(0) @binding(5) var<storage, read> materials: array<Material>;

@@ -353,7 +353,7 @@ pub fn validate_generic() -> Result<Validated, ValidateError> {
 }
 
 /// The validated generic module for `module`, parsed once per process for
-/// each of sixteen variants, each a constant of the source that lavapipe
+/// each of 32 variants, each a constant of the source that lavapipe
 /// folds away:
 /// - scenes without a dielectric never have two children for a ray and get
 ///   a one-entry stack (a function-local array costs lavapipe even when
@@ -363,13 +363,21 @@ pub fn validate_generic() -> Result<Validated, ValidateError> {
 ///   has children no trace loop, scenes of one light no light loop
 ///   (lavapipe runs the code inside a loop with a run-time trip count at
 ///   about half speed: 600 → 300, 300 → 270 and 270 → 240 ms).
+/// - scenes whose arrays fit uniform buffers ([`fits_uniform`]) get them
+///   there instead of in storage buffers: lavapipe reads storage one lane
+///   and one component at a time (the lens scene: 1,361 → 497 ms).
 pub fn generic_module(module: &ir::Module) -> Result<&'static naga::Module, ValidateError> {
-    static MODULES: [OnceLock<Result<naga::Module, ValidateError>>; 16] = [const { OnceLock::new() }; 16];
+    static MODULES: [OnceLock<Result<naga::Module, ValidateError>>; 32] = [const { OnceLock::new() }; 32];
     let tree = module.max_bounces > 0 && module.materials.iter().any(|m| m.ior.is_some());
     let grid = module.image.samples_per_axis > 1;
     let bounces = module.max_bounces > 0 && module.materials.iter().any(ir::Material::reflects);
     let one_light = module.lights.len() == 1;
-    let key = usize::from(tree) | usize::from(grid) << 1 | usize::from(bounces) << 2 | usize::from(one_light) << 3;
+    let uniform = fits_uniform(module);
+    let key = usize::from(tree)
+        | usize::from(grid) << 1
+        | usize::from(bounces) << 2
+        | usize::from(one_light) << 3
+        | usize::from(uniform) << 4;
     let parsed = MODULES[key].get_or_init(|| {
         let mut source = GENERIC_WGSL.to_string();
         if !tree {
@@ -378,9 +386,41 @@ pub fn generic_module(module: &ir::Module) -> Result<&'static naga::Module, Vali
         for (name, on) in FLAGS.iter().zip([grid, bounces, one_light]) {
             source = source.replace(&flag_line(name, !on), &flag_line(name, on));
         }
+        if uniform {
+            for (name, ty, size) in SCENE_ARRAYS {
+                source = source.replace(&storage_line(name, ty), &uniform_line(name, ty, size));
+            }
+        }
         crate::validate::validate(&source, "src/generic/generic.wgsl").map(|v| v.module)
     });
     parsed.as_ref().map_err(Clone::clone)
+}
+
+/// The scene arrays of [`GENERIC_WGSL`] at bindings 3..=6: name, WGSL type
+/// and the size of one entry in bytes.
+const SCENE_ARRAYS: [(&str, &str, usize); 4] = [
+    ("quadrics", "Quadric", size_of::<GpuQuadric>()),
+    ("objects", "Object", size_of::<GpuObject>()),
+    ("materials", "Material", size_of::<GpuMaterial>()),
+    ("lights", "Light", size_of::<GpuLight>()),
+];
+
+/// Whether every scene array of `module` fits one uniform buffer binding
+/// ([`crate::abi::UNIFORM_BINDING_BYTES`]).
+pub fn fits_uniform(module: &ir::Module) -> bool {
+    let quadrics: usize = module.objects.iter().map(|o| o.quadrics.len()).sum();
+    let counts = [quadrics, module.objects.len(), module.materials.len(), module.lights.len()];
+    counts.iter().zip(SCENE_ARRAYS).all(|(&n, (_, _, size))| n * size <= crate::abi::UNIFORM_BINDING_BYTES)
+}
+
+/// The line of [`GENERIC_WGSL`] that declares scene array `name` in storage.
+fn storage_line(name: &str, ty: &str) -> String {
+    format!("var<storage, read> {name}: array<{ty}>;")
+}
+
+/// The same array in a uniform buffer, as many entries as one binding holds.
+fn uniform_line(name: &str, ty: &str, size: usize) -> String {
+    format!("var<uniform> {name}: array<{ty}, {}>;", crate::abi::UNIFORM_BINDING_BYTES / size)
 }
 
 /// The boolean constants of [`GENERIC_WGSL`] a variant sets: the sample

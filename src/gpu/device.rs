@@ -87,6 +87,10 @@ impl Gpu {
         // The output buffer, and the generic shader's four scene buffers
         // beside it (WebGPU's default limit is 8).
         required_limits.max_storage_buffers_per_shader_stage = limits.max_storage_buffers_per_shader_stage.min(8);
+        // A table in a uniform buffer (abi::TableMemory), and the generic
+        // shader's scene arrays.
+        required_limits.max_uniform_buffer_binding_size =
+            limits.max_uniform_buffer_binding_size.min(crate::abi::UNIFORM_BINDING_BYTES as u64);
         let features = adapter.features() & wgpu::Features::TIMESTAMP_QUERY;
         let descriptor = wgpu::DeviceDescriptor {
             label: Some("quadray"),

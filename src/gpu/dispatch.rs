@@ -24,28 +24,66 @@ impl Default for RenderSettings {
 /// Renders a validated module: the full image as linear RGBA f32, row-major.
 pub fn render(gpu: &Gpu, module: &naga::Module, abi: &Abi, settings: RenderSettings) -> Result<Vec<f32>, GpuError> {
     let pipeline = create_pipeline(gpu, module, abi)?;
-    let table = table_buffer(gpu, abi);
+    let table = table_resource(gpu, abi);
     let extra = table_entry(table.as_ref());
     let frame = run_tiles(gpu, &pipeline, abi.workgroup, abi.width, abi.height, settings, &extra, None)?;
     Ok(frame.pixels)
 }
 
-/// The table buffer of a shader that has one, filled from its QR_TABLE.
-fn table_buffer(gpu: &Gpu, abi: &Abi) -> Option<wgpu::Buffer> {
+/// Where a shader's table was uploaded (see [`crate::abi::TableMemory`]).
+enum TableResource {
+    Buffer(wgpu::Buffer),
+    Texture(wgpu::TextureView),
+}
+
+/// The table of a shader that has one, filled from its QR_TABLE.
+fn table_resource(gpu: &Gpu, abi: &Abi) -> Option<TableResource> {
+    use crate::abi::{TABLE_TEXTURE_WIDTH, TableMemory};
     use wgpu::util::DeviceExt;
-    abi.table.as_ref().map(|rows| {
-        gpu.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("qr_table"),
-            contents: bytemuck::cast_slice(rows),
-            usage: wgpu::BufferUsages::STORAGE,
-        })
+    let rows = abi.table.as_ref()?;
+    let count = rows.len() / 4;
+    Some(match TableMemory::for_rows(count) {
+        TableMemory::Uniform => {
+            TableResource::Buffer(gpu.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("qr_table"),
+                contents: bytemuck::cast_slice(rows),
+                usage: wgpu::BufferUsages::UNIFORM,
+            }))
+        }
+        TableMemory::Texture => {
+            let height = TableMemory::texture_height(count);
+            let mut texels = rows.clone();
+            texels.resize(4 * (TABLE_TEXTURE_WIDTH * height) as usize, 0);
+            let texture = gpu.device.create_texture_with_data(
+                &gpu.queue,
+                &wgpu::TextureDescriptor {
+                    label: Some("qr_table"),
+                    size: wgpu::Extent3d { width: TABLE_TEXTURE_WIDTH, height, depth_or_array_layers: 1 },
+                    mip_level_count: 1,
+                    sample_count: 1,
+                    dimension: wgpu::TextureDimension::D2,
+                    format: wgpu::TextureFormat::Rgba32Float,
+                    usage: wgpu::TextureUsages::TEXTURE_BINDING,
+                    view_formats: &[],
+                },
+                wgpu::util::TextureDataOrder::LayerMajor,
+                bytemuck::cast_slice(&texels),
+            );
+            TableResource::Texture(texture.create_view(&Default::default()))
+        }
     })
 }
 
-/// The bind group entry of the table buffer, if any.
-fn table_entry(buffer: Option<&wgpu::Buffer>) -> Vec<wgpu::BindGroupEntry<'_>> {
-    buffer
-        .map(|b| wgpu::BindGroupEntry { binding: crate::abi::TABLE_BINDING.1, resource: b.as_entire_binding() })
+/// The bind group entry of the table, if any.
+fn table_entry(table: Option<&TableResource>) -> Vec<wgpu::BindGroupEntry<'_>> {
+    table
+        .map(|t| wgpu::BindGroupEntry {
+            binding: crate::abi::TABLE_BINDING.1,
+            resource: match t {
+                TableResource::Buffer(b) => b.as_entire_binding(),
+                TableResource::Texture(v) => wgpu::BindingResource::TextureView(v),
+            },
+        })
         .into_iter()
         .collect()
 }
@@ -294,7 +332,7 @@ pub fn time_render(
 ) -> Result<TimedRender, GpuError> {
     let started = Instant::now();
     let pipeline = create_pipeline(gpu, module, abi)?;
-    let table = table_buffer(gpu, abi);
+    let table = table_resource(gpu, abi);
     let extra = table_entry(table.as_ref());
     run_tiles(gpu, &pipeline, abi.workgroup, 1, 1, settings, &extra, None)?;
     let pipeline_seconds = started.elapsed().as_secs_f64();

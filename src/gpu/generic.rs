@@ -18,13 +18,14 @@ pub struct GenericScene<'a> {
     pub height: u32,
     /// The uniform header, binding 2.
     pub header: &'a [u8],
-    /// Read-only storage, binding 3.
+    /// Binding 3 (read-only storage, or uniform in the variant for scenes
+    /// that fit).
     pub quadrics: &'a [u8],
-    /// Read-only storage, binding 4.
+    /// Binding 4.
     pub objects: &'a [u8],
-    /// Read-only storage, binding 5.
+    /// Binding 5.
     pub materials: &'a [u8],
-    /// Read-only storage, binding 6.
+    /// Binding 6.
     pub lights: &'a [u8],
 }
 
@@ -32,24 +33,44 @@ pub struct GenericScene<'a> {
 pub struct GenericPipeline {
     pipeline: wgpu::ComputePipeline,
     workgroup: [u32; 3],
+    /// The scene arrays are uniform buffers, not storage.
+    uniform: bool,
 }
 
 /// The scene's buffers on the device, in binding order 2..=6.
 struct SceneBuffers([wgpu::Buffer; 5]);
 
 impl SceneBuffers {
-    fn new(gpu: &Gpu, scene: &GenericScene<'_>) -> Self {
+    /// With `uniform`, the four scene arrays go into uniform buffers of one
+    /// whole binding each (the module declares them at that length).
+    fn new(gpu: &Gpu, scene: &GenericScene<'_>, uniform: bool) -> Result<Self, GpuError> {
+        let bytes = crate::abi::UNIFORM_BINDING_BYTES;
+        let arrays = [scene.quadrics, scene.objects, scene.materials, scene.lights];
+        if uniform && arrays.iter().any(|a| a.len() > bytes) {
+            return Err(GpuError::Pipeline(format!(
+                "the generic shader's uniform variant holds {bytes} bytes per scene array; this scene needs the \
+                 storage variant"
+            )));
+        }
         let buffer = |label: &str, contents: &[u8], usage: wgpu::BufferUsages| {
             gpu.device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some(label), contents, usage })
         };
-        let storage = wgpu::BufferUsages::STORAGE;
-        Self([
+        let array = |label: &str, contents: &[u8]| {
+            if uniform {
+                let mut whole = contents.to_vec();
+                whole.resize(bytes, 0);
+                buffer(label, &whole, wgpu::BufferUsages::UNIFORM)
+            } else {
+                buffer(label, contents, wgpu::BufferUsages::STORAGE)
+            }
+        };
+        Ok(Self([
             buffer("generic header", scene.header, wgpu::BufferUsages::UNIFORM),
-            buffer("generic quadrics", scene.quadrics, storage),
-            buffer("generic objects", scene.objects, storage),
-            buffer("generic materials", scene.materials, storage),
-            buffer("generic lights", scene.lights, storage),
-        ])
+            array("generic quadrics", scene.quadrics),
+            array("generic objects", scene.objects),
+            array("generic materials", scene.materials),
+            array("generic lights", scene.lights),
+        ]))
     }
 
     fn entries(&self) -> Vec<wgpu::BindGroupEntry<'_>> {
@@ -81,12 +102,16 @@ impl GenericPipeline {
             table: None,
         };
         let pipeline = create_pipeline(gpu, module, &abi)?;
-        Ok(Self { pipeline, workgroup: entry.workgroup_size })
+        // The variant whose scene arrays are uniform buffers (binding 3 tells).
+        let uniform = module.global_variables.iter().any(|(_, g)| {
+            g.binding.as_ref().is_some_and(|b| (b.group, b.binding) == (0, 3)) && g.space == naga::AddressSpace::Uniform
+        });
+        Ok(Self { pipeline, workgroup: entry.workgroup_size, uniform })
     }
 
     /// Renders a packed scene: the full image as linear RGBA f32, row-major.
     pub fn render(&self, gpu: &Gpu, scene: &GenericScene<'_>, settings: RenderSettings) -> Result<Vec<f32>, GpuError> {
-        let buffers = SceneBuffers::new(gpu, scene);
+        let buffers = SceneBuffers::new(gpu, scene, self.uniform)?;
         let frame = run_tiles(
             gpu,
             &self.pipeline,
@@ -112,7 +137,7 @@ impl GenericPipeline {
         runs: usize,
         pipeline_seconds: f64,
     ) -> Result<TimedRender, GpuError> {
-        let buffers = SceneBuffers::new(gpu, scene);
+        let buffers = SceneBuffers::new(gpu, scene, self.uniform)?;
         time_tiles(
             gpu,
             &self.pipeline,

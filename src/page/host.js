@@ -86,6 +86,24 @@
     return made;
   }
 
+  // The table where the shader reads it: a uniform buffer, or an
+  // rgba32float texture of shader.table_width texels a row.
+  function table(device, shader) {
+    if (shader.table_memory !== "texture") return buffer(device, shader.table, GPUBufferUsage.UNIFORM);
+    const text = atob(shader.table);
+    const width = shader.table_width;
+    const height = Math.max(1, Math.ceil(text.length / 16 / width));
+    const bytes = new Uint8Array(width * height * 16);
+    for (let i = 0; i < text.length; i++) bytes[i] = text.charCodeAt(i);
+    const made = device.createTexture({
+      size: [width, height],
+      format: "rgba32float",
+      usage: GPUTextureUsage.TEXTURE_BINDING | GPUTextureUsage.COPY_DST,
+    });
+    device.queue.writeTexture({ texture: made }, bytes, { bytesPerRow: width * 16, rowsPerImage: height }, [width, height]);
+    return made;
+  }
+
   // The compute pipeline of a WGSL text, made once however often it comes.
   function pipelineOf(device, wgsl, entry, label) {
     if (!state.pipelines.has(wgsl)) {
@@ -124,7 +142,7 @@
       pipeline,
       ms: reused ? 0 : ms,
       reused,
-      table: buffer(device, shader.table, GPUBufferUsage.STORAGE),
+      table: shader.table ? table(device, shader) : null,
       values: buffer(device, shader.values, GPUBufferUsage.UNIFORM),
     };
     state.programs.set(kind, made);
@@ -166,7 +184,10 @@
           { binding: 0, resource: { buffer: uniform, offset: i * SLOT, size: 16 } },
           { binding: 1, resource: { buffer: output, offset: offsets[i], size: t[2] * t[3] * 16 } },
         ];
-        if (prog.table) entries.push({ binding: 2, resource: { buffer: prog.table } });
+        if (prog.table) {
+          const resource = prog.table instanceof GPUTexture ? prog.table.createView() : { buffer: prog.table };
+          entries.push({ binding: 2, resource });
+        }
         if (prog.values) entries.push({ binding: 3, resource: { buffer: prog.values } });
         pass.setBindGroup(0, device.createBindGroup({ layout, entries }));
         pass.dispatchWorkgroups(Math.ceil(t[2] / workgroup[0]), Math.ceil(t[3] / workgroup[1]), 1);

@@ -32,9 +32,13 @@ pub struct PageShader {
     pub entry: String,
     /// Its workgroup size.
     pub workgroup: [u32; 3],
-    /// The table buffer's rows as little-endian f32 bytes in base64; None
+    /// The table's rows as little-endian f32 bytes in base64; None
     /// without a table.
     pub table: Option<String>,
+    /// Where the shader reads the table (see [`crate::abi::TableMemory`]).
+    pub table_memory: Option<crate::abi::TableMemory>,
+    /// Texels per row of a table in a texture.
+    pub table_width: u32,
     /// The `qr_values` uniform's rows, the same way; None when the shader
     /// bakes every value.
     pub values: Option<String>,
@@ -54,6 +58,8 @@ impl PageShader {
             entry: compiled.abi.entry_point.clone(),
             workgroup: compiled.abi.workgroup,
             table: compiled.abi.table.as_ref().map(|rows| encode(&mut rows.iter().copied())),
+            table_memory: compiled.abi.table.as_ref().map(|rows| crate::abi::TableMemory::for_rows(rows.len() / 4)),
+            table_width: crate::abi::TABLE_TEXTURE_WIDTH,
             values: (!values.is_empty()).then(|| encode(&mut values.iter().flatten().map(|x| x.to_bits()))),
         }
     }

@@ -144,6 +144,11 @@ impl Table {
         })
     }
 
+    /// Where the shader finds the table: a uniform buffer while it fits one.
+    pub fn memory(&self) -> crate::abi::TableMemory {
+        crate::abi::TableMemory::for_rows(self.rows())
+    }
+
     /// Whether object `oi` is in the table.
     pub fn holds(&self, oi: usize) -> bool {
         self.group_of(oi).is_some()
@@ -245,7 +250,19 @@ pub(super) fn decide(
             group[oi] = Some(g);
         }
     }
-    Some(Table { groups, nodes, group })
+    let table = Table { groups, nodes, group };
+    log.push(PassEntry {
+        pass: "table",
+        subject: format!("{} rows", table.rows()),
+        decision: match table.memory() {
+            crate::abi::TableMemory::Uniform => "in a uniform buffer".into(),
+            crate::abi::TableMemory::Texture => format!(
+                "in a texture: more than the {} rows a uniform buffer holds everywhere",
+                crate::abi::TABLE_UNIFORM_ROWS
+            ),
+        },
+    });
+    Some(table)
 }
 
 /// The box grown by a few f32 ulps of its magnitude, so that it still
