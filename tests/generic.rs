@@ -97,3 +97,36 @@ fn generic_follows_samples_and_bounces() {
         );
     }
 }
+
+/// Both homes of the generic shader's scene arrays: 1,100 spheres are more
+/// quadrics than a uniform binding holds (64 KiB of 64-byte quadrics:
+/// 1,024), 1,000 are not; each renders what the compiled shader renders,
+/// up to sphere edges the two routines round apart (3 of 6,912 pixels
+/// measured for each; at most 6 allowed).
+#[test]
+fn generic_scene_arrays_in_uniform_and_in_storage_buffers() {
+    let Some(gpu) = common::gpu() else { return };
+    for (n, uniform) in [(1000, true), (1100, false)] {
+        let mut objects = String::new();
+        for i in 0..n {
+            let (x, z) = (f64::from(i % 40) * 0.5 - 10.0, -f64::from(i / 40) * 0.5 - 2.0);
+            objects += &format!(
+                r#"(name: "s{i}", material: "{}", shape: [Sphere(center: ({x:.2}, 0.2, {z:.2}), radius: 0.2)]),"#,
+                ["red", "white"][i as usize % 2]
+            );
+        }
+        let source = format!(
+            r#"Scene(camera: (eye: (0.0, 4.0, 4.0), look_at: (0.0, 0.0, -6.0)), image: (width: 96, height: 72),
+                lights: [Point(position: (-4.0, 9.0, 4.0), color: (1.0, 1.0, 1.0))],
+                materials: {{ "red": (color: (0.8, 0.1, 0.1)), "white": () }},
+                objects: [{objects}])"#
+        );
+        let compiled = quadray::compile_source(&source, "spheres.ron", &Default::default()).unwrap();
+        assert_eq!(quadray::generic::fits_uniform(&compiled.ir), uniform, "{n} spheres");
+        let ours = quadray::render(gpu, &compiled, Default::default()).unwrap();
+        let generic = quadray::generic::render_generic(gpu, &compiled.ir, Default::default()).unwrap();
+        let off = common::check_same_picture(&format!("{n} spheres"), &ours.to_srgb8(), &generic.to_srgb8(), 0.001)
+            .unwrap_or_else(|e| panic!("{e}"));
+        eprintln!("{n} spheres: {off} pixels off by more than a level");
+    }
+}
