@@ -216,8 +216,7 @@ pub(super) fn decide(
     let mut groups = Vec::new();
     for (kinds, members) in candidates {
         let shape = kinds.iter().map(|k| k.name()).collect::<Vec<_>>().join(" ∩ ");
-        let group_min: usize = std::env::var("QR_X_GROUP").ok().and_then(|v| v.parse().ok()).unwrap_or(0);
-        let tabulated = members.len() >= min && size(&members) >= group_min;
+        let tabulated = members.len() >= min;
         log.push(PassEntry {
             pass: "table",
             subject: format!("{} object{} of shape {shape}", members.len(), if members.len() == 1 { "" } else { "s" }),
