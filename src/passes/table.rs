@@ -53,12 +53,14 @@ pub const TABLE_MIN_MEMBERS: usize = 2;
 /// The automatic choice makes a table only when the literal routines of
 /// the groups it would hold come to this many expressions (the kernel
 /// pass's estimate of one object's routine, summed): the walk and its
-/// pipeline cost a fixed amount, about 0.13 s of cold compile on lavapipe.
-/// Measured whole `render` processes, cold: 16 spheres (about 1,600
-/// expressions) took 0.27–0.33 s literal and 0.35–0.46 s tabulated; the
-/// anchors' 30 spheres, half cut by a slab (about 5,000), 0.43–0.60 s
-/// literal and 0.23–0.27 s tabulated.
-pub const TABLE_MIN_SIZE: usize = 3000;
+/// pipeline cost a fixed amount of cold compile on lavapipe. Measured whole
+/// `render` processes, cold, three alternating pairs each, with the table
+/// in a uniform buffer: the first 4 of the anchors' 30 spheres (about 670
+/// expressions) took 0.26–0.37 s literal and 0.32–0.49 s tabulated, the
+/// first 8 (about 1,480) 0.49–0.52 s literal and 0.40–0.44 s tabulated.
+/// (With the table in a storage buffer, whose walk cost more per frame, the
+/// line lay near 3,000: 16 spheres, about 1,600, were faster literal.)
+pub const TABLE_MIN_SIZE: usize = 1000;
 
 /// How one quadric of a tabulated object is intersected: the routine its
 /// record in the table feeds.
