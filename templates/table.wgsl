@@ -97,14 +97,16 @@ fn box_entry(o: vec3f, inv_d: vec3f, lo: vec3f, hi: vec3f) -> f32 {
 }
 
 // `nearest` improved by the tabulated objects: the walk skips every subtree
-// whose box the ray enters no nearer than the best hit so far. A shadow ray
-// looks only at shadow casters and stops at the first blocker.
+// whose box the ray enters no nearer than the best hit so far, and tests a
+// leaf's objects one per step, nearest the eye first. A shadow ray looks
+// only at shadow casters and stops at the first blocker.
 fn table_search(o: vec3f, d: vec3f, nearest: Hit, shadow: bool) -> Hit {
     var hit = nearest;
     let inv_d = 1.0 / select(d, vec3f(1e-30), abs(d) < vec3f(1e-30));
-    var i = 0u;
+    var i = 0u; // the next node
+    var record = 0u; // the next record of the leaf being tested, 0 for none
     loop {
-        if i >= TABLE_NODES {
+        if record == 0u && i >= TABLE_NODES {
             break;
         }
 {% if steps %}
@@ -114,36 +116,39 @@ fn table_search(o: vec3f, d: vec3f, nearest: Hit, shadow: bool) -> Hit {
             break;
         }
 {% endif %}
-        let lo = qr_row(2u * i);
-        let hi = qr_row(2u * i + 1u);
-        let record = u32(hi.w);
-        let entered = box_entry(o, inv_d, lo.xyz, hi.xyz) < hit.t;
-        if entered && record == 0u {
-            i++; // into the subtree
+        if record == 0u {
+            let lo = qr_row(2u * i);
+            let hi = qr_row(2u * i + 1u);
+            let leaf = u32(hi.w);
+            let entered = box_entry(o, inv_d, lo.xyz, hi.xyz) < hit.t;
+            if entered && leaf == 0u {
+                i++; // into the subtree
+            } else {
+                i = u32(lo.w); // past it
+                record = select(0u, leaf, entered);
+            }
             continue;
         }
-        i = u32(lo.w); // past it
-        if !entered {
-            continue;
-        }
-        let head = qr_row(record);
+        let at = record;
+        let head = qr_row(at);
+        record = u32(head.w);
 {% if non_casters %}
-        if shadow && head.w == 0.0 {
+        if shadow && head.y < 0.0 {
             continue;
         }
 {% endif %}
 {% if groups | length == 1 %}
-        let c = g{{ groups[0].id }}_hit(o, d, record + 1u);
+        let c = g{{ groups[0].id }}_hit(o, d, at + 1u);
 {% else %}
         var c: Candidate;
         switch u32(head.x) {
 {% for group in groups %}
-            {{ "default" if loop.last else "case " ~ group.id ~ "u" }}: { c = g{{ group.id }}_hit(o, d, record + 1u); }
+            {{ "default" if loop.last else "case " ~ group.id ~ "u" }}: { c = g{{ group.id }}_hit(o, d, at + 1u); }
 {% endfor %}
         }
 {% endif %}
         if c.t < hit.t {
-            hit = Hit(c.t, u32(head.y), c.quadric, u32(head.z));
+            hit = Hit(c.t, u32(abs(head.y)), c.quadric, u32(head.z));
             if shadow {
                 break;
             }

@@ -116,7 +116,7 @@ fn compare_page(browser: &mut Chromium, scene: &Path, dir: &Path) -> Vec<String>
     failures
 }
 
-/// 800 spheres: more table rows than a uniform buffer holds, so the page
+/// 1600 spheres: more table rows than a uniform buffer holds, so the page
 /// uploads the table as a texture (the catalogue's crowd.ron has a uniform
 /// one); the browser must draw what `render` draws.
 #[test]
@@ -126,14 +126,14 @@ fn a_table_in_a_texture_matches_render() {
     }
     let dir = scratch("texture");
     let mut objects = String::new();
-    for i in 0..800u32 {
+    for i in 0..1600u32 {
         let (x, z) = (f64::from(i % 40) * 0.5 - 10.0, -f64::from(i / 40) * 0.5 - 2.0);
         objects += &format!(
             r#"(name: "s{i}", material: "{}", shape: [Sphere(center: ({x:.2}, 0.2, {z:.2}), radius: 0.2)]),"#,
             ["red", "white"][i as usize % 2]
         );
     }
-    let scene = dir.join("spheres_800.ron");
+    let scene = dir.join("spheres_1600.ron");
     std::fs::write(
         &scene,
         format!(

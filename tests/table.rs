@@ -167,7 +167,13 @@ fn a_thousand_objects_render_specialised() {
     let color = compile(&source, &options(None));
     let table = color.spec.table.as_ref().expect("tabulated");
     assert_eq!(table.groups.iter().map(|g| g.members.len()).sum::<usize>(), 1000);
-    assert_eq!(table.nodes.len(), 1999);
+    // Every object in exactly one leaf; leaves hold up to LEAF_MAX, so
+    // fewer nodes than the 1999 of one object per leaf.
+    let mut leaves: Vec<usize> = table.nodes.iter().flat_map(|n| n.items.iter().copied()).collect();
+    leaves.sort();
+    assert_eq!(leaves, (1..=1000).collect::<Vec<_>>());
+    assert!(table.nodes.iter().all(|n| n.items.len() <= quadray::passes::bvh::LEAF_MAX));
+    assert!(table.nodes.len() < 1999, "{} nodes", table.nodes.len());
     // More rows than a uniform buffer holds: the table is read from a texture.
     assert!(color.shader.table.len() > 4096, "{} rows", color.shader.table.len());
     assert_eq!(table.memory(), quadray::abi::TableMemory::Texture);

@@ -686,18 +686,16 @@ pub(super) fn table_rows(module: &ir::Module, spec: &Specialization) -> Vec<Row>
     let record_rows = |oi: usize| -> usize {
         1 + table.groups[table.group_of(oi).expect("tabulated")].kinds.iter().map(|k| k.records()).sum::<usize>()
     };
-    // Where each leaf's record starts: after every node, in leaf order.
+    // Where each object's record starts: after every node, in leaf order.
     let mut next = 2 * table.nodes.len();
     let mut starts = vec![0; module.objects.len()];
-    for node in &table.nodes {
-        if let Some(oi) = node.item {
-            starts[oi] = next;
-            next += record_rows(oi);
-        }
+    for &oi in table.nodes.iter().flat_map(|n| &n.items) {
+        starts[oi] = next;
+        next += record_rows(oi);
     }
     let mut rows = Vec::with_capacity(next);
     for node in &table.nodes {
-        let (b, record) = (node.bounds, node.item.map_or(0, |oi| starts[oi]));
+        let (b, record) = (node.bounds, node.items.first().map_or(0, |&oi| starts[oi]));
         rows.push(row([b.min[0], b.min[1], b.min[2], node.miss as f64], None));
         rows.push(row([b.max[0], b.max[1], b.max[2], record as f64], None));
     }
@@ -705,14 +703,17 @@ pub(super) fn table_rows(module: &ir::Module, spec: &Specialization) -> Vec<Row>
         first.comment = Some("nodes".into());
     }
     for node in &table.nodes {
-        let Some(oi) = node.item else { continue };
-        let object = &module.objects[oi];
-        let group = table.group_of(oi).expect("tabulated");
-        let header = [group as f64, (oi + 1) as f64, f64::from(labels[oi]), f64::from(u8::from(object.shadows))];
-        rows.push(row(header, Some(format!("\"{}\"", comment_text(&object.name)))));
-        for (si, (q, form)) in object.quadrics.iter().zip(&spec.forms[oi]).enumerate() {
-            for values in table_records(q, form, spec.principal[oi][si].as_ref()) {
-                rows.push(row(values, None));
+        for (k, &oi) in node.items.iter().enumerate() {
+            let object = &module.objects[oi];
+            let group = table.group_of(oi).expect("tabulated");
+            let id = (oi + 1) as f64 * if object.shadows { 1.0 } else { -1.0 };
+            let following = node.items.get(k + 1).map_or(0, |&next| starts[next]);
+            let header = [group as f64, id, f64::from(labels[oi]), following as f64];
+            rows.push(row(header, Some(format!("\"{}\"", comment_text(&object.name)))));
+            for (si, (q, form)) in object.quadrics.iter().zip(&spec.forms[oi]).enumerate() {
+                for values in table_records(q, form, spec.principal[oi][si].as_ref()) {
+                    rows.push(row(values, None));
+                }
             }
         }
     }

@@ -1,12 +1,18 @@
 //! A bounding volume hierarchy over boxes, built in f64 at compile time by
 //! the surface area heuristic, and laid out for stackless traversal.
 //!
+//! A leaf holds one to [`LEAF_MAX`] boxes: the heuristic keeps a few
+//! together where testing them all costs less than the two box tests a
+//! split adds (see [`LEAF_TEST_COST`]).
+//!
 //! Nodes are stored depth first, so a node's first child is the next node;
 //! each node also keeps the index just past its subtree (`miss`). A ray that
 //! enters a node's box goes on to the next node, one that misses it jumps to
 //! `miss` (Smits, "Efficiency issues for ray tracing", 1998). Traversal then
 //! needs no stack, and every node is visited at most once per ray, which
-//! bounds the loop iterations a ray costs by the node count. The order is
+//! bounds the loop iterations a ray costs by the node count and the leaves'
+//! boxes, each tested once (the shader's walk takes one step per node and
+//! one per object of a leaf it enters). The order is
 //! fixed, so the builder puts the child nearer a viewpoint first (the eye:
 //! primary rays, most of the walks, then meet near boxes first, and their
 //! nearest hit culls the boxes behind it sooner).
@@ -14,28 +20,49 @@
 use super::Aabb;
 
 /// One node of the hierarchy.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Node {
     /// A box containing every box below this node.
     pub bounds: Aabb,
     /// The index of the node after this one's subtree: where a ray goes
     /// when it misses `bounds` (the node count for the last subtree).
     pub miss: usize,
-    /// For a leaf, the index of its box in the builder's input; None for an
-    /// inner node, whose two children are the next node and its sibling.
-    pub item: Option<usize>,
+    /// For a leaf, the indices of its boxes in the builder's input; empty
+    /// for an inner node, whose two children are the next node and its
+    /// sibling.
+    pub items: Vec<usize>,
 }
 
-/// Builds the hierarchy over `boxes`, one box per leaf, each inner node's
-/// child nearer `viewpoint` first; empty input gives no nodes.
+impl Node {
+    /// Whether the node is a leaf.
+    pub fn is_leaf(&self) -> bool {
+        !self.items.is_empty()
+    }
+}
+
+/// The most boxes one leaf holds.
+pub const LEAF_MAX: usize = 4;
+
+/// What testing one item of a leaf costs, in box tests. A leaf of n items
+/// costs n of these; splitting it costs the two children's box tests plus
+/// each child's items weighted by the chance (area ratio) that a ray
+/// through the parent enters it. The shader reads two table rows for a box
+/// and two for a sphere (its header and its record), and lavapipe's cost
+/// is the reads, so one box test is about one object test.
+pub const LEAF_TEST_COST: f64 = 1.0;
+
+/// Builds the hierarchy over `boxes`, each inner node's child nearer
+/// `viewpoint` first; empty input gives no nodes.
 ///
 /// ```
 /// use quadray::passes::{Aabb, bvh};
 /// let unit = |x: f64| Aabb { min: [x, 0.0, 0.0], max: [x + 1.0, 1.0, 1.0] };
-/// let nodes = bvh::build(&[unit(0.0), unit(10.0), unit(2.0)], [0.0; 3]);
-/// assert_eq!(nodes.len(), 5); // 3 leaves, 2 inner nodes
-/// assert_eq!(nodes[0].miss, 5);
-/// assert_eq!(nodes[0].bounds.max[0], 11.0);
+/// // Two boxes far apart from a third: the near pair shares a leaf.
+/// let nodes = bvh::build(&[unit(0.0), unit(100.0), unit(2.0)], [0.0; 3]);
+/// assert_eq!(nodes.len(), 3); // the root, then the leaves [0, 2] and [1]
+/// assert_eq!(nodes[0].miss, 3);
+/// assert_eq!(nodes[0].bounds.max[0], 101.0);
+/// assert_eq!(nodes[1].items, vec![0, 2]);
 /// ```
 pub fn build(boxes: &[Aabb], viewpoint: [f64; 3]) -> Vec<Node> {
     let mut nodes = Vec::with_capacity(boxes.len().saturating_mul(2));
@@ -50,11 +77,18 @@ pub fn build(boxes: &[Aabb], viewpoint: [f64; 3]) -> Vec<Node> {
 fn split(boxes: &[Aabb], items: &mut [usize], viewpoint: [f64; 3], nodes: &mut Vec<Node>) {
     let at = nodes.len();
     let bounds = union(items.iter().map(|&i| boxes[i]));
-    nodes.push(Node { bounds, miss: 0, item: None });
-    if let [only] = items {
-        nodes[at].item = Some(*only);
+    nodes.push(Node { bounds, miss: 0, items: Vec::new() });
+    let (cut, cost) = if items.len() > 1 { best_cut(boxes, items) } else { (0, f64::INFINITY) };
+    // A split costs two box tests and, per child, its items' tests times
+    // the chance a ray through this box enters the child's.
+    let split_cost = 2.0 + LEAF_TEST_COST * cost / area(&bounds).max(f64::MIN_POSITIVE);
+    let leaf_cost = LEAF_TEST_COST * items.len() as f64;
+    if items.len() == 1 || (items.len() <= LEAF_MAX && leaf_cost <= split_cost) {
+        items.sort_by(|&a, &b| {
+            distance_sq(&boxes[a], viewpoint).total_cmp(&distance_sq(&boxes[b], viewpoint)).then(a.cmp(&b))
+        });
+        nodes[at].items = items.to_vec();
     } else {
-        let cut = best_cut(boxes, items);
         let (left, right) = items.split_at_mut(cut);
         let distance = |part: &[usize]| distance_sq(&union(part.iter().map(|&i| boxes[i])), viewpoint);
         if distance(right) < distance(left) {
@@ -73,9 +107,9 @@ fn distance_sq(b: &Aabb, p: [f64; 3]) -> f64 {
     (0..3).map(|i| (b.min[i] - p[i]).max(p[i] - b.max[i]).max(0.0).powi(2)).sum()
 }
 
-/// Sorts `items` along the best axis and returns where to cut them: the
-/// split with the least area(left)·|left| + area(right)·|right|.
-fn best_cut(boxes: &[Aabb], items: &mut [usize]) -> usize {
+/// Sorts `items` along the best axis and returns where to cut them, and
+/// that cut's cost: the least area(left)·|left| + area(right)·|right|.
+fn best_cut(boxes: &[Aabb], items: &mut [usize]) -> (usize, f64) {
     let centre = |i: usize, axis: usize| boxes[i].min[axis] + boxes[i].max[axis];
     let mut best = (f64::INFINITY, 0, items.len() / 2);
     for axis in 0..3 {
@@ -101,7 +135,7 @@ fn best_cut(boxes: &[Aabb], items: &mut [usize]) -> usize {
     }
     let axis = best.1;
     items.sort_by(|&a, &b| centre(a, axis).total_cmp(&centre(b, axis)).then(a.cmp(&b)));
-    best.2
+    (best.2, best.0)
 }
 
 fn union(boxes: impl IntoIterator<Item = Aabb>) -> Aabb {
@@ -131,7 +165,7 @@ mod tests {
 
     /// Walks the layout as the shader does, collecting the leaves whose
     /// boxes contain `point`.
-    fn leaves_at(nodes: &[Node], point: [f64; 3]) -> Vec<usize> {
+    fn leaves_at(nodes: &[Node], boxes: &[Aabb], point: [f64; 3]) -> Vec<usize> {
         let inside = |b: &Aabb| (0..3).all(|i| b.min[i] <= point[i] && point[i] <= b.max[i]);
         let mut found = Vec::new();
         let mut i = 0;
@@ -141,9 +175,7 @@ mod tests {
                 i = node.miss;
                 continue;
             }
-            if let Some(item) = node.item {
-                found.push(item);
-            }
+            found.extend(node.items.iter().copied().filter(|&item| inside(&boxes[item])));
             i += 1;
         }
         found.sort();
@@ -163,17 +195,18 @@ mod tests {
         }
         boxes.push(Aabb { min: [0.0, 0.0, 0.0], max: [3.5, 3.5, 0.5] });
         let nodes = build(&boxes, [100.0, 100.0, 100.0]);
-        assert_eq!(nodes.len(), 2 * boxes.len() - 1);
-        let mut items: Vec<usize> = nodes.iter().filter_map(|n| n.item).collect();
+        assert!(nodes.len() <= 2 * boxes.len() - 1);
+        assert!(nodes.iter().all(|n| n.items.len() <= LEAF_MAX));
+        let mut items: Vec<usize> = nodes.iter().flat_map(|n| n.items.iter().copied()).collect();
         items.sort();
         assert_eq!(items, (0..boxes.len()).collect::<Vec<_>>());
-        assert_eq!(leaves_at(&nodes, [4.5, 6.5, 2.5]), vec![2 * 12 + 3 * 3 + 1]);
-        assert_eq!(leaves_at(&nodes, [0.25, 0.25, 0.25]), vec![0, 60]);
-        assert_eq!(leaves_at(&nodes, [3.25, 3.25, 0.25]), vec![60]);
-        assert_eq!(leaves_at(&nodes, [1.5, 0.5, 0.75]), Vec::<usize>::new());
+        assert_eq!(leaves_at(&nodes, &boxes, [4.5, 6.5, 2.5]), vec![2 * 12 + 3 * 3 + 1]);
+        assert_eq!(leaves_at(&nodes, &boxes, [0.25, 0.25, 0.25]), vec![0, 60]);
+        assert_eq!(leaves_at(&nodes, &boxes, [3.25, 3.25, 0.25]), vec![60]);
+        assert_eq!(leaves_at(&nodes, &boxes, [1.5, 0.5, 0.75]), Vec::<usize>::new());
         // Every inner node's box contains its first child's.
         for (i, node) in nodes.iter().enumerate() {
-            if node.item.is_none() {
+            if !node.is_leaf() {
                 let child = &nodes[i + 1];
                 assert!((0..3).all(|a| node.bounds.min[a] <= child.bounds.min[a]
                     && child.bounds.max[a] <= node.bounds.max[a]));
@@ -185,15 +218,19 @@ mod tests {
     fn the_heuristic_splits_two_clusters_apart() {
         let boxes = [cube(0.0, 0.0, 0.0), cube(100.0, 0.0, 0.0), cube(1.0, 0.0, 0.0), cube(101.0, 0.0, 0.0)];
         let nodes = build(&boxes, [-5.0, 0.0, 0.0]);
-        // Root, then the near cluster's subtree (3 nodes), then the far one's.
+        // Root, then the near cluster's leaf, then the far one's: a pair
+        // costs two tests as a leaf and more split.
+        assert_eq!(nodes.len(), 3);
         assert_eq!(nodes[1].bounds.max[0], 2.0);
-        assert_eq!(nodes[1].miss, 4);
-        assert_eq!(nodes[4].bounds.min[0], 100.0);
-        // Seen from the other side, the other cluster comes first.
+        assert_eq!(nodes[1].miss, 2);
+        assert_eq!(nodes[1].items, vec![0, 2]);
+        assert_eq!(nodes[2].bounds.min[0], 100.0);
+        // Seen from the other side, the other cluster comes first, and the
+        // nearer box first in each leaf.
         let nodes = build(&boxes, [200.0, 0.0, 0.0]);
-        assert_eq!(nodes[1].bounds.min[0], 100.0);
-        assert_eq!(nodes[4].bounds.max[0], 2.0);
+        assert_eq!(nodes[1].items, vec![3, 1]);
+        assert_eq!(nodes[2].items, vec![2, 0]);
         assert!(build(&[], [0.0; 3]).is_empty());
-        assert_eq!(build(&[cube(0.0, 0.0, 0.0)], [0.0; 3])[0].item, Some(0));
+        assert_eq!(build(&[cube(0.0, 0.0, 0.0)], [0.0; 3])[0].items, vec![0]);
     }
 }

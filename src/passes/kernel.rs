@@ -170,7 +170,8 @@ pub const LANES: u32 = 8;
 /// Steps (a node or a record visited) the walks of the hierarchy of one
 /// invocation may take, all rays together: three quarters of
 /// [`LOOP_ITERATIONS`], shared by the lanes of a vector. A walk visits each
-/// node at most once, so a ray never needs more than the node count; past
+/// node and each record at most once, so a ray never needs more steps than
+/// the nodes and objects together; past
 /// the budget the pixel is marked cut, like a ray tree past [`ray_budget`].
 pub fn table_steps() -> u32 {
     (LOOP_ITERATIONS - LOOP_ITERATIONS / 4) / LANES

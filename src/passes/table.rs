@@ -112,8 +112,8 @@ pub struct TableGroup {
 pub struct Table {
     /// The tabulated groups.
     pub groups: Vec<TableGroup>,
-    /// The hierarchy over every tabulated object; a leaf's item is an
-    /// object index.
+    /// The hierarchy over every tabulated object; a leaf's items are
+    /// object indices.
     pub nodes: Vec<bvh::Node>,
     /// Per object of the scene, its group, if it is in the table.
     pub group: Vec<Option<usize>>,
@@ -239,12 +239,20 @@ pub(super) fn decide(
     let padded: Vec<Aabb> = objects.iter().map(|&oi| pad(boxes[oi].expect("members are bounded"))).collect();
     let mut nodes = bvh::build(&padded, module.camera.eye.to_array());
     for node in &mut nodes {
-        node.item = node.item.map(|i| objects[i]);
+        for item in &mut node.items {
+            *item = objects[*item];
+        }
     }
     log.push(PassEntry {
         pass: "table",
         subject: "hierarchy".into(),
-        decision: format!("{} nodes over {} objects", nodes.len(), objects.len()),
+        decision: format!(
+            "{} nodes over {} objects, {} leaves of up to {}",
+            nodes.len(),
+            objects.len(),
+            nodes.iter().filter(|n| n.is_leaf()).count(),
+            bvh::LEAF_MAX
+        ),
     });
     let mut group = vec![None; module.objects.len()];
     for (g, members) in groups.iter().map(|g| &g.members).enumerate() {
