@@ -195,7 +195,7 @@ mod tests {
         }
         boxes.push(Aabb { min: [0.0, 0.0, 0.0], max: [3.5, 3.5, 0.5] });
         let nodes = build(&boxes, [100.0, 100.0, 100.0]);
-        assert!(nodes.len() <= 2 * boxes.len() - 1);
+        assert!(nodes.len() < 2 * boxes.len());
         assert!(nodes.iter().all(|n| n.items.len() <= LEAF_MAX));
         let mut items: Vec<usize> = nodes.iter().flat_map(|n| n.items.iter().copied()).collect();
         items.sort();
