@@ -7,9 +7,9 @@
 // Node i: rows 2i and 2i + 1, (min, miss) and (max, record): the box, the
 // node after its subtree (where a ray that misses the box goes), and for a
 // leaf the row of its first object's record (0 for an inner node, whose
-// children follow it). Record: (group, object id, negative if the object
-// casts no shadow, surface, the row of the leaf's next record or 0), then
-// the rows of its quadrics.
+// children follow it). Record: (group, object id, surface, the row of the
+// leaf's next record or 0), the id negative for an object that casts no
+// shadow, then the rows of its quadrics.
 const QR_TABLE = array<vec4f, {{ rows | length }}>(
 {% for row in rows %}
     {{ row.values }},{% if row.comment %} // {{ row.comment }}{% endif %}

@@ -125,14 +125,7 @@ fn a_table_in_a_texture_matches_render() {
         return;
     }
     let dir = scratch("texture");
-    let mut objects = String::new();
-    for i in 0..1600u32 {
-        let (x, z) = (f64::from(i % 40) * 0.5 - 10.0, -f64::from(i / 40) * 0.5 - 2.0);
-        objects += &format!(
-            r#"(name: "s{i}", material: "{}", shape: [Sphere(center: ({x:.2}, 0.2, {z:.2}), radius: 0.2)]),"#,
-            ["red", "white"][i as usize % 2]
-        );
-    }
+    let objects = common::sphere_grid(1600, None);
     let scene = dir.join("spheres_1600.ron");
     std::fs::write(
         &scene,

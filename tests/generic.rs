@@ -108,15 +108,7 @@ fn generic_follows_samples_and_bounces() {
 fn generic_scene_arrays_in_uniform_and_in_storage_buffers() {
     let Some(gpu) = common::gpu() else { return };
     for (n, uniform) in [(500, true), (550, false)] {
-        let mut objects = String::new();
-        for i in 0..n {
-            let (x, z) = (f64::from(i % 40) * 0.5 - 10.0, -f64::from(i / 40) * 0.5 - 2.0);
-            objects += &format!(
-                r#"(name: "s{i}", material: "{}", shape: [Sphere(center: ({x:.2}, 0.2, {z:.2}), radius: 0.2),
-                    Slab(normal: (0.0, 1.0, 0.0), min: 0.0, max: 0.3)]),"#,
-                ["red", "white"][i as usize % 2]
-            );
-        }
+        let objects = common::sphere_grid(n, Some(0.3));
         let source = format!(
             r#"Scene(camera: (eye: (0.0, 4.0, 4.0), look_at: (0.0, 0.0, -6.0)), image: (width: 96, height: 72),
                 lights: [Point(position: (-4.0, 9.0, 4.0), color: (1.0, 1.0, 1.0))],

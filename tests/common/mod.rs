@@ -252,3 +252,20 @@ pub fn check_same_picture(
     }
     Ok(off)
 }
+
+/// A row-major grid of `n` spheres of radius 0.2 on the floor plane, 40 to
+/// a row 0.5 apart, receding from z = -2, alternately "red" and "white";
+/// with `cap`, each is cut flat at that height by a slab. Objects only: the
+/// caller writes the scene around them.
+pub fn sphere_grid(n: u32, cap: Option<f64>) -> String {
+    let mut objects = String::new();
+    for i in 0..n {
+        let (x, z) = (f64::from(i % 40) * 0.5 - 10.0, -f64::from(i / 40) * 0.5 - 2.0);
+        let slab = cap.map_or(String::new(), |top| format!(", Slab(normal: (0.0, 1.0, 0.0), min: 0.0, max: {top})"));
+        objects += &format!(
+            r#"(name: "s{i}", material: "{}", shape: [Sphere(center: ({x:.2}, 0.2, {z:.2}), radius: 0.2){slab}]),"#,
+            ["red", "white"][i as usize % 2]
+        );
+    }
+    objects
+}
