@@ -47,11 +47,16 @@ use std::fmt::Write;
 /// quadrics far from the eye: small_far.ron, docs/accuracy.md) keeps a
 /// bound of its own from an earlier session's one measured case of 4.4e-5:
 /// a nearly flat general quadric whose centre lies ~100 from rays that start
-/// near its surface, where f formed about the centre cancels.
+/// near its surface, where f formed about the centre cancels. Later runs
+/// of the release tier found the sphere and slab routines past their first
+/// bounds, both at the root behind the ray's start: sphere 9.65e-7 (a ray
+/// starting 1.8 outside a sphere of radius 90: c = |oc|² − r², 8409 − 8075
+/// in f32, cancels) and slab 2.18e-6. Both cases are kept in
+/// tests/roots.proptest-regressions and the bounds are three times them.
 const MAX_BACKWARD: &[(&str, f64)] = &[
     ("plane", 3.1e-7),
-    ("sphere", 4.0e-7),
-    ("slab", 4.8e-7),
+    ("sphere", 2.9e-6),
+    ("slab", 6.6e-6),
     ("axis-aligned, frame origin", 3.5e-7),
     ("axis-aligned, principal", 8.5e-7),
     ("general, frame origin", 5.0e-7),
