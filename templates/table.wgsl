@@ -55,6 +55,19 @@ fn table_plane_span(o: vec3f, d: vec3f, r: u32) -> Span {
     let q = qr_row(r);
     return span_linear(dot(q.xyz, d), 2.0 * dot(q.xyz, o) + q.w);
 }
+{% elif kind.name == "general" %}
+
+// Rows: (xx, yy, zz, c), half the cross terms (xy, xz, yz), half the
+// linear part: f(p) = pᵀQp + 2·l·p + c.
+fn table_general_q(r: u32) -> mat3x3f {
+    let a = qr_row(r);
+    let b = qr_row(r + 1u);
+    return mat3x3f(vec3f(a.x, b.x, b.y), vec3f(b.x, a.y, b.z), vec3f(b.y, b.z, a.z));
+}
+
+fn table_general_span(o: vec3f, d: vec3f, r: u32) -> Span {
+    return span_general(o, d, table_general_q(r), qr_row(r + 2u).xyz, qr_row(r).w);
+}
 {% else %}
 
 // Rows: the rotation into the principal frame by columns with the centre
@@ -172,6 +185,8 @@ fn table_grad(id: u32, p: vec3f) -> vec3f {
             g = a.xyz * (dot(a.xyz, p) - a.w);
 {% elif kind.name == "plane" %}
             g = a.xyz;
+{% elif kind.name == "general" %}
+            g = table_general_q(r) * p + qr_row(r + 2u).xyz;
 {% else %}
             let m = mat3x3f(a.xyz, qr_row(r + 1u).xyz, qr_row(r + 2u).xyz);
             let u = m * (p - vec3f(a.w, qr_row(r + 1u).w, qr_row(r + 2u).w));

@@ -157,6 +157,78 @@ fn tabulated_and_literal_groups_give_the_same_picture() {
     }
 }
 
+/// Scenes of distinct objects (`quadray::bench::mixed_scene`: every shape
+/// kind, each object with its own rotation and non-uniform scale, cut by
+/// slabs and spheres): every object but the floor is tabulated, into one
+/// group per routine, and the walk finds what the literal routines find,
+/// pixel by pixel, in id and in colour.
+#[test]
+fn distinct_transformed_objects_are_tabulated_by_routine() {
+    let Some(gpu) = common::gpu() else { return };
+    for seed in [1, 2] {
+        let source = quadray::bench::mixed_scene(24, seed);
+        let walked = compile(&source, &options(TableChoice::Auto, Some(Aov::Id)));
+        let flat = compile(&source, &options(TableChoice::Never, Some(Aov::Id)));
+        let table = walked.spec.table.as_ref().expect("tabulated");
+        assert_eq!(table.groups.iter().map(|g| g.members.len()).sum::<usize>(), 24, "seed {seed}");
+        // Ellipsoid (centred), sphere ∩ slab, centred ∩ slab (cylinder,
+        // cone, hyperboloid and paraboloid alike), sphere ∩ sphere, sphere.
+        let mut shapes: Vec<Vec<&str>> =
+            table.groups.iter().map(|g| g.kinds.iter().map(|k| k.name()).collect()).collect();
+        shapes.sort();
+        assert_eq!(
+            shapes,
+            [
+                vec!["centred"],
+                vec!["centred", "slab"],
+                vec!["sphere"],
+                vec!["sphere", "slab"],
+                vec!["sphere", "sphere"],
+            ],
+            "seed {seed}"
+        );
+        let (a, b) = (ids(gpu, &walked), ids(gpu, &flat));
+        let between = quadray::metrics::id_mismatch(&a, &b);
+        let reference = quadray::reference::render_aov(&walked.ir, Aov::Id).data;
+        let against = quadray::metrics::id_mismatch(&a, &reference);
+        eprintln!(
+            "seed {seed}: id mismatch {:.4}% against literal, {:.4}% against the reference",
+            between * 100.0,
+            against * 100.0
+        );
+        assert!(between <= common::ID_MISMATCH, "seed {seed}: walked against flat {:.4}%", between * 100.0);
+        assert!(against <= common::ID_MISMATCH, "seed {seed}: walked against the reference {:.4}%", against * 100.0);
+        assert!(a.iter().filter(|&&id| id > 1.0).count() > a.len() / 20, "the objects are in view");
+        let colour = |table| {
+            let c = compile(&source, &options(table, None));
+            quadray::render(gpu, &c, Default::default()).unwrap().to_srgb8()
+        };
+        let rmse =
+            quadray::metrics::compare_rgba8(&colour(TableChoice::Auto), &colour(TableChoice::Never)).unwrap().rmse;
+        eprintln!("seed {seed}: colour RMSE {:.3}/255 against literal", rmse * 255.0);
+        assert!(rmse <= MAX_TABLE_RMSE, "seed {seed}: {:.3}/255", rmse * 255.0);
+    }
+}
+
+/// With naive roots (no principal frame) the quadrics keep all ten
+/// coefficients, and still share one routine through the table.
+#[test]
+fn quadrics_without_a_principal_frame_are_tabulated_too() {
+    let Some(gpu) = common::gpu() else { return };
+    let source = quadray::bench::mixed_scene(16, 3);
+    let naive = |table| CompileOptions {
+        numerics: quadray::codegen::Numerics { roots: quadray::codegen::Roots::Naive, ..Default::default() },
+        ..options(table, Some(Aov::Id))
+    };
+    let walked = compile(&source, &naive(TableChoice::Always));
+    let table = walked.spec.table.as_ref().expect("tabulated");
+    assert!(table.groups.iter().any(|g| g.kinds.contains(&quadray::passes::TableKind::General)));
+    assert_eq!(table.groups.iter().map(|g| g.members.len()).sum::<usize>(), 16);
+    let flat = compile(&source, &naive(TableChoice::Never));
+    let between = quadray::metrics::id_mismatch(&ids(gpu, &walked), &ids(gpu, &flat));
+    assert!(between <= common::ID_MISMATCH, "walked against flat {:.4}%", between * 100.0);
+}
+
 /// A thousand objects of every tabulated kind: one specialised shader, no
 /// fallback, in agreement with the reference.
 #[test]

@@ -5,10 +5,12 @@
 //! is a new pipeline, seconds each on lavapipe), so a sweep is a list of
 //! [`Setting`]s, each run by [`measure`].
 
+mod mixed;
 mod partial;
 mod plot;
 mod reference_cache;
 
+pub use mixed::{MIXED_KINDS, mixed_scene};
 pub use partial::PartialCsv;
 pub use plot::plot;
 pub use reference_cache::{ConvergedReference, converged_reference};

@@ -664,6 +664,7 @@ fn kind_nibble(kind: TableKind) -> u32 {
         TableKind::Slab => 9,
         TableKind::Plane => 10,
         TableKind::Centred => 11,
+        TableKind::General => 12,
     }
 }
 
@@ -824,7 +825,14 @@ fn table_records(q: &ir::Quadric, form: &Form, principal: Option<&Principal>) ->
                 [l.x, l.y, l.z, 0.0],
             ]
         }
-        (_, None) => unreachable!("the table pass takes only quadrics with a record"),
+        (Form::AxisAligned | Form::General, None) => {
+            let c = &q.coeffs;
+            vec![
+                [c.xx, c.yy, c.zz, c.c],
+                [c.xy / 2.0, c.xz / 2.0, c.yz / 2.0, 0.0],
+                [c.x / 2.0, c.y / 2.0, c.z / 2.0, 0.0],
+            ]
+        }
     }
 }
 

@@ -57,7 +57,7 @@ pub(super) fn classify(module: &ir::Module, enabled: bool, log: &mut Vec<PassEnt
                 .quadrics
                 .iter()
                 .map(|q| {
-                    let form = if enabled { form_of(&q.coeffs) } else { Form::General };
+                    let form = if enabled { quadric_form(q) } else { Form::General };
                     if enabled {
                         log.push(PassEntry {
                             pass: "classify",
@@ -71,6 +71,35 @@ pub(super) fn classify(module: &ir::Module, enabled: bool, log: &mut Vec<PassEnt
                 .collect()
         })
         .collect()
+}
+
+/// The form of a placed quadric. A sphere moved by a similarity (rotation,
+/// uniform scale, translation) is a sphere (Hearn–Baker's routine applies),
+/// and its centre and radius come from the placement in f64, not from
+/// coefficients whose rounding would make x², y² and z² differ in the last
+/// bit. Everything else is read off the coefficients ([`form_of`]).
+pub fn quadric_form(q: &ir::Quadric) -> Form {
+    if let Form::Sphere { center, radius_sq, scale } = form_of(&q.shape)
+        && let Some(k2) = similarity_scale(&q.placement)
+    {
+        let centre = q.placement.transform_point3(DVec3::from_array(center));
+        return Form::Sphere { center: centre.to_array(), radius_sq: radius_sq * k2, scale: scale / k2 };
+    }
+    form_of(&q.coeffs)
+}
+
+/// k² when the linear part M of `m` is k times a rotation (or reflection):
+/// MᵀM = k²·I to f64 rounding, and nothing projective.
+fn similarity_scale(m: &glam::DMat4) -> Option<f64> {
+    if m.row(3) != glam::DVec4::W {
+        return None;
+    }
+    let l = glam::DMat3::from_mat4(*m);
+    let g = l.transpose() * l;
+    let k2 = (g.x_axis.x + g.y_axis.y + g.z_axis.z) / 3.0;
+    let off =
+        (g - glam::DMat3::from_diagonal(DVec3::splat(k2))).to_cols_array().iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    (k2 > 0.0 && off <= 1e-12 * k2).then_some(k2)
 }
 
 /// Reads the form off the coefficients (not the shape name), so a slab or
@@ -115,4 +144,47 @@ fn slab_form(q: &Coeffs) -> Option<Form> {
     let middle = -l.dot(u) / s;
     let half_sq = middle * middle - q.c / s;
     (half_sq >= 0.0).then(|| Form::Slab { normal: u.to_array(), middle, half: half_sq.sqrt() })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn quadrics(shape: &str, transform: &str) -> Vec<ir::Quadric> {
+        let source = format!(
+            r#"Scene(camera: (eye: (0.0, 0.0, 9.0), look_at: (0.0, 0.0, 0.0)), materials: {{ "m": () }},
+            objects: [(name: "o", material: "m", shape: [{shape}], transform: {transform})])"#
+        );
+        crate::lower::lower(&crate::scene::parse(&source, "t.ron").unwrap()).unwrap().objects.remove(0).quadrics
+    }
+
+    #[test]
+    fn a_sphere_rotated_and_scaled_uniformly_stays_a_sphere() {
+        let q = quadrics(
+            "Sphere(center: (0.5, 0.0, 0.0), radius: 0.4)",
+            "(scale: (1.5, 1.5, 1.5), rotate: (33.0, -71.0, 12.0), translate: (3.0, -2.0, 1.0))",
+        );
+        // The rotation leaves rounding in the coefficients: not a sphere by them alone.
+        assert!(!matches!(form_of(&q[0].coeffs), Form::Sphere { .. }), "{:?}", q[0].coeffs);
+        let Form::Sphere { center, radius_sq, .. } = quadric_form(&q[0]) else { panic!("{:?}", quadric_form(&q[0])) };
+        // Centre: (0.5·1.5, 0, 0) rotated, then moved; radius 0.4·1.5.
+        let r = glam::DQuat::from_rotation_z(12f64.to_radians())
+            * glam::DQuat::from_rotation_y((-71f64).to_radians())
+            * glam::DQuat::from_rotation_x(33f64.to_radians());
+        let want = r * DVec3::new(0.75, 0.0, 0.0) + DVec3::new(3.0, -2.0, 1.0);
+        assert!((DVec3::from_array(center) - want).length() < 1e-12, "{center:?} against {want}");
+        assert!((radius_sq - 0.36).abs() < 1e-12, "{radius_sq}");
+    }
+
+    #[test]
+    fn non_uniform_scale_makes_an_ellipsoid_and_rigid_motion_keeps_slabs_and_planes() {
+        let q = quadrics(
+            "Sphere(center: (0.0, 0.0, 0.0), radius: 1.0), Slab(normal: (0.0, 1.0, 0.0), min: -0.2, max: 0.5), Plane(normal: (1.0, 0.0, 0.0), offset: 0.3)",
+            "(scale: (1.0, 2.0, 1.0), rotate: (20.0, 30.0, 40.0), translate: (1.0, 1.0, 1.0))",
+        );
+        assert_eq!(quadric_form(&q[0]), Form::General);
+        let Form::Slab { half, .. } = quadric_form(&q[1]) else { panic!("{:?}", quadric_form(&q[1])) };
+        assert!((half - 0.7).abs() < 1e-12, "scaled by 2 along y: {half}");
+        assert_eq!(quadric_form(&q[2]), Form::Plane);
+    }
 }

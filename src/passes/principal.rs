@@ -84,7 +84,7 @@ pub fn pays_from(q: &Coeffs, eye: DVec3) -> bool {
 /// Jacobi rotations: exact to f64 rounding for 3×3.
 // Each rotation updates two columns (or rows) together, by index.
 #[allow(clippy::needless_range_loop)]
-fn symmetric_eigen(m: DMat3) -> (DMat3, DVec3) {
+pub(super) fn symmetric_eigen(m: DMat3) -> (DMat3, DVec3) {
     let mut a = m.to_cols_array_2d(); // a[col][row], symmetric
     let mut v = DMat3::IDENTITY.to_cols_array_2d();
     for _sweep in 0..50 {

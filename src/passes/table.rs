@@ -9,8 +9,10 @@
 //! tested one after the other. Only bounded objects can join (planes and
 //! infinite cylinders stay literal), and only those with nothing per
 //! object in the shader besides their constants: no inside test (nested
-//! dielectrics), no Newton step, and quadrics of a form with a table
-//! record (sphere, slab, plane, or a centred quadratic).
+//! dielectrics), no Newton step. Every form has a record (sphere, slab,
+//! plane, a quadratic in its principal frame, or all ten coefficients), so
+//! the unit of a group is the routine, not the numbers: 400 objects each
+//! with its own rotation and scale share a handful of routines.
 //!
 //! Why a storage buffer and not a `const` array: naga's SPIR-V back end
 //! copies a `const` array indexed at run time into a function variable in
@@ -76,6 +78,10 @@ pub enum TableKind {
     /// A quadratic in its principal frame: rotation, centre, scales,
     /// linear part and constant.
     Centred,
+    /// A quadratic in the tracing frame's axes, all ten coefficients: where
+    /// the principal frame does not pay (the eye close to a large surface)
+    /// or the roots are naive.
+    General,
 }
 
 impl TableKind {
@@ -84,6 +90,7 @@ impl TableKind {
         match self {
             TableKind::Sphere | TableKind::Slab | TableKind::Plane => 1,
             TableKind::Centred => 5,
+            TableKind::General => 3,
         }
     }
 
@@ -94,6 +101,7 @@ impl TableKind {
             TableKind::Slab => "slab",
             TableKind::Plane => "plane",
             TableKind::Centred => "centred",
+            TableKind::General => "general",
         }
     }
 }
@@ -188,6 +196,7 @@ pub(super) fn decide(
                 (Form::Slab { half, .. }, _) if *half > 0.0 => Some(TableKind::Slab),
                 (Form::Plane, _) => Some(TableKind::Plane),
                 (Form::AxisAligned | Form::General, Some(_)) => Some(TableKind::Centred),
+                (Form::AxisAligned | Form::General, None) => Some(TableKind::General),
                 _ => None,
             })
             .collect();
