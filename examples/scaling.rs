@@ -1,21 +1,28 @@
 //! How the compiled shader scales with the number of objects: the anchors'
 //! scenes of 30 to 1000 spheres on a floor (about half cut by a slab,
-//! max_bounces 2, a third mirrors, one light), at 640×480, one process,
-//! Mesa's shader cache in a fresh directory. Prints the scaling table of
-//! docs/performance.md.
+//! max_bounces 2, a third mirrors, one light), and scenes of as many
+//! distinct objects (`quadray::bench::mixed_scene`: every shape kind, each
+//! object with its own rotation and scale, two lights), at 640×480, one
+//! process, Mesa's shader cache in a fresh directory. Prints the scaling
+//! table of docs/performance.md.
 //!
-//! `cargo run --release --example scaling [-- ANCHORS_DIR]`
+//! `cargo build --release && cargo run --release --example scaling [-- ANCHORS_DIR]`
 //!
-//! Per scene: the WGSL's lines (and how many of them are QR_TABLE's rows),
-//! scene → validated WGSL (parse, lower, passes, codegen and naga, as
-//! `compile` does), of it naga's parse and validation alone, pipeline
-//! creation with one 1×1 dispatch the first time (cold: Mesa has not seen
-//! the shader) and again (warm: Mesa's cache), and the median frame of the
-//! compiled shader and of `--generic`, 5 frames after one warm-up each.
+//! Per scene: objects and the routines they need (table groups and literal
+//! objects), table rows, the WGSL's lines, scene → validated WGSL (parse,
+//! lower, passes, codegen and naga, as `compile` does), of it naga's parse
+//! and validation alone, the cost model's predicted cold pipeline beside
+//! the measured one (the first pipeline in a fresh cache, with one 1×1
+//! dispatch), the median frame of the compiled shader and of `--generic`
+//! (5 frames after one warm-up), and time to picture: the whole `quadray
+//! render` process cold (an empty cache), warm (the same command again),
+//! with `--device cpu` and with `--generic`.
 
 use quadray::CompileOptions;
 use quadray::bench::{BenchOptions, time_generic};
 use quadray::gpu::{Gpu, RenderSettings, time_render};
+use std::path::Path;
+use std::process::Command;
 use std::time::Instant;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -24,19 +31,34 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     std::fs::create_dir_all(&cache)?;
     // Set before the device exists, so that every first compile is cold.
     unsafe { std::env::set_var("MESA_SHADER_CACHE_DIR", &cache) };
+    let exe = std::env::current_exe()?;
+    let quadray = exe.parent().and_then(Path::parent).map(|d| d.join("quadray")).ok_or("no target directory")?;
+    if !quadray.exists() {
+        return Err(format!("{} is missing: run `cargo build --release` first", quadray.display()).into());
+    }
     let gpu = Gpu::new(&Default::default())?;
     println!(
-        "Adapter: {}; 640×480; cold: the first pipeline of the shader in a fresh MESA_SHADER_CACHE_DIR, warm: the same again.\n",
+        "Adapter: {}; 640×480; pipeline: the first of the shader in a fresh MESA_SHADER_CACHE_DIR; time to picture: \
+         whole `render` processes (cold: median of 3, each in an empty cache; warm: the same again; cpu and \
+         generic: one run).\n",
         gpu.describe()
     );
     println!(
-        "| scene | objects | tabulated | WGSL lines (table rows) | scene → WGSL ms | of it naga ms | pipeline cold s | warm s | compiled frame ms | `--generic` frame ms | generic / compiled |"
+        "| scene | objects | routines | table rows | WGSL lines | scene → WGSL ms | of it naga ms | predicted pipeline s | pipeline s | frame ms | `--generic` frame ms | `render` cold s | warm s | `--device cpu` s | `--generic` s |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    let mut scenes = Vec::new();
     for n in [30, 100, 300, 1000] {
-        let path = std::path::Path::new(&anchors).join(format!("scenes/spheres_{n}.ron"));
-        let source = std::fs::read_to_string(&path)?;
-        let name = format!("spheres_{n}.ron");
+        let path = Path::new(&anchors).join(format!("scenes/spheres_{n}.ron"));
+        scenes.push((format!("spheres_{n}"), std::fs::read_to_string(&path)?));
+    }
+    for n in [30, 100, 300, 400, 1000] {
+        scenes.push((format!("mixed_{n}"), quadray::bench::mixed_scene(n, 1)));
+    }
+    for (name, source) in &scenes {
+        let name = format!("{name}.ron");
+        let file = cache.join(&name);
+        std::fs::write(&file, source)?;
         // The median of 5 compiles: the first pays for page faults.
         let mut compiles = Vec::new();
         let mut compiled = None;
@@ -56,26 +78,57 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
         let settings = RenderSettings::default();
         let cold = time_render(&gpu, &compiled.validated.module, &compiled.abi, settings, 1, 5)?;
-        let warm = time_render(&gpu, &compiled.validated.module, &compiled.abi, settings, 0, 1)?;
         let bench = BenchOptions { width: 640, height: 480, runs: 5, warmup: 1 };
         let generic = time_generic(&gpu, &compiled.ir, settings, bench)?.timing.median();
-        let tabulated = compiled.spec.table.as_ref().map_or(0, |t| t.groups.iter().map(|g| g.members.len()).sum());
+        let routines = compiled.spec.table.as_ref().map_or(0, |t| t.groups.len())
+            + (0..compiled.ir.objects.len())
+                .filter(|&oi| compiled.spec.table.as_ref().is_none_or(|t| !t.holds(oi)))
+                .count();
+        let (mut cold_s, mut warm_s) = (Vec::new(), Vec::new());
+        for run in 0..3 {
+            let fresh = cache.join(format!("process-{name}-{run}"));
+            cold_s.push(render(&quadray, &file, &fresh, &[])?);
+            warm_s.push(render(&quadray, &file, &fresh, &[])?);
+        }
+        let fresh = cache.join(format!("process-{name}-cpu"));
+        let cpu_s = render(&quadray, &file, &fresh, &["--device", "cpu"])?;
+        let generic_s = render(&quadray, &file, &fresh, &["--generic"])?;
         println!(
-            "| {name} | {} | {tabulated} | {} ({}) | {:.1} | {:.1} | {:.2} | {:.2} | {:.1} | {:.1} | {:.1}× |",
+            "| {name} | {} | {routines} | {} | {} | {:.1} | {:.1} | {:.2} | {:.2} | {:.1} | {:.1} | {:.2} | {:.2} | {cpu_s:.2} | {generic_s:.2} |",
             compiled.ir.objects.len(),
-            compiled.shader.wgsl.lines().count(),
             compiled.shader.table.len(),
+            compiled.shader.wgsl.lines().count(),
             median(compiles) * 1e3,
             median(nagas) * 1e3,
+            compiled.spec.kernel.emitted().pipeline_s,
             cold.timing.pipeline_seconds,
-            warm.timing.pipeline_seconds,
             cold.timing.median() * 1e3,
             generic * 1e3,
-            generic / cold.timing.median()
+            median(cold_s),
+            median(warm_s),
         );
     }
     let _ = std::fs::remove_dir_all(&cache);
     Ok(())
+}
+
+/// Seconds of one `quadray render` process with its own shader cache.
+fn render(quadray: &Path, scene: &Path, cache: &Path, extra: &[&str]) -> Result<f64, Box<dyn std::error::Error>> {
+    std::fs::create_dir_all(cache)?;
+    let started = Instant::now();
+    let out = Command::new(quadray)
+        .arg("render")
+        .arg(scene)
+        .arg("-o")
+        .arg(cache.join("picture.png"))
+        .args(extra)
+        .env("MESA_SHADER_CACHE_DIR", cache)
+        .output()?;
+    let seconds = started.elapsed().as_secs_f64();
+    if !out.status.success() {
+        return Err(format!("render {} failed: {}", scene.display(), String::from_utf8_lossy(&out.stderr)).into());
+    }
+    Ok(seconds)
 }
 
 fn median(mut v: Vec<f64>) -> f64 {

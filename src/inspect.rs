@@ -35,6 +35,9 @@ pub struct Report {
     pub shader: ShaderSize,
     /// The same scene with the passes off (`--no-specialize`).
     pub unspecialized: Option<ShaderSize>,
+    /// The cold pipeline creation measured on an adapter (`inspect
+    /// --measure`), seconds, beside the cost model's prediction.
+    pub measured_pipeline_s: Option<f64>,
 }
 
 /// One object of the report.
@@ -164,6 +167,7 @@ pub fn report(compiled: &Compiled, unspecialized: Option<&Compiled>, scene: &str
         kernel: compiled.spec.kernel.clone(),
         shader: ShaderSize::of(compiled),
         unspecialized: unspecialized.map(ShaderSize::of),
+        measured_pipeline_s: None,
     }
 }
 
@@ -239,6 +243,15 @@ impl std::fmt::Display for Report {
             "  measured  {} inlined expressions, nesting {} (the form emitted)",
             self.shader.inlined.expressions, self.shader.inlined.nesting
         )?;
+        let predicted = k.emitted().pipeline_s;
+        match self.measured_pipeline_s {
+            Some(s) => writeln!(
+                out,
+                "  pipeline  predicted {predicted:.2} s cold, measured {s:.2} s (an empty shader cache; {:.2}× the prediction)",
+                s / predicted
+            )?,
+            None => writeln!(out, "  pipeline  predicted {predicted:.2} s cold (`--measure` times it)")?,
+        }
         writeln!(
             out,
             "features used: {}",

@@ -209,6 +209,26 @@ fn inspect_reports_and_translates() {
     }
 }
 
+/// `inspect --measure` creates the pipeline in an empty shader cache and
+/// reports the time beside the prediction; it cannot go with `--emit`.
+#[test]
+fn inspect_measures_the_cold_pipeline() {
+    if common::gpu().is_none() {
+        return;
+    }
+    let scene = root("tests/scenes/tiny.ron");
+    let output = quadray(&["inspect", &scene, "--measure", "--json"]);
+    assert_eq!(code(&output), 0, "{}", stderr(&output));
+    let report: serde_json::Value = serde_json::from_slice(&output.stdout).expect("valid JSON");
+    let measured = report["measured_pipeline_s"].as_f64().expect("a measured time");
+    assert!(measured > 0.0 && measured < 60.0, "{measured}");
+    let text = quadray(&["inspect", &scene, "--measure"]);
+    let text = String::from_utf8(text.stdout).unwrap();
+    assert!(text.contains("predicted") && text.contains("measured"), "{text}");
+    let both = quadray(&["inspect", &scene, "--measure", "--emit", "wgsl"]);
+    assert_eq!(code(&both), 2, "{}", stderr(&both));
+}
+
 /// `bench --quick` on a tiny scene writes one CSV row per setting of the
 /// sweep, under the machine header, and a plot that is a valid PNG.
 #[test]

@@ -138,7 +138,12 @@ fn boxes_hold_interiors(scene: &quadray::scene::Scene) -> Result<usize, TestCase
             if object.quadrics.iter().all(|q| q.coeffs.eval(p) <= 0.0) {
                 checked += 1;
                 let outside = (p - lo).min_element() < -slack || (hi - p).min_element() < -slack;
-                prop_assert!(!outside, "object {:?}: {p} is inside it but outside its box {lo}..{hi}", object.name);
+                prop_assert!(
+                    !outside,
+                    "object {:?}: {p} is inside it but outside its box {lo}..{hi}; {:#?}",
+                    object.name,
+                    object.quadrics
+                );
             }
         }
     }

@@ -9,6 +9,13 @@ pub struct InspectArgs {
     /// Print the report as JSON.
     #[arg(long)]
     pub json: bool,
+    /// Also create the pipeline on the GPU, cold (an empty Mesa shader
+    /// cache), and report its time beside the cost model's prediction.
+    #[arg(long)]
+    pub measure: bool,
+    /// With --measure: the adapter whose name contains NAME.
+    #[arg(long, value_name = "NAME")]
+    pub adapter: Option<String>,
     /// Write the shader in this language instead of the report (ir: the
     /// compiler's IR, printed; wgsl: the generated source, comments kept).
     #[arg(long, value_enum)]
@@ -39,8 +46,15 @@ pub fn run(args: InspectArgs) -> Result<(), Failure> {
         let general = SceneOverrides { no_specialize: true, ..args.overrides.clone() };
         let unspecialized =
             (!args.overrides.no_specialize).then(|| compile_scene(&args.scene, &general, None)).transpose()?;
-        Ok(quadray::inspect::report(&compiled, unspecialized.as_ref(), &args.scene.display().to_string()))
+        let mut report = quadray::inspect::report(&compiled, unspecialized.as_ref(), &args.scene.display().to_string());
+        if args.measure {
+            report.measured_pipeline_s = Some(measure_pipeline(&compiled, args.adapter.clone())?);
+        }
+        Ok(report)
     };
+    if args.measure && args.emit.is_some() {
+        return Err(Failure::bad_input("--measure times the shader for the report: it cannot go with --emit"));
+    }
     let bytes = match args.emit {
         None if args.json => {
             let report = report()?;
@@ -76,4 +90,23 @@ pub fn run(args: InspectArgs) -> Result<(), Failure> {
             std::io::stdout().lock().write_all(&bytes).map_err(|e| Failure::runtime(format!("stdout: {e}")))
         }
     }
+}
+
+/// Seconds of one cold pipeline creation (with a 1×1 dispatch), in a
+/// shader cache of its own that is removed afterwards.
+fn measure_pipeline(compiled: &quadray::Compiled, adapter: Option<String>) -> Result<f64, Failure> {
+    let cache = std::env::temp_dir().join(format!("quadray-measure-{}", std::process::id()));
+    std::fs::create_dir_all(&cache).map_err(|e| Failure::runtime(format!("{}: {e}", cache.display())))?;
+    // Safety: set before the driver loads, while no other thread reads the
+    // environment.
+    unsafe { std::env::set_var("MESA_SHADER_CACHE_DIR", &cache) };
+    let measured = (|| {
+        let gpu = quadray::gpu::Gpu::new(&quadray::gpu::AdapterChoice { name: adapter }).map_err(Failure::runtime)?;
+        let settings = quadray::gpu::RenderSettings::default();
+        let timed = quadray::gpu::time_render(&gpu, &compiled.validated.module, &compiled.abi, settings, 0, 1)
+            .map_err(Failure::runtime)?;
+        Ok(timed.timing.pipeline_seconds)
+    })();
+    let _ = std::fs::remove_dir_all(&cache);
+    measured
 }

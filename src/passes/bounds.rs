@@ -136,7 +136,9 @@ fn ellipsoid_box(q: &ir::Quadric) -> Option<Aabb> {
     let m = s.to_matrix();
     let quad = DMat3::from_mat4(m);
     let (_, scales) = super::principal::symmetric_eigen(quad);
-    if !(scales.min_element() > 0.0) || q.placement.row(3) != glam::DVec4::W {
+    // Definite beyond rounding: a slab's two zero axes come out of the
+    // eigen solver as ±1e-17, which is no ellipsoid.
+    if !(scales.min_element() > 1e-9 * scales.max_element()) || q.placement.row(3) != glam::DVec4::W {
         return None;
     }
     let inv = quad.inverse();

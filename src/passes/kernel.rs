@@ -9,16 +9,19 @@
 //! each, whatever max_bounces is. Everything else (literals, routines,
 //! features) is specialised the same way in both.
 //!
-//! The estimate counts naga expressions after inlining, per routine form
-//! (the constants below were read off generated modules: `inspect` prints
-//! the estimate beside the measured count), and turns it into pipeline
-//! seconds with a line fitted to lavapipe's cold pipeline creation
-//! (docs/performance.md, "The kernel cost model"). The unrolled form is
+//! The estimate counts naga expressions after inlining, per routine form,
+//! and turns it into pipeline seconds by the curve fitted to lavapipe's
+//! cold pipeline creation ([`super::cost`]; docs/performance.md, "The
+//! compile-cost model"). The unrolled form is
 //! kept while its estimated compile fits [`UNROLLED_BUDGET_S`] and its ray
 //! trees are sure to stay within [`ray_budget`].
 
+use super::cost::{
+    DIELECTRIC, LOOP_OVERHEAD, SHADE_BASE, SHADE_PER_CASE, SHADE_PER_LIGHT, TABLE_RECORD, TABLE_WALK, object_size,
+    pipeline_seconds,
+};
 use super::table::Table;
-use super::{Aabb, Form, PassEntry};
+use super::{Aabb, Form, PassEntry, Principal};
 use crate::ir;
 
 /// Which kernel form to emit (`--kernel`).
@@ -101,6 +104,14 @@ pub struct Kernel {
 }
 
 impl Kernel {
+    /// The estimate of the form emitted.
+    pub fn emitted(&self) -> Estimate {
+        match self.form {
+            KernelForm::Unrolled => self.unrolled,
+            KernelForm::Looped => self.looped,
+        }
+    }
+
     /// Why the chosen form cannot render the scene right, if it cannot: a
     /// tree that may pass the ray budget in the unrolled form, which has no
     /// way to report it.
@@ -138,7 +149,11 @@ pub const UNROLLED_NESTING: u32 = 60;
 /// 640×480 frame): spheres_30 0.61 → 0.30 s and 40–51 → 29–33 ms, a gain on
 /// both counts; showcase 0.24 → 0.20 s but 42 → 52 ms, glass 0.21 → 0.19 s
 /// but 50 → 94 ms, where the frame loses more than the compile gains.
-pub const SHADOW_PASS_SAVING_S: f64 = 0.1;
+/// The compile curve's square term puts showcase's saving at 0.14 s and
+/// mirrors' at 0.12 s, so the line sits above them; the scenes of 100 to
+/// 1000 distinct objects save 0.15–0.21 s, and mixed_400's frame measured
+/// the same both ways (527 and 540 ms, 5 rounds).
+pub const SHADOW_PASS_SAVING_S: f64 = 0.15;
 
 /// Loop iterations one invocation may run. Lavapipe's LLVM back end
 /// (gallivm) ends every loop once the loops of an invocation have run
@@ -199,59 +214,17 @@ pub fn ray_bound(module: &ir::Module, features: &ir::Features) -> f64 {
     total
 }
 
-/// Expressions of one object's nearest-crossing routine: its quadrics'
-/// spans, a comparison per root and an inside test per other quadric, and
-/// its box test if it has one.
-pub(super) fn object_size(forms: &[Form], boxed: bool) -> usize {
-    let n = forms.len();
-    let roots: usize = forms.iter().map(|f| if *f == Form::Plane { 1 } else { 2 }).sum();
-    let spans: usize = forms.iter().map(routine_size).sum();
-    spans + roots * (CANDIDATE + INSIDE_TEST * n.saturating_sub(1)) + if boxed { BOX_TEST } else { 0 }
-}
-
-/// Expressions of one intersection routine (span, candidates, inside tests).
-fn routine_size(form: &Form) -> usize {
-    match form {
-        Form::Plane => 26,
-        Form::Sphere { .. } => 76,
-        Form::Slab { .. } => 57,
-        Form::AxisAligned => 133,
-        Form::General => 152,
-    }
-}
-
-/// Per root candidate: the comparison, and per other quadric of the object an inside test.
-const CANDIDATE: usize = 11;
-const INSIDE_TEST: usize = 15;
-/// The box test of a bounded object.
-const BOX_TEST: usize = 57;
-/// One level's shading: normal, surface switch, light samples, the
-/// Phong-Blinn sum, Fresnel; per light and per material case.
-const SHADE_BASE: usize = 114;
-const SHADE_PER_LIGHT: usize = 38;
-const SHADE_PER_CASE: usize = 23;
-const DIELECTRIC: usize = 114;
-/// The walk of the hierarchy (box test, loop, group switch), and the loads
-/// of one group's record.
-const TABLE_WALK: usize = 90;
-const TABLE_RECORD: usize = 12;
-/// The loop and stack bookkeeping of the looped form.
-const LOOP_OVERHEAD: usize = 76;
-/// Seconds per 1000 inlined expressions, and a fixed part, of lavapipe's
-/// cold pipeline creation.
-const SECONDS_PER_KEXPR: f64 = 0.055;
-const SECONDS_FIXED: f64 = 0.04;
-
 pub(super) fn decide(
     module: &ir::Module,
     forms: &[Vec<Form>],
+    principal: &[Vec<Option<Principal>>],
     bounds: &[Option<Aabb>],
     table: Option<&Table>,
     features: &ir::Features,
     choice: KernelChoice,
     log: &mut Vec<PassEntry>,
 ) -> Kernel {
-    let routine = |oi: usize| object_size(&forms[oi], bounds[oi].is_some());
+    let routine = |oi: usize| object_size(&forms[oi], &principal[oi], bounds[oi].is_some());
     // A tabulated object costs nothing of its own: its group's routine and
     // the walk of the hierarchy are counted once, at the first member.
     let walk = |oi: usize| -> usize {
@@ -278,7 +251,7 @@ pub(super) fn decide(
         level += DIELECTRIC;
     }
     let levels = features.trace_levels.max(1);
-    let seconds = |size: usize| SECONDS_FIXED + SECONDS_PER_KEXPR * size as f64 / 1000.0;
+    let seconds = |size: usize| pipeline_seconds(size, table.is_some());
     // Each unrolled level nests its child inside a loop and an if (a
     // dielectric's two branches) or one if (a mirror); the search and the
     // shading add a few levels of their own.
@@ -293,7 +266,7 @@ pub(super) fn decide(
     };
     // Shadow rays as passes of the loop go through the path rays' search,
     // so the casters' routines are not inlined a second time.
-    let shadow_saving_s = SECONDS_PER_KEXPR * shadow as f64 / 1000.0;
+    let shadow_saving_s = seconds(level) - seconds(level - shadow);
     let shadow_passes = features.shadows && shadow_saving_s >= SHADOW_PASS_SAVING_S;
     let looped_size = if shadow_passes { level - shadow } else { level } + LOOP_OVERHEAD;
     let looped = Estimate { size: looped_size, nesting: 6 + walk_nesting, pipeline_s: seconds(looped_size) };

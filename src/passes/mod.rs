@@ -7,6 +7,7 @@
 mod bounds;
 pub mod bvh;
 mod classify;
+pub mod cost;
 mod frame;
 mod kernel;
 mod numerics;
@@ -123,7 +124,16 @@ pub fn run(module: &ir::Module, options: PassOptions, numerics: Numerics) -> Spe
         options.table,
         &mut log,
     );
-    let kernel = kernel::decide(module, &forms, &bounds, table.as_ref(), &features, options.kernel, &mut log);
+    let kernel = kernel::decide(
+        module,
+        &forms,
+        &routines.principal,
+        &bounds,
+        table.as_ref(),
+        &features,
+        options.kernel,
+        &mut log,
+    );
     let primary = primary::primary_ray(module);
     primary::log(&primary, &mut log);
     Specialization {

@@ -210,8 +210,9 @@ pub(super) fn decide(
         }
     }
     let min = if choice == TableChoice::Always { 1 } else { TABLE_MIN_MEMBERS };
-    let size =
-        |members: &[usize]| -> usize { members.iter().map(|&oi| super::kernel::object_size(&forms[oi], false)).sum() };
+    let size = |members: &[usize]| -> usize {
+        members.iter().map(|&oi| super::cost::object_size(&forms[oi], &principal[oi], false)).sum()
+    };
     let literal_size: usize = candidates.iter().filter(|(_, m)| m.len() >= min).map(|(_, m)| size(m)).sum();
     if choice == TableChoice::Auto && literal_size < TABLE_MIN_SIZE {
         log.push(PassEntry {
