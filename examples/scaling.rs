@@ -14,7 +14,8 @@
 //! and validation alone, the cost model's predicted cold pipeline beside
 //! the measured one (the first pipeline in a fresh cache, with one 1×1
 //! dispatch), the median frame of the compiled shader and of `--generic`
-//! (5 frames after one warm-up), and time to picture: the whole `quadray
+//! (5 frames after one warm-up; for `--generic` past 100 mixed objects, one
+//! frame), and time to picture: the whole `quadray
 //! render` process cold (an empty cache), warm (the same command again),
 //! with `--device cpu` and with `--generic`.
 
@@ -78,7 +79,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
         let settings = RenderSettings::default();
         let cold = time_render(&gpu, &compiled.validated.module, &compiled.abi, settings, 1, 5)?;
-        let bench = BenchOptions { width: 640, height: 480, runs: 5, warmup: 1 };
+        // `--generic` loops over every object per ray: past 100 distinct
+        // objects a frame takes tens of seconds, so one frame there.
+        let slow = name.starts_with("mixed") && compiled.ir.objects.len() > 101;
+        let bench =
+            BenchOptions { width: 640, height: 480, runs: if slow { 1 } else { 5 }, warmup: usize::from(!slow) };
         let generic = time_generic(&gpu, &compiled.ir, settings, bench)?.timing.median();
         let routines = compiled.spec.table.as_ref().map_or(0, |t| t.groups.len())
             + (0..compiled.ir.objects.len())

@@ -210,6 +210,23 @@ fn distinct_transformed_objects_are_tabulated_by_routine() {
     }
 }
 
+/// The same distinct objects ten million units from the origin: the table's
+/// constants are formed in f64 in the eye's frame, as the literals are, so
+/// the walk still finds what the f64 reference finds.
+#[test]
+fn tabulated_objects_far_from_the_origin_agree_with_the_reference() {
+    let Some(gpu) = common::gpu() else { return };
+    let source = quadray::bench::mixed_scene_at(24, 4, [1.0e7, -3.0e6, -2.0e7]);
+    let walked = compile(&source, &options(TableChoice::Auto, Some(Aov::Id)));
+    assert_eq!(
+        walked.spec.table.as_ref().expect("tabulated").groups.iter().map(|g| g.members.len()).sum::<usize>(),
+        24
+    );
+    let reference = quadray::reference::render_aov(&walked.ir, Aov::Id).data;
+    let mismatch = quadray::metrics::id_mismatch(&ids(gpu, &walked), &reference);
+    assert!(mismatch <= common::ID_MISMATCH, "{:.4}%", mismatch * 100.0);
+}
+
 /// With naive roots (no principal frame) the quadrics keep all ten
 /// coefficients, and still share one routine through the table.
 #[test]

@@ -28,14 +28,20 @@ pub const MIXED_KINDS: [&str; 8] = [
 /// RON of a scene of `n` distinct objects (and a floor), 640×480,
 /// max_bounces 2, two lights; the same `seed` gives the same text.
 pub fn mixed_scene(n: usize, seed: u64) -> String {
+    mixed_scene_at(n, seed, [0.0; 3])
+}
+
+/// [`mixed_scene`] moved by `offset`: camera, lights, floor and objects.
+pub fn mixed_scene_at(n: usize, seed: u64, offset: [f64; 3]) -> String {
+    let [ox, oy, oz] = offset;
     let mut rng = SplitMix(seed);
     let cols = ((n as f64 * 4.0 / 3.0).sqrt().ceil() as usize).max(1);
     let rows = n.div_ceil(cols).max(1);
     let spacing = 1.3;
     let (w, d) = (cols as f64 * spacing, rows as f64 * spacing);
     let mut s = String::new();
-    let eye = (0.0, 0.55 * d.max(w) + 1.5, 0.35 * d + 2.5);
-    let look = (0.0, 0.0, -0.45 * d);
+    let eye = (ox, oy + 0.55 * d.max(w) + 1.5, oz + 0.35 * d + 2.5);
+    let look = (ox, oy, oz - 0.45 * d);
     writeln!(s, "// {n} distinct objects, seed {seed}: written by quadray::bench::mixed_scene.").unwrap();
     writeln!(s, "Scene(").unwrap();
     writeln!(
@@ -48,8 +54,14 @@ pub fn mixed_scene(n: usize, seed: u64) -> String {
     writeln!(s, "    max_bounces: 2,").unwrap();
     writeln!(s, "    ambient: (0.08, 0.08, 0.1),").unwrap();
     writeln!(s, "    lights: [").unwrap();
-    writeln!(s, "        Point(position: ({:.1}, {:.1}, {:.1}), color: (0.9, 0.9, 0.85)),", -0.4 * w, 2.0 * d, 0.5 * d)
-        .unwrap();
+    writeln!(
+        s,
+        "        Point(position: ({:.1}, {:.1}, {:.1}), color: (0.9, 0.9, 0.85)),",
+        ox - 0.4 * w,
+        oy + 2.0 * d,
+        oz + 0.5 * d
+    )
+    .unwrap();
     writeln!(s, "        Directional(direction: (0.6, -1.0, -0.4), color: (0.3, 0.3, 0.35)),").unwrap();
     writeln!(s, "    ],").unwrap();
     writeln!(s, "    materials: {{").unwrap();
@@ -69,14 +81,14 @@ pub fn mixed_scene(n: usize, seed: u64) -> String {
     writeln!(s, "    objects: [").unwrap();
     writeln!(
         s,
-        "        (name: \"floor\", material: \"floor\", shape: [Plane(normal: (0.0, 1.0, 0.0), offset: 0.0)]),"
+        "        (name: \"floor\", material: \"floor\", shape: [Plane(normal: (0.0, 1.0, 0.0), offset: {oy:.3})]),"
     )
     .unwrap();
     let materials = ["clay", "jade", "chrome"];
     for i in 0..n {
         let (col, row) = (i % cols, i / cols);
-        let x = (col as f64 + 0.5) * spacing - 0.5 * w + rng.range(-0.15, 0.15);
-        let z = -(row as f64 + 0.5) * spacing + rng.range(-0.15, 0.15);
+        let x = ox + (col as f64 + 0.5) * spacing - 0.5 * w + rng.range(-0.15, 0.15);
+        let z = oz - (row as f64 + 0.5) * spacing + rng.range(-0.15, 0.15);
         let rotate = (rng.range(-180.0, 180.0), rng.range(-180.0, 180.0), rng.range(-180.0, 180.0));
         let kind = i % MIXED_KINDS.len();
         // Spheres scale uniformly (they stay spheres); the rest do not.
@@ -116,7 +128,7 @@ pub fn mixed_scene(n: usize, seed: u64) -> String {
         };
         writeln!(
             s,
-            "        (name: \"o{i}\", material: \"{}\", shape: [{shape}], transform: (scale: ({:.3}, {:.3}, {:.3}), rotate: ({:.1}, {:.1}, {:.1}), translate: ({x:.3}, 0.55, {z:.3}))),",
+            "        (name: \"o{i}\", material: \"{}\", shape: [{shape}], transform: (scale: ({:.3}, {:.3}, {:.3}), rotate: ({:.1}, {:.1}, {:.1}), translate: ({x:.3}, {:.3}, {z:.3}))),",
             materials[(i + row) % materials.len()],
             scale.0,
             scale.1,
@@ -124,6 +136,7 @@ pub fn mixed_scene(n: usize, seed: u64) -> String {
             rotate.0,
             rotate.1,
             rotate.2,
+            oy + 0.55,
         )
         .unwrap();
     }

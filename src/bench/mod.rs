@@ -10,7 +10,7 @@ mod partial;
 mod plot;
 mod reference_cache;
 
-pub use mixed::{MIXED_KINDS, mixed_scene};
+pub use mixed::{MIXED_KINDS, mixed_scene, mixed_scene_at};
 pub use partial::PartialCsv;
 pub use plot::plot;
 pub use reference_cache::{ConvergedReference, converged_reference};
