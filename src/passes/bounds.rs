@@ -42,7 +42,7 @@ pub(super) fn bound(module: &ir::Module, enabled: bool, log: &mut Vec<PassEntry>
                 )
             });
             let decision;
-            let result = match object_box(object) {
+            let result = match world_box(object) {
                 Some(_) if cheap => {
                     decision = "none: its spheres, slabs and planes are as cheap to test as a box".to_string();
                     None
@@ -87,6 +87,15 @@ pub fn object_box(object: &ir::Object) -> Option<Aabb> {
     })?;
     // Disjoint boxes mean an empty interior: any small box will do.
     Some(Aabb { min: b.min, max: [0, 1, 2].map(|i| b.max[i].max(b.min[i])) })
+}
+
+/// The box interval propagation finds in world axes alone: what a literal
+/// object's routine tests. A rotated object gets none here, on purpose:
+/// with its box from [`object_box`], transformed.ron's frame measured 21.0
+/// against 23.9 ms (`frame_time`, 9 rounds), its objects large on screen;
+/// the table, which needs every member bounded, takes the tighter one.
+pub fn world_box(object: &ir::Object) -> Option<Aabb> {
+    box_in_frame(object, &DMat3::IDENTITY)
 }
 
 /// Interval propagation over the object's quadrics written in the frame

@@ -58,14 +58,14 @@ pub(super) const TABLE_RECORD: usize = 12;
 pub(super) const LOOP_OVERHEAD: usize = 76;
 
 /// Lavapipe's cold pipeline creation, the fixed part: seconds.
-pub const SECONDS_FIXED: f64 = 0.044;
+pub const SECONDS_FIXED: f64 = 0.059;
 /// The linear part: seconds per 1,000 inlined expressions.
 pub const SECONDS_PER_KEXPR: f64 = 0.037;
 /// The superlinear part: seconds per (1,000 inlined expressions)².
-pub const SECONDS_PER_KEXPR_SQUARED: f64 = 0.0113;
+pub const SECONDS_PER_KEXPR_SQUARED: f64 = 0.0124;
 /// What a shader that walks the table costs beyond its expressions: the
 /// walk's loop and its table reads compile slower than straight code.
-pub const SECONDS_WITH_TABLE: f64 = 0.11;
+pub const SECONDS_WITH_TABLE: f64 = 0.118;
 
 /// Predicted cold pipeline creation, seconds, for a shader of `size`
 /// inlined expressions that walks a table or not.

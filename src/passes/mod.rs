@@ -17,7 +17,7 @@ mod prune;
 mod routines;
 mod table;
 
-pub use bounds::{Aabb, object_box};
+pub use bounds::{Aabb, object_box, world_box};
 pub use classify::Form;
 pub use frame::camera_centred;
 pub use kernel::{
