@@ -106,6 +106,23 @@ fn ids(gpu: &quadray::gpu::Gpu, compiled: &Compiled) -> Vec<f32> {
     quadray::render(gpu, compiled, Default::default()).unwrap().pixels.chunks(4).map(|p| p[0]).collect()
 }
 
+/// The id image through the hierarchy against the literal routines' and
+/// the f64 reference's, each within the id tolerance; returns the walked ids.
+fn walk_matches_flat(gpu: &quadray::gpu::Gpu, seed: u64, walked: &Compiled, flat: &Compiled) -> Vec<f32> {
+    let (a, b) = (ids(gpu, walked), ids(gpu, flat));
+    let reference = quadray::reference::render_aov(&walked.ir, Aov::Id).data;
+    let between = quadray::metrics::id_mismatch(&a, &b);
+    let against = quadray::metrics::id_mismatch(&a, &reference);
+    eprintln!(
+        "seed {seed}: id mismatch {:.4}% against literal, {:.4}% against the reference",
+        between * 100.0,
+        against * 100.0
+    );
+    assert!(between <= common::ID_MISMATCH, "seed {seed}: walked against flat {:.4}%", between * 100.0);
+    assert!(against <= common::ID_MISMATCH, "seed {seed}: walked against the reference {:.4}%", against * 100.0);
+    a
+}
+
 #[test]
 fn the_hierarchy_finds_what_the_flat_search_finds_on_random_scenes() {
     let Some(gpu) = common::gpu() else { return };
@@ -119,17 +136,7 @@ fn the_hierarchy_finds_what_the_flat_search_finds_on_random_scenes() {
         // centred quadric ∩ slab for the capped cylinders and cones alike.
         assert_eq!(table.groups.len(), 5, "seed {seed}: one group per routine");
         assert!(flat.spec.table.is_none());
-        let (a, b) = (ids(gpu, &walked), ids(gpu, &flat));
-        let reference = quadray::reference::render_aov(&walked.ir, Aov::Id).data;
-        let between = quadray::metrics::id_mismatch(&a, &b);
-        let against = quadray::metrics::id_mismatch(&a, &reference);
-        eprintln!(
-            "seed {seed}: id mismatch {:.4}% against literal, {:.4}% against the reference",
-            between * 100.0,
-            against * 100.0
-        );
-        assert!(between <= common::ID_MISMATCH, "seed {seed}: walked against flat {:.4}%", between * 100.0);
-        assert!(against <= common::ID_MISMATCH, "seed {seed}: walked against the reference {:.4}%", against * 100.0);
+        let a = walk_matches_flat(gpu, seed, &walked, &flat);
         // Some pixels of every object are seen, so the ids are a real test.
         assert!(a.iter().any(|&id| id > 40.0));
     }
@@ -187,17 +194,7 @@ fn distinct_transformed_objects_are_tabulated_by_routine() {
             ],
             "seed {seed}"
         );
-        let (a, b) = (ids(gpu, &walked), ids(gpu, &flat));
-        let between = quadray::metrics::id_mismatch(&a, &b);
-        let reference = quadray::reference::render_aov(&walked.ir, Aov::Id).data;
-        let against = quadray::metrics::id_mismatch(&a, &reference);
-        eprintln!(
-            "seed {seed}: id mismatch {:.4}% against literal, {:.4}% against the reference",
-            between * 100.0,
-            against * 100.0
-        );
-        assert!(between <= common::ID_MISMATCH, "seed {seed}: walked against flat {:.4}%", between * 100.0);
-        assert!(against <= common::ID_MISMATCH, "seed {seed}: walked against the reference {:.4}%", against * 100.0);
+        let a = walk_matches_flat(gpu, seed, &walked, &flat);
         assert!(a.iter().filter(|&&id| id > 1.0).count() > a.len() / 20, "the objects are in view");
         let colour = |table| {
             let c = compile(&source, &options(table, None));

@@ -98,32 +98,25 @@ pub fn mixed_scene_at(n: usize, seed: u64, offset: [f64; 3]) -> String {
         } else {
             (rng.range(0.6, 1.1), rng.range(0.6, 1.1), rng.range(0.6, 1.1))
         };
+        // The cut that closes the shapes along their local y axis.
+        const CUT: &str = "Slab(normal: (0.0, 1.0, 0.0), min: -0.4, max: 0.4)";
         let shape = match kind {
             0 => "Ellipsoid(center: (0.0, 0.0, 0.0), radii: (0.5, 0.35, 0.25))".to_string(),
             1 => format!(
                 "Sphere(center: (0.0, 0.0, 0.0), radius: 0.45), Slab(normal: (0.0, 1.0, 0.0), min: {:.3}, max: 0.45)",
                 rng.range(-0.4, 0.1)
             ),
-            2 => format!(
-                "Cylinder(axis: Y, center: (0.0, 0.0, 0.0), radius: {:.3}), Slab(normal: (0.0, 1.0, 0.0), min: -0.4, max: 0.4)",
-                rng.range(0.2, 0.35)
-            ),
-            3 => format!(
-                "Cone(axis: Y, apex: (0.0, 0.4, 0.0), half_angle: {:.1}), Slab(normal: (0.0, 1.0, 0.0), min: -0.4, max: 0.4)",
-                rng.range(18.0, 30.0)
-            ),
+            2 => format!("Cylinder(axis: Y, center: (0.0, 0.0, 0.0), radius: {:.3}), {CUT}", rng.range(0.2, 0.35)),
+            3 => format!("Cone(axis: Y, apex: (0.0, 0.4, 0.0), half_angle: {:.1}), {CUT}", rng.range(18.0, 30.0)),
             4 => format!(
                 "Sphere(center: (0.0, 0.0, 0.0), radius: 0.45), Sphere(center: ({:.3}, 0.0, 0.0), radius: 0.45)",
                 rng.range(0.3, 0.5)
             ),
             5 => format!(
-                "Hyperboloid(axis: Y, center: (0.0, 0.0, 0.0), radii: ({0:.3}, 0.3, {0:.3}), sheets: 1), Slab(normal: (0.0, 1.0, 0.0), min: -0.4, max: 0.4)",
+                "Hyperboloid(axis: Y, center: (0.0, 0.0, 0.0), radii: ({0:.3}, 0.3, {0:.3}), sheets: 1), {CUT}",
                 rng.range(0.12, 0.2)
             ),
-            6 => format!(
-                "Paraboloid(axis: Y, vertex: (0.0, -0.4, 0.0), focal: {:.3}), Slab(normal: (0.0, 1.0, 0.0), min: -0.4, max: 0.4)",
-                rng.range(0.03, 0.08)
-            ),
+            6 => format!("Paraboloid(axis: Y, vertex: (0.0, -0.4, 0.0), focal: {:.3}), {CUT}", rng.range(0.03, 0.08)),
             _ => format!("Sphere(center: (0.0, 0.0, 0.0), radius: {:.3})", rng.range(0.3, 0.45)),
         };
         writeln!(
