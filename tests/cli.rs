@@ -64,6 +64,65 @@ fn nonsense_flags_and_missing_folders_are_refused_before_work() {
     assert_eq!(code(&quadray(&["compile", "/no/such/scene.ron"])), 2);
 }
 
+/// An output that is an input is refused before any work, whether named
+/// by the same path, through a symbolic link or as a hard link, and so is
+/// one inside the `--templates` folder: exit 2, every file as it was.
+#[test]
+fn an_output_that_is_an_input_is_refused() {
+    let dir = temp_dir("same");
+    let scene = dir.join("a.ron");
+    let text = std::fs::read_to_string(root("tests/scenes/tiny.ron")).unwrap();
+    std::fs::write(&scene, &text).unwrap();
+    let link = dir.join("link.ron");
+    let hard = dir.join("hard.ron");
+    #[cfg(unix)]
+    std::os::unix::fs::symlink(&scene, &link).unwrap();
+    std::fs::hard_link(&scene, &hard).unwrap();
+    let s = scene.to_str().unwrap();
+    let mut outputs =
+        vec![s.to_string(), dir.join(".").join("a.ron").display().to_string(), hard.display().to_string()];
+    if link.exists() {
+        outputs.push(link.display().to_string());
+    }
+    for out in &outputs {
+        for command in [vec!["render", s, "-o", out], vec!["compile", s, "-o", out], vec!["inspect", s, "-o", out]] {
+            let output = quadray(&command);
+            assert_eq!(code(&output), 2, "{command:?}: {}", stderr(&output));
+            assert!(stderr(&output).contains("is the input"), "{command:?}: {}", stderr(&output));
+            assert!(!stderr(&output).contains("sample(s)"), "{command:?} rendered first: {}", stderr(&output));
+        }
+    }
+    let output = quadray(&["diff", s, s, "-o", s]);
+    assert_eq!(code(&output), 2, "{}", stderr(&output));
+    assert_eq!(std::fs::read_to_string(&scene).unwrap(), text, "the scene was touched");
+    // Into the templates folder.
+    let templates = dir.join("templates");
+    std::fs::create_dir_all(&templates).unwrap();
+    let inside = templates.join("entry.wgsl");
+    let output = quadray(&["compile", s, "--templates", templates.to_str().unwrap(), "-o", inside.to_str().unwrap()]);
+    assert_eq!(code(&output), 2, "{}", stderr(&output));
+    assert!(stderr(&output).contains("templates folder"), "{}", stderr(&output));
+    assert!(!inside.exists());
+}
+
+/// An output folder that takes no new file is refused before the render,
+/// and the summary line is printed only once the picture is written.
+#[test]
+#[cfg(target_os = "linux")]
+fn an_unwritable_output_is_refused_before_the_work() {
+    let scene = root("tests/scenes/tiny.ron");
+    let output = quadray(&["render", &scene, "-o", "/proc/x.png", "--device", "cpu"]);
+    assert_eq!(code(&output), 2, "{}", stderr(&output));
+    assert!(stderr(&output).contains("cannot write /proc/x.png"), "{}", stderr(&output));
+    assert!(!stderr(&output).contains("sample(s)"), "rendered before refusing: {}", stderr(&output));
+    let dir = temp_dir("summary");
+    let out = dir.join("tiny.png");
+    let output = quadray(&["render", &scene, "-o", out.to_str().unwrap(), "--device", "cpu"]);
+    assert_eq!(code(&output), 0, "{}", stderr(&output));
+    assert!(stderr(&output).contains("sample(s) on the CPU reference renderer"), "{}", stderr(&output));
+    assert!(out.exists());
+}
+
 /// A failed compile leaves the previous shader in place.
 #[test]
 fn failed_compile_keeps_the_old_output() {

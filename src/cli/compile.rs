@@ -16,7 +16,7 @@ pub struct CompileArgs {
 
 pub fn run(args: CompileArgs) -> Result<(), Failure> {
     if let Some(out) = &args.output {
-        check_output(out)?;
+        check_output(out, &[&args.scene], args.overrides.templates.as_deref())?;
     }
     // Written only after validation, so a failed compile keeps the old file.
     let bytes = match &args.output {

@@ -25,7 +25,7 @@ fn open(path: &Path) -> Result<image::DynamicImage, Failure> {
 
 pub fn run(args: DiffArgs) -> Result<(), Failure> {
     if let Some(out) = &args.output {
-        check_output(out)?;
+        check_output(out, &[&args.a, &args.b], None)?;
     }
     let (a, b) = (open(&args.a)?, open(&args.b)?);
     if (a.width(), a.height()) != (b.width(), b.height()) {

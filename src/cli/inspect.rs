@@ -39,7 +39,7 @@ pub enum Emit {
 
 pub fn run(args: InspectArgs) -> Result<(), Failure> {
     if let Some(out) = &args.output {
-        check_output(out)?;
+        check_output(out, &[&args.scene], args.overrides.templates.as_deref())?;
     }
     let compiled = compile_scene(&args.scene, &args.overrides, None)?;
     let report = || -> Result<quadray::inspect::Report, Failure> {

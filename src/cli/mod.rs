@@ -216,7 +216,12 @@ fn read_input(path: &Path) -> Result<String, Failure> {
 }
 
 /// Refuses an output path whose folder does not exist, before any work.
-fn check_output(path: &Path) -> Result<(), Failure> {
+/// Refuses, before any work, an output that cannot be written or that would
+/// destroy something the user has: the folder must exist and take a new
+/// file, the name must not be a folder, and it must be none of `inputs`
+/// (by path, through a link, or as a hard link: the same device and inode)
+/// and not inside the `templates` folder.
+fn check_output(path: &Path, inputs: &[&Path], templates: Option<&Path>) -> Result<(), Failure> {
     let parent = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
     if !parent.is_dir() {
         return Err(Failure::bad_input(format!(
@@ -228,7 +233,52 @@ fn check_output(path: &Path) -> Result<(), Failure> {
     if path.is_dir() {
         return Err(Failure::bad_input(format!("cannot write {}: it is a folder", path.display())));
     }
-    Ok(())
+    for input in inputs {
+        if same_file(path, input) {
+            return Err(Failure::bad_input(format!(
+                "cannot write {}: it is the input {}, which the output would replace; name another file",
+                path.display(),
+                input.display()
+            )));
+        }
+    }
+    if let Some(dir) = templates
+        && let (Ok(dir), Ok(folder)) = (dir.canonicalize(), parent.canonicalize())
+        && folder.starts_with(&dir)
+    {
+        return Err(Failure::bad_input(format!(
+            "cannot write {}: it is inside the templates folder {}; name a file elsewhere",
+            path.display(),
+            dir.display()
+        )));
+    }
+    // A file that can be made there now: the folder is writable.
+    let probe = parent.join(format!(".quadray-probe-{}", std::process::id()));
+    match std::fs::OpenOptions::new().write(true).create_new(true).open(&probe) {
+        Ok(_) => {
+            let _ = std::fs::remove_file(&probe);
+            Ok(())
+        }
+        Err(e) => Err(Failure::bad_input(format!("cannot write {}: {e}", path.display()))),
+    }
+}
+
+/// Whether two paths name one file: the same device and inode where the
+/// platform has them, else the same canonical path.
+fn same_file(a: &Path, b: &Path) -> bool {
+    let (Ok(ma), Ok(mb)) = (std::fs::metadata(a), std::fs::metadata(b)) else {
+        return false;
+    };
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt;
+        ma.dev() == mb.dev() && ma.ino() == mb.ino()
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = (ma, mb);
+        a.canonicalize().ok().is_some_and(|a| b.canonicalize().ok() == Some(a))
+    }
 }
 
 /// Parses and compiles a scene file with the flags' overrides.

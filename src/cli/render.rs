@@ -65,11 +65,11 @@ enum Rendered {
 }
 
 pub fn run(args: RenderArgs) -> Result<(), Failure> {
-    check_output(&args.output)?;
+    check_output(&args.output, &[&args.input], args.overrides.templates.as_deref())?;
     let aov = args.aov.map(Aov::from);
     let is_shader = args.input.extension().is_some_and(|e| e.eq_ignore_ascii_case("wgsl"));
     let started = Instant::now();
-    let rendered = if is_shader {
+    let (rendered, summary) = if is_shader {
         render_shader_file(&args)?
     } else {
         let compiled = compile_scene(&args.input, &args.overrides, aov)?;
@@ -77,24 +77,28 @@ pub fn run(args: RenderArgs) -> Result<(), Failure> {
         match open_gpu(&args)? {
             Some(gpu) if args.generic => {
                 let image = quadray::generic::render_generic(&gpu, &compiled.ir, RenderSettings { tile: args.tile })?;
-                report(
+                let summary = report(
                     &args.output,
                     &compiled.abi,
                     &format!("{} (generic shader)", gpu.describe()),
                     compiled_in,
                     started.elapsed() - compiled_in,
                 );
-                gpu_output(image, None)
+                (gpu_output(image, None), summary)
             }
             Some(gpu) => {
                 let image = quadray::render(&gpu, &compiled, RenderSettings { tile: args.tile })?;
-                report(&args.output, &compiled.abi, &gpu.describe(), compiled_in, started.elapsed() - compiled_in);
-                gpu_output(image, aov)
+                let summary =
+                    report(&args.output, &compiled.abi, &gpu.describe(), compiled_in, started.elapsed() - compiled_in);
+                (gpu_output(image, aov), summary)
             }
             None => render_on_cpu(&args, &compiled, aov),
         }
     };
-    write(&args.output, rendered)
+    // The summary says the picture is there: only once it is.
+    write(&args.output, rendered)?;
+    eprintln!("{summary}");
+    Ok(())
 }
 
 /// The GPU, or None when the CPU reference should render instead.
@@ -112,7 +116,7 @@ fn open_gpu(args: &RenderArgs) -> Result<Option<Gpu>, Failure> {
     }
 }
 
-fn render_shader_file(args: &RenderArgs) -> Result<Rendered, Failure> {
+fn render_shader_file(args: &RenderArgs) -> Result<(Rendered, String), Failure> {
     if !args.overrides.is_empty() || args.overrides.templates.is_some() || args.aov.is_some() || args.generic {
         return Err(Failure::bad_input(
             "--width, --height, --samples, --bounces, --templates, --aov and --generic apply to scenes; a shader \
@@ -128,12 +132,12 @@ fn render_shader_file(args: &RenderArgs) -> Result<Rendered, Failure> {
     let gpu = Gpu::new(&AdapterChoice { name: args.adapter.clone() }).map_err(Failure::runtime)?;
     let compiled_in = started.elapsed();
     let image = quadray::render_module(&gpu, &validated.module, &abi, RenderSettings { tile: args.tile })?;
-    report(&args.output, &abi, &gpu.describe(), compiled_in, started.elapsed() - compiled_in);
-    Ok(gpu_output(image, abi.aov))
+    let summary = report(&args.output, &abi, &gpu.describe(), compiled_in, started.elapsed() - compiled_in);
+    Ok((gpu_output(image, abi.aov), summary))
 }
 
 /// The f64 reference renders the lowered IR, the same whatever shader was compiled.
-fn render_on_cpu(args: &RenderArgs, compiled: &quadray::Compiled, aov: Option<Aov>) -> Rendered {
+fn render_on_cpu(args: &RenderArgs, compiled: &quadray::Compiled, aov: Option<Aov>) -> (Rendered, String) {
     let started = Instant::now();
     let ir = &compiled.ir;
     let rendered = match aov {
@@ -147,7 +151,7 @@ fn render_on_cpu(args: &RenderArgs, compiled: &quadray::Compiled, aov: Option<Ao
             Rendered::Aov { aov, width: image.width, height: image.height, values: image.data, channels }
         }
     };
-    eprintln!(
+    let summary = format!(
         "{}: {}×{}, {} sample(s) on the CPU reference renderer ({:.2?})",
         args.output.display(),
         ir.image.width,
@@ -155,7 +159,7 @@ fn render_on_cpu(args: &RenderArgs, compiled: &quadray::Compiled, aov: Option<Ao
         ir.image.samples(),
         started.elapsed()
     );
-    rendered
+    (rendered, summary)
 }
 
 fn gpu_output(image: quadray::image_io::FloatImage, aov: Option<Aov>) -> Rendered {
@@ -175,14 +179,14 @@ fn report(
     device: &str,
     compile: std::time::Duration,
     render: std::time::Duration,
-) {
-    eprintln!(
+) -> String {
+    format!(
         "{}: {}×{}, {} sample(s) on {device} (compile {compile:.2?}, render {render:.2?})",
         output.display(),
         abi.width,
         abi.height,
         abi.samples
-    );
+    )
 }
 
 fn write(path: &Path, rendered: Rendered) -> Result<(), Failure> {

@@ -28,7 +28,7 @@ pub fn run(args: StressArgs) -> Result<(), Failure> {
         args.scenes.clone()
     };
     if let Some(output) = &args.output {
-        check_output(output)?;
+        check_output(output, &scenes.iter().map(|p| p.as_path()).collect::<Vec<_>>(), None)?;
     }
     let sources = scenes.iter().map(|p| Ok((p.clone(), read_input(p)?))).collect::<Result<Vec<_>, Failure>>()?;
     // Odd, so that a pixel centre lies on the optical axis, where cone_apex
