@@ -123,6 +123,29 @@ fn an_unwritable_output_is_refused_before_the_work() {
     assert!(out.exists());
 }
 
+/// Flags that cannot apply together are refused before any work, and an
+/// AOV render says it traced one ray per pixel, whatever the scene's samples.
+#[test]
+fn flags_that_cannot_apply_are_refused() {
+    let dir = temp_dir("flags");
+    let scene = root("tests/scenes/tiny.ron");
+    let out = dir.join("x.png");
+    let out = out.to_str().unwrap();
+    for (args, says) in [
+        (vec!["render", &scene, "-o", out, "--generic", "--device", "cpu"], "--generic"),
+        (vec!["render", &scene, "-o", out, "--aov", "id", "--samples", "4"], "--samples does not apply to --aov"),
+        (vec!["inspect", &scene, "--json", "--emit", "glsl"], "--json"),
+    ] {
+        let output = quadray(&args);
+        assert_eq!(code(&output), 2, "{args:?}: {}", stderr(&output));
+        assert!(stderr(&output).contains(says), "{args:?}: {}", stderr(&output));
+    }
+    assert!(!Path::new(out).exists());
+    let output = quadray(&["render", &scene, "-o", out, "--aov", "shadow", "--device", "cpu"]);
+    assert_eq!(code(&output), 0, "{}", stderr(&output));
+    assert!(stderr(&output).contains("one primary ray per pixel"), "{}", stderr(&output));
+}
+
 /// A failed compile leaves the previous shader in place.
 #[test]
 fn failed_compile_keeps_the_old_output() {

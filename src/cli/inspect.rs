@@ -38,6 +38,12 @@ pub enum Emit {
 }
 
 pub fn run(args: InspectArgs) -> Result<(), Failure> {
+    if args.json && args.emit.is_some() {
+        return Err(Failure::bad_input("--json formats the report and --emit writes the shader instead: give one"));
+    }
+    if args.measure && args.emit.is_some() {
+        return Err(Failure::bad_input("--measure times the shader for the report: it cannot go with --emit"));
+    }
     if let Some(out) = &args.output {
         check_output(out, &[&args.scene], args.overrides.templates.as_deref())?;
     }
@@ -52,9 +58,6 @@ pub fn run(args: InspectArgs) -> Result<(), Failure> {
         }
         Ok(report)
     };
-    if args.measure && args.emit.is_some() {
-        return Err(Failure::bad_input("--measure times the shader for the report: it cannot go with --emit"));
-    }
     let bytes = match args.emit {
         None if args.json => {
             let report = report()?;

@@ -27,7 +27,8 @@ pub struct RenderArgs {
     #[arg(long, default_value_t = 256, value_parser = clap::value_parser!(u32).range(1..=16384))]
     pub tile: u32,
     /// Render with the generic, scene-independent shader that reads the
-    /// scene from storage buffers (the baseline the compiled shader beats).
+    /// scene from uniform buffers, or storage buffers for scenes too large
+    /// for them (the baseline the compiled shader beats). Not with --device cpu.
     #[arg(long, conflicts_with = "aov")]
     pub generic: bool,
 }
@@ -65,6 +66,16 @@ enum Rendered {
 }
 
 pub fn run(args: RenderArgs) -> Result<(), Failure> {
+    if args.generic && args.device == Device::Cpu {
+        return Err(Failure::bad_input(
+            "--generic is a GPU shader and --device cpu the f64 reference renderer: give one of them",
+        ));
+    }
+    if args.aov.is_some() && args.overrides.samples.is_some() {
+        return Err(Failure::bad_input(
+            "--samples does not apply to --aov: an AOV traces one primary ray through each pixel centre",
+        ));
+    }
     check_output(&args.output, &[&args.input], args.overrides.templates.as_deref())?;
     let aov = args.aov.map(Aov::from);
     let is_shader = args.input.extension().is_some_and(|e| e.eq_ignore_ascii_case("wgsl"));
@@ -151,12 +162,15 @@ fn render_on_cpu(args: &RenderArgs, compiled: &quadray::Compiled, aov: Option<Ao
             Rendered::Aov { aov, width: image.width, height: image.height, values: image.data, channels }
         }
     };
+    let rays = match aov {
+        Some(_) => "one primary ray per pixel".to_string(),
+        None => format!("{} sample(s)", ir.image.samples()),
+    };
     let summary = format!(
-        "{}: {}×{}, {} sample(s) on the CPU reference renderer ({:.2?})",
+        "{}: {}×{}, {rays} on the CPU reference renderer ({:.2?})",
         args.output.display(),
         ir.image.width,
         ir.image.height,
-        ir.image.samples(),
         started.elapsed()
     );
     (rendered, summary)
@@ -180,12 +194,15 @@ fn report(
     compile: std::time::Duration,
     render: std::time::Duration,
 ) -> String {
+    let rays = match abi.aov {
+        Some(_) => "one primary ray per pixel".to_string(),
+        None => format!("{} sample(s)", abi.samples),
+    };
     format!(
-        "{}: {}×{}, {} sample(s) on {device} (compile {compile:.2?}, render {render:.2?})",
+        "{}: {}×{}, {rays} on {device} (compile {compile:.2?}, render {render:.2?})",
         output.display(),
         abi.width,
         abi.height,
-        abi.samples
     )
 }
 
