@@ -180,6 +180,64 @@ fn temp_path(path: &Path) -> std::path::PathBuf {
     path.with_file_name(format!(".{name}.{}.tmp", std::process::id()))
 }
 
+/// The kinds of file a picture is written as, chosen by the output's
+/// extension.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Format {
+    /// PNG: colour as 8-bit sRGB, ids as 16-bit grey, shadow as 8-bit grey.
+    Png,
+    /// OpenEXR, 32-bit float: colour as linear, unclamped radiance (the
+    /// HDR picture, no tone mapping); AOVs as their values.
+    Exr,
+}
+
+/// What `--aov` (or colour, `None`) can be written as, for messages.
+pub fn accepted(aov: Option<crate::abi::Aov>) -> &'static str {
+    use crate::abi::Aov;
+    match aov {
+        None => ".png (8-bit sRGB) or .exr (linear float radiance, unclamped)",
+        Some(Aov::Id) => ".png (16-bit grey ids) or .exr (float ids)",
+        Some(Aov::Shadow) => ".png (8-bit grey) or .exr (float shares)",
+        Some(Aov::Depth | Aov::Normal) => ".exr (32-bit float; PNG cannot hold them)",
+    }
+}
+
+/// The format for `path` and what is written: by its extension (any case);
+/// a path without one (`-`, a device) gets the first format the picture
+/// takes. Anything else is refused with the formats accepted.
+pub fn format_for(path: &Path, aov: Option<crate::abi::Aov>) -> Result<Format, String> {
+    use crate::abi::Aov;
+    let float_only = matches!(aov, Some(Aov::Depth | Aov::Normal));
+    let ext = path.extension().map(|e| e.to_string_lossy().to_ascii_lowercase());
+    match ext.as_deref() {
+        None => Ok(if float_only { Format::Exr } else { Format::Png }),
+        Some("exr") => Ok(Format::Exr),
+        Some("png") if !float_only => Ok(Format::Png),
+        Some(other) => Err(format!(
+            "{} cannot be written as .{other}: {} takes {}",
+            path.display(),
+            aov.map_or("a colour picture".to_string(), |a| format!("--aov {}", a.name())),
+            accepted(aov)
+        )),
+    }
+}
+
+/// The picture as linear float RGB OpenEXR (non-finite values as 0),
+/// written atomically.
+pub fn write_exr(path: &Path, image: &FloatImage) -> std::io::Result<()> {
+    let rgb: Vec<f32> = image
+        .pixels
+        .chunks_exact(4)
+        .flat_map(|p| [p[0], p[1], p[2]].map(|v| if v.is_finite() { v } else { 0.0 }))
+        .collect();
+    let mut bytes = Vec::new();
+    image::Rgb32FImage::from_raw(image.width, image.height, rgb)
+        .ok_or_else(|| std::io::Error::other("image buffer does not match its size"))?
+        .write_to(&mut std::io::Cursor::new(&mut bytes), image::ImageFormat::OpenExr)
+        .map_err(std::io::Error::other)?;
+    write_atomic(path, &bytes)
+}
+
 /// Encodes the image as 8-bit sRGB PNG and writes it atomically.
 pub fn write_png(path: &Path, image: &FloatImage) -> std::io::Result<()> {
     let mut bytes = Vec::new();
@@ -190,11 +248,13 @@ pub fn write_png(path: &Path, image: &FloatImage) -> std::io::Result<()> {
     write_atomic(path, &bytes)
 }
 
-/// An AOV as a file: id as 16-bit grayscale PNG, depth and normal as 32-bit
-/// float OpenEXR (depth repeated in R, G and B), shadow as 8-bit grayscale PNG.
+/// An AOV as a file: as PNG, id as 16-bit grey and shadow as 8-bit grey;
+/// as OpenEXR, every AOV as 32-bit float (a one-value AOV repeated in R, G
+/// and B). Depth and normal are OpenEXR only ([`format_for`] refuses PNG).
 /// `values` holds `channels` floats per pixel.
 pub fn write_aov(
     path: &Path,
+    format: Format,
     aov: crate::abi::Aov,
     width: u32,
     height: u32,
@@ -205,7 +265,18 @@ pub fn write_aov(
     let count = (width * height) as usize;
     let mut bytes = Vec::new();
     let mut cursor = std::io::Cursor::new(&mut bytes);
+    let as_exr = format == Format::Exr || matches!(aov, crate::abi::Aov::Depth | crate::abi::Aov::Normal);
     let result = match aov {
+        _ if as_exr => {
+            let rgb: Vec<f32> = (0..count)
+                .flat_map(|i| {
+                    let p = pixel(i);
+                    if channels >= 3 { [p[0], p[1], p[2]] } else { [p[0]; 3] }
+                })
+                .collect();
+            image::Rgb32FImage::from_raw(width, height, rgb)
+                .map(|img| img.write_to(&mut cursor, image::ImageFormat::OpenExr))
+        }
         crate::abi::Aov::Id => {
             let ids: Vec<u16> = (0..count).map(|i| pixel(i)[0].clamp(0.0, u16::MAX as f32).round() as u16).collect();
             image::ImageBuffer::<image::Luma<u16>, _>::from_raw(width, height, ids)
@@ -216,16 +287,7 @@ pub fn write_aov(
             image::GrayImage::from_raw(width, height, shares)
                 .map(|img| img.write_to(&mut cursor, image::ImageFormat::Png))
         }
-        crate::abi::Aov::Depth | crate::abi::Aov::Normal => {
-            let rgb: Vec<f32> = (0..count)
-                .flat_map(|i| {
-                    let p = pixel(i);
-                    if aov == crate::abi::Aov::Depth { [p[0]; 3] } else { [p[0], p[1], p[2]] }
-                })
-                .collect();
-            image::Rgb32FImage::from_raw(width, height, rgb)
-                .map(|img| img.write_to(&mut cursor, image::ImageFormat::OpenExr))
-        }
+        crate::abi::Aov::Depth | crate::abi::Aov::Normal => unreachable!("written as OpenEXR above"),
     };
     match result {
         Some(Ok(())) => write_atomic(path, &bytes),

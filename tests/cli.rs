@@ -146,6 +146,59 @@ fn flags_that_cannot_apply_are_refused() {
     assert!(stderr(&output).contains("one primary ray per pixel"), "{}", stderr(&output));
 }
 
+/// The output's kind follows its extension: colour as .png (8-bit sRGB) or
+/// .exr (linear float, unclamped: a light brighter than white keeps its
+/// value), AOVs as the kinds that hold them; anything else is refused
+/// before the render, naming what is accepted.
+#[test]
+fn outputs_are_what_their_names_say() {
+    let dir = temp_dir("kinds");
+    // One sphere lit by a light of intensity 4: its lit side is far past 1.
+    let scene = dir.join("bright.ron");
+    std::fs::write(
+        &scene,
+        r#"Scene(camera: (eye: (0.0, 0.0, 4.0), look_at: (0.0, 0.0, 0.0)), image: (width: 40, height: 40),
+        lights: [Directional(direction: (0.0, 0.0, -1.0), color: (4.0, 4.0, 4.0))],
+        materials: { "white": () },
+        objects: [(name: "ball", material: "white", shape: [Sphere(center: (0.0, 0.0, 0.0), radius: 1.0)])])"#,
+    )
+    .unwrap();
+    let s = scene.to_str().unwrap();
+    for (out, aov) in
+        [("x.jpg", None), ("x.webp", None), ("d.png", Some("depth")), ("n.png", Some("normal")), ("i.tiff", Some("id"))]
+    {
+        let path = dir.join(out);
+        let mut args = vec!["render", s, "-o", path.to_str().unwrap(), "--device", "cpu"];
+        if let Some(aov) = aov {
+            args.extend(["--aov", aov]);
+        }
+        let output = quadray(&args);
+        assert_eq!(code(&output), 2, "{out}: {}", stderr(&output));
+        assert!(stderr(&output).contains(".exr"), "{out}: {}", stderr(&output));
+        assert!(!stderr(&output).contains("CPU reference renderer ("), "{out} rendered first: {}", stderr(&output));
+        assert!(!path.exists());
+    }
+    let exr = dir.join("bright.exr");
+    let png = dir.join("bright.PNG");
+    for out in [&exr, &png] {
+        let output = quadray(&["render", s, "-o", out.to_str().unwrap(), "--device", "cpu"]);
+        assert_eq!(code(&output), 0, "{}", stderr(&output));
+    }
+    assert_eq!(
+        image::ImageReader::open(&exr).unwrap().with_guessed_format().unwrap().format(),
+        Some(image::ImageFormat::OpenExr)
+    );
+    let hdr = image::open(&exr).unwrap().into_rgb32f();
+    // The centre faces the light: diffuse 1 (the default) × 4.
+    let centre = hdr.get_pixel(20, 20).0;
+    assert!(centre.iter().all(|&v| v > 3.0), "unclamped radiance at the centre: {centre:?}");
+    assert_eq!(image::open(&png).unwrap().color(), image::ColorType::Rgba8);
+    let ids = dir.join("ids.exr");
+    let output = quadray(&["render", s, "--aov", "id", "-o", ids.to_str().unwrap(), "--device", "cpu"]);
+    assert_eq!(code(&output), 0, "{}", stderr(&output));
+    assert_eq!(image::open(&ids).unwrap().into_rgb32f().get_pixel(20, 20).0, [1.0; 3], "object 0 has id 1");
+}
+
 /// A failed compile leaves the previous shader in place.
 #[test]
 fn failed_compile_keeps_the_old_output() {

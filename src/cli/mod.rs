@@ -252,8 +252,17 @@ fn check_output(path: &Path, inputs: &[&Path], templates: Option<&Path>) -> Resu
             dir.display()
         )));
     }
-    // A file that can be made there now: the folder is writable.
-    let probe = parent.join(format!(".quadray-probe-{}", std::process::id()));
+    // The file is replaced through a temporary one beside it (its link's
+    // target's, for a link), so that folder must take a new file; a device
+    // or FIFO is written directly, and `-` is standard output.
+    let folder = match std::fs::metadata(path) {
+        Ok(meta) if !meta.is_file() => return Ok(()),
+        Ok(_) => path.canonicalize().ok().and_then(|p| p.parent().map(Path::to_path_buf)),
+        Err(_) if path == Path::new("-") => return Ok(()),
+        Err(_) => Some(parent.to_path_buf()),
+    };
+    let Some(folder) = folder else { return Ok(()) };
+    let probe = folder.join(format!(".quadray-probe-{}", std::process::id()));
     match std::fs::OpenOptions::new().write(true).create_new(true).open(&probe) {
         Ok(_) => {
             let _ = std::fs::remove_file(&probe);

@@ -8,7 +8,10 @@ use std::time::Instant;
 pub struct RenderArgs {
     /// A scene (.ron), or a shader `compile` wrote (.wgsl), perhaps edited.
     pub input: PathBuf,
-    /// The image to write: PNG, or OpenEXR for the depth and normal AOVs.
+    /// The image to write, its kind by its extension: .png (colour as 8-bit
+    /// sRGB, ids as 16-bit grey, shadow as 8-bit grey) or .exr (32-bit float:
+    /// colour as linear unclamped radiance, AOVs as values; depth and normal
+    /// only as .exr).
     #[arg(short, long)]
     pub output: PathBuf,
     #[command(flatten)]
@@ -79,6 +82,10 @@ pub fn run(args: RenderArgs) -> Result<(), Failure> {
     check_output(&args.output, &[&args.input], args.overrides.templates.as_deref())?;
     let aov = args.aov.map(Aov::from);
     let is_shader = args.input.extension().is_some_and(|e| e.eq_ignore_ascii_case("wgsl"));
+    if !is_shader {
+        // A shader's AOV is in its ABI: checked once that is read.
+        quadray::image_io::format_for(&args.output, aov).map_err(Failure::bad_input)?;
+    }
     let started = Instant::now();
     let (rendered, summary) = if is_shader {
         render_shader_file(&args)?
@@ -140,6 +147,7 @@ fn render_shader_file(args: &RenderArgs) -> Result<(Rendered, String), Failure> 
     let started = Instant::now();
     let source = read_input(&args.input)?;
     let (validated, abi) = quadray::load_shader(&source, &args.input.display().to_string())?;
+    quadray::image_io::format_for(&args.output, abi.aov).map_err(Failure::bad_input)?;
     let gpu = Gpu::new(&AdapterChoice { name: args.adapter.clone() }).map_err(Failure::runtime)?;
     let compiled_in = started.elapsed();
     let image = quadray::render_module(&gpu, &validated.module, &abi, RenderSettings { tile: args.tile })?;
@@ -206,17 +214,24 @@ fn report(
     )
 }
 
+/// Writes the picture in the format its extension names (checked before
+/// the render by [`quadray::image_io::format_for`]).
 fn write(path: &Path, rendered: Rendered) -> Result<(), Failure> {
+    use quadray::image_io::{Format, format_for};
+    let format = |aov| format_for(path, aov).map_err(Failure::bad_input);
     let result = match rendered {
         Rendered::Color(image) => {
             let bad = image.non_finite();
             if bad > 0 {
                 eprintln!("warning: {bad} non-finite channel values in the rendered image (written as 0)");
             }
-            quadray::image_io::write_png(path, &image)
+            match format(None)? {
+                Format::Png => quadray::image_io::write_png(path, &image),
+                Format::Exr => quadray::image_io::write_exr(path, &image),
+            }
         }
         Rendered::Aov { aov, width, height, values, channels } => {
-            quadray::image_io::write_aov(path, aov, width, height, &values, channels)
+            quadray::image_io::write_aov(path, format(Some(aov))?, aov, width, height, &values, channels)
         }
     };
     result.map_err(|e| Failure::runtime(format!("cannot write {}: {e}", path.display())))
