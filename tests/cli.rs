@@ -199,6 +199,66 @@ fn outputs_are_what_their_names_say() {
     assert_eq!(image::open(&ids).unwrap().into_rgb32f().get_pixel(20, 20).0, [1.0; 3], "object 0 has id 1");
 }
 
+/// `diff` compares images at their own depth: two different 16-bit id
+/// images are not "0 % differ" without `--id`, and with it `-o` shows the
+/// differing pixels; `--id` on colour images, `--max-id-mismatch` without
+/// `--id` and a scene file are refused, naming what is accepted.
+#[test]
+fn diff_reads_ids_at_their_depth() {
+    let dir = temp_dir("diff-ids");
+    let ids = |values: &[u16]| image::ImageBuffer::<image::Luma<u16>, _>::from_raw(4, 1, values.to_vec()).unwrap();
+    let (a, b) = (dir.join("a.png"), dir.join("b.png"));
+    ids(&[0, 1, 2, 6]).save(&a).unwrap();
+    ids(&[0, 1, 3, 5]).save(&b).unwrap();
+    let (a, b) = (a.to_str().unwrap(), b.to_str().unwrap());
+    let plain = quadray(&["diff", a, b]);
+    assert_eq!(code(&plain), 0, "{}", stderr(&plain));
+    let text = String::from_utf8_lossy(&plain.stdout).into_owned();
+    assert!(text.contains("50.0000% of pixels differ"), "{text}");
+    assert!(stderr(&plain).contains("--id"), "no hint: {}", stderr(&plain));
+    let shown = dir.join("d.png");
+    let with_id = quadray(&["diff", a, b, "--id", "-o", shown.to_str().unwrap()]);
+    assert_eq!(code(&with_id), 0, "{}", stderr(&with_id));
+    assert!(String::from_utf8_lossy(&with_id.stdout).contains("id mismatch: 50.0000%"));
+    let picture = image::open(&shown).unwrap().to_luma8();
+    assert_eq!(picture.as_raw(), &vec![0, 0, 255, 255], "white where the ids differ");
+    // Colour images are not id images.
+    let colour = dir.join("c.png");
+    image::RgbImage::from_pixel(4, 1, image::Rgb([10, 200, 30])).save(&colour).unwrap();
+    let c = colour.to_str().unwrap();
+    for args in [vec!["diff", c, c, "--id"], vec!["diff", a, b, "--max-id-mismatch", "0.1"]] {
+        let output = quadray(&args);
+        assert_eq!(code(&output), 2, "{args:?}: {}", stderr(&output));
+        assert!(stderr(&output).contains("--id"), "{args:?}: {}", stderr(&output));
+    }
+    let scene = root("tests/scenes/tiny.ron");
+    let output = quadray(&["diff", &scene, a]);
+    assert_eq!(code(&output), 2, "{}", stderr(&output));
+    assert!(stderr(&output).contains("diff reads PNG"), "{}", stderr(&output));
+}
+
+/// `inspect` prints a scene's warning once, as `check` and `render` do,
+/// although it compiles the scene twice (with and without the passes).
+#[test]
+fn inspect_warns_once() {
+    let dir = temp_dir("warn-once");
+    let scene = dir.join("unused.ron");
+    std::fs::write(
+        &scene,
+        r#"Scene(camera: (eye: (0.0, 0.0, 4.0), look_at: (0.0, 0.0, 0.0)),
+        materials: { "white": (), "spare": (mirror: 0.5) },
+        objects: [(name: "ball", material: "white", shape: [Sphere(center: (0.0, 0.0, 0.0), radius: 1.0)])])"#,
+    )
+    .unwrap();
+    let s = scene.to_str().unwrap();
+    let check = quadray(&["check", s]);
+    let warnings = |o: &Output| stderr(o).matches("warning").count();
+    assert!(warnings(&check) >= 1, "no warning for the unused material: {}", stderr(&check));
+    let inspect = quadray(&["inspect", s]);
+    assert_eq!(code(&inspect), 0, "{}", stderr(&inspect));
+    assert_eq!(warnings(&inspect), warnings(&check), "{}", stderr(&inspect));
+}
+
 /// A failed compile leaves the previous shader in place.
 #[test]
 fn failed_compile_keeps_the_old_output() {

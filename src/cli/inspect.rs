@@ -1,4 +1,4 @@
-use super::{Failure, SceneOverrides, check_output, compile_scene};
+use super::{Failure, SceneOverrides, check_output, compile_scene, compile_scene_with};
 use quadray::translate::{Language, translate};
 use std::path::PathBuf;
 
@@ -51,7 +51,10 @@ pub fn run(args: InspectArgs) -> Result<(), Failure> {
     let report = || -> Result<quadray::inspect::Report, Failure> {
         let general = SceneOverrides { no_specialize: true, ..args.overrides.clone() };
         let unspecialized =
-            (!args.overrides.no_specialize).then(|| compile_scene(&args.scene, &general, None)).transpose()?;
+            // The same scene again: its warnings were printed once already.
+            (!args.overrides.no_specialize)
+                .then(|| compile_scene_with(&args.scene, &general, None, false, false))
+                .transpose()?;
         let mut report = quadray::inspect::report(&compiled, unspecialized.as_ref(), &args.scene.display().to_string());
         if args.measure {
             report.measured_pipeline_s = Some(measure_pipeline(&compiled, args.adapter.clone())?);
