@@ -259,6 +259,30 @@ fn inspect_warns_once() {
     assert_eq!(warnings(&inspect), warnings(&check), "{}", stderr(&inspect));
 }
 
+/// A wrong flag is named as the flag, with the range it really takes.
+#[test]
+fn wrong_flags_are_named_with_their_real_ranges() {
+    let scene = root("tests/scenes/tiny.ron");
+    for (args, says) in [
+        (vec!["--width", "0"], "1..=16384"),
+        (vec!["--height=-3"], "1..=16384"),
+        (vec!["--samples=-4"], "square k² in 1..=256"),
+        (vec!["--samples", "-4"], "square k² in 1..=256"),
+        (vec!["--samples", "3"], "square k² in 1..=256"),
+        (vec!["--samples", "1024"], "square k² in 1..=256"),
+    ] {
+        let mut all = vec!["check", scene.as_str()];
+        all.extend(&args);
+        let output = quadray(&all);
+        assert_eq!(code(&output), 2, "{args:?}: {}", stderr(&output));
+        let err = stderr(&output);
+        let flag = args[0].split('=').next().unwrap();
+        assert!(err.contains(flag) && err.contains(says), "{args:?}: {err}");
+        assert!(!err.contains("image.") && !err.contains("'-- "), "{args:?} points elsewhere: {err}");
+    }
+    assert_eq!(code(&quadray(&["check", &scene, "--samples", "16", "--width", "64"])), 0);
+}
+
 /// A failed compile leaves the previous shader in place.
 #[test]
 fn failed_compile_keeps_the_old_output() {

@@ -46,13 +46,13 @@ pub enum Command {
 #[derive(clap::Args, Debug, Clone, Default)]
 pub struct SceneOverrides {
     /// Image width in pixels.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true, value_parser = parse_side)]
     pub width: Option<u32>,
     /// Image height in pixels.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true, value_parser = parse_side)]
     pub height: Option<u32>,
     /// Samples per pixel, a square (1, 4, 9, 16, ...).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true, value_parser = parse_samples)]
     pub samples: Option<u32>,
     /// Deepest reflected or refracted ray (max_bounces).
     #[arg(long)]
@@ -287,6 +287,29 @@ fn same_file(a: &Path, b: &Path) -> bool {
     {
         let _ = (ma, mb);
         a.canonicalize().ok().is_some_and(|a| b.canonicalize().ok() == Some(a))
+    }
+}
+
+/// `--width` and `--height`: the range the scene's own fields take, named
+/// for the flag (the scene's field is not what was wrong).
+fn parse_side(text: &str) -> Result<u32, String> {
+    let max = quadray::lower::MAX_IMAGE_SIDE;
+    match text.parse::<i64>() {
+        Ok(v) if (1..=i64::from(max)).contains(&v) => Ok(v as u32),
+        _ => Err(format!("{text} is not a whole number of pixels in 1..={max}")),
+    }
+}
+
+/// `--samples`: a square k² in the range the scene's `samples` takes.
+fn parse_samples(text: &str) -> Result<u32, String> {
+    let max = quadray::lower::MAX_SAMPLES;
+    let square = |v: i64| {
+        let k = (v as f64).sqrt().round() as i64;
+        k * k == v
+    };
+    match text.parse::<i64>() {
+        Ok(v) if (1..=i64::from(max)).contains(&v) && square(v) => Ok(v as u32),
+        _ => Err(format!("{text} is not a square k² in 1..={max} (1, 4, 9, 16, ...)")),
     }
 }
 
