@@ -95,17 +95,22 @@ pub struct ShaderSize {
 impl ShaderSize {
     /// Measures a compiled shader.
     pub fn of(compiled: &Compiled) -> Self {
-        let module = &compiled.validated.module;
+        Self::of_module(&compiled.validated, &compiled.shader.wgsl, &compiled.abi.entry_point)
+    }
+
+    /// Measures a validated shader: its text, module and entry point.
+    pub fn of_module(validated: &crate::validate::Validated, wgsl: &str, entry: &str) -> Self {
+        let module = &validated.module;
         let expressions = module.functions.iter().map(|(_, f)| f.expressions.len()).sum::<usize>()
             + module.entry_points.iter().map(|e| e.function.expressions.len()).sum::<usize>()
             + module.global_expressions.len();
-        let spirv = crate::translate::translate(&compiled.validated, crate::translate::Language::Spv);
+        let spirv = crate::translate::translate(validated, crate::translate::Language::Spv);
         Self {
-            wgsl_lines: compiled.shader.wgsl.lines().count(),
+            wgsl_lines: wgsl.lines().count(),
             functions: module.functions.len() + module.entry_points.len(),
             naga_expressions: expressions,
             spirv_words: spirv.map_or(0, |bytes| bytes.len() / 4),
-            inlined: crate::validate::inlined(module, &compiled.abi.entry_point).unwrap_or_default(),
+            inlined: crate::validate::inlined(module, entry).unwrap_or_default(),
         }
     }
 }
@@ -308,4 +313,58 @@ fn polynomial(c: &[f64; 10]) -> String {
 
 fn round(v: f64) -> f64 {
     (v * 1e6).round() / 1e6
+}
+
+/// What `inspect SHADER.wgsl` prints: what the shader's ABI says and its size.
+#[derive(Debug, Serialize)]
+pub struct ShaderReport {
+    /// The file, as given.
+    pub shader: String,
+    /// [width, height, samples per pixel], from its QR_* constants.
+    pub image: [u32; 3],
+    /// `colour`, or the AOV it writes.
+    pub output: String,
+    /// The compute entry point and its workgroup size.
+    pub entry_point: String,
+    /// `@workgroup_size`.
+    pub workgroup: [u32; 3],
+    /// Rows of its QR_TABLE, 0 without a table.
+    pub table_rows: usize,
+    /// Its size, as for a compiled scene.
+    pub size: ShaderSize,
+}
+
+impl ShaderReport {
+    /// The report of a shader file that validated.
+    pub fn new(path: &str, wgsl: &str, validated: &crate::validate::Validated, abi: &crate::abi::Abi) -> Self {
+        Self {
+            shader: path.to_string(),
+            image: [abi.width, abi.height, abi.samples],
+            output: abi.aov.map_or("colour".to_string(), |a| format!("--aov {}", a.name())),
+            entry_point: abi.entry_point.clone(),
+            workgroup: abi.workgroup,
+            table_rows: abi.table.as_ref().map_or(0, |t| t.len() / 4),
+            size: ShaderSize::of_module(validated, wgsl, &abi.entry_point),
+        }
+    }
+}
+
+impl std::fmt::Display for ShaderReport {
+    fn fmt(&self, out: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let [w, h, n] = self.image;
+        writeln!(out, "shader {}: a quadray shader (its ABI, read through naga)", self.shader)?;
+        writeln!(out, "image: {w}×{h}, {n} sample(s) per pixel, output {}", self.output)?;
+        let [x, y, z] = self.workgroup;
+        writeln!(out, "entry point: {} (@workgroup_size({x}, {y}, {z}))", self.entry_point)?;
+        match self.table_rows {
+            0 => writeln!(out, "table: none")?,
+            rows => writeln!(out, "table: QR_TABLE of {rows} rows")?,
+        }
+        let s = &self.size;
+        writeln!(
+            out,
+            "size: {} lines of WGSL, {} functions, {} naga expressions, {} SPIR-V words; {} inlined expressions, nesting {}",
+            s.wgsl_lines, s.functions, s.naga_expressions, s.spirv_words, s.inlined.expressions, s.inlined.nesting
+        )
+    }
 }

@@ -283,6 +283,37 @@ fn wrong_flags_are_named_with_their_real_ranges() {
     assert_eq!(code(&quadray(&["check", &scene, "--samples", "16", "--width", "64"])), 0);
 }
 
+/// `check` and `inspect` take a shader file as `render` does: `check`
+/// validates it and reads its ABI, `inspect` prints what the ABI says and
+/// the shader's size; a broken shader is a diagnostic and exit 2.
+#[test]
+fn check_and_inspect_read_a_shader_file() {
+    let dir = temp_dir("shader-file");
+    let shader = dir.join("tiny.wgsl");
+    let compiled = quadray(&["compile", &root("tests/scenes/tiny.ron"), "-o", shader.to_str().unwrap()]);
+    assert_eq!(code(&compiled), 0, "{}", stderr(&compiled));
+    let s = shader.to_str().unwrap();
+    let check = quadray(&["check", s]);
+    assert_eq!(code(&check), 0, "{}", stderr(&check));
+    let text = String::from_utf8_lossy(&check.stdout).into_owned();
+    assert!(text.contains("a shader: 32×24, 1 sample(s), output colour"), "{text}");
+    let inspect = quadray(&["inspect", s, "--json"]);
+    assert_eq!(code(&inspect), 0, "{}", stderr(&inspect));
+    let report: serde_json::Value = serde_json::from_slice(&inspect.stdout).expect("JSON");
+    assert_eq!(report["image"], serde_json::json!([32, 24, 1]));
+    assert_eq!(report["entry_point"], "qr_main");
+    assert!(report["size"]["naga_expressions"].as_u64().unwrap() > 100);
+    let text = String::from_utf8_lossy(&quadray(&["inspect", s]).stdout).into_owned();
+    assert!(text.contains("entry point: qr_main") && text.contains("table: none"), "{text}");
+    let broken = dir.join("broken.wgsl");
+    std::fs::write(&broken, std::fs::read_to_string(&shader).unwrap().replacen("fn ", "fn fn ", 1)).unwrap();
+    for command in ["check", "inspect"] {
+        let output = quadray(&[command, broken.to_str().unwrap()]);
+        assert_eq!(code(&output), 2, "{command}: {}", stderr(&output));
+        assert!(stderr(&output).contains("broken.wgsl"), "{command}: {}", stderr(&output));
+    }
+}
+
 /// A failed compile leaves the previous shader in place.
 #[test]
 fn failed_compile_keeps_the_old_output() {

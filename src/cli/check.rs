@@ -3,13 +3,34 @@ use std::path::PathBuf;
 
 #[derive(clap::Args, Debug)]
 pub struct CheckArgs {
-    /// The scene file (.ron).
+    /// The scene file (.ron), or a shader `compile` wrote (.wgsl).
     pub scene: PathBuf,
     #[command(flatten)]
     pub overrides: SceneOverrides,
 }
 
 pub fn run(args: CheckArgs) -> Result<(), Failure> {
+    if super::is_shader(&args.scene) {
+        if !args.overrides.is_empty() || args.overrides.templates.is_some() {
+            return Err(Failure::bad_input("the scene flags apply to scenes; a shader carries its own settings"));
+        }
+        let source = super::read_input(&args.scene)?;
+        let (validated, abi) = quadray::load_shader(&source, &args.scene.display().to_string())?;
+        let report = quadray::inspect::ShaderReport::new(&args.scene.display().to_string(), &source, &validated, &abi);
+        let [w, h, n] = report.image;
+        println!(
+            "{}: ok (a shader: {w}×{h}, {n} sample(s), output {}, entry point {}, {}; valid)",
+            args.scene.display(),
+            report.output,
+            report.entry_point,
+            if report.table_rows == 0 {
+                "no table".to_string()
+            } else {
+                format!("a table of {} rows", report.table_rows)
+            }
+        );
+        return Ok(());
+    }
     let compiled = compile_scene(&args.scene, &args.overrides, None)?;
     let ir = &compiled.ir;
     let quadrics: usize = ir.objects.iter().map(|o| o.quadrics.len()).sum();

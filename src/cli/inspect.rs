@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 #[derive(clap::Args, Debug)]
 pub struct InspectArgs {
-    /// The scene file (.ron).
+    /// The scene file (.ron), or a shader `compile` wrote (.wgsl).
     pub scene: PathBuf,
     /// Print the report as JSON.
     #[arg(long)]
@@ -46,6 +46,9 @@ pub fn run(args: InspectArgs) -> Result<(), Failure> {
     }
     if let Some(out) = &args.output {
         check_output(out, &[&args.scene], args.overrides.templates.as_deref())?;
+    }
+    if super::is_shader(&args.scene) {
+        return inspect_shader(&args);
     }
     let compiled = compile_scene(&args.scene, &args.overrides, None)?;
     let report = || -> Result<quadray::inspect::Report, Failure> {
@@ -115,4 +118,48 @@ fn measure_pipeline(compiled: &quadray::Compiled, adapter: Option<String>) -> Re
     })();
     let _ = std::fs::remove_dir_all(&cache);
     measured
+}
+
+/// `inspect SHADER.wgsl`: what its ABI says and its size, or the shader
+/// through naga's back ends.
+fn inspect_shader(args: &InspectArgs) -> Result<(), Failure> {
+    if !args.overrides.is_empty() || args.overrides.templates.is_some() || args.measure {
+        return Err(Failure::bad_input(
+            "the scene flags and --measure apply to scenes; a shader carries its own settings",
+        ));
+    }
+    let source = super::read_input(&args.scene)?;
+    let path = args.scene.display().to_string();
+    let (validated, abi) = quadray::load_shader(&source, &path)?;
+    let bytes = match args.emit {
+        None => {
+            let report = quadray::inspect::ShaderReport::new(&path, &source, &validated, &abi);
+            if args.json {
+                let mut text = serde_json::to_string_pretty(&report).map_err(Failure::runtime)?;
+                text.push('\n');
+                text.into_bytes()
+            } else {
+                report.to_string().into_bytes()
+            }
+        }
+        Some(Emit::Ir) => return Err(Failure::bad_input("--emit ir prints a scene's IR; a shader file has none")),
+        Some(Emit::Wgsl) => source.into_bytes(),
+        Some(emit) => {
+            let language = match emit {
+                Emit::Spv => Language::Spv,
+                Emit::Glsl => Language::Glsl,
+                Emit::Msl => Language::Msl,
+                _ => Language::Hlsl,
+            };
+            translate(&validated, language).map_err(Failure::runtime)?
+        }
+    };
+    match &args.output {
+        Some(out) => quadray::image_io::write_atomic(out, &bytes)
+            .map_err(|e| Failure::runtime(format!("cannot write {}: {e}", out.display()))),
+        None => {
+            use std::io::Write;
+            std::io::stdout().lock().write_all(&bytes).map_err(|e| Failure::runtime(format!("stdout: {e}")))
+        }
+    }
 }

@@ -290,6 +290,11 @@ fn same_file(a: &Path, b: &Path) -> bool {
     }
 }
 
+/// Whether an input names a shader file (.wgsl) rather than a scene.
+fn is_shader(path: &Path) -> bool {
+    path.extension().is_some_and(|e| e.eq_ignore_ascii_case("wgsl"))
+}
+
 /// `--width` and `--height`: the range the scene's own fields take, named
 /// for the flag (the scene's field is not what was wrong).
 fn parse_side(text: &str) -> Result<u32, String> {

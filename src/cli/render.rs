@@ -81,7 +81,7 @@ pub fn run(args: RenderArgs) -> Result<(), Failure> {
     }
     check_output(&args.output, &[&args.input], args.overrides.templates.as_deref())?;
     let aov = args.aov.map(Aov::from);
-    let is_shader = args.input.extension().is_some_and(|e| e.eq_ignore_ascii_case("wgsl"));
+    let is_shader = super::is_shader(&args.input);
     if !is_shader {
         // A shader's AOV is in its ABI: checked once that is read.
         quadray::image_io::format_for(&args.output, aov).map_err(Failure::bad_input)?;
