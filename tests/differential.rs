@@ -91,34 +91,19 @@ proptest! {
     }
 }
 
-/// Points inside an object lie inside the box the bounds pass finds for it
-/// (`passes::object_box`, which the box tests and the table's hierarchy
-/// use): for each boxed object of a random scene, 20,000 points around the
-/// box (out to twice its size and a unit beyond) and 20,000 in a cube of
-/// side 40. The box is found for quadrics without cross terms only, so the
-/// scenes' rotations are taken out.
+/// Points inside an object lie inside the boxes found for it
+/// (`passes::object_box`, which the table's hierarchy uses, and the wider
+/// `passes::world_box` of a literal object's box test): for each boxed
+/// object of a random scene, rotations and uneven scales included, 20,000
+/// points around the box (out to twice its size and a unit beyond) and
+/// 20,000 in a cube of side 40.
 fn boxes_hold_interiors(scene: &quadray::scene::Scene) -> Result<usize, TestCaseError> {
-    let mut scene = scene.clone();
-    for object in &mut scene.objects {
-        object.transform.rotate = (0.0, 0.0, 0.0);
-        for shape in &mut object.shape {
-            use quadray::scene::Shape::*;
-            match shape {
-                Sphere { transform, .. }
-                | Ellipsoid { transform, .. }
-                | Cylinder { transform, .. }
-                | Cone { transform, .. }
-                | Paraboloid { transform, .. }
-                | Hyperboloid { transform, .. }
-                | Plane { transform, .. }
-                | Slab { transform, .. }
-                | Quadric { transform, .. } => transform.rotate = (0.0, 0.0, 0.0),
-                Matrix(_) => {}
-            }
-        }
-    }
-    let module = quadray::lower::lower(&scene).map_err(|e| TestCaseError::fail(format!("{e:?}")))?;
-    let boxes: Vec<_> = module.objects.iter().map(quadray::passes::object_box).collect();
+    let module = quadray::lower::lower(scene).map_err(|e| TestCaseError::fail(format!("{e:?}")))?;
+    let boxes: Vec<_> = module
+        .objects
+        .iter()
+        .flat_map(|o| [quadray::passes::object_box(o), quadray::passes::world_box(o)].map(|b| (o, b)))
+        .collect();
     let mut state = 0x9e37_79b9_7f4a_7c15u64;
     let mut unit = move || {
         state ^= state << 13;
@@ -127,7 +112,7 @@ fn boxes_hold_interiors(scene: &quadray::scene::Scene) -> Result<usize, TestCase
         (state >> 11) as f64 / (1u64 << 53) as f64
     };
     let mut checked = 0;
-    for (object, bounds) in module.objects.iter().zip(&boxes) {
+    for (object, bounds) in &boxes {
         let Some(b) = bounds else { continue };
         let (lo, hi) = (glam::DVec3::from_array(b.min), glam::DVec3::from_array(b.max));
         let (mid, half) = ((lo + hi) / 2.0, (hi - lo) / 2.0);
