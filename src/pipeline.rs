@@ -134,8 +134,11 @@ pub fn compile_source(source: &str, path: &str, options: &CompileOptions) -> Res
 /// Compiles a scene to validated WGSL.
 pub fn compile(scene: &scene::Scene, options: &CompileOptions) -> Result<Compiled, Error> {
     let scene = options.apply(scene);
-    let warnings = lower::warnings(&scene);
+    let mut warnings = lower::warnings(&scene);
     let ir = lower::lower(&scene)?;
+    if passes::sees_nothing(&ir) {
+        warnings.push(lower::empty_view_warning());
+    }
     // The shader traces in its own frame; the IR kept stays in world space.
     let (traced, frame_origin) = match options.numerics.frame {
         codegen::Frame::Camera => passes::camera_centred(&ir),

@@ -314,6 +314,38 @@ fn check_and_inspect_read_a_shader_file() {
     }
 }
 
+/// A scene with no objects, or a camera that sees none of them, renders
+/// (the scene says so) but with a warning pointing at `objects` or `camera`.
+#[test]
+fn an_empty_picture_is_warned_about() {
+    let dir = temp_dir("empty-view");
+    let scene = |name: &str, look_at: &str, objects: &str| {
+        let path = dir.join(name);
+        std::fs::write(
+            &path,
+            format!(
+                r#"Scene(camera: (eye: (0.0, 0.0, 5.0), look_at: {look_at}), image: (width: 16, height: 12),
+                materials: {{ "m": () }}, objects: [{objects}])"#
+            ),
+        )
+        .unwrap();
+        path
+    };
+    let ball = r#"(name: "ball", material: "m", shape: [Sphere(center: (0.0, 0.0, 0.0), radius: 1.0)])"#;
+    for (path, says) in [
+        (scene("none.ron", "(0.0, 0.0, 0.0)", ""), "no objects"),
+        (scene("away.ron", "(0.0, 0.0, 10.0)", ball), "the camera sees no object"),
+    ] {
+        let out = dir.join("x.png");
+        let output = quadray(&["render", path.to_str().unwrap(), "-o", out.to_str().unwrap(), "--device", "cpu"]);
+        assert_eq!(code(&output), 0, "{}", stderr(&output));
+        assert!(stderr(&output).contains(says), "{}: {}", path.display(), stderr(&output));
+    }
+    let seen = scene("seen.ron", "(0.0, 0.0, 0.0)", ball);
+    let output = quadray(&["check", seen.to_str().unwrap()]);
+    assert!(!stderr(&output).contains("warning"), "{}", stderr(&output));
+}
+
 /// A failed compile leaves the previous shader in place.
 #[test]
 fn failed_compile_keeps_the_old_output() {

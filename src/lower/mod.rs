@@ -118,10 +118,19 @@ pub fn warnings(scene: &Scene) -> Vec<Warning> {
             Place::root().item("materials", i, format!("material \"{name}\"")).warning("no object uses this material")
         })
         .collect();
+    if scene.objects.is_empty() {
+        out.push(Place::root().field("objects").warning("the scene has no objects: every pixel is the background"));
+    }
     if let Ok(module) = lower(scene) {
         out.extend(module.objects.iter().enumerate().flat_map(|(i, o)| object_warnings(i, o)));
     }
     out
+}
+
+/// The warning for a camera that sees none of the scene's objects (the
+/// passes find it: [`crate::passes::sees_nothing`]).
+pub fn empty_view_warning() -> Warning {
+    Place::root().field("camera").warning("the camera sees no object: every pixel is the background")
 }
 
 fn object_warnings(index: usize, object: &ir::Object) -> Vec<Warning> {

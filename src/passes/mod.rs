@@ -16,6 +16,7 @@ pub mod principal;
 mod prune;
 mod routines;
 mod table;
+mod view;
 
 pub use bounds::{Aabb, object_box, world_box};
 pub use classify::Form;
@@ -29,6 +30,7 @@ pub use primary::{Component, PrimaryRay, primary_ray};
 pub use principal::Principal;
 pub use prune::{FeatureNote, notes as feature_notes};
 pub use table::{TABLE_MAX_ROWS, TABLE_MIN_MEMBERS, TABLE_MIN_SIZE, Table, TableChoice, TableGroup, TableKind};
+pub use view::sees_nothing;
 
 use crate::ir;
 
