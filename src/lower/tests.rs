@@ -161,10 +161,14 @@ fn errors_carry_the_path_to_the_value() {
     assert_eq!(error.at.path.to_string(), "objects[1].shape[1].center[1]");
 }
 
-/// An empty scene is valid: it renders the background.
+/// An empty scene is valid: it renders the background, with one warning
+/// saying so.
 #[test]
 fn an_empty_scene_lowers() {
     let module = lower(&Scene::default()).unwrap();
     assert!(module.objects.is_empty());
-    assert!(warnings(&Scene::default()).is_empty());
+    let w = warnings(&Scene::default());
+    assert_eq!(w.len(), 1, "{w:?}");
+    assert_eq!(w[0].place, "objects");
+    assert!(w[0].message.contains("no objects"), "{}", w[0].message);
 }
