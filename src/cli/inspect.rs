@@ -74,17 +74,26 @@ pub fn run(args: InspectArgs) -> Result<(), Failure> {
         None => report()?.to_string().into_bytes(),
         Some(Emit::Ir) => format!("{:#?}\n", compiled.ir).into_bytes(),
         Some(Emit::Wgsl) => compiled.shader.wgsl.clone().into_bytes(),
-        Some(emit) => {
-            let language = match emit {
-                Emit::Spv => Language::Spv,
-                Emit::Glsl => Language::Glsl,
-                Emit::Msl => Language::Msl,
-                _ => Language::Hlsl,
-            };
-            // naga failing to translate a shader it validated is a compiler-side failure.
-            translate(&compiled.validated, language).map_err(Failure::runtime)?
-        }
+        Some(emit) => through_naga(&compiled.validated, emit)?,
     };
+    write_out(&args, &bytes)
+}
+
+/// The shader in another language, through naga's back ends.
+fn through_naga(validated: &quadray::validate::Validated, emit: Emit) -> Result<Vec<u8>, Failure> {
+    let language = match emit {
+        Emit::Spv => Language::Spv,
+        Emit::Glsl => Language::Glsl,
+        Emit::Msl => Language::Msl,
+        _ => Language::Hlsl,
+    };
+    // naga failing to translate a shader it validated is a compiler-side failure.
+    translate(validated, language).map_err(Failure::runtime)
+}
+
+/// The report or shader to `-o`, or to standard output (not SPIR-V to a
+/// terminal).
+fn write_out(args: &InspectArgs, bytes: &[u8]) -> Result<(), Failure> {
     if matches!(args.emit, Some(Emit::Spv)) && args.output.is_none() {
         use std::io::IsTerminal;
         if std::io::stdout().is_terminal() {
@@ -92,11 +101,11 @@ pub fn run(args: InspectArgs) -> Result<(), Failure> {
         }
     }
     match &args.output {
-        Some(out) => quadray::image_io::write_atomic(out, &bytes)
+        Some(out) => quadray::image_io::write_atomic(out, bytes)
             .map_err(|e| Failure::runtime(format!("cannot write {}: {e}", out.display()))),
         None => {
             use std::io::Write;
-            std::io::stdout().lock().write_all(&bytes).map_err(|e| Failure::runtime(format!("stdout: {e}")))
+            std::io::stdout().lock().write_all(bytes).map_err(|e| Failure::runtime(format!("stdout: {e}")))
         }
     }
 }
@@ -144,22 +153,7 @@ fn inspect_shader(args: &InspectArgs) -> Result<(), Failure> {
         }
         Some(Emit::Ir) => return Err(Failure::bad_input("--emit ir prints a scene's IR; a shader file has none")),
         Some(Emit::Wgsl) => source.into_bytes(),
-        Some(emit) => {
-            let language = match emit {
-                Emit::Spv => Language::Spv,
-                Emit::Glsl => Language::Glsl,
-                Emit::Msl => Language::Msl,
-                _ => Language::Hlsl,
-            };
-            translate(&validated, language).map_err(Failure::runtime)?
-        }
+        Some(emit) => through_naga(&validated, emit)?,
     };
-    match &args.output {
-        Some(out) => quadray::image_io::write_atomic(out, &bytes)
-            .map_err(|e| Failure::runtime(format!("cannot write {}: {e}", out.display()))),
-        None => {
-            use std::io::Write;
-            std::io::stdout().lock().write_all(&bytes).map_err(|e| Failure::runtime(format!("stdout: {e}")))
-        }
-    }
+    write_out(args, &bytes)
 }
