@@ -170,15 +170,12 @@ fn render_on_cpu(args: &RenderArgs, compiled: &quadray::Compiled, aov: Option<Ao
             Rendered::Aov { aov, width: image.width, height: image.height, values: image.data, channels }
         }
     };
-    let rays = match aov {
-        Some(_) => "one primary ray per pixel".to_string(),
-        None => format!("{} sample(s)", ir.image.samples()),
-    };
     let summary = format!(
-        "{}: {}×{}, {rays} on the CPU reference renderer ({:.2?})",
+        "{}: {}×{}, {} on the CPU reference renderer ({:.2?})",
         args.output.display(),
         ir.image.width,
         ir.image.height,
+        rays(aov, ir.image.samples()),
         started.elapsed()
     );
     (rendered, summary)
@@ -202,16 +199,21 @@ fn report(
     compile: std::time::Duration,
     render: std::time::Duration,
 ) -> String {
-    let rays = match abi.aov {
-        Some(_) => "one primary ray per pixel".to_string(),
-        None => format!("{} sample(s)", abi.samples),
-    };
     format!(
-        "{}: {}×{}, {rays} on {device} (compile {compile:.2?}, render {render:.2?})",
+        "{}: {}×{}, {} on {device} (compile {compile:.2?}, render {render:.2?})",
         output.display(),
         abi.width,
         abi.height,
+        rays(abi.aov, abi.samples),
     )
+}
+
+/// What one pixel traced, for the summary line: an AOV traces one primary ray.
+fn rays(aov: Option<Aov>, samples: u32) -> String {
+    match aov {
+        Some(_) => "one primary ray per pixel".to_string(),
+        None => format!("{samples} sample(s)"),
+    }
 }
 
 /// Writes the picture in the format its extension names (checked before
