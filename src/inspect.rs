@@ -208,7 +208,7 @@ impl std::fmt::Display for Report {
     fn fmt(&self, out: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         let [w, h, s] = self.image;
         writeln!(out, "{}: {w}×{h}, {s} sample(s), max_bounces {}", self.scene, self.max_bounces)?;
-        writeln!(out, "\nobjects")?;
+        writeln!(out, "\nobjects (coefficients in world space)")?;
         for o in &self.objects {
             let shadows = if o.casts_shadows { "" } else { ", casts no shadow" };
             writeln!(out, "  \"{}\" (material \"{}\"{shadows})", o.name, o.material)?;
@@ -221,7 +221,7 @@ impl std::fmt::Display for Report {
         for m in &self.materials {
             writeln!(out, "  \"{}\": {}", m.name, m.features.join(", "))?;
         }
-        writeln!(out, "\nlights")?;
+        writeln!(out, "\nlights (world space)")?;
         if self.lights.is_empty() {
             writeln!(out, "  none")?;
         }

@@ -43,6 +43,10 @@ pub struct Module {
     pub materials: Vec<Material>,
     /// The objects, in scene order (object k has id k + 1 in the id AOV).
     pub objects: Vec<Object>,
+    /// Where this module's origin lies in world space: zero as lowered, the
+    /// eye after [`Module::centred_on_eye`]. Textures are defined in world
+    /// space, so they are looked up at p + origin.
+    pub origin: DVec3,
 }
 
 /// The pinhole camera as an orthonormal frame.
@@ -375,6 +379,36 @@ pub struct Features {
 }
 
 impl Module {
+    /// The scene in the frame whose origin is the eye (the tracing frame of
+    /// the compiled shader, the generic shader and the reference).
+    ///
+    /// The compiler knows the eye, so it moves every quadric and light (in
+    /// f64) so that the eye is the origin before anything is rounded to an
+    /// f32 literal. Far from the world origin this keeps the precision f32
+    /// would otherwise lose in every coefficient. The move is composed into
+    /// each quadric's placement before its coefficients are formed
+    /// ([`Quadric::moved`]): moving world coefficients instead would
+    /// subtract from a constant term of the order of the offset squared,
+    /// whose low digits f64 has already lost (1e14 at 1e7 from the origin).
+    pub fn centred_on_eye(&self) -> Module {
+        let eye = self.camera.eye;
+        let mut moved = self.clone();
+        let to_eye = DMat4::from_translation(-eye);
+        for object in &mut moved.objects {
+            for quadric in &mut object.quadrics {
+                *quadric = quadric.moved(&to_eye);
+            }
+        }
+        for light in &mut moved.lights {
+            if let Light::Point { position, .. } = light {
+                *position -= eye;
+            }
+        }
+        moved.camera.eye = DVec3::ZERO;
+        moved.origin = self.origin + eye;
+        moved
+    }
+
     /// The features the scene's materials and lights use.
     pub fn features(&self) -> Features {
         let used = |f: &dyn Fn(&Material) -> bool| self.materials.iter().any(f);

@@ -140,16 +140,15 @@ pub fn compile(scene: &scene::Scene, options: &CompileOptions) -> Result<Compile
         warnings.push(lower::empty_view_warning());
     }
     // The shader traces in its own frame; the IR kept stays in world space.
-    let (traced, frame_origin) = match options.numerics.frame {
-        codegen::Frame::Camera => passes::camera_centred(&ir),
-        codegen::Frame::World => (ir.clone(), glam::DVec3::ZERO),
+    let traced = match options.numerics.frame {
+        codegen::Frame::Camera => ir.centred_on_eye(),
+        codegen::Frame::World => ir.clone(),
     };
     let codegen_options = CodegenOptions {
         templates: options.templates.clone(),
         scene_name: options.scene_name.clone(),
         aov: options.aov,
         numerics: options.numerics,
-        frame_origin,
         live_values: options.live_values,
         ..Default::default()
     };

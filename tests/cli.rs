@@ -18,6 +18,10 @@ fn stderr(output: &Output) -> String {
     String::from_utf8_lossy(&output.stderr).into_owned()
 }
 
+fn stdout(output: &Output) -> String {
+    String::from_utf8_lossy(&output.stdout).into_owned()
+}
+
 fn temp_dir(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("quadray-test-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
@@ -344,6 +348,58 @@ fn an_empty_picture_is_warned_about() {
     let seen = scene("seen.ron", "(0.0, 0.0, 0.0)", ball);
     let output = quadray(&["check", seen.to_str().unwrap()]);
     assert!(!stderr(&output).contains("warning"), "{}", stderr(&output));
+    assert!(stdout(&output).contains("(1 object, 1 quadric, 1 material, 0 lights;"), "{}", stdout(&output));
+}
+
+/// `check` counts the materials the scene declares, and says how many are
+/// used, where the lowered module keeps only those.
+#[test]
+fn check_counts_declared_materials() {
+    let dir = temp_dir("declared");
+    let path = dir.join("five.ron");
+    let materials: Vec<String> = (0..5).map(|i| format!("\"m{i}\": ()")).collect();
+    std::fs::write(
+        &path,
+        format!(
+            "Scene(camera: (eye: (0.0, 0.0, 5.0), look_at: (0.0, 0.0, 0.0)), materials: {{ {} }}, objects: [])",
+            materials.join(", ")
+        ),
+    )
+    .unwrap();
+    let output = quadray(&["check", path.to_str().unwrap()]);
+    assert_eq!(code(&output), 0, "{}", stderr(&output));
+    assert!(stdout(&output).contains("0 objects, 0 quadrics, 5 materials (0 used)"), "{}", stdout(&output));
+}
+
+/// `inspect` shows boxes in world space (and labels the eye's frame the
+/// shader tests them in); the compiled shader says which frame its numbers
+/// are in and where the eye is.
+#[test]
+fn frames_are_labelled() {
+    let dir = temp_dir("frames");
+    let path = dir.join("egg.ron");
+    std::fs::write(
+        &path,
+        r#"Scene(camera: (eye: (0.0, 1.5, 6.0), look_at: (1.0, 2.0, -3.0)), image: (width: 16, height: 12),
+        materials: { "m": () },
+        objects: [(name: "egg", material: "m", shape: [Ellipsoid(center: (1.0, 2.0, -3.0), radii: (1.0, 0.5, 0.25))])])"#,
+    )
+    .unwrap();
+    let s = path.to_str().unwrap();
+    let inspect = stdout(&quadray(&["inspect", s]));
+    // The world box is the centre ± the radii; the eye's frame subtracts (0, 1.5, 6).
+    let line = inspect.lines().find(|l| l.contains("bounds") && l.contains("\"egg\"")).expect("a bounds line");
+    assert!(line.contains("(0.000, 1.500, -3.250) .. (2.000, 2.500, -2.750) in world space"), "{line}");
+    assert!(line.contains("(0.000, 0.000, -9.250) .. (2.000, 1.000, -8.750) in the eye's frame"), "{line}");
+    assert!(inspect.contains("objects (coefficients in world space)"), "{inspect}");
+    let wgsl = stdout(&quadray(&["compile", s]));
+    assert!(
+        wgsl.contains(
+            "in the eye's frame:\n// world space moved so that the eye, at world (0, 1.5, 6), is the origin."
+        ),
+        "{}",
+        &wgsl[..600]
+    );
 }
 
 /// A failed compile leaves the previous shader in place.

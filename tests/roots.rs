@@ -514,10 +514,11 @@ fn run_variant(gpu: &Gpu, scene: &(Vec<Shape>, DVec3, Vec<RaySeed>), options: &C
     let ron = scene_ron(shapes, eye);
     let compiled =
         quadray::compile_source(&ron, "roots.ron", options).unwrap_or_else(|e| panic!("{}\n{ron}", e.report()));
-    let (traced, origin) = match options.numerics.frame {
-        Frame::Camera => quadray::passes::camera_centred(&compiled.ir),
-        Frame::World => (compiled.ir.clone(), DVec3::ZERO),
+    let traced = match options.numerics.frame {
+        Frame::Camera => compiled.ir.centred_on_eye(),
+        Frame::World => compiled.ir.clone(),
     };
+    let origin = traced.origin;
     let quadrics: Vec<Coeffs> = traced.objects.iter().map(|o| o.quadrics[0].coeffs).collect();
     assert_eq!(quadrics.len(), KINDS);
     let routines: Vec<&'static str> = (0..KINDS).map(|k| routine(&compiled.spec, k)).collect();

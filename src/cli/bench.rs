@@ -8,7 +8,7 @@ use std::sync::{Arc, Mutex, PoisonError};
 pub struct BenchArgs {
     /// Scenes to measure (default: every scene in scenes/).
     pub scenes: Vec<PathBuf>,
-    /// Six settings at 160×120: all of scenes/ in under a minute on lavapipe once its shader cache is warm.
+    /// Eight settings at 160×120: all of scenes/ in under a minute on lavapipe once its shader cache is warm.
     #[arg(long)]
     pub quick: bool,
     /// Where bench.csv, bench.md and bench.png go (default bench-out/).

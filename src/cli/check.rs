@@ -34,14 +34,28 @@ pub fn run(args: CheckArgs) -> Result<(), Failure> {
     let compiled = compile_scene(&args.scene, &args.overrides, None)?;
     let ir = &compiled.ir;
     let quadrics: usize = ir.objects.iter().map(|o| o.quadrics.len()).sum();
+    // The lowered module keeps only the materials objects use; the count a
+    // user reads is the scene's own, with how many of them are used.
+    let source = super::read_input(&args.scene)?;
+    let declared = quadray::scene::parse(&source, &args.scene.display().to_string())
+        .map_or(ir.materials.len(), |scene| scene.materials.len());
+    let materials = if declared == ir.materials.len() {
+        plural(declared, "material")
+    } else {
+        format!("{} ({} used)", plural(declared, "material"), ir.materials.len())
+    };
     println!(
-        "{}: ok ({} objects, {} quadrics, {} materials, {} lights; {} lines of WGSL, valid)",
+        "{}: ok ({}, {}, {materials}, {}; {} lines of WGSL, valid)",
         args.scene.display(),
-        ir.objects.len(),
-        quadrics,
-        ir.materials.len(),
-        ir.lights.len(),
+        plural(ir.objects.len(), "object"),
+        plural(quadrics, "quadric"),
+        plural(ir.lights.len(), "light"),
         compiled.shader.wgsl.lines().count()
     );
     Ok(())
+}
+
+/// "1 object", "3 objects".
+fn plural(n: usize, noun: &str) -> String {
+    if n == 1 { format!("{n} {noun}") } else { format!("{n} {noun}s") }
 }

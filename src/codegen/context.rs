@@ -178,6 +178,10 @@ fn prelude(
         minijinja::context! {
             version => env!("CARGO_PKG_VERSION"),
             scene => comment_text(&options.scene_name),
+            eye => (module.origin != glam::DVec3::ZERO).then(|| {
+                let o = module.origin;
+                format!("({}, {}, {})", o.x, o.y, o.z)
+            }),
             width => u32_literal(module.image.width),
             height => u32_literal(module.image.height),
             samples => u32_literal(module.image.samples()),
@@ -388,7 +392,7 @@ fn shading(
         })
         .collect();
     let lights: Vec<LightCtx> = module.lights.iter().map(|l| light_ctx(l, live)).collect();
-    let cases = surface_cases(module, spec, names, options.frame_origin, live);
+    let cases = surface_cases(module, spec, names, module.origin, live);
     (
         "shading.wgsl",
         None,

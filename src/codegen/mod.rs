@@ -29,9 +29,6 @@ pub struct CodegenOptions {
     pub scene_name: String,
     /// The numerical methods.
     pub numerics: Numerics,
-    /// Where the tracing frame's origin lies in world space (textures are
-    /// evaluated in world space).
-    pub frame_origin: glam::DVec3,
     /// Workgroup size in x and y (z is 1).
     pub workgroup: [u32; 2],
     /// Emit a shader that writes this AOV instead of colour.
@@ -50,7 +47,6 @@ impl Default for CodegenOptions {
             templates: Templates::builtin(),
             scene_name: "a scene".into(),
             numerics: Numerics::default(),
-            frame_origin: glam::DVec3::ZERO,
             workgroup: [8, 8],
             aov: None,
             live_values: false,

@@ -245,7 +245,7 @@ pub fn pack(world: &ir::Module) -> Packed {
 
 /// Packs a lowered (world-space) scene to be traced in `frame`, as the
 /// compiled shader of that [`Frame`] traces it: [`Frame::Camera`] moves the
-/// quadrics and point lights (in f64, by [`crate::passes::camera_centred`])
+/// quadrics and point lights (in f64, by [`ir::Module::centred_on_eye`])
 /// so the eye is the origin, and textures are looked up at p + the frame's
 /// origin. Secondary rays start [`crate::codegen::SCALED_OFFSET`]·max(|p|∞,
 /// |o|∞) off the surface, in the frame traced, and roots are solved in the
@@ -253,10 +253,11 @@ pub fn pack(world: &ir::Module) -> Packed {
 /// number is rounded from f64 to f32 once, from the same f64 value the code
 /// generator formats as a literal.
 pub fn pack_in_frame(world: &ir::Module, frame: Frame) -> Packed {
-    let (traced, origin) = match frame {
-        Frame::Camera => crate::passes::camera_centred(world),
-        Frame::World => (world.clone(), glam::DVec3::ZERO),
+    let traced = match frame {
+        Frame::Camera => world.centred_on_eye(),
+        Frame::World => world.clone(),
     };
+    let origin = traced.origin;
     let module = &traced;
     let cam = &module.camera;
     let k = module.image.samples_per_axis;
@@ -601,7 +602,8 @@ mod tests {
         let compiled = crate::compile_source(&source, "showcase.ron", &Default::default()).unwrap();
         let packed = pack(&compiled.ir);
         // Traced with the eye at the origin.
-        let (traced, eye) = crate::passes::camera_centred(&compiled.ir);
+        let traced = compiled.ir.centred_on_eye();
+        let eye = traced.origin;
         assert_eq!(packed.header.eye, [0.0; 3]);
         assert_eq!(packed.header.origin, v3(eye));
         let ir = &traced;

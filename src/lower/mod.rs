@@ -101,6 +101,7 @@ pub fn lower(scene: &Scene) -> Result<ir::Module, LowerError> {
         lights,
         materials,
         objects,
+        origin: glam::DVec3::ZERO,
     })
 }
 

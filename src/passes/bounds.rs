@@ -16,9 +16,10 @@ use glam::{DMat3, DMat4, DVec3};
 /// An axis-aligned box; `min <= max` on every axis.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Aabb {
-    /// The corner with the smallest x, y and z, in world space.
+    /// The corner with the smallest x, y and z, in the frame of the module
+    /// it bounds (the eye's frame, where the shader traces).
     pub min: [f64; 3],
-    /// The corner with the largest x, y and z, in world space.
+    /// The corner with the largest x, y and z, in that frame.
     pub max: [f64; 3],
 }
 
@@ -48,10 +49,7 @@ pub(super) fn bound(module: &ir::Module, enabled: bool, log: &mut Vec<PassEntry>
                     None
                 }
                 Some(b) => {
-                    decision = format!(
-                        "box ({:.3}, {:.3}, {:.3}) .. ({:.3}, {:.3}, {:.3})",
-                        b.min[0], b.min[1], b.min[2], b.max[0], b.max[1], b.max[2]
-                    );
+                    decision = describe(&b, module.origin);
                     Some(b)
                 }
                 None => {
@@ -63,6 +61,20 @@ pub(super) fn bound(module: &ir::Module, enabled: bool, log: &mut Vec<PassEntry>
             result
         })
         .collect()
+}
+
+/// A box as `inspect` shows it: in world space, and in the tracing frame
+/// where that frame is not world space (the box the shader tests).
+fn describe(b: &Aabb, origin: DVec3) -> String {
+    // Three decimals, without a "-0.000" for a rounding error's -1e-17.
+    let c = |v: f64| if v.abs() < 5e-4 { 0.0 } else { v };
+    let corners = |lo: DVec3, hi: DVec3| {
+        let (lo, hi) = (lo.map(c), hi.map(c));
+        format!("({:.3}, {:.3}, {:.3}) .. ({:.3}, {:.3}, {:.3})", lo.x, lo.y, lo.z, hi.x, hi.y, hi.z)
+    };
+    let (lo, hi) = (DVec3::from(b.min), DVec3::from(b.max));
+    let world = format!("box {} in world space", corners(lo + origin, hi + origin));
+    if origin == DVec3::ZERO { world } else { format!("{world}; {} in the eye's frame", corners(lo, hi)) }
 }
 
 /// The box of an object's interior, when every axis ends up finite.

@@ -8,7 +8,6 @@ mod bounds;
 pub mod bvh;
 mod classify;
 pub mod cost;
-mod frame;
 mod kernel;
 mod numerics;
 mod primary;
@@ -20,7 +19,6 @@ mod view;
 
 pub use bounds::{Aabb, object_box, world_box};
 pub use classify::Form;
-pub use frame::camera_centred;
 pub use kernel::{
     Estimate, Kernel, KernelChoice, KernelForm, LANES, LOOP_ITERATIONS, SHADOW_PASS_SAVING_S, UNROLLED_BUDGET_S,
     ray_bound, ray_budget, table_steps,

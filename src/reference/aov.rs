@@ -32,7 +32,7 @@ pub struct AovImage {
 /// One AOV through every pixel centre, whatever the scene's sample count,
 /// traced in the frame centred on the eye (as [`super::render`]).
 pub fn render_aov(module: &ir::Module, aov: Aov) -> AovImage {
-    let (module, _) = &crate::passes::camera_centred(module);
+    let module = &module.centred_on_eye();
     let (width, height, channels) = (module.image.width, module.image.height, channels(aov));
     let row_len = width as usize * channels as usize;
     let mut data = vec![0.0f32; row_len * height as usize];

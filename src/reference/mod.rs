@@ -60,8 +60,8 @@ pub fn render(module: &ir::Module, options: &ReferenceOptions) -> FloatImage {
         return FloatImage { width, height, pixels };
     }
     let k = samples_per_axis.max(1);
-    let (module, origin) = &crate::passes::camera_centred(module);
-    let tracer = Tracer { module, origin: *origin };
+    let module = &module.centred_on_eye();
+    let tracer = Tracer { module, origin: module.origin };
     let progress = Progress::new(options.progress, height);
     pixels.par_chunks_mut(width as usize * 4).enumerate().for_each(|(py, row)| {
         for (px, out) in row.chunks_exact_mut(4).enumerate() {

@@ -99,7 +99,7 @@ pub struct Tracer<'a> {
     /// The scene to trace; its `min_weight` prunes faint children (§7).
     pub module: &'a Module,
     /// Where the module's frame has its origin in world space, where
-    /// textures are defined ([`crate::passes::camera_centred`]).
+    /// textures are defined ([`crate::ir::Module::centred_on_eye`]).
     pub origin: DVec3,
 }
 

@@ -72,6 +72,7 @@ fn module(eye: DVec3, materials: Vec<Material>, objects: Vec<Object>) -> Module 
         lights: vec![],
         materials,
         objects,
+        origin: DVec3::ZERO,
     }
 }
 
