@@ -414,3 +414,237 @@ fn without_webgpu_the_page_says_so() {
     assert!(dom.contains("<title>quadray: error: this browser has WebGPU but gave no adapter"), "{dom}");
     assert!(dom.contains("<div id=\"status\" class=\"error\">this browser has WebGPU but gave no adapter"), "{dom}");
 }
+
+/// [`watched_scene`] with a material that does not exist, named as markup.
+fn broken_scene() -> String {
+    watched_scene(0.8).replace("material: \"paint\"", "material: \"<b>paint</b>\"")
+}
+
+/// What `quadray check` prints for a scene (it must fail with 2).
+fn check_text(scene: &Path) -> String {
+    let check = quadray().arg("check").arg(scene).output().unwrap();
+    assert_eq!(check.status.code(), Some(2));
+    String::from_utf8(check.stderr).unwrap()
+}
+
+/// A scene broken from the start: watch serves anyway, says why on stderr,
+/// and streams the diagnostic; the page carries it as JSON, never markup.
+#[test]
+fn watch_starts_on_a_broken_scene_and_says_why() {
+    use std::io::{BufRead, Read};
+    let dir = scratch("broken-server");
+    let scene = dir.join("scene.ron");
+    save(&scene, &broken_scene());
+    let text = check_text(&scene);
+    let mut child = quadray()
+        .arg("watch")
+        .arg(&scene)
+        .args(["--port", "0"])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let watch = {
+        let mut line = String::new();
+        std::io::BufReader::new(child.stdout.take().unwrap()).read_line(&mut line).unwrap();
+        let url = line.split_whitespace().find(|w| w.starts_with("http://127.0.0.1:"));
+        Watch { url: url.unwrap_or_else(|| panic!("watch printed {line:?}")).to_owned(), child }
+    };
+    assert_eq!(watch.request("GET / HTTP/1.1\r\nHost: x\r\n\r\n"), "HTTP/1.1 200 OK");
+    let address = watch.url.trim_start_matches("http://").trim_end_matches('/').to_owned();
+    let mut stream = std::net::TcpStream::connect(&address).unwrap();
+    stream.set_read_timeout(Some(Duration::from_secs(30))).unwrap();
+    std::io::Write::write_all(&mut stream, b"GET /events HTTP/1.1\r\nHost: x\r\n\r\n").unwrap();
+    let event = next_event_with(&mut std::io::BufReader::new(stream), "event: diagnostic");
+    let data: serde_json::Value =
+        serde_json::from_str(event.lines().find_map(|l| l.strip_prefix("data: ")).unwrap()).unwrap();
+    assert_eq!(data["text"], serde_json::json!(text));
+    // The page: the diagnostic inside the JSON block, with no markup of the scene's.
+    let page = {
+        let mut stream = std::net::TcpStream::connect(&address).unwrap();
+        std::io::Write::write_all(&mut stream, b"GET / HTTP/1.0\r\n\r\n").unwrap();
+        let mut page = String::new();
+        stream.read_to_string(&mut page).unwrap();
+        page
+    };
+    assert!(page.contains("\\u003cb\\u003epaint\\u003c/b\\u003e"), "{page}");
+    assert!(!page.contains("<b>paint"), "{page}");
+    // stderr: the version and check's text. Ending watch ends stderr.
+    let mut watch = watch;
+    let mut stderr = watch.child.stderr.take().unwrap();
+    let _ = watch.child.kill();
+    let mut said = String::new();
+    stderr.read_to_string(&mut said).unwrap();
+    assert_eq!(said, format!("version 1: {text}"));
+}
+
+/// Input that is not a scene being fixed still fails at once: a missing
+/// scene with 2, a port in use with 1.
+#[test]
+fn watch_refuses_a_missing_scene_and_a_taken_port() {
+    let dir = scratch("refusals");
+    let scene = dir.join("scene.ron");
+    let run = |scene: &Path, port: u16| {
+        let out = quadray().arg("watch").arg(scene).args(["--port", &port.to_string()]).output().unwrap();
+        (
+            out.status.code(),
+            String::from_utf8_lossy(&out.stdout).into_owned(),
+            String::from_utf8_lossy(&out.stderr).into_owned(),
+        )
+    };
+    let (code, stdout, stderr) = run(&scene, 0);
+    assert_eq!(code, Some(2), "{stderr}");
+    assert!(stdout.is_empty() && stderr.starts_with("error: cannot read"), "{stdout}{stderr}");
+    save(&scene, &broken_scene());
+    let taken = std::net::TcpListener::bind("127.0.0.1:0").unwrap();
+    let (code, stdout, stderr) = run(&scene, taken.local_addr().unwrap().port());
+    assert_eq!(code, Some(1), "{stderr}");
+    assert!(stdout.is_empty() && stderr.starts_with("error: cannot serve on 127.0.0.1:"), "{stdout}{stderr}");
+}
+
+/// A scene broken from the start in the browser: the diagnostic shown as
+/// text, then the first save that compiles drawn without a reload.
+#[test]
+fn watch_on_a_broken_scene_shows_the_diagnostic_then_draws_the_first_good_save() {
+    if !chromium::available_or_skip() {
+        return;
+    }
+    let dir = scratch("broken-start");
+    let scene = dir.join("scene.ron");
+    save(&scene, &broken_scene());
+    let text = check_text(&scene);
+    let watch = Watch::start(&scene);
+    let mut browser = Chromium::launch();
+    browser.open(&watch.url);
+    let title = browser.wait_title(&["quadray: error", "quadray: done"], Duration::from_secs(60)).unwrap();
+    assert_eq!(title, "quadray: error: the scene does not compile (the page draws the first save that does)");
+    let shown = browser.eval("document.getElementById('diagnostic').textContent").unwrap();
+    assert_eq!(shown.as_str().unwrap(), text);
+    assert_eq!(browser.eval("window.quadray.version()").unwrap(), serde_json::json!(0));
+
+    save(&scene, &watched_scene(0.8));
+    wait_until(
+        &mut browser,
+        "document.title === 'quadray: done' && window.quadray.version() > 1",
+        Duration::from_secs(60),
+    );
+    assert_eq!(browser.eval("document.getElementById('diagnostic').textContent").unwrap(), serde_json::json!(""));
+    let png = dir.join("good.png");
+    run_ok(quadray().arg("render").arg(&scene).arg("-o").arg(&png));
+    assert!(rmse(&browser.pixels(), &read_rgba(&png)) <= 1.0);
+    assert_eq!(browser.eval("window.qrInjected === undefined").unwrap(), serde_json::json!(true));
+    assert!(browser.exceptions().is_empty(), "{:?}", browser.exceptions());
+}
+
+/// Event streams at most, as `quadray watch` serves them.
+const MAX_STREAMS: usize = 32;
+
+/// An `/events` request on a new connection: the connection and the status
+/// line; a 200's first event is read whole, so the page's side has nothing
+/// unread when it closes.
+fn open_events(address: &str) -> (std::net::TcpStream, String) {
+    use std::io::{Read, Write};
+    let mut stream = std::net::TcpStream::connect(address).unwrap();
+    stream.set_read_timeout(Some(Duration::from_secs(10))).unwrap();
+    stream.write_all(b"GET /events HTTP/1.1\r\nHost: x\r\n\r\n").unwrap();
+    let mut answer = Vec::new();
+    let mut buffer = [0u8; 65536];
+    let whole = |answer: &[u8]| {
+        let text = String::from_utf8_lossy(answer);
+        match text.split_once("\r\n\r\n") {
+            Some((head, rest)) => !head.starts_with("HTTP/1.1 200") || rest.contains("\n\n"),
+            None => false,
+        }
+    };
+    while !whole(&answer) {
+        match stream.read(&mut buffer) {
+            Ok(0) | Err(_) => break,
+            Ok(n) => answer.extend_from_slice(&buffer[..n]),
+        }
+    }
+    let status = String::from_utf8_lossy(&answer).lines().next().unwrap_or("").to_owned();
+    (stream, status)
+}
+
+/// `n` `/events` requests, one after another: the connections and how many
+/// were answered 200 and 503.
+fn open_many(address: &str, n: usize) -> (Vec<std::net::TcpStream>, usize, usize) {
+    let answers: Vec<_> = (0..n).map(|_| open_events(address)).collect();
+    let count = |code: &str| answers.iter().filter(|(_, s)| s.starts_with(&format!("HTTP/1.1 {code}"))).count();
+    let (ok, full) = (count("200"), count("503"));
+    (answers.into_iter().map(|(s, _)| s).collect(), ok, full)
+}
+
+/// Closed pages give their slots back: 40 streams on a server of 32 get 32
+/// 200s and 8 503s; once all are closed, with no save between, a new one
+/// gets 200 within 2 s, and so do 32 fresh ones (and a 33rd gets 503).
+#[test]
+fn watch_frees_the_slots_of_closed_event_streams() {
+    let dir = scratch("slots");
+    let scene = dir.join("scene.ron");
+    save(&scene, &watched_scene(0.5));
+    let watch = Watch::start(&scene);
+    let address = watch.url.trim_start_matches("http://").trim_end_matches('/').to_owned();
+    let (streams, ok, full) = open_many(&address, MAX_STREAMS + 8);
+    assert_eq!((ok, full), (MAX_STREAMS, 8));
+    drop(streams);
+
+    let started = Instant::now();
+    let (first, status) = open_events(&address);
+    let waited = started.elapsed();
+    assert_eq!(status, "HTTP/1.1 200 OK");
+    assert!(waited < Duration::from_secs(2), "a slot came free after {waited:?}");
+    eprintln!("a new stream after 40 closed: 200 in {:.1} ms", waited.as_secs_f64() * 1e3);
+    drop(first);
+
+    let (streams, ok, full) = open_many(&address, MAX_STREAMS + 1);
+    assert_eq!((ok, full), (MAX_STREAMS, 1), "32 fresh streams, then one too many");
+    drop(streams);
+}
+
+/// The thread count and VmRSS of a process, from /proc.
+fn threads_and_rss(pid: u32) -> (u64, u64) {
+    let status = std::fs::read_to_string(format!("/proc/{pid}/status")).unwrap();
+    let field = |name: &str| {
+        let line = status.lines().find(|l| l.starts_with(name)).unwrap();
+        line.split_whitespace().nth(1).unwrap().parse::<u64>().unwrap()
+    };
+    (field("Threads:"), field("VmRSS:"))
+}
+
+/// The server's threads and memory around the load of
+/// [`watch_frees_the_slots_of_closed_event_streams`], printed (Linux):
+/// `cargo test --release --test browser watch_threads_and_memory -- --ignored --nocapture`.
+#[test]
+#[ignore = "a measurement, printed"]
+fn watch_threads_and_memory_after_a_load() {
+    let dir = scratch("load");
+    let scene = dir.join("scene.ron");
+    save(&scene, &watched_scene(0.5));
+    let watch = Watch::start(&scene);
+    let pid = watch.child.id();
+    let address = watch.url.trim_start_matches("http://").trim_end_matches('/').to_owned();
+    let report = |when: &str| {
+        let (threads, rss) = threads_and_rss(pid);
+        eprintln!("{when}: {threads} threads, VmRSS {rss} kB");
+    };
+    report("started");
+    let (streams, _, _) = open_many(&address, MAX_STREAMS + 8);
+    report("40 streams open (32 served)");
+    drop(streams);
+    std::thread::sleep(Duration::from_millis(200));
+    report("all closed, 200 ms later");
+    let (first, _) = open_events(&address);
+    std::thread::sleep(Duration::from_millis(200));
+    report("one new stream (the closed ones probed)");
+    drop(first);
+    for round in 1..=5 {
+        let (streams, _, _) = open_many(&address, MAX_STREAMS + 8);
+        drop(streams);
+        let (first, _) = open_events(&address);
+        drop(first);
+        report(&format!("after round {round} more of 40"));
+    }
+    std::thread::sleep(Duration::from_secs(12));
+    report("12 s idle");
+}

@@ -4,14 +4,19 @@
 //! The server answers GET for `/` (the page of the last good compile) and
 //! `/events` (the event stream) and nothing else: no file is ever read
 //! from a URL. A broken save is pushed as its diagnostic, the text `check`
-//! prints, and the page keeps the last good picture.
+//! prints, and the page keeps the last good picture; a scene broken from
+//! the start is served as its diagnostic until a save compiles.
+//!
+//! Each open event stream holds one of [`MAX_CLIENTS`] slots, given up when
+//! its thread ends: when a write to its page fails, or when a new page
+//! finds every slot taken and the streams are probed for closed pages.
 
 use super::compile::{page, page_data};
 use super::{Failure, SceneOverrides, compile_scene_with};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::mpsc::{self, Receiver, RecvTimeoutError, Sender};
-use std::sync::{Arc, Mutex};
+use std::sync::{Arc, Mutex, MutexGuard};
 use std::time::{Duration, Instant};
 
 #[derive(clap::Args, Debug)]
@@ -45,6 +50,13 @@ const MAX_URL: usize = 2048;
 const SETTLE: Duration = Duration::from_millis(40);
 /// A comment line on idle streams, so a closed page is noticed.
 const KEEP_ALIVE: Duration = Duration::from_secs(15);
+/// The comment a stream writes when probed; pages ignore it.
+const PROBE: &str = ": probe\n\n";
+/// Between a probe's two writes: the first write to a socket its peer has
+/// closed succeeds, and the peer's reset fails the second.
+const PROBE_GAP: Duration = Duration::from_millis(5);
+/// The longest a new page waits for probed streams to answer before 503.
+const PROBE_WAIT: Duration = Duration::from_millis(500);
 
 /// What the pages are told: the last compile's event, and the page of the
 /// last good one.
@@ -57,20 +69,70 @@ struct Current {
 
 struct Shared {
     current: Mutex<Current>,
-    clients: Mutex<Vec<Sender<String>>>,
+    clients: Mutex<Vec<Client>>,
+}
+
+impl Shared {
+    /// The open streams, locked.
+    fn clients(&self) -> Result<MutexGuard<'_, Vec<Client>>, Failure> {
+        self.clients.lock().map_err(|_| Failure::runtime("watch state poisoned"))
+    }
+}
+
+/// What a stream's thread is told.
+enum Message {
+    /// An event to send.
+    Event(String),
+    /// Write [`PROBE`] twice; the sender is dropped once that is done, or
+    /// after the stream, its page gone, has given up its slot.
+    Probe(Sender<()>),
+}
+
+/// An open event stream: its slot in [`Shared::clients`].
+struct Client {
+    id: u64,
+    messages: Sender<Message>,
+}
+
+/// A stream thread's hold on its slot, given up when dropped.
+struct Slot {
+    shared: Arc<Shared>,
+    id: u64,
+}
+
+impl Drop for Slot {
+    fn drop(&mut self) {
+        if let Ok(mut clients) = self.shared.clients.lock() {
+            clients.retain(|client| client.id != self.id);
+        }
+    }
 }
 
 pub fn run(args: WatchArgs) -> Result<(), Failure> {
-    // The first compile must succeed: the page needs a picture to start from.
-    let mut version = 1;
-    let (event, page) = compiled_event(&args, version)?;
-    let shared = Arc::new(Shared { current: Mutex::new(Current { event, page }), clients: Mutex::new(Vec::new()) });
-
+    // A scene or templates folder that cannot be read fails at once; a
+    // scene that does not compile is served as its diagnostic, to be fixed.
+    super::read_input(&args.scene)?;
+    if let Some(dir) = &args.overrides.templates {
+        quadray::codegen::Templates::from_dir(dir).map_err(Failure::bad_input)?;
+    }
     let server = tiny_http::Server::http(("127.0.0.1", args.port))
         .map_err(|e| Failure::runtime(format!("cannot serve on 127.0.0.1:{}: {e}", args.port)))?;
     let port = server.server_addr().to_ip().map_or(args.port, |a| a.port());
     let url = format!("http://127.0.0.1:{port}/");
+
+    let mut version = 1;
+    let (event, page, broken) = match compiled_event(&args, version) {
+        Ok((event, page)) => (event, page, None),
+        Err(failure) => {
+            let page = diagnostic_page(&args.scene, version, &failure.report)?;
+            (diagnostic_event(&args.scene, version, &failure.report), page, Some(failure.report))
+        }
+    };
+    let shared = Arc::new(Shared { current: Mutex::new(Current { event, page }), clients: Mutex::new(Vec::new()) });
     say(&format!("quadray watch: {} at {url} (Ctrl-C stops)", args.scene.display()));
+    if let Some(report) = broken {
+        let _ = write!(std::io::stderr(), "version {version}: {report}");
+    }
     if args.open {
         open_browser(&url);
     }
@@ -100,8 +162,7 @@ pub fn run(args: WatchArgs) -> Result<(), Failure> {
             }
         };
         shared.current.lock().map_err(|_| Failure::runtime("watch state poisoned"))?.event = event.clone();
-        let mut clients = shared.clients.lock().map_err(|_| Failure::runtime("watch state poisoned"))?;
-        clients.retain(|client| client.send(event.clone()).is_ok());
+        shared.clients()?.retain(|client| client.messages.send(Message::Event(event.clone())).is_ok());
     }
 }
 
@@ -128,9 +189,21 @@ fn compiled_event(args: &WatchArgs, version: u64) -> Result<(String, String), Fa
 
 /// A failed compile's `diagnostic` event: the text `check` prints.
 fn diagnostic_event(scene: &Path, version: u64, report: &str) -> String {
-    let name = scene.file_name().map_or_else(|| scene.display().to_string(), |n| n.to_string_lossy().into_owned());
-    let json = serde_json::json!({ "version": version, "scene": name, "text": report });
+    let json = serde_json::json!({ "version": version, "scene": file_name(scene), "text": report });
     format!("event: diagnostic\ndata: {json}\n\n")
+}
+
+/// The page of a scene that has not compiled yet: its diagnostic, and the
+/// first save that compiles drawn when it comes.
+fn diagnostic_page(scene: &Path, version: u64, report: &str) -> Result<String, Failure> {
+    let diagnostic =
+        quadray::page::PageDiagnostic { scene: file_name(scene), version, text: report.to_owned(), watch: true };
+    quadray::page::build_diagnostic(&diagnostic).map_err(Failure::runtime)
+}
+
+/// The scene's file name, as the page shows it.
+fn file_name(scene: &Path) -> String {
+    scene.file_name().map_or_else(|| scene.display().to_string(), |n| n.to_string_lossy().into_owned())
 }
 
 /// Watches the scene's folder (editors often save by renaming a new file
@@ -170,7 +243,7 @@ fn watch_files(
 /// Answers requests until the server closes: the page, the event stream,
 /// and a refusal for everything else.
 fn serve(server: &tiny_http::Server, shared: &Arc<Shared>) {
-    for request in server.incoming_requests() {
+    for (id, request) in (0u64..).zip(server.incoming_requests()) {
         let refuse = |request: tiny_http::Request, code: u16, why: &str| {
             let _ = request.respond(text_response(code, why));
         };
@@ -201,28 +274,52 @@ fn serve(server: &tiny_http::Server, shared: &Arc<Shared>) {
                     .with_header(header("Cache-Control", "no-store"));
                 let _ = request.respond(response);
             }
-            "/events" => {
-                let (sender, receiver) = mpsc::channel();
-                let first = match (shared.current.lock(), shared.clients.lock()) {
-                    (Ok(current), Ok(mut clients)) if clients.len() < MAX_CLIENTS => {
-                        clients.push(sender);
-                        current.event.clone()
-                    }
-                    (Ok(_), Ok(_)) => {
-                        refuse(request, 503, "too many open pages");
-                        continue;
-                    }
-                    _ => return,
-                };
-                std::thread::spawn(move || stream(request, first, receiver));
-            }
+            "/events" => match admit(shared, id) {
+                Some((slot, first, messages)) => {
+                    std::thread::spawn(move || stream(request, first, messages, slot));
+                }
+                None => refuse(request, 503, "too many open pages"),
+            },
             _ => refuse(request, 404, "not found: this server answers / and /events only"),
         }
     }
 }
 
-/// One page's event stream: the current event, then every new one.
-fn stream(request: tiny_http::Request, first: String, events: Receiver<String>) {
+/// A slot for a new event stream (slot `id`), the event it starts with,
+/// and where its messages come; None when every slot is held by a live
+/// page. A full server first probes its streams, so that those whose pages
+/// have closed give up their slots.
+fn admit(shared: &Arc<Shared>, id: u64) -> Option<(Slot, String, Receiver<Message>)> {
+    if shared.clients.lock().ok()?.len() >= MAX_CLIENTS {
+        probe_streams(shared);
+    }
+    let current = shared.current.lock().ok()?;
+    let mut clients = shared.clients.lock().ok()?;
+    if clients.len() >= MAX_CLIENTS {
+        return None;
+    }
+    let (messages, received) = mpsc::channel();
+    clients.push(Client { id, messages });
+    Some((Slot { shared: Arc::clone(shared), id }, current.event.clone(), received))
+}
+
+/// Has every stream write a probe, and waits ([`PROBE_WAIT`] at most) until
+/// each has written it or given up its slot.
+fn probe_streams(shared: &Shared) {
+    let (done, all_done) = mpsc::channel::<()>();
+    if let Ok(clients) = shared.clients.lock() {
+        for client in clients.iter() {
+            let _ = client.messages.send(Message::Probe(done.clone()));
+        }
+    }
+    drop(done);
+    // Nothing is sent: the wait ends when the last sender is dropped.
+    let _ = all_done.recv_timeout(PROBE_WAIT);
+}
+
+/// One page's event stream: the current event, then every new one; the
+/// slot is given up when the page is gone.
+fn stream(request: tiny_http::Request, first: String, messages: Receiver<Message>, slot: Slot) {
     let mut writer = request.into_writer();
     let head = "HTTP/1.1 200 OK\r\nContent-Type: text/event-stream\r\nCache-Control: no-store\r\nConnection: keep-alive\r\n\r\n";
     let mut send = |text: &str| writer.write_all(text.as_bytes()).and_then(|()| writer.flush()).is_ok();
@@ -230,8 +327,21 @@ fn stream(request: tiny_http::Request, first: String, events: Receiver<String>) 
         return;
     }
     loop {
-        let ok = match events.recv_timeout(KEEP_ALIVE) {
-            Ok(event) => send(&event),
+        let ok = match messages.recv_timeout(KEEP_ALIVE) {
+            Ok(Message::Event(event)) => send(&event),
+            Ok(Message::Probe(done)) => {
+                let alive = send(PROBE) && {
+                    std::thread::sleep(PROBE_GAP);
+                    send(PROBE)
+                };
+                if !alive {
+                    // The slot goes before the prober hears that this is done.
+                    drop(slot);
+                    drop(done);
+                    return;
+                }
+                true
+            }
             Err(RecvTimeoutError::Timeout) => send(": keep-alive\n\n"),
             Err(RecvTimeoutError::Disconnected) => return,
         };

@@ -287,7 +287,7 @@
     const box = canvas.getBoundingClientRect();
     const x = Math.floor(((event.clientX - box.left - canvas.clientLeft) / canvas.clientWidth) * canvas.width);
     const y = Math.floor(((event.clientY - box.top - canvas.clientTop) / canvas.clientHeight) * canvas.height);
-    if (x < 0 || y < 0 || x >= canvas.width || y >= canvas.height) return;
+    if (!state.data || x < 0 || y < 0 || x >= canvas.width || y >= canvas.height) return;
     try {
       const [id] = await ids({ x, y, w: 1, h: 1 });
       $("picked").textContent = "(" + x + ", " + y + "): " + nameOf(id);
@@ -337,10 +337,12 @@
   }
 
   // A broken edit: its diagnostic (the text `quadray check` prints) over
-  // the last good picture.
+  // the last good picture, or alone when no save has compiled yet.
   function showDiagnostic(message) {
     // A picture being drawn is the last good one: it goes on.
-    state.diagnostic = "the scene does not compile (the last good picture stays)";
+    state.diagnostic = state.data
+      ? "the scene does not compile (the last good picture stays)"
+      : "the scene does not compile (the page draws the first save that does)";
     $("diagnostic").textContent = message.text;
     $("scene").textContent = message.scene + " (watching, version " + message.version + ": not compiled)";
     fail(state.diagnostic);
@@ -376,14 +378,17 @@
     messages: () => state.messages.slice(),
     // Pipeline and frame times of the last picture, in ms.
     times: () => ({ ...state.times }),
-    // The version of the shader on screen (watch).
-    version: () => state.data.version,
+    // The version of the shader on screen (watch; 0 before the first).
+    version: () => (state.data ? state.data.version : 0),
     // Draft pictures drawn (watch: edits of values only), and the last one.
     drafts: () => state.drafts,
     draftPixels: () => state.draftPixels,
   };
 
+  // A page's data, or (watch, on a scene that has not compiled yet) a
+  // diagnostic with no shaders.
   const initial = JSON.parse($("quadray-data").textContent);
   if (initial.watch) watch(initial);
-  show(initial);
+  if ("colour" in initial) show(initial);
+  else showDiagnostic(initial);
 })();

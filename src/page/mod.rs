@@ -123,17 +123,43 @@ impl PageData {
 const HOST_JS: &str = include_str!("host.js");
 const PAGE_HTML: &str = include_str!("page.html");
 
+/// What `quadray watch` serves while its scene has not compiled yet: the
+/// diagnostic and no picture. The page shows the text and draws the first
+/// save that compiles.
+#[derive(Debug, Clone, Serialize)]
+pub struct PageDiagnostic {
+    /// The scene's file name.
+    pub scene: String,
+    /// Which compile of the watched scene failed (1, 2, ...).
+    pub version: u64,
+    /// The text `quadray check` prints for it.
+    pub text: String,
+    /// Always true: only `quadray watch` serves this page.
+    pub watch: bool,
+}
+
 /// The page: HTML with the data and the host script inline.
 pub fn build(data: &PageData) -> Result<String, PageError> {
+    lay_out(&data.scene, &script_json(data)?, data.watch)
+}
+
+/// The page of a scene that does not compile: its diagnostic, as text.
+pub fn build_diagnostic(diagnostic: &PageDiagnostic) -> Result<String, PageError> {
+    lay_out(&diagnostic.scene, &script_json(diagnostic)?, diagnostic.watch)
+}
+
+/// `page.html` around the host script and `json` (from [`script_json`]);
+/// `watch` lets the page connect back to its server.
+fn lay_out(scene: &str, json: &str, watch: bool) -> Result<String, PageError> {
     let mut env = minijinja::Environment::new();
     env.add_template("page.html", PAGE_HTML)?;
     let template = env.get_template("page.html")?;
     let html = template.render(minijinja::context! {
-        title => format!("quadray: {}", data.scene),
-        data => minijinja::Value::from_safe_string(script_json(data)?),
+        title => format!("quadray: {scene}"),
+        data => minijinja::Value::from_safe_string(json.to_owned()),
         host => minijinja::Value::from_safe_string(HOST_JS.to_owned()),
         script_hash => script_hash(HOST_JS),
-        connect => if data.watch { "'self'" } else { "'none'" },
+        connect => if watch { "'self'" } else { "'none'" },
     })?;
     Ok(html)
 }
