@@ -53,8 +53,13 @@ fn every_catalogue_scene_checks() {
         if path.extension().is_none_or(|e| e != "ron") {
             continue;
         }
-        let output = quadray(&["check", path.to_str().unwrap()]);
-        assert_eq!(code(&output), 0, "{}: {}", path.display(), stderr(&output));
+        // Every numerics variant the bench sweeps, each alone.
+        for flags in [&[][..], &["--naive-roots"], &["--fixed-offset"], &["--world-frame"], &["--newton"]] {
+            let mut args = vec!["check", path.to_str().unwrap()];
+            args.extend_from_slice(flags);
+            let output = quadray(&args);
+            assert_eq!(code(&output), 0, "{} {flags:?}: {}", path.display(), stderr(&output));
+        }
     }
 }
 
@@ -593,10 +598,30 @@ fn bench_writes_rows_and_a_plot() {
         assert_eq!(fields[1], setting.label);
         let median: f64 = fields[column("gpu_median_s")].parse().unwrap();
         assert!(median > 0.0, "no time measured: {line}");
-        let flip: f64 = fields[column("flip")].parse().unwrap();
+        let flip: f64 = fields[column("flip_mean")].parse().unwrap();
         assert!((0.0..=1.0).contains(&flip), "mean FLIP out of range: {line}");
         // The generic shader has no id AOV: its mismatch is left empty, not borrowed.
-        assert_eq!(fields[column("id_mismatch")].is_empty(), fields[column("renderer")] == "generic", "{line}");
+        assert_eq!(
+            fields[column("id_mismatch_fraction")].is_empty(),
+            fields[column("renderer")] == "generic",
+            "{line}"
+        );
+        // Each row says which kernel form it ran.
+        let kernel = fields[column("kernel")];
+        match setting.label.as_str() {
+            "kernel=unrolled" => assert_eq!(kernel, "unrolled"),
+            "kernel=looped" => assert_eq!(kernel, "looped"),
+            "--generic" => assert_eq!(kernel, "generic"),
+            _ => assert!(kernel == "unrolled" || kernel == "looped", "{line}"),
+        }
+    }
+    // The setting that forces the form auto chose builds base's shader again:
+    // that row's pipeline is warm, every other one cold.
+    let rows: Vec<Vec<&str>> = lines[1..].iter().map(|l| l.split(',').collect()).collect();
+    let base_kernel = rows[0][column("kernel")];
+    for row in &rows {
+        let repeat = row[1] == format!("kernel={base_kernel}");
+        assert_eq!(row[column("pipeline")], if repeat { "warm" } else { "cold" }, "{row:?}");
     }
     assert!(!dir.join("bench.csv.partial").exists());
     let plot = image::open(dir.join("bench.png")).expect("the plot is a PNG");

@@ -146,6 +146,15 @@ pub struct Row {
     pub samples: u32,
     /// max_bounces used.
     pub max_bounces: u32,
+    /// The kernel form the shader has: `unrolled` or `looped` (the cost
+    /// model's choice under `--kernel auto`), or `generic`.
+    pub kernel: String,
+    /// The table decision: `none`, or how many objects the table holds.
+    pub table: String,
+    /// Whether the pipeline was built cold (`cold`: a shader this run had
+    /// not built, in the bench's empty shader cache) or `warm` (the same
+    /// shader as an earlier row, from the cache).
+    pub pipeline: &'static str,
     /// Median GPU seconds per frame and the (min, max) spread.
     pub gpu_median_s: f64,
     /// Fastest measured frame, seconds.
@@ -180,6 +189,21 @@ pub struct Row {
 #[derive(Default)]
 pub struct IdCache(HashMap<String, Vec<f32>>);
 
+/// The shaders this run has built a pipeline for (a hash of each WGSL), so
+/// that a row whose shader repeats an earlier one's is marked warm.
+#[derive(Default)]
+pub struct Built(std::collections::HashSet<u64>);
+
+impl Built {
+    /// `cold` the first time a shader is seen, `warm` after.
+    fn first(&mut self, wgsl: &str) -> &'static str {
+        use std::hash::{Hash, Hasher};
+        let mut hasher = std::collections::hash_map::DefaultHasher::new();
+        wgsl.hash(&mut hasher);
+        if self.0.insert(hasher.finish()) { "cold" } else { "warm" }
+    }
+}
+
 /// Measures one setting of one scene.
 pub fn measure(
     gpu: &Gpu,
@@ -189,6 +213,7 @@ pub fn measure(
     options: BenchOptions,
     reference: &ConvergedReference,
     ids: &mut IdCache,
+    built: &mut Built,
 ) -> Result<Row, Error> {
     let compile_options = CompileOptions {
         width: Some(options.width),
@@ -212,6 +237,20 @@ pub fn measure(
     let _ = crate::validate::validate(&compiled.shader.wgsl, scene_name);
     let validate_s = started.elapsed().as_secs_f64();
     let settings = RenderSettings::default();
+    let (kernel, pipeline) = match setting.renderer {
+        // Each variant of the generic shader is one static module.
+        Renderer::Generic => {
+            let variant = crate::generic::generic_module(&compiled.ir).map_or(0, |m| m as *const _ as usize);
+            ("generic".to_string(), built.first(&format!("generic {variant}")))
+        }
+        _ => (compiled.spec.kernel.form.name().to_string(), built.first(&compiled.shader.wgsl)),
+    };
+    let table = match (&compiled.spec.table, setting.renderer) {
+        (Some(t), Renderer::Compiled) => {
+            format!("{} of {} objects", t.group.iter().flatten().count(), compiled.ir.objects.len())
+        }
+        _ => "none".to_string(),
+    };
     let timed = match setting.renderer {
         Renderer::Generic => time_generic(gpu, &compiled.ir, settings, options)?,
         _ => crate::gpu::time_render(
@@ -256,6 +295,9 @@ pub fn measure(
         height: options.height,
         samples: compiled.ir.image.samples(),
         max_bounces: compiled.ir.max_bounces,
+        kernel,
+        table,
+        pipeline,
         gpu_median_s: timing.median(),
         gpu_min_s: min,
         gpu_max_s: max,
@@ -291,8 +333,10 @@ pub fn time_generic(
     Ok(pipeline.time(gpu, &packed.scene(), settings, options.warmup, options.runs, pipeline_seconds)?)
 }
 
-/// The CSV header, in [`Row`] field order.
-pub const CSV_HEADER: &str = "scene,setting,renderer,width,height,samples,max_bounces,gpu_median_s,gpu_min_s,gpu_max_s,time_source,codegen_s,validate_s,pipeline_s,rmse,psnr,flip,id_mismatch,non_finite";
+/// The CSV header, in [`Row`] field order, each column's unit in its name:
+/// seconds, RMSE in 8-bit levels (1/255, as bench.md), PSNR in dB, the id
+/// mismatch as a fraction of pixels.
+pub const CSV_HEADER: &str = "scene,setting,renderer,width,height,samples,max_bounces,kernel,table,pipeline,gpu_median_s,gpu_min_s,gpu_max_s,time_source,codegen_s,validate_s,pipeline_s,rmse_8bit_levels,psnr_db,flip_mean,id_mismatch_fraction,non_finite_values";
 
 impl Row {
     /// The row as a CSV line (no newline).
@@ -307,20 +351,23 @@ impl Row {
             crate::gpu::TimeSource::SubmitToCompletion => "submit_to_completion",
         };
         format!(
-            "{},{},{renderer},{},{},{},{},{:.6e},{:.6e},{:.6e},{source},{:.6e},{:.6e},{:.6e},{:.6e},{:.3},{:.6e},{},{}",
+            "{},{},{renderer},{},{},{},{},{},{},{},{:.6e},{:.6e},{:.6e},{source},{:.6e},{:.6e},{:.6e},{:.6e},{:.3},{:.6e},{},{}",
             csv_field(&self.scene),
             csv_field(&self.setting),
             self.width,
             self.height,
             self.samples,
             self.max_bounces,
+            self.kernel,
+            csv_field(&self.table),
+            self.pipeline,
             self.gpu_median_s,
             self.gpu_min_s,
             self.gpu_max_s,
             self.codegen_s,
             self.validate_s,
             self.pipeline_s,
-            self.rmse,
+            self.rmse * 255.0,
             self.psnr,
             self.flip,
             // Empty where not measured.

@@ -1,5 +1,7 @@
 use super::{Failure, adapter_line, progress_bar, read_input};
-use quadray::bench::{BenchOptions, CSV_HEADER, IdCache, PartialCsv, Row, converged_reference, measure, plot, sweep};
+use quadray::bench::{
+    BenchOptions, Built, CSV_HEADER, IdCache, PartialCsv, Row, converged_reference, measure, plot, sweep,
+};
 use quadray::gpu::{AdapterChoice, Gpu};
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex, PoisonError};
@@ -8,7 +10,7 @@ use std::sync::{Arc, Mutex, PoisonError};
 pub struct BenchArgs {
     /// Scenes to measure (default: every scene in scenes/).
     pub scenes: Vec<PathBuf>,
-    /// Eight settings at 160×120: all of scenes/ in under a minute on lavapipe once its shader cache is warm.
+    /// Eight settings at 160×120: all of scenes/ in about a minute and a half on lavapipe (every pipeline cold).
     #[arg(long)]
     pub quick: bool,
     /// Where bench.csv, bench.md and bench.png go (default bench-out/).
@@ -42,6 +44,9 @@ pub fn run(args: BenchArgs) -> Result<(), Failure> {
         // the caches.
         warmup: 1,
     };
+    // Every row's pipeline is built cold, as a user's after an edit, unless
+    // its shader repeats an earlier row's (the row says which).
+    let _cache = super::ColdShaderCache::new(args.output.join("cache").join("mesa-shaders"))?;
     let gpu = Gpu::new(&AdapterChoice { name: args.adapter.clone() }).map_err(Failure::runtime)?;
     let header = header(&gpu, options);
     let settings = sweep(args.quick);
@@ -62,6 +67,7 @@ pub fn run(args: BenchArgs) -> Result<(), Failure> {
     }
     let cache = args.output.join("cache");
     let mut rows = Vec::new();
+    let mut built = Built::default();
     for (path, source) in &sources {
         let name = path.file_name().map_or_else(|| path.display().to_string(), |n| n.to_string_lossy().into_owned());
         bar.set_message(format!("{name}: converged reference"));
@@ -70,7 +76,7 @@ pub fn run(args: BenchArgs) -> Result<(), Failure> {
         let mut ids = IdCache::default();
         for setting in &settings {
             bar.set_message(format!("{name}: {}", setting.label));
-            let row = match measure(&gpu, &name, source, setting, options, &reference, &mut ids) {
+            let row = match measure(&gpu, &name, source, setting, options, &reference, &mut ids, &mut built) {
                 Ok(row) => row,
                 // A setting the scene cannot be rendered right with: said, not measured.
                 Err(e @ (quadray::Error::Kernel(_) | quadray::Error::RaysCut { .. })) => {
@@ -170,6 +176,7 @@ fn header(gpu: &Gpu, options: BenchOptions) -> String {
     format!(
         "{}\nCPUs: {cpus}\nquadray {} (git {revision})\ndate: {}\n\
          image: {}×{}; GPU time: median of {} frames after {} warm-up frame(s)\n\
+         pipelines: built in an empty Mesa shader cache (cold) unless a row's shader repeats an earlier row's (warm)\n\
          error: against the f64 CPU reference at 12 bounces and 16 samples, rays below weight 1e-4 not traced; \
          id mismatch n/a for --generic (no id AOV)\n",
         adapter_line(gpu),
@@ -204,15 +211,17 @@ fn markdown(header: &str, rows: &[Row]) -> String {
     for line in header.lines() {
         out.push_str(&format!("{line}  \n"));
     }
-    out.push_str("\n| scene | setting | GPU ms (median) | spread ms | vs base | codegen ms | naga ms | pipeline ms | RMSE (1/255) | PSNR dB | mean FLIP | id mismatch |\n");
-    out.push_str("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+    out.push_str("\n| scene | setting | kernel | table | GPU ms (median) | spread ms | vs base | codegen ms | naga ms | pipeline ms | RMSE (1/255) | PSNR dB | mean FLIP | id mismatch |\n");
+    out.push_str("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     for row in rows {
         let base =
             rows.iter().find(|r| r.scene == row.scene && r.setting == "base").map_or(f64::NAN, |b| b.gpu_median_s);
         out.push_str(&format!(
-            "| {} | {} | {:.2} | {:.2}–{:.2} | {:.2}× | {:.2} | {:.2} | {:.0} | {:.3} | {:.1} | {:.4} | {} |\n",
+            "| {} | {} | {} | {} | {:.2} | {:.2}–{:.2} | {:.2}× | {:.2} | {:.2} | {:.0} ({}) | {:.3} | {:.1} | {:.4} | {} |\n",
             row.scene,
             row.setting,
+            row.kernel,
+            row.table,
             row.gpu_median_s * 1e3,
             row.gpu_min_s * 1e3,
             row.gpu_max_s * 1e3,
@@ -220,6 +229,7 @@ fn markdown(header: &str, rows: &[Row]) -> String {
             row.codegen_s * 1e3,
             row.validate_s * 1e3,
             row.pipeline_s * 1e3,
+            row.pipeline,
             row.rmse * 255.0,
             row.psnr,
             row.flip,

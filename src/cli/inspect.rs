@@ -113,20 +113,13 @@ fn write_out(args: &InspectArgs, bytes: &[u8]) -> Result<(), Failure> {
 /// Seconds of one cold pipeline creation (with a 1×1 dispatch), in a
 /// shader cache of its own that is removed afterwards.
 fn measure_pipeline(compiled: &quadray::Compiled, adapter: Option<String>) -> Result<f64, Failure> {
-    let cache = std::env::temp_dir().join(format!("quadray-measure-{}", std::process::id()));
-    std::fs::create_dir_all(&cache).map_err(|e| Failure::runtime(format!("{}: {e}", cache.display())))?;
-    // Safety: set before the driver loads, while no other thread reads the
-    // environment.
-    unsafe { std::env::set_var("MESA_SHADER_CACHE_DIR", &cache) };
-    let measured = (|| {
-        let gpu = quadray::gpu::Gpu::new(&quadray::gpu::AdapterChoice { name: adapter }).map_err(Failure::runtime)?;
-        let settings = quadray::gpu::RenderSettings::default();
-        let timed = quadray::gpu::time_render(&gpu, &compiled.validated.module, &compiled.abi, settings, 0, 1)
-            .map_err(Failure::runtime)?;
-        Ok(timed.timing.pipeline_seconds)
-    })();
-    let _ = std::fs::remove_dir_all(&cache);
-    measured
+    let _cache =
+        super::ColdShaderCache::new(std::env::temp_dir().join(format!("quadray-measure-{}", std::process::id())))?;
+    let gpu = quadray::gpu::Gpu::new(&quadray::gpu::AdapterChoice { name: adapter }).map_err(Failure::runtime)?;
+    let settings = quadray::gpu::RenderSettings::default();
+    let timed = quadray::gpu::time_render(&gpu, &compiled.validated.module, &compiled.abi, settings, 0, 1)
+        .map_err(Failure::runtime)?;
+    Ok(timed.timing.pipeline_seconds)
 }
 
 /// `inspect SHADER.wgsl`: what its ABI says and its size, or the shader

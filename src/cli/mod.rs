@@ -201,6 +201,29 @@ fn adapter_line(gpu: &quadray::gpu::Gpu) -> String {
 }
 
 /// The progress bar of the long-running commands: `len` steps, a message each.
+/// An empty Mesa shader cache of this process's own, removed when dropped:
+/// every pipeline built while it is set is built cold, as after an edit.
+/// Made before the first adapter is created (the driver reads the variable
+/// when it loads); other drivers' caches are not controlled.
+struct ColdShaderCache(std::path::PathBuf);
+
+impl ColdShaderCache {
+    fn new(dir: std::path::PathBuf) -> Result<Self, Failure> {
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).map_err(|e| Failure::runtime(format!("{}: {e}", dir.display())))?;
+        // Safety: set before the driver loads, while no other thread reads
+        // the environment.
+        unsafe { std::env::set_var("MESA_SHADER_CACHE_DIR", &dir) };
+        Ok(Self(dir))
+    }
+}
+
+impl Drop for ColdShaderCache {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
 fn progress_bar(len: usize) -> indicatif::ProgressBar {
     let bar = indicatif::ProgressBar::new(len as u64);
     bar.set_style(

@@ -190,7 +190,10 @@ fn prelude(
             naive_roots => options.numerics.roots == super::Roots::Naive,
             spheres => forms().any(|f| matches!(f, Form::Sphere { .. })),
             slab => forms().any(|f| matches!(f, Form::Slab { .. })),
-            general => forms().any(|f| matches!(f, Form::General)),
+            // span_general: for General forms, and for table records of the
+            // General kind (any quadratic, with --naive-roots).
+            general => forms().any(|f| matches!(f, Form::General))
+                || spec.table.iter().flat_map(|t| &t.groups).any(|g| g.kinds.contains(&crate::passes::TableKind::General)),
             bounds => spec.bounds.iter().any(Option::is_some),
             cut => marks_cuts(spec, options),
             aov_code => u32_literal(options.aov.map_or(0, |a| a.code())),
