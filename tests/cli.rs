@@ -648,7 +648,13 @@ fn stress_writes_its_table() {
     assert_eq!(rows.len(), labels.len(), "{written}");
     for (row, label) in rows.iter().zip(&labels) {
         assert_eq!(row.split('|').nth(2).map(str::trim), Some(*label), "{row}");
+        // Each row links its picture beside the table: three panels of the
+        // image's size (161×121 with --quick).
+        let link = row.split("](").nth(1).and_then(|l| l.split(')').next()).expect("a picture link");
+        let picture = image::open(dir.join(link)).unwrap_or_else(|e| panic!("{link}: {e}"));
+        assert_eq!((picture.width(), picture.height()), (3 * 161, 121), "{link}");
     }
+    assert!(dir.join("table-pictures/cone_wide.robust-newton.png").exists());
 
     let missing = quadray(&["stress", &root("scenes/stress/no_such_scene.ron")]);
     assert_eq!(code(&missing), 2, "{}", stderr(&missing));

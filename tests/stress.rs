@@ -45,9 +45,9 @@ fn every_stress_scene_holds_with_the_robust_numerics() {
         let name = path.file_name().unwrap().to_string_lossy().into_owned();
         let source = std::fs::read_to_string(&path).unwrap();
         let reference = Reference::new(&source, &name, SIZE.0, SIZE.1).unwrap();
-        let good = measure(gpu, &source, &name, robust(), &reference).unwrap();
-        let bad = measure(gpu, &source, &name, naive(), &reference).unwrap();
-        eprint!("{}{}", markdown_row(&good), markdown_row(&bad));
+        let (good, _) = measure(gpu, &source, &name, robust(), &reference).unwrap();
+        let (bad, _) = measure(gpu, &source, &name, naive(), &reference).unwrap();
+        eprint!("{}{}", markdown_row(&good, "-"), markdown_row(&bad, "-"));
         let max_rmse = KNOWN_RMSE.iter().find(|(n, _)| *n == name).map_or(MAX_RMSE, |(_, limit)| *limit);
         for row in [&good, &bad] {
             if row.non_finite > 0 {
@@ -105,8 +105,8 @@ fn no_acne_on_the_showcase() {
     let Some(gpu) = common::gpu() else { return };
     let source = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/showcase.ron")).unwrap();
     let reference = Reference::new(&source, "showcase.ron", 320, 240).unwrap();
-    let row = measure(gpu, &source, "showcase.ron", robust(), &reference).unwrap();
-    eprint!("{}{}", quadray::stress::MARKDOWN_HEADER, markdown_row(&row));
+    let (row, _) = measure(gpu, &source, "showcase.ron", robust(), &reference).unwrap();
+    eprint!("{}{}", quadray::stress::MARKDOWN_HEADER, markdown_row(&row, "-"));
     assert_eq!(row.acne, 0.0, "{:.4}% of lit diffuse pixels in shadow", row.acne * 100.0);
 }
 
