@@ -111,25 +111,30 @@ fn box_entry(o: vec3f, inv_d: vec3f, lo: vec3f, hi: vec3f) -> f32 {
 
 // `nearest` improved by the tabulated objects: the walk skips every subtree
 // whose box the ray enters no nearer than the best hit so far, and tests a
-// leaf's objects one per step, nearest the eye first. A shadow ray looks
-// only at shadow casters and stops at the first blocker.
+// leaf's objects nearest the eye first. A shadow ray looks only at shadow
+// casters and stops at the first blocker. The walk alternates two loops,
+// down the hierarchy to the next leaf the ray enters, then through that
+// leaf's objects ("while-while", Aila and Laine 2009): the lanes of a SIMD
+// group then step through nodes together and objects together, where one
+// loop doing either per step runs both bodies whenever lanes disagree
+// (crowd.ron's frame on lavapipe: 286 ms in one loop, 181 ms in two).
 fn table_search(o: vec3f, d: vec3f, nearest: Hit, shadow: bool) -> Hit {
     var hit = nearest;
     let inv_d = 1.0 / select(d, vec3f(1e-30), abs(d) < vec3f(1e-30));
     var i = 0u; // the next node
     var record = 0u; // the next record of the leaf being tested, 0 for none
     loop {
-        if record == 0u && i >= TABLE_NODES {
-            break;
-        }
+        loop {
+            if record != 0u || i >= TABLE_NODES {
+                break;
+            }
 {% if steps %}
-        qr_steps++;
-        if qr_steps > TABLE_STEPS {
-            qr_cut = true;
-            break;
-        }
+            qr_steps++;
+            if qr_steps > TABLE_STEPS {
+                qr_cut = true;
+                return hit;
+            }
 {% endif %}
-        if record == 0u {
             let lo = qr_row(2u * i);
             let hi = qr_row(2u * i + 1u);
             let leaf = u32(hi.w);
@@ -140,30 +145,44 @@ fn table_search(o: vec3f, d: vec3f, nearest: Hit, shadow: bool) -> Hit {
                 i = u32(lo.w); // past it
                 record = select(0u, leaf, entered);
             }
-            continue;
         }
-        let at = record;
-        let head = qr_row(at);
-        record = u32(head.w);
+        if record == 0u {
+            break;
+        }
+        loop {
+            if record == 0u {
+                break;
+            }
+{% if steps %}
+            qr_steps++;
+            if qr_steps > TABLE_STEPS {
+                qr_cut = true;
+                return hit;
+            }
+{% endif %}
+            let at = record;
+            let head = qr_row(at);
+            record = u32(head.w);
 {% if non_casters %}
-        if shadow && head.y < 0.0 {
-            continue;
-        }
+            if shadow && head.y < 0.0 {
+                continue;
+            }
 {% endif %}
 {% if groups | length == 1 %}
-        let c = g{{ groups[0].id }}_hit(o, d, at + 1u);
+            let c = g{{ groups[0].id }}_hit(o, d, at + 1u);
 {% else %}
-        var c: Candidate;
-        switch u32(head.x) {
+            var c: Candidate;
+            switch u32(head.x) {
 {% for group in groups %}
-            {{ "default" if loop.last else "case " ~ group.id ~ "u" }}: { c = g{{ group.id }}_hit(o, d, at + 1u); }
+                {{ "default" if loop.last else "case " ~ group.id ~ "u" }}: { c = g{{ group.id }}_hit(o, d, at + 1u); }
 {% endfor %}
-        }
+            }
 {% endif %}
-        if c.t < hit.t {
-            hit = Hit(c.t, u32(abs(head.y)), c.quadric, u32(head.z));
-            if shadow {
-                break;
+            if c.t < hit.t {
+                hit = Hit(c.t, u32(abs(head.y)), c.quadric, u32(head.z));
+                if shadow {
+                    return hit;
+                }
             }
         }
     }

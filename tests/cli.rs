@@ -615,13 +615,17 @@ fn bench_writes_rows_and_a_plot() {
             _ => assert!(kernel == "unrolled" || kernel == "looped", "{line}"),
         }
     }
-    // The setting that forces the form auto chose builds base's shader again:
-    // that row's pipeline is warm, every other one cold.
+    // The setting that forces the form auto chose builds base's shader
+    // again: that row's pipeline is warm. Shaders no other row has are cold.
     let rows: Vec<Vec<&str>> = lines[1..].iter().map(|l| l.split(',').collect()).collect();
     let base_kernel = rows[0][column("kernel")];
     for row in &rows {
-        let repeat = row[1] == format!("kernel={base_kernel}");
-        assert_eq!(row[column("pipeline")], if repeat { "warm" } else { "cold" }, "{row:?}");
+        let expected = match row[1] {
+            "base" | "--no-specialize" | "--generic" | "all naive" => "cold",
+            label if label == format!("kernel={base_kernel}") => "warm",
+            _ => continue,
+        };
+        assert_eq!(row[column("pipeline")], expected, "{row:?}");
     }
     assert!(!dir.join("bench.csv.partial").exists());
     let plot = image::open(dir.join("bench.png")).expect("the plot is a PNG");
