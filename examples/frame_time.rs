@@ -3,6 +3,7 @@
 //! warm-up, alternating between the files, median GPU time per frame.
 //!
 //! `cargo run --release --example frame_time -- A.wgsl B.wgsl ... [--runs N] [--tile N]`
+//! (`--tile`: by default the adapter's own, as `render`'s.)
 
 use quadray::gpu::{Gpu, RenderSettings, time_render};
 
@@ -19,7 +20,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
     };
     let runs = take("--runs", 5);
-    let tile = take("--tile", 256) as u32;
+    // 0: the adapter's own tile (the whole picture on a CPU device).
+    let tile = Some(take("--tile", 0) as u32).filter(|&t| t > 0);
     let gpu = Gpu::new(&Default::default())?;
     println!(
         "Adapter: {}; median of {runs} rounds, one frame per shader per round, after one warm-up.\n",

@@ -39,7 +39,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     println!("adapter: {}", gpu.describe());
     println!(
         "scene: {scene}, {width}×{height}, {} samples, {} bounces, tile {}, {WARMUP} warm-up + {RUNS} timed frames each",
-        compiled.abi.samples, compiled.ir.max_bounces, settings.tile
+        compiled.abi.samples,
+        compiled.ir.max_bounces,
+        settings.tile.map_or("the adapter's own".to_string(), |t| t.to_string())
     );
 
     let mut rows: Vec<(&str, TimedRender)> = Vec::new();

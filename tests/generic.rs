@@ -55,7 +55,8 @@ fn generic_tiles_do_not_change_the_picture() {
     let options = CompileOptions { width: Some(100), height: Some(70), ..Default::default() };
     let compiled = quadray::compile_source(&source, "showcase.ron", &options).unwrap();
     let whole = quadray::generic::render_generic(gpu, &compiled.ir, Default::default()).unwrap();
-    let tiled = quadray::generic::render_generic(gpu, &compiled.ir, quadray::gpu::RenderSettings { tile: 24 }).unwrap();
+    let tiled =
+        quadray::generic::render_generic(gpu, &compiled.ir, quadray::gpu::RenderSettings { tile: Some(24) }).unwrap();
     assert_eq!(whole, tiled);
 }
 

@@ -194,7 +194,7 @@ fn the_largest_image_renders() {
     let options =
         quadray::CompileOptions { width: Some(side), height: Some(side), bounces: Some(0), ..Default::default() };
     let compiled = quadray::compile_source(&source, "tiny.ron", &options).unwrap();
-    let image = quadray::render(gpu, &compiled, quadray::gpu::RenderSettings { tile: 1024 }).unwrap();
+    let image = quadray::render(gpu, &compiled, quadray::gpu::RenderSettings { tile: Some(1024) }).unwrap();
     assert_eq!((image.width, image.height), (side, side));
     assert_eq!(image.non_finite(), 0);
     // The camera looks at the ball's centre: the middle pixel is the ball, the

@@ -26,9 +26,10 @@ pub struct RenderArgs {
     /// Use the adapter whose name contains this (see also WGPU_ADAPTER_NAME, WGPU_BACKEND).
     #[arg(long)]
     pub adapter: Option<String>,
-    /// Side of the square tiles dispatched one at a time.
-    #[arg(long, default_value_t = 256, value_parser = clap::value_parser!(u32).range(1..=16384))]
-    pub tile: u32,
+    /// Side of the square tiles dispatched one at a time (default: 256 on a
+    /// GPU, the whole picture on a CPU device, which has no watchdog).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=16384))]
+    pub tile: Option<u32>,
     /// Render with the generic, scene-independent shader that reads the
     /// scene from uniform buffers, or storage buffers for scenes too large
     /// for them (the baseline the compiled shader beats). Not with --device cpu.

@@ -11,14 +11,27 @@ use std::time::Instant;
 #[derive(Debug, Clone, Copy)]
 pub struct RenderSettings {
     /// Side of the square tiles dispatched one at a time, so that no single
-    /// dispatch runs long enough to trip a driver watchdog.
-    pub tile: u32,
+    /// dispatch runs long enough to trip a driver watchdog; None: the
+    /// adapter's own ([`default_tile`]).
+    pub tile: Option<u32>,
 }
 
 impl Default for RenderSettings {
     fn default() -> Self {
-        Self { tile: 256 }
+        Self { tile: None }
     }
+}
+
+/// The tile side on a GPU: 256² pixels a dispatch.
+pub const GPU_TILE: u32 = 256;
+
+/// The tile side when none is asked for: [`GPU_TILE`] on a GPU, whose
+/// display driver may reset a long dispatch; the whole picture on a CPU
+/// device (lavapipe, llvmpipe), which has no watchdog and runs each
+/// dispatch's tail on fewer cores than it has (mixed_400 at 640×480:
+/// the whole `render` 0.51–0.54 s warm in 256² tiles, 0.43–0.44 s in one).
+pub fn default_tile(info: &wgpu::AdapterInfo) -> u32 {
+    if info.device_type == wgpu::DeviceType::Cpu { u32::MAX } else { GPU_TILE }
 }
 
 /// Renders a validated module: the full image as linear RGBA f32, row-major.
@@ -122,7 +135,7 @@ pub(crate) fn run_tiles(
     let limits = device.limits();
     // A tile's output (16 bytes a pixel) must fit one storage binding.
     let largest = ((limits.max_storage_buffer_binding_size as f64 / 16.0).sqrt() as u32).max(1);
-    let tile = settings.tile.clamp(1, largest);
+    let tile = settings.tile.unwrap_or_else(|| default_tile(&gpu.info)).clamp(1, largest);
     let uniform_stride = u64::from(limits.min_uniform_buffer_offset_alignment).max(16);
     let storage_align = u64::from(limits.min_storage_buffer_offset_alignment).max(16);
     let mut tiles = Vec::new();

@@ -37,7 +37,7 @@ pub fn gpu() -> Option<&'static Gpu> {
 pub fn render_tiled(gpu: &Gpu, ron: &str, tile: u32) -> FloatImage {
     let compiled =
         quadray::compile_source(ron, "test.ron", &Default::default()).unwrap_or_else(|e| panic!("{}", e.report()));
-    quadray::render(gpu, &compiled, quadray::gpu::RenderSettings { tile }).unwrap()
+    quadray::render(gpu, &compiled, quadray::gpu::RenderSettings { tile: Some(tile) }).unwrap()
 }
 
 pub fn render(gpu: &Gpu, ron: &str) -> FloatImage {
