@@ -109,7 +109,16 @@ fn box_entry(o: vec3f, inv_d: vec3f, lo: vec3f, hi: vec3f) -> f32 {
     return select(T_FAR, near, near <= far);
 }
 
-// `nearest` improved by the tabulated objects: the walk skips every subtree
+{% if steps %}
+// One step of a walk counted; true (and the pixel marked cut) past the
+// budget.
+fn table_step_over() -> bool {
+    qr_steps++;
+    qr_cut = qr_cut || qr_steps > TABLE_STEPS;
+    return qr_steps > TABLE_STEPS;
+}
+
+{% endif %}// `nearest` improved by the tabulated objects: the walk skips every subtree
 // whose box the ray enters no nearer than the best hit so far, and tests a
 // leaf's objects nearest the eye first. A shadow ray looks only at shadow
 // casters and stops at the first blocker. The walk alternates two loops,
@@ -129,9 +138,7 @@ fn table_search(o: vec3f, d: vec3f, nearest: Hit, shadow: bool) -> Hit {
                 break;
             }
 {% if steps %}
-            qr_steps++;
-            if qr_steps > TABLE_STEPS {
-                qr_cut = true;
+            if table_step_over() {
                 return hit;
             }
 {% endif %}
@@ -154,9 +161,7 @@ fn table_search(o: vec3f, d: vec3f, nearest: Hit, shadow: bool) -> Hit {
                 break;
             }
 {% if steps %}
-            qr_steps++;
-            if qr_steps > TABLE_STEPS {
-                qr_cut = true;
+            if table_step_over() {
                 return hit;
             }
 {% endif %}
