@@ -401,8 +401,8 @@ fn shading(
         None,
         minijinja::context! {
             scaled_offset => options.numerics.offset == super::Offset::Scaled,
-            scaled_offset_value => f32_literal(super::SCALED_OFFSET),
-            fixed_offset_value => f32_literal(super::FIXED_OFFSET),
+            scaled_offset_value => f32_literal(crate::passes::SCALED_OFFSET),
+            fixed_offset_value => f32_literal(crate::passes::FIXED_OFFSET),
             checker => features.checker,
             stripes => features.stripes,
             specular => features.specular,
@@ -883,7 +883,7 @@ fn color_expr(surface: &Surface, origin: glam::DVec3, live: &Live) -> String {
             let (a, b) = ordered(a, b, odd);
             format!(
                 "checker(p - n_out * {}, {}, {}, {}, {})",
-                f32_literal(size * 1e-3),
+                f32_literal(size * crate::passes::TEXTURE_INSET),
                 f32_literal(size),
                 vec3_literal(phase),
                 live.vec3(a),
@@ -897,7 +897,7 @@ fn color_expr(surface: &Surface, origin: glam::DVec3, live: &Live) -> String {
             let (a, b) = ordered(a, b, odd);
             format!(
                 "stripes((p - n_out * {}).{}, {}, {}, {}, {})",
-                f32_literal(width * 1e-3),
+                f32_literal(width * crate::passes::TEXTURE_INSET),
                 ["x", "y", "z"][axis],
                 f32_literal(width),
                 f32_literal(phase[axis]),

@@ -14,12 +14,6 @@ use crate::ir;
 use crate::passes::Specialization;
 use std::ops::Range;
 
-/// Secondary-ray origin offset of [`Offset::Scaled`], relative to
-/// max(|p|∞, |o|∞): the hit point and the origin of the ray that found it.
-pub const SCALED_OFFSET: f64 = 1e-5;
-/// Secondary-ray origin offset of [`Offset::Fixed`], in world units.
-pub const FIXED_OFFSET: f64 = 1e-3;
-
 /// Settings of the code generator.
 #[derive(Debug, Clone)]
 pub struct CodegenOptions {

@@ -247,7 +247,7 @@ pub fn pack(world: &ir::Module) -> Packed {
 /// compiled shader of that [`Frame`] traces it: [`Frame::Camera`] moves the
 /// quadrics and point lights (in f64, by [`ir::Module::centred_on_eye`])
 /// so the eye is the origin, and textures are looked up at p + the frame's
-/// origin. Secondary rays start [`crate::codegen::SCALED_OFFSET`]·max(|p|∞,
+/// origin. Secondary rays start [`crate::passes::SCALED_OFFSET`]·max(|p|∞,
 /// |o|∞) off the surface, in the frame traced, and roots are solved in the
 /// stable form (the compiled shader's default offsets and roots). Every
 /// number is rounded from f64 to f32 once, from the same f64 value the code
@@ -275,7 +275,7 @@ pub fn pack_in_frame(world: &ir::Module, frame: Frame) -> Packed {
         light_count: module.lights.len() as u32,
         inv_k: (1.0 / k as f64) as f32,
         inv_samples: (1.0 / (k * k) as f64) as f32,
-        offset_scale: crate::codegen::SCALED_OFFSET as f32,
+        offset_scale: crate::passes::SCALED_OFFSET as f32,
         min_weight: module.min_weight as f32,
         _pad: [0.0; 2],
         slope: primary.components.map(|c| [c.alpha as f32, c.beta as f32, c.value as f32, 0.0]),
@@ -342,7 +342,7 @@ fn pack_material(m: &ir::Material) -> GpuMaterial {
         shininess: m.shininess as f32,
         mirror: m.mirror as f32,
         ior: m.ior.unwrap_or(0.0) as f32,
-        epsilon: (scale * 1e-3) as f32,
+        epsilon: (scale * crate::passes::TEXTURE_INSET) as f32,
         axis,
         _pad: 0,
     }

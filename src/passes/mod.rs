@@ -23,7 +23,7 @@ pub use kernel::{
     Estimate, Kernel, KernelChoice, KernelForm, LANES, LOOP_ITERATIONS, SHADOW_PASS_SAVING_S, UNROLLED_BUDGET_S,
     ray_bound, ray_budget, table_steps,
 };
-pub use numerics::{Frame, Numerics, Offset, Roots};
+pub use numerics::{FIXED_OFFSET, Frame, Numerics, Offset, Roots, SCALED_OFFSET, TEXTURE_INSET};
 pub use primary::{Component, PrimaryRay, primary_ray};
 pub use principal::Principal;
 pub use prune::{FeatureNote, notes as feature_notes};
@@ -73,10 +73,6 @@ pub struct Specialization {
     pub kernel: Kernel,
     /// What each pass did, for `inspect`.
     pub log: Vec<PassEntry>,
-    /// Whether classify chose the forms. Without it every quadric is
-    /// General and keeps the unspecialised routine, every term in world
-    /// layout.
-    pub classified: bool,
     /// Per object, per quadric: the principal frame it is traced in, for
     /// General and AxisAligned quadrics where that pays (else None: the
     /// frame-origin form).
@@ -142,7 +138,6 @@ pub fn run(module: &ir::Module, options: PassOptions, numerics: Numerics) -> Spe
         features,
         kernel,
         log,
-        classified: options.classify,
         principal: routines.principal,
         inside_tests: routines.inside_tests,
         refined: routines.refined,
