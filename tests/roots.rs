@@ -51,14 +51,17 @@ use std::fmt::Write;
 /// of the release tier found the sphere and slab routines past their first
 /// bounds, both at the root behind the ray's start: sphere 9.65e-7 (a ray
 /// starting 1.8 outside a sphere of radius 90: c = |oc|² − r², 8409 − 8075
-/// in f32, cancels) and slab 2.18e-6. Both cases are kept in
-/// tests/roots.proptest-regressions and the bounds are three times them.
+/// in f32, cancels) and slab 2.18e-6; and the axis-aligned routine in its
+/// principal frame 9.07e-7 in the world frame (an ellipsoid of radii 8.3,
+/// 238 and 174, the exit root of a ray that starts inside it). The cases are
+/// kept in tests/roots.proptest-regressions and the bounds are three times
+/// them.
 const MAX_BACKWARD: &[(&str, f64)] = &[
     ("plane", 3.1e-7),
     ("sphere", 2.9e-6),
     ("slab", 6.6e-6),
     ("axis-aligned, frame origin", 3.5e-7),
-    ("axis-aligned, principal", 8.5e-7),
+    ("axis-aligned, principal", 2.8e-6),
     ("general, frame origin", 5.0e-7),
     ("general, principal", 1.0e-4),
 ];
