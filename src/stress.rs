@@ -125,7 +125,7 @@ pub fn measure(
 
 /// One pixel's shadow test against the reference's (see [`shadow_shares`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum ShadowMark {
+enum ShadowMark {
     /// Not counted: the hits differ, or the object is not diffuse.
     Skipped,
     /// Counted, and the GPU agrees within the tolerance.
@@ -149,14 +149,14 @@ pub enum ShadowMark {
 
 /// Panels of [`picture`], each the scene's size: the GPU's image, its error
 /// against the reference, and its shadow errors.
-pub const PANELS: u32 = 3;
+const PANELS: u32 = 3;
 
 /// Where a variant goes wrong, as three panels side by side: the GPU's
 /// colour picture; its error, max over channels of the 8-bit difference
 /// from the reference, ×16 in yellow (black where exact), magenta where the
 /// primary hit is a different object; and the shadow test, the reference
 /// dimmed to grey with acne in red and light leaks in blue.
-pub fn picture(
+fn picture(
     color: &FloatImage,
     reference: &FloatImage,
     ids: &[f32],
@@ -195,7 +195,7 @@ fn first_channel(image: &FloatImage) -> Vec<f32> {
 /// object, whether the reference sees some light (lit) or some shadow
 /// (shaded), and whether the GPU sees less light (acne) or more (a leak)
 /// by more than [`SHADOW_TOLERANCE`].
-pub fn shadow_marks(
+fn shadow_marks(
     ir: &crate::ir::Module,
     ref_ids: &[f32],
     gpu_ids: &[f32],
@@ -227,7 +227,7 @@ pub fn shadow_marks(
 /// the reference sees some light, the share where the GPU sees less. Leaks:
 /// among pixels the reference has partly in shadow, the share the GPU lights
 /// more. Shadow edges contribute a little to both; acne shows as an excess.
-pub fn shadow_shares(marks: &[ShadowMark]) -> (f64, f64) {
+fn shadow_shares(marks: &[ShadowMark]) -> (f64, f64) {
     let (mut lit, mut acne, mut shaded, mut leaks) = (0usize, 0usize, 0usize, 0usize);
     for mark in marks {
         let (is_lit, is_shaded) = match *mark {

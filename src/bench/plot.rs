@@ -160,11 +160,11 @@ type Point = (i32, i32);
 
 /// A label's box in pixels: its top-left corner and size.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Rect {
-    pub x: i32,
-    pub y: i32,
-    pub w: i32,
-    pub h: i32,
+struct Rect {
+    x: i32,
+    y: i32,
+    w: i32,
+    h: i32,
 }
 
 impl Rect {
@@ -178,9 +178,9 @@ impl Rect {
 
 /// Where a label goes, and whether a leader line joins it to its point.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Placement {
-    pub rect: Rect,
-    pub leader: bool,
+struct Placement {
+    rect: Rect,
+    leader: bool,
 }
 
 /// Places each label (of the given pixel size, beside its point) so that
@@ -188,7 +188,7 @@ pub struct Placement {
 /// the four spots beside the point first, then spots further out on eight
 /// directions, joined to the point by a leader line. A label with no free
 /// spot within reach takes the last one tried (it is never dropped).
-pub fn place_labels(points: &[Point], sizes: &[(u32, u32)], area: Rect) -> Vec<Placement> {
+fn place_labels(points: &[Point], sizes: &[(u32, u32)], area: Rect) -> Vec<Placement> {
     const MARK: i32 = 6;
     let marks: Vec<Rect> =
         points.iter().map(|p| Rect { x: p.0 - MARK, y: p.1 - MARK, w: 2 * MARK, h: 2 * MARK }).collect();

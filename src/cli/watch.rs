@@ -162,7 +162,10 @@ pub fn run(args: WatchArgs) -> Result<(), Failure> {
             }
         };
         shared.current.lock().map_err(|_| Failure::runtime("watch state poisoned"))?.event = event.clone();
-        shared.clients()?.retain(|client| client.messages.send(Message::Event(event.clone())).is_ok());
+        // A stream whose page is gone has given up its slot (its Slot guard).
+        for client in shared.clients()?.iter() {
+            let _ = client.messages.send(Message::Event(event.clone()));
+        }
     }
 }
 
