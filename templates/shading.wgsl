@@ -50,13 +50,11 @@ struct Surface {
 {% if dielectric %}
     // 0 for opaque materials.
     ior: f32,
-    // The index just outside the object at the hit point.
-    ior_outside: f32,
 {% endif %}
 }
 
 // The material at p of a hit with this surface case (hit.surface): one
-// case per material, or per dielectric whose outside index varies. One
+// case per material. One
 // exit, ranges of at most {{ max_cases }} cases (see surface_normal).
 fn surface_at(surface: u32, p: vec3f, n_out: vec3f) -> Surface {
     var s: Surface;
@@ -154,16 +152,17 @@ fn fresnel(d: vec3f, n: vec3f, n1: f32, n2: f32) -> vec4f {
     return vec4f(0.5 * (rs * rs + rp * rp), refracted);
 }
 {% endif %}
-{% for m in outside_ior %}
+{% if nested %}
 
-// Index of refraction just outside dielectric object "{{ m.name }}" at p:
-// the last other dielectric (scene order) containing p, else 1.
-fn o{{ m.id }}_outside_ior(p: vec3f) -> f32 {
+// Index of refraction just outside dielectric object `object` (1-based)
+// at p: that of the last other dielectric, in scene order, containing p,
+// else 1. Each dielectric is tested once, last first.
+fn outside_ior(object: u32, p: vec3f) -> f32 {
     var ior = 1.0;
     var found = false;
-{% for other in m.others %}
-    if !found && o{{ other.id }}_inside(p) { ior = {{ other.ior }}; found = true; } // "{{ other.name }}"
+{% for other in nested %}
+    if !found && object != {{ other.id + 1 }}u && o{{ other.id }}_inside(p) { ior = {{ other.ior }}; found = true; } // "{{ other.name }}"
 {% endfor %}
     return ior;
 }
-{% endfor %}
+{% endif %}

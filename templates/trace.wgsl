@@ -32,8 +32,13 @@ fn trace_{{ level }}(o: vec3f, d: vec3f, w: f32) -> vec3f {
     var weight = vec2f({{ "s.mirror" if mirror else "0.0" }}, 0.0);
     var refracted = vec3f(0.0);
     if s.ior > 0.0 {
-        let n1 = select(s.ior, s.ior_outside, entering);
-        let n2 = select(s.ior_outside, s.ior, entering);
+{% if nested %}
+        let outside = outside_ior(hit.object, p);
+{% else %}
+        let outside = 1.0;
+{% endif %}
+        let n1 = select(s.ior, outside, entering);
+        let n2 = select(outside, s.ior, entering);
         let f = fresnel(d, n, n1, n2);
         weight += vec2f(f.x, 1.0 - f.x);
         refracted = f.yzw;

@@ -5,13 +5,18 @@
             let n = select(-n_out, n_out, entering);
             let s = surface_at(hit.surface, p, n_out);
 {% endmacro %}
-{% macro children() %}
+{% macro children(object) %}
             if ray.depth < {{ max_depth }} {
 {% if dielectric %}
                 var reflected = {{ "s.mirror" if mirror else "0.0" }};
                 if s.ior > 0.0 {
-                    let n1 = select(s.ior, s.ior_outside, entering);
-                    let n2 = select(s.ior_outside, s.ior, entering);
+{% if nested %}
+                    let outside = outside_ior({{ object }}, p);
+{% else %}
+                    let outside = 1.0;
+{% endif %}
+                    let n1 = select(s.ior, outside, entering);
+                    let n2 = select(outside, s.ior, entering);
                     let f = fresnel(d, n, n1, n2);
                     reflected += f.x;
                     let w = ray.w * (1.0 - f.x);
@@ -70,6 +75,10 @@ struct Shading {
     start: vec3f,
     entering: bool,
     s: Surface,
+{% if nested %}
+    // The object hit (1-based), for the index outside it.
+    object: u32,
+{% endif %}
 }
 
 {% endif %}
@@ -139,14 +148,14 @@ fn trace(o0: vec3f, d0: vec3f) -> vec3f {
             let entering = shade.entering;
 {% endif %}
             let s = shade.s;
-{{ children() }}{% endif %}
+{{ children("shade.object") }}{% endif %}
         } else if hit.object == 0u {
             color += ray.w * {{ background }};
         } else {
 {{ surface() }}{% if ambient %}
             color += ray.w * ({{ ambient }});
 {% endif %}
-            shade = Shading(p, o, d, n, offset_origin(p, o, n), entering, s);
+            shade = Shading(p, o, d, n, offset_origin(p, o, n), entering, s{{ ", hit.object" if nested }});
             light = 0u;
             continue;
         }
@@ -160,7 +169,7 @@ fn trace(o0: vec3f, d0: vec3f) -> vec3f {
         } else {
 {{ surface() }}            color += ray.w * ({{ local }});
 {% if dielectric or mirror %}
-{{ children() }}{% endif %}
+{{ children("hit.object") }}{% endif %}
         }
 {% else %}
         color += ray.w * {{ background }};

@@ -188,3 +188,46 @@ fn code_size_is_linear_in_depth() {
     assert_eq!(c.0 - b.0, 2 * (b.0 - a.0), "WGSL lines: {a:?} {b:?} {c:?}");
     assert_eq!(c.1 - b.1, 2 * (b.1 - a.1), "naga expressions: {a:?} {b:?} {c:?}");
 }
+
+/// Cases of every `switch` in one function of the module, default included.
+fn switch_cases(module: &Module, name: &str) -> usize {
+    fn count(block: &naga::Block) -> usize {
+        block
+            .iter()
+            .map(|s| match s {
+                Statement::Switch { cases, .. } => cases.len() + cases.iter().map(|c| count(&c.body)).sum::<usize>(),
+                Statement::Block(b) => count(b),
+                Statement::If { accept, reject, .. } => count(accept) + count(reject),
+                Statement::Loop { body, continuing, .. } => count(body) + count(continuing),
+                _ => 0,
+            })
+            .sum()
+    }
+    let (_, f) = module.functions.iter().find(|(_, f)| f.name.as_deref() == Some(name)).expect(name);
+    count(&f.body)
+}
+
+/// The cost model's count of shading cases is the emitted shader's, nested
+/// dielectrics included (glass.ron has three; every dielectric used to get a
+/// case of its own), and the index outside a dielectric is one function
+/// testing each dielectric once.
+#[test]
+fn the_cost_model_counts_the_shading_cases_the_shader_has() {
+    for path in common::scene_files() {
+        let name = path.file_name().unwrap().to_string_lossy().into_owned();
+        let compiled = compile(&name, PassOptions::default());
+        let module = &compiled.validated.module;
+        let materials = compiled.ir.materials.len();
+        if compiled.ir.objects.is_empty() {
+            continue;
+        }
+        assert_eq!(compiled.spec.shading.cases.len(), materials, "{name}: one case per material used");
+        assert_eq!(switch_cases(module, "surface_at"), materials, "{name}");
+        let outside =
+            module.functions.iter().filter(|(_, f)| f.name.as_deref().is_some_and(|n| n.contains("outside_ior")));
+        let dielectrics = compiled.ir.objects.iter().filter(|o| compiled.ir.materials[o.material].ior.is_some());
+        let nested = compiled.ir.features().nested_dielectrics;
+        assert_eq!(outside.count(), usize::from(nested), "{name}");
+        assert_eq!(compiled.spec.shading.nested.len(), if nested { dielectrics.count() } else { 0 }, "{name}");
+    }
+}

@@ -84,18 +84,12 @@ struct LightCtx {
     color: String,
 }
 
+/// A dielectric the index outside another is tested against.
 #[derive(Serialize)]
-struct OtherDielectric {
+struct NestedCtx {
     id: usize,
     name: String,
     ior: String,
-}
-
-#[derive(Serialize)]
-struct OutsideIorCtx {
-    id: usize,
-    name: String,
-    others: Vec<OtherDielectric>,
 }
 
 #[derive(Serialize)]
@@ -208,34 +202,6 @@ fn tabulated(spec: &Specialization, oi: usize) -> bool {
     spec.table.as_ref().is_some_and(|t| t.holds(oi))
 }
 
-/// The `surface_at` cases: per material, the objects shading with it, or
-/// one object alone for a dielectric whose outside index depends on the
-/// other dielectrics: (material, alone, members). Case k has the label
-/// k + 1, the `hit.surface` of its members.
-fn surface_groups(module: &ir::Module, spec: &Specialization) -> Vec<(usize, bool, Vec<usize>)> {
-    let mut groups: Vec<(usize, bool, Vec<usize>)> = Vec::new();
-    for (oi, object) in module.objects.iter().enumerate() {
-        let alone = spec.inside_tests[oi] && module.materials[object.material].ior.is_some();
-        let shared = groups.iter_mut().find(|(m, single, _)| !alone && !*single && *m == object.material);
-        match shared {
-            Some((_, _, members)) => members.push(oi),
-            None => groups.push((object.material, alone, vec![oi])),
-        }
-    }
-    groups
-}
-
-/// Per object, the label of its `surface_at` case.
-fn surface_labels(module: &ir::Module, spec: &Specialization) -> Vec<u32> {
-    let mut labels = vec![0; module.objects.len()];
-    for (k, (_, _, members)) in surface_groups(module, spec).iter().enumerate() {
-        for &oi in members {
-            labels[oi] = k as u32 + 1;
-        }
-    }
-    labels
-}
-
 /// One section per quadric, numbered across the scene.
 fn quadrics(module: &ir::Module, spec: &Specialization, options: &CodegenOptions, names: &Names) -> Plan {
     let mut plan = Plan::new();
@@ -302,7 +268,7 @@ fn scene(
     options: &CodegenOptions,
     names: &Names,
 ) -> (&'static str, Option<String>, Value) {
-    let labels = surface_labels(module, spec);
+    let labels = &spec.shading.labels;
     let named = |id: usize| NamedCtx {
         id,
         surface: labels[id],
@@ -371,27 +337,12 @@ fn shading(
     live: &Live,
 ) -> (&'static str, Option<String>, Value) {
     let features = spec.features;
-    let dielectric = |o: &ir::Object| module.materials[o.material].ior;
-    let outside_ior: Vec<OutsideIorCtx> = module
-        .objects
-        .iter()
-        .enumerate()
-        .filter(|&(id, o)| spec.inside_tests[id] && dielectric(o).is_some())
-        .map(|(id, _)| OutsideIorCtx {
+    // Tested last first: the last dielectric in scene order containing p wins.
+    let nested: Vec<NestedCtx> = (spec.shading.nested.iter().rev())
+        .map(|&id| NestedCtx {
             id,
             name: names.objects[id].clone(),
-            others: module
-                .objects
-                .iter()
-                .enumerate()
-                .rev()
-                .filter(|&(j, o)| j != id && spec.inside_tests[j] && dielectric(o).is_some())
-                .map(|(j, o)| OtherDielectric {
-                    id: j,
-                    name: names.objects[j].clone(),
-                    ior: f32_literal(dielectric(o).unwrap_or(1.0)),
-                })
-                .collect(),
+            ior: f32_literal(module.materials[module.objects[id].material].ior.unwrap_or(1.0)),
         })
         .collect();
     let lights: Vec<LightCtx> = module.lights.iter().map(|l| light_ctx(l, live)).collect();
@@ -414,7 +365,7 @@ fn shading(
             cases => Value::from_serialize(cases.chunks(MAX_SWITCH_CASES).collect::<Vec<_>>()),
             max_cases => MAX_SWITCH_CASES,
             empty_surface => empty_surface(&features),
-            outside_ior => Value::from_serialize(&outside_ior),
+            nested => Value::from_serialize(&nested),
             cast => casts(spec, options),
         },
     )
@@ -446,6 +397,7 @@ fn trace(module: &ir::Module, spec: &Specialization, options: &CodegenOptions, l
         local => local,
         mirror => features.mirror,
         dielectric => features.dielectric,
+        nested => !spec.shading.nested.is_empty(),
         refine => !spec.refined.is_empty(),
     };
     match spec.kernel.form {
@@ -689,7 +641,7 @@ pub(super) fn table_rows(module: &ir::Module, spec: &Specialization) -> Vec<Row>
     let Some(table) = &spec.table else {
         return Vec::new();
     };
-    let labels = surface_labels(module, spec);
+    let labels = &spec.shading.labels;
     let row = |v: [f64; 4], comment: Option<String>| Row { values: v.map(|x| x as f32), comment };
     let record_rows = |oi: usize| -> usize {
         1 + table.groups[table.group_of(oi).expect("tabulated")].kinds.iter().map(|k| k.records()).sum::<usize>()
@@ -857,8 +809,7 @@ fn light_ctx(light: &ir::Light, live: &Live) -> LightCtx {
 /// `Surface(...)` arguments for a scene with no objects.
 fn empty_surface(features: &ir::Features) -> String {
     let mut fields = vec!["vec3f(0.0)".to_string(), "0.0".to_string()];
-    let count =
-        2 * usize::from(features.specular) + usize::from(features.mirror) + 2 * usize::from(features.dielectric);
+    let count = 2 * usize::from(features.specular) + usize::from(features.mirror) + usize::from(features.dielectric);
     fields.extend(std::iter::repeat_n("0.0".to_string(), count));
     fields.join(", ")
 }
@@ -908,8 +859,7 @@ fn color_expr(surface: &Surface, origin: glam::DVec3, live: &Live) -> String {
     }
 }
 
-/// One `switch` case per material, or per object for dielectrics whose
-/// outside index depends on the other dielectrics.
+/// One `switch` case per material (the shading pass's cases).
 fn surface_cases(
     module: &ir::Module,
     spec: &Specialization,
@@ -918,10 +868,10 @@ fn surface_cases(
     live: &Live,
 ) -> Vec<CaseCtx> {
     let features = &spec.features;
-    surface_groups(module, spec)
-        .into_iter()
+    (spec.shading.cases.iter())
         .enumerate()
-        .map(|(k, (mi, alone, members))| {
+        .map(|(k, case)| {
+            let (mi, members) = (case.material, &case.members);
             let m = &module.materials[mi];
             let (in_table, literal): (Vec<usize>, Vec<usize>) = members.iter().partition(|&&o| tabulated(spec, o));
             let mut objects: Vec<String> = literal.iter().map(|&o| format!("\"{}\"", names.objects[o])).collect();
@@ -939,7 +889,6 @@ fn surface_cases(
             }
             if features.dielectric {
                 fields.push(f32_literal(m.ior.unwrap_or(0.0)));
-                fields.push(if alone { format!("o{}_outside_ior(p)", members[0]) } else { "1.0".to_string() });
             }
             CaseCtx {
                 label: k as u32 + 1,

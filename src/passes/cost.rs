@@ -50,6 +50,17 @@ pub(super) const SHADE_BASE: usize = 114;
 pub(super) const SHADE_PER_LIGHT: usize = 38;
 pub(super) const SHADE_PER_CASE: usize = 23;
 pub(super) const DIELECTRIC: usize = 114;
+/// The index outside a dielectric: per dielectric it tests, the test of
+/// its interior (a quadric's value per quadric) and the choice of index.
+pub(super) const OUTSIDE_PER_OBJECT: usize = 8;
+pub(super) const OUTSIDE_PER_QUADRIC: usize = 20;
+
+/// Expressions of the index outside a dielectric, over the quadric counts
+/// of the dielectrics it tests.
+pub(super) fn outside_ior_size(quadrics: impl Iterator<Item = usize>) -> usize {
+    quadrics.map(|n| OUTSIDE_PER_OBJECT + OUTSIDE_PER_QUADRIC * n).sum()
+}
+
 /// The walk of the hierarchy (box test, loop, group switch), and the loads
 /// of one group's record.
 pub(super) const TABLE_WALK: usize = 90;

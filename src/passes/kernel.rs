@@ -18,8 +18,9 @@
 
 use super::cost::{
     DIELECTRIC, LOOP_OVERHEAD, SHADE_BASE, SHADE_PER_CASE, SHADE_PER_LIGHT, TABLE_RECORD, TABLE_WALK, object_size,
-    pipeline_seconds,
+    outside_ior_size, pipeline_seconds,
 };
+use super::shading::Shading;
 use super::table::Table;
 use super::{Aabb, Form, PassEntry, Principal};
 use crate::ir;
@@ -220,6 +221,7 @@ pub(super) fn decide(
     principal: &[Vec<Option<Principal>>],
     bounds: &[Option<Aabb>],
     table: Option<&Table>,
+    shading: &Shading,
     features: &ir::Features,
     choice: KernelChoice,
     log: &mut Vec<PassEntry>,
@@ -245,10 +247,10 @@ pub(super) fn decide(
     } else {
         0
     };
-    let cases = module.materials.len().max(1);
+    let cases = shading.cases.len().max(1);
     let mut level = search + shadow + SHADE_BASE + SHADE_PER_LIGHT * module.lights.len() + SHADE_PER_CASE * cases;
     if features.dielectric {
-        level += DIELECTRIC;
+        level += DIELECTRIC + outside_ior_size(shading.nested.iter().map(|&oi| module.objects[oi].quadrics.len()));
     }
     let levels = features.trace_levels.max(1);
     let seconds = |size: usize| pipeline_seconds(size, table.is_some());

@@ -14,6 +14,7 @@ mod primary;
 pub mod principal;
 mod prune;
 mod routines;
+mod shading;
 mod table;
 mod view;
 
@@ -27,6 +28,7 @@ pub use numerics::{FIXED_OFFSET, Frame, Numerics, Offset, Roots, SCALED_OFFSET, 
 pub use primary::{Component, PrimaryRay, primary_ray};
 pub use principal::Principal;
 pub use prune::{FeatureNote, notes as feature_notes};
+pub use shading::{Shading, SurfaceCase};
 pub use table::{TABLE_MAX_ROWS, TABLE_MIN_MEMBERS, TABLE_MIN_SIZE, Table, TableChoice, TableGroup, TableKind};
 pub use view::sees_nothing;
 
@@ -80,6 +82,8 @@ pub struct Specialization {
     /// Per object: whether it needs an inside test (nested dielectrics: the
     /// ior outside a dielectric depends on the others containing the point).
     pub inside_tests: Vec<bool>,
+    /// The `surface_at` cases and the dielectrics the index outside tests.
+    pub shading: Shading,
     /// Quadrics (numbered across the scene) whose hits get a Newton step.
     pub refined: Vec<usize>,
     /// The groups of objects that share a routine, their constants in a
@@ -92,7 +96,7 @@ pub struct Specialization {
 /// One line of a pass's log.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct PassEntry {
-    /// The pass's name: `classify`, `bounds`, `prune`, `routines`, `table`, `kernel` or `primary`.
+    /// The pass's name: `classify`, `bounds`, `prune`, `routines`, `shading`, `table`, `kernel` or `primary`.
     pub pass: &'static str,
     /// What it decided about: a quadric, an object or a feature.
     pub subject: String,
@@ -111,6 +115,7 @@ pub fn run(module: &ir::Module, options: PassOptions, numerics: Numerics) -> Spe
     let bounds = bounds::bound(module, options.bounds, &mut log);
     let features = prune::prune(module, options.prune, &mut log);
     let routines = routines::decide(module, &forms, &features, options.classify, &numerics, &mut log);
+    let shading = shading::decide(module, &routines.inside_tests, &mut log);
     let table = table::decide(
         module,
         &forms,
@@ -126,6 +131,7 @@ pub fn run(module: &ir::Module, options: PassOptions, numerics: Numerics) -> Spe
         &routines.principal,
         &bounds,
         table.as_ref(),
+        &shading,
         &features,
         options.kernel,
         &mut log,
@@ -140,6 +146,7 @@ pub fn run(module: &ir::Module, options: PassOptions, numerics: Numerics) -> Spe
         log,
         principal: routines.principal,
         inside_tests: routines.inside_tests,
+        shading,
         refined: routines.refined,
         table,
         primary,
