@@ -1118,3 +1118,52 @@ fn numerics_and_pass_flags_reach_the_shader() {
         assert_eq!(code(&run), 0, "render {flag}: {}", stderr(&run));
     }
 }
+
+/// Where the cost model predicts the compiled shader's cold pipeline alone
+/// slower than the generic shader's whole picture, `render` says so and
+/// renders with the generic shader: the same image as `--generic`; a kernel
+/// form asked for keeps the compiled shader, and `inspect` shows the
+/// decision. 200 glass spheres (nested dielectrics, which the table cannot
+/// take) at 320×240.
+#[test]
+fn render_takes_the_generic_shader_where_it_is_predicted_faster() {
+    let dir = temp_dir("fallback");
+    let spheres: Vec<String> = (0..200)
+        .map(|i| {
+            let (x, y) = ((i % 20) as f64 * 1.5 - 15.0, (i / 20) as f64 * 1.5 - 7.5);
+            format!(r#"(name: "g{i}", material: "g", shape: [Sphere(center: ({x}, {y}, -20.0), radius: 0.5)])"#)
+        })
+        .collect();
+    let scene = dir.join("glass.ron");
+    std::fs::write(
+        &scene,
+        format!(
+            r#"Scene(camera: (eye: (0.0, 0.0, 5.0), look_at: (0.0, 0.0, 0.0)), max_bounces: 1, ambient: (0.2, 0.2, 0.2),
+            image: (width: 320, height: 240), lights: [Point(position: (0.0, 10.0, 10.0), color: (1.0, 1.0, 1.0))],
+            materials: {{ "g": (color: (0.8, 0.3, 0.2), diffuse: 0.6, ior: Some(1.5)) }}, objects: [{}])"#,
+            spheres.join(", ")
+        ),
+    )
+    .unwrap();
+    let scene = scene.to_str().unwrap();
+    let inspect = quadray(&["inspect", scene]);
+    assert_eq!(code(&inspect), 0, "{}", stderr(&inspect));
+    assert!(
+        stdout(&inspect).contains("first picture                the generic shader: predicted"),
+        "{}",
+        stdout(&inspect)
+    );
+    if common::gpu().is_none() {
+        return;
+    }
+    let (auto, generic) = (dir.join("auto.png"), dir.join("generic.png"));
+    let run = quadray(&["render", scene, "-o", auto.to_str().unwrap()]);
+    assert_eq!(code(&run), 0, "{}", stderr(&run));
+    assert!(stderr(&run).contains("rendering with the generic shader, predicted faster"), "{}", stderr(&run));
+    assert!(stderr(&run).contains("(generic shader)"), "{}", stderr(&run));
+    let run = quadray(&["render", scene, "-o", generic.to_str().unwrap(), "--generic"]);
+    assert_eq!(code(&run), 0, "{}", stderr(&run));
+    assert_eq!(std::fs::read(&auto).unwrap(), std::fs::read(&generic).unwrap());
+    let inspect = quadray(&["inspect", scene, "--kernel", "looped"]);
+    assert!(stdout(&inspect).contains("first picture                this shader"), "{}", stdout(&inspect));
+}

@@ -93,8 +93,20 @@ pub fn run(args: RenderArgs) -> Result<(), Failure> {
     } else {
         let compiled = compile_scene(&args.input, &args.overrides, aov)?;
         let compiled_in = started.elapsed();
+        let fallback = generic_fallback(&args, &compiled, aov);
         match open_gpu(&args)? {
-            Some(gpu) if args.generic => {
+            Some(gpu) if args.generic || fallback => {
+                if fallback {
+                    let first = &compiled.spec.kernel.first_picture;
+                    eprintln!(
+                        "quadray: rendering with the generic shader, predicted faster to the first picture: {:.2} s \
+                         with its pipeline cached, {:.2} s cold, against {:.2} s and a frame for this scene's shader, \
+                         its pipeline cold (`--kernel looped` keeps the compiled shader; `quadray inspect` explains)",
+                        first.generic_s,
+                        first.generic_s + quadray::passes::cost::GENERIC_PIPELINE_S,
+                        first.compiled_s
+                    );
+                }
                 let image = quadray::generic::render_generic(&gpu, &compiled.ir, RenderSettings { tile: args.tile })?;
                 let summary = report(
                     &args.output,
@@ -118,6 +130,21 @@ pub fn run(args: RenderArgs) -> Result<(), Failure> {
     write(&args.output, rendered)?;
     eprintln!("{summary}");
     Ok(())
+}
+
+/// Whether the cost model's choice of the generic shader holds: only where
+/// no flag asked for something of the compiled shader's own (its numerics,
+/// templates, passes, table, or an AOV).
+fn generic_fallback(args: &RenderArgs, compiled: &quadray::Compiled, aov: Option<Aov>) -> bool {
+    let o = &args.overrides;
+    let own = o.templates.is_some()
+        || o.no_specialize
+        || o.naive_roots
+        || o.fixed_offset
+        || o.world_frame
+        || o.newton
+        || o.table != super::TableArg::Auto;
+    compiled.spec.kernel.first_picture.generic && !own && aov.is_none() && args.device != Device::Cpu
 }
 
 /// The GPU, or None when the CPU reference should render instead.

@@ -78,10 +78,74 @@ pub const SECONDS_PER_KEXPR_SQUARED: f64 = 0.0124;
 /// walk's loop and its table reads compile slower than straight code.
 pub const SECONDS_WITH_TABLE: f64 = 0.118;
 
+/// What a looped shader with a stack of pending rays (a dielectric's ray
+/// tree) costs beyond its expressions: the stack is an array indexed at run
+/// time, which LLVM keeps in memory per lane. Measured with Mesa's cache
+/// empty (`inspect --measure`, one run each): glass.ron 0.51–0.65 s, N
+/// glass spheres 0.72 / 1.36 / 2.52 s at N = 20 / 40 / 80, showcase.ron
+/// 0.52 s, against 0.18, 0.28 / 0.63 / 1.82 and 0.33 s by the curve alone.
+pub const SECONDS_WITH_STACK: f64 = 0.4;
+
+/// What a shader's control flow adds to its compile beyond its size.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Shape {
+    /// It walks a table's hierarchy.
+    pub table: bool,
+    /// It keeps pending rays in a stack (the looped form of a ray tree).
+    pub stack: bool,
+}
+
 /// Predicted cold pipeline creation, seconds, for a shader of `size`
-/// inlined expressions that walks a table or not.
-pub fn pipeline_seconds(size: usize, table: bool) -> f64 {
+/// inlined expressions of this shape.
+pub fn pipeline_seconds(size: usize, shape: Shape) -> f64 {
     let k = size as f64 / 1000.0;
-    let walk = if table { SECONDS_WITH_TABLE } else { 0.0 };
-    SECONDS_FIXED + SECONDS_PER_KEXPR * k + SECONDS_PER_KEXPR_SQUARED * k * k + walk
+    let walk = if shape.table { SECONDS_WITH_TABLE } else { 0.0 };
+    let stack = if shape.stack { SECONDS_WITH_STACK } else { 0.0 };
+    SECONDS_FIXED + SECONDS_PER_KEXPR * k + SECONDS_PER_KEXPR_SQUARED * k * k + walk + stack
+}
+
+/// The generic shader's time to a picture with its pipeline in Mesa's
+/// cache (it is one shader for every scene, so a user has it cached):
+/// every ray tests every quadric. A fixed part, then per million
+/// pixel-samples × quadrics for the primary ray and each light's shadow
+/// ray, and for each further ray of the pixel's tree (its bound, at most
+/// 64: past that the weights thin the tree). Fitted (weighted 1/t²) to warm
+/// `render --generic` at 640×480 on the catalogue, 20 and 40 glass spheres
+/// and mixed scenes of 30 and 100 objects: within 0.79–1.43× of each
+/// (docs/performance.md, "The compile-cost model").
+pub const GENERIC_FIXED_S: f64 = 0.338;
+/// Per million pixel-sample-quadric tests of the primary and shadow rays.
+pub const GENERIC_PER_MTEST_S: f64 = 0.0207;
+/// Per million pixel-sample-quadric tests of the further rays.
+pub const GENERIC_PER_MBOUNCE_TEST_S: f64 = 0.00457;
+/// The generic shader's pipeline created cold: a render's whole process,
+/// cold against cached, showcase.ron 3.84 against 0.90 s, 20 glass spheres
+/// 4.75 against 1.41 s. Whether a user's cache holds it (each of its
+/// variants) is not known before the render, so the generic shader is
+/// taken only where it wins with this paid.
+pub const GENERIC_PIPELINE_S: f64 = 2.9;
+/// The compiled shader's fixed part of a render, its pipeline aside: the
+/// least a warm compiled render took (no_lights.ron, 0.105 s).
+pub const COMPILED_FIXED_S: f64 = 0.1;
+
+/// Predicted seconds to the first picture with the generic shader, its
+/// pipeline cached; `rays` is the bound on one sample's rays.
+pub fn generic_picture_seconds(pixel_samples: u64, lights: usize, quadrics: usize, rays: f64) -> f64 {
+    let m = pixel_samples as f64 * quadrics as f64 / 1e6;
+    let further = rays.clamp(1.0, 64.0) - 1.0;
+    GENERIC_FIXED_S + m * (GENERIC_PER_MTEST_S * (1 + lights) as f64 + GENERIC_PER_MBOUNCE_TEST_S * further)
+}
+
+/// Loop iterations the generic shader may run for one pixel, at most, given
+/// at most `rays` rays per pixel: per ray a pass over every object, its
+/// quadrics and each candidate's inside tests against the others, the same
+/// per light for the shadow ray, and the lights; per pixel the sample grid.
+/// Lavapipe ends an invocation's loops past 65,535 iterations without a
+/// word ([`super::LOOP_ITERATIONS`]), so past that the generic shader's
+/// picture would be wrong and it is not chosen.
+pub fn generic_iterations(quadric_counts: &[usize], lights: usize, rays: f64, samples_per_axis: u32) -> f64 {
+    let per_pass: usize = quadric_counts.iter().map(|&q| 1 + q + 2 * q * q).sum();
+    let per_ray = (per_pass * (1 + lights) + lights) as f64;
+    let k = f64::from(samples_per_axis.max(1));
+    rays * per_ray + k * k + k
 }

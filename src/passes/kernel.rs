@@ -17,8 +17,9 @@
 //! trees are sure to stay within [`ray_budget`].
 
 use super::cost::{
-    DIELECTRIC, LOOP_OVERHEAD, SHADE_BASE, SHADE_PER_CASE, SHADE_PER_LIGHT, TABLE_RECORD, TABLE_WALK, object_size,
-    outside_ior_size, pipeline_seconds,
+    COMPILED_FIXED_S, DIELECTRIC, GENERIC_PIPELINE_S, LOOP_OVERHEAD, SHADE_BASE, SHADE_PER_CASE, SHADE_PER_LIGHT,
+    Shape, TABLE_RECORD, TABLE_WALK, generic_iterations, generic_picture_seconds, object_size, outside_ior_size,
+    pipeline_seconds,
 };
 use super::shading::Shading;
 use super::table::Table;
@@ -102,6 +103,32 @@ pub struct Kernel {
     /// hierarchy may visit, all rays together (see [`table_steps`]); 0
     /// without one.
     pub table_steps: u32,
+    /// The first picture, this shader's against the generic one's.
+    pub first_picture: FirstPicture,
+}
+
+/// Time to the first picture, predicted: the compiled shader with its
+/// pipeline cold (every edit is a new shader) against the generic one,
+/// whose one pipeline serves every scene and so is cached
+/// ([`super::cost::generic_picture_seconds`]). The compiled frame is left
+/// out (a twentieth to a fifth of the generic's growing part where
+/// measured), so the generic shader is taken only where the compiled
+/// shader's pipeline alone is predicted slower than the generic's whole
+/// picture with its pipeline cold too ([`super::cost::GENERIC_PIPELINE_S`]:
+/// whether a user's cache holds it is not known), and where it can render
+/// the scene right.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct FirstPicture {
+    /// The compiled shader's, seconds, before its frame: its pipeline, cold.
+    pub compiled_s: f64,
+    /// The generic shader's, seconds, its pipeline cached.
+    pub generic_s: f64,
+    /// The generic shader's loop iterations for one pixel, at most
+    /// ([`super::cost::generic_iterations`]).
+    pub generic_iterations: f64,
+    /// Render with the generic shader: predicted faster, within lavapipe's
+    /// loop limit, and no kernel form asked for.
+    pub generic: bool,
 }
 
 impl Kernel {
@@ -253,7 +280,9 @@ pub(super) fn decide(
         level += DIELECTRIC + outside_ior_size(shading.nested.iter().map(|&oi| module.objects[oi].quadrics.len()));
     }
     let levels = features.trace_levels.max(1);
-    let seconds = |size: usize| pipeline_seconds(size, table.is_some());
+    let stack = if features.dielectric { module.max_bounces } else { 0 };
+    let seconds = |size: usize| pipeline_seconds(size, Shape { table: table.is_some(), stack: false });
+    let looped_seconds = |size: usize| pipeline_seconds(size, Shape { table: table.is_some(), stack: stack > 0 });
     // Each unrolled level nests its child inside a loop and an if (a
     // dielectric's two branches) or one if (a mirror); the search and the
     // shading add a few levels of their own.
@@ -271,8 +300,7 @@ pub(super) fn decide(
     let shadow_saving_s = seconds(level) - seconds(level - shadow);
     let shadow_passes = features.shadows && shadow_saving_s >= SHADOW_PASS_SAVING_S;
     let looped_size = if shadow_passes { level - shadow } else { level } + LOOP_OVERHEAD;
-    let looped = Estimate { size: looped_size, nesting: 6 + walk_nesting, pipeline_s: seconds(looped_size) };
-    let stack = if features.dielectric { module.max_bounces } else { 0 };
+    let looped = Estimate { size: looped_size, nesting: 6 + walk_nesting, pipeline_s: looped_seconds(looped_size) };
     let rays = ray_bound(module, features) * f64::from(module.image.samples());
     let budget = ray_budget(module, table.is_some());
     let over_budget = rays > f64::from(budget);
@@ -329,6 +357,11 @@ pub(super) fn decide(
         });
     }
     let table_steps = if table.is_some() { table_steps() } else { 0 };
+    let emitted_s = match form {
+        KernelForm::Unrolled => unrolled.pipeline_s,
+        KernelForm::Looped => looped.pipeline_s,
+    };
+    let first_picture = first_picture(module, features, rays, emitted_s, choice, log);
     Kernel {
         form,
         choice,
@@ -341,7 +374,58 @@ pub(super) fn decide(
         reason,
         shadow_passes,
         table_steps,
+        first_picture,
     }
+}
+
+/// The generic shader is taken only for scenes within this distance of the
+/// world origin and, in the tracing frame, of the eye: it traces every
+/// quadric in the general form, checked against the compiled shader on the
+/// catalogue (tests/generic.rs), whose scenes lie within it, and not on the
+/// far scenes of the stress suite.
+pub const GENERIC_NEAR: f64 = 100.0;
+
+fn first_picture(
+    module: &ir::Module,
+    features: &ir::Features,
+    rays: f64,
+    pipeline_s: f64,
+    choice: KernelChoice,
+    log: &mut Vec<PassEntry>,
+) -> FirstPicture {
+    let counts: Vec<usize> = module.objects.iter().map(|o| o.quadrics.len()).collect();
+    let lights = if features.shadows { module.lights.len() } else { 0 };
+    let pixel_samples =
+        u64::from(module.image.width) * u64::from(module.image.height) * u64::from(module.image.samples());
+    let samples = f64::from(module.image.samples());
+    let generic_s = generic_picture_seconds(pixel_samples, lights, counts.iter().sum(), rays / samples);
+    let compiled_s = COMPILED_FIXED_S + pipeline_s;
+    let generic_iterations = generic_iterations(&counts, lights, rays, module.image.samples_per_axis);
+    let within = generic_iterations <= f64::from(LOOP_ITERATIONS);
+    let inside = |b: Aabb| b.min.iter().chain(&b.max).all(|x| x.abs() <= GENERIC_NEAR);
+    let near = module.origin.length() <= GENERIC_NEAR
+        && module.objects.iter().all(|o| super::bounds::object_box(o).is_none_or(inside));
+    let faster = generic_s + GENERIC_PIPELINE_S < compiled_s;
+    let generic = choice == KernelChoice::Auto && faster && within && near;
+    log.push(PassEntry {
+        pass: "kernel",
+        subject: "first picture".into(),
+        decision: format!(
+            "{}: predicted {compiled_s:.2} s and a frame compiled (pipeline cold), {generic_s:.2} s generic (pipeline cached; {GENERIC_PIPELINE_S} s more cold){}",
+            if generic { "the generic shader" } else { "this shader" },
+            match (faster, within, near) {
+                (true, false, _) => format!(
+                    "; the generic shader could run {generic_iterations:.0} loop iterations a pixel, past lavapipe's {LOOP_ITERATIONS}"
+                ),
+                (true, _, false) => format!(
+                    "; the generic shader is checked only on scenes within {GENERIC_NEAR} of the origin and the eye"
+                ),
+                (true, true, true) if !generic => "; a kernel form was asked for".to_string(),
+                _ => String::new(),
+            }
+        ),
+    });
+    FirstPicture { compiled_s, generic_s, generic_iterations, generic }
 }
 
 #[cfg(test)]
@@ -412,6 +496,49 @@ mod tests {
         scene.min_weight = 1.0 / 1024.0;
         let spec = crate::passes::run(&crate::lower::lower(&scene).unwrap(), options, Default::default());
         assert_eq!(spec.kernel.refusal(), None);
+    }
+}
+
+#[cfg(test)]
+mod first_picture_tests {
+    use super::*;
+
+    /// `n` glass spheres in rows of 20, nested dielectrics none of which
+    /// the table can take, seen from `eye`, at 640×480, one bounce, no light.
+    fn glass_row(n: usize, eye: f64) -> ir::Module {
+        let objects: Vec<String> = (0..n)
+            .map(|i| {
+                let (x, y) = (eye + (i % 20) as f64 * 1.5 - 15.0, (i / 20) as f64 * 1.5 - 7.5);
+                format!(r#"(name: "g{i}", material: "g", shape: [Sphere(center: ({x}, {y}, -20.0), radius: 0.5)])"#)
+            })
+            .collect();
+        let source = format!(
+            r#"Scene(camera: (eye: ({eye}, 0.0, 5.0), look_at: ({eye}, 0.0, 0.0)), max_bounces: 1,
+            image: (width: 640, height: 480), materials: {{ "g": (ior: Some(1.5)) }}, objects: [{}])"#,
+            objects.join(", ")
+        );
+        crate::lower::lower(&crate::scene::parse(&source, "t.ron").unwrap()).unwrap()
+    }
+
+    fn first(module: &ir::Module, kernel: KernelChoice) -> FirstPicture {
+        let options = crate::passes::PassOptions { kernel, ..Default::default() };
+        crate::passes::run(&module.centred_on_eye(), options, Default::default()).kernel.first_picture
+    }
+
+    #[test]
+    fn the_generic_shader_is_taken_where_the_compile_alone_is_predicted_slower() {
+        // Two glass spheres: a small shader, compiled.
+        assert!(!first(&glass_row(2, 0.0), KernelChoice::Auto).generic);
+        // 200: every ray of the generic shader tests 200 spheres (about 2 s
+        // by the fit), the compiled shader inlines 200 routines and the
+        // outside index of each (about 26,000 expressions, 10 s cold).
+        let many = first(&glass_row(200, 0.0), KernelChoice::Auto);
+        assert!(many.generic, "{many:?}");
+        assert!(many.compiled_s > 2.0 * many.generic_s, "{many:?}");
+        // Not where a form is asked for, nor far from the origin, where the
+        // generic shader's general routines are unchecked.
+        assert!(!first(&glass_row(200, 0.0), KernelChoice::Looped).generic);
+        assert!(!first(&glass_row(200, 1.0e4), KernelChoice::Auto).generic);
     }
 }
 

@@ -29,7 +29,7 @@ pub use primary::{Component, PrimaryRay, primary_ray};
 pub use principal::Principal;
 pub use prune::{FeatureNote, notes as feature_notes};
 pub use shading::{Shading, SurfaceCase};
-pub use table::{TABLE_MAX_ROWS, TABLE_MIN_MEMBERS, TABLE_MIN_SIZE, Table, TableChoice, TableGroup, TableKind};
+pub use table::{TABLE_MAX_ROWS, TABLE_MIN_MEMBERS, Table, TableChoice, TableGroup, TableKind};
 pub use view::sees_nothing;
 
 use crate::ir;

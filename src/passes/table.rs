@@ -20,6 +20,7 @@
 //! 0.27 s as literals on lavapipe.
 
 use super::bvh;
+use super::cost::{Shape, TABLE_RECORD, TABLE_WALK};
 use super::{Aabb, Form, PassEntry, Principal};
 use crate::ir;
 
@@ -27,8 +28,8 @@ use crate::ir;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum TableChoice {
-    /// Groups of at least [`TABLE_MIN_MEMBERS`] objects, when their literal
-    /// routines would come to [`TABLE_MIN_SIZE`] expressions.
+    /// Groups of at least [`TABLE_MIN_MEMBERS`] objects, those whose table
+    /// the cost model predicts to compile faster than their literal routines.
     #[default]
     Auto,
     /// Every object that can join a group (`--table always`).
@@ -52,17 +53,15 @@ impl TableChoice {
 /// its routine is then shared at least this many times.
 pub const TABLE_MIN_MEMBERS: usize = 2;
 
-/// The automatic choice makes a table only when the literal routines of
-/// the groups it would hold come to this many expressions (the kernel
-/// pass's estimate of one object's routine, summed): the walk and its
-/// pipeline cost a fixed amount of cold compile on lavapipe. Measured whole
-/// `render` processes, cold, three alternating pairs each, with the table
-/// in a uniform buffer: the first 4 of the anchors' 30 spheres (about 670
-/// expressions) took 0.26–0.37 s literal and 0.32–0.49 s tabulated, the
-/// first 8 (about 1,480) 0.49–0.52 s literal and 0.40–0.44 s tabulated.
-/// (With the table in a storage buffer, whose walk cost more per frame, the
-/// line lay near 3,000: 16 spheres, about 1,600, were faster literal.)
-pub const TABLE_MIN_SIZE: usize = 1000;
+// The automatic choice tabulates the groups, largest first, that give the
+// lowest predicted cold pipeline ([`super::cost::pipeline_seconds`]): a
+// table costs its walk and a fixed compile of its own, and saves each
+// member's literal routine, so it pays from about 1,200 expressions of
+// routines beside a level's shading. Measured whole `render` processes,
+// cold, three alternating pairs each: the first 4 of the anchors' 30
+// spheres (about 670 expressions) took 0.26–0.37 s literal and 0.32–0.49 s
+// tabulated, the first 8 (about 1,480) 0.49–0.52 s literal and 0.40–0.44 s
+// tabulated.
 
 /// How one quadric of a tabulated object is intersected: the routine its
 /// record in the table feeds.
@@ -213,29 +212,67 @@ pub(super) fn decide(
     let size = |members: &[usize]| -> usize {
         members.iter().map(|&oi| super::cost::object_size(&forms[oi], &principal[oi], false)).sum()
     };
-    let literal_size: usize = candidates.iter().filter(|(_, m)| m.len() >= min).map(|(_, m)| size(m)).sum();
-    if choice == TableChoice::Auto && literal_size < TABLE_MIN_SIZE {
-        log.push(PassEntry {
-            pass: "table",
-            subject: "repeated shapes".into(),
-            decision: format!(
-                "no table: their literal routines come to about {literal_size} expressions, under the \
-                 {TABLE_MIN_SIZE} that pay for a walk"
-            ),
-        });
-        return None;
-    }
+    // The groups by size, largest first; the automatic choice takes the
+    // prefix with the lowest predicted cold pipeline, beside the rest of
+    // one level. The table keeps the groups in scene order.
+    let mut order: Vec<usize> = (0..candidates.len()).filter(|&g| candidates[g].1.len() >= min).collect();
+    order.sort_by_key(|&g| std::cmp::Reverse(size(&candidates[g].1)));
+    let taken = match choice {
+        TableChoice::Auto if order.is_empty() => {
+            log.push(PassEntry {
+                pass: "table",
+                subject: "repeated shapes".into(),
+                decision: "no table: no shape repeats".into(),
+            });
+            return None;
+        }
+        TableChoice::Auto => {
+            let mut grouped = vec![false; module.objects.len()];
+            order.iter().flat_map(|&g| &candidates[g].1).for_each(|&oi| grouped[oi] = true);
+            let rest: usize = (0..module.objects.len())
+                .filter(|&oi| !grouped[oi])
+                .map(|oi| super::cost::object_size(&forms[oi], &principal[oi], false))
+                .sum::<usize>()
+                + super::cost::SHADE_BASE;
+            let seconds = |k: usize| -> f64 {
+                let literal: usize = order[k..].iter().map(|&g| size(&candidates[g].1)).sum();
+                let first = |g: usize| candidates[g].1[0];
+                let routines: usize = (order[..k].iter())
+                    .map(|&g| super::cost::object_size(&forms[first(g)], &principal[first(g)], false) + TABLE_RECORD)
+                    .sum();
+                let walk = if k > 0 { TABLE_WALK } else { 0 };
+                super::cost::pipeline_seconds(rest + literal + routines + walk, Shape { table: k > 0, stack: false })
+            };
+            let best = (0..=order.len()).min_by(|&a, &b| seconds(a).total_cmp(&seconds(b))).unwrap_or(0);
+            if best == 0 {
+                log.push(PassEntry {
+                    pass: "table",
+                    subject: "repeated shapes".into(),
+                    decision: format!(
+                        "no table: predicted cold pipeline {:.2} s with their literal routines, {:.2} s with a table",
+                        seconds(0),
+                        seconds(order.len())
+                    ),
+                });
+                return None;
+            }
+            order[..best].to_vec()
+        }
+        _ => order,
+    };
     let mut groups = Vec::new();
-    for (kinds, members) in candidates {
+    for (g, (kinds, members)) in candidates.into_iter().enumerate() {
         let shape = kinds.iter().map(|k| k.name()).collect::<Vec<_>>().join(" ∩ ");
-        let tabulated = members.len() >= min;
+        let tabulated = taken.contains(&g);
         log.push(PassEntry {
             pass: "table",
             subject: format!("{} object{} of shape {shape}", members.len(), if members.len() == 1 { "" } else { "s" }),
             decision: if tabulated {
                 "one routine, constants in the table, found through the hierarchy".into()
-            } else {
+            } else if members.len() < min {
                 format!("a literal routine each: fewer than {min} objects")
+            } else {
+                "a literal routine each: a table of them would compile slower".into()
             },
         });
         if tabulated {
