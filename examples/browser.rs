@@ -65,7 +65,8 @@ fn main() {
         let compile = started.elapsed().as_secs_f64();
         let started = Instant::now();
         browser.open(&format!("file://{}", html.display()));
-        let title = browser.wait_title(&["quadray: done", "quadray: error"], Duration::from_secs(300));
+        let timeout = std::env::var("QUADRAY_PAGE_TIMEOUT").ok().and_then(|s| s.parse().ok()).unwrap_or(300);
+        let title = browser.wait_title(&["quadray: done", "quadray: error"], Duration::from_secs(timeout));
         let load = started.elapsed().as_secs_f64();
         let times = browser.eval("window.quadray.times()").unwrap_or_default();
         let ms = |k: &str| times[k].as_f64().map_or("-".into(), |v| format!("{v:.0}"));
@@ -79,7 +80,11 @@ fn main() {
                 )
             }
             Ok(t) => println!("| {stem} | {} | {compile:.2} | {t} | | |", flags.join(" ")),
-            Err(e) => println!("| {stem} | {} | {compile:.2} | {e} | | |", flags.join(" ")),
+            Err(e) => {
+                // Where the page stands: compiling the shader, or how many rows it drew.
+                let status = browser.eval("document.getElementById('status').textContent").unwrap_or_default();
+                println!("| {stem} | {} | {compile:.2} | {e} (status: {status}) | | |", flags.join(" "))
+            }
         }
         if let Some(path) = &screenshot {
             // With the object under the picture's centre named.

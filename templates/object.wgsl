@@ -11,7 +11,7 @@ fn o{{ id }}_hit(o: vec3f, d: vec3f) -> Candidate {
 {% endfor %}
     var best = Candidate(T_FAR, 0u);
 {% for c in candidates %}
-    if {{ c.root }} > 0.0 && {{ c.root }} < best.t{% for test in c.inside %} && in_span({{ test }}, {{ c.root }}){% endfor %} {
+    if ({{ c.root }} > 0.0) & ({{ c.root }} < best.t){% for test in c.inside %} & in_span({{ test }}, {{ c.root }}){% endfor %} {
         best = Candidate({{ c.root }}, {{ c.quadric }}u);
     }
 {% endfor %}

@@ -60,8 +60,12 @@ struct Hit {
     surface: u32,
 }
 
+// Root tests combine with `&`, not `&&`: each part is cheap and pure, and
+// a short-circuit is a branch. In a loop, SwiftShader's compile grew with
+// those branches past 300 s for mirrors.ron's looped kernel (0.7 s with
+// `&`); lavapipe's frames are the same either way.
 fn in_span(s: Span, t: f32) -> bool {
-    return (t >= s.lo && t <= s.hi) != s.outside;
+    return ((t >= s.lo) & (t <= s.hi)) != s.outside;
 }
 
 // Inside of 2·half_b·t + c <= 0, a half-line (or all / nothing).

@@ -92,7 +92,7 @@ fn g{{ group.id }}_hit(o: vec3f, d: vec3f, r: u32) -> Candidate {
 {% endfor %}
     var best = Candidate(T_FAR, 0u);
 {% for c in group.candidates %}
-    if {{ c.root }} > 0.0 && {{ c.root }} < best.t{% for test in c.inside %} && in_span({{ test }}, {{ c.root }}){% endfor %} {
+    if ({{ c.root }} > 0.0) & ({{ c.root }} < best.t){% for test in c.inside %} & in_span({{ test }}, {{ c.root }}){% endfor %} {
         best = Candidate({{ c.root }}, {{ c.code }});
     }
 {% endfor %}

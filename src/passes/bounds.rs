@@ -23,7 +23,15 @@ pub struct Aabb {
     pub max: [f64; 3],
 }
 
+/// Literal objects get a box only in scenes of at least this many objects.
+/// On lavapipe a box is a branch, and where a SIMD group's rays disagree
+/// about it they run both sides: every catalogue scene's frame measured
+/// 0.63–1.00× as fast with its boxes as without, literal mixed scenes of
+/// 3–30 objects 0.94–1.02×, of 100 objects 1.09× (`frame_time`, 7 rounds).
+pub const LITERAL_BOX_MIN_OBJECTS: usize = 64;
+
 pub(super) fn bound(module: &ir::Module, enabled: bool, log: &mut Vec<PassEntry>) -> Vec<Option<Aabb>> {
+    let few = module.objects.len() < LITERAL_BOX_MIN_OBJECTS;
     module
         .objects
         .iter()
@@ -44,6 +52,14 @@ pub(super) fn bound(module: &ir::Module, enabled: bool, log: &mut Vec<PassEntry>
             });
             let decision;
             let result = match world_box(object) {
+                Some(b) if few && !cheap => {
+                    decision = format!(
+                        "{}, not tested: in a scene of fewer than {LITERAL_BOX_MIN_OBJECTS} objects a box's branch \
+                         costs more than the routines it skips",
+                        describe(&b, module.origin)
+                    );
+                    None
+                }
                 Some(_) if cheap => {
                     decision = "none: its spheres, slabs and planes are as cheap to test as a box".to_string();
                     None
