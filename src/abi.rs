@@ -73,9 +73,7 @@ pub const TABLE: &str = "QR_TABLE";
 /// not the constant: naga's SPIR-V back end copies a constant array indexed
 /// at run time into every invocation.
 pub const TABLE_BINDING: (u32, u32) = (0, 2);
-/// Bytes of one uniform buffer binding that every WebGPU implementation
-/// offers by default (maxUniformBufferBindingSize): 64 KiB.
-pub const UNIFORM_BINDING_BYTES: usize = 1 << 16;
+pub use crate::limits::UNIFORM_BINDING_BYTES;
 /// Rows a table may have in a uniform buffer.
 pub const TABLE_UNIFORM_ROWS: usize = UNIFORM_BINDING_BYTES / 16;
 /// Texels per row of a table in a texture; row r of the table is the

@@ -75,11 +75,12 @@ impl From<lower::LowerError> for Error {
 
 impl Error {
     /// Points a lowering error into `source`, the text of the file `path`,
-    /// unless the value came from an override in `options` and not the file.
-    pub(crate) fn locate(self, source: &str, path: &str, options: &crate::CompileOptions) -> Self {
+    /// unless the value is at one of the `overridden` paths (set by an
+    /// option, not the file).
+    pub(crate) fn locate(self, source: &str, path: &str, overridden: &[scene::ValuePath]) -> Self {
         match self {
             Error::Lower { error, diagnostic: None } => {
-                let from_option = options.overrides_path(&error.at.path);
+                let from_option = overridden.contains(&error.at.path);
                 let diagnostic = (!from_option).then(|| lower::locate(source, path, &error));
                 Error::Lower { error, diagnostic }
             }

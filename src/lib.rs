@@ -27,6 +27,7 @@ pub mod gpu;
 pub mod image_io;
 pub mod inspect;
 pub mod ir;
+pub mod limits;
 pub mod lower;
 pub mod metrics;
 pub mod page;

@@ -69,10 +69,10 @@ impl CompileOptions {
         scene
     }
 
-    /// Whether the scene value at `path` (field names from the root) comes
-    /// from an override rather than the file.
-    pub fn overrides_path(&self, path: &scene::ValuePath) -> bool {
-        self.overrides().into_iter().any(|(fields, _)| *path == scene::ValuePath::fields(fields))
+    /// The scene values (field paths from the root) that come from an
+    /// override rather than the file.
+    pub fn overridden_paths(&self) -> Vec<scene::ValuePath> {
+        self.overrides().into_iter().map(|(fields, _)| scene::ValuePath::fields(fields)).collect()
     }
 
     /// The overrides set, each with the scene path it replaces: the one list
@@ -128,7 +128,7 @@ pub struct Compiled {
 /// Parses RON source and compiles it.
 pub fn compile_source(source: &str, path: &str, options: &CompileOptions) -> Result<Compiled, Error> {
     let scene = scene::parse(source, path)?;
-    compile(&scene, options).map_err(|e| e.locate(source, path, options))
+    compile(&scene, options).map_err(|e| e.locate(source, path, &options.overridden_paths()))
 }
 
 /// Compiles a scene to validated WGSL.

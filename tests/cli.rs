@@ -34,15 +34,26 @@ fn root(path: &str) -> String {
 }
 
 /// Every file in tests/bad/ is refused with exit code 2 (never a panic's
-/// 101) and a diagnostic, snapshotted without colour.
+/// 101) and, without colour, exactly the library's report of it (which
+/// tests/bad_input.rs snapshots).
 #[test]
 fn bad_scenes_exit_2_with_a_diagnostic() {
-    insta::glob!("bad", "*.ron", |path| {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/bad");
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().path()).collect();
+    files.retain(|p| p.extension().is_some_and(|e| e == "ron"));
+    assert!(files.len() > 40, "{} bad scenes", files.len());
+    for path in files {
         let output = quadray(&["check", path.to_str().unwrap()]);
         assert_eq!(code(&output), 2, "{}: {}", path.display(), stderr(&output));
         let message = stderr(&output).replace(&root(""), "");
-        insta::assert_snapshot!(message);
-    });
+        let name = format!("tests/bad/{}", path.file_name().unwrap().to_string_lossy());
+        let source = std::fs::read_to_string(&path).unwrap();
+        let report = match quadray::compile_source(&source, &name, &Default::default()) {
+            Ok(_) => panic!("{name} compiled"),
+            Err(err) => err.report(),
+        };
+        assert_eq!(message.trim_end(), report.trim_end(), "{name}");
+    }
 }
 
 #[test]

@@ -4,6 +4,7 @@ use super::CodegenOptions;
 use super::literal::{comment_text, f32_literal, linear_combination, u32_literal, vec3_literal};
 use crate::abi;
 use crate::ir::{self, Coeffs, Surface};
+use crate::limits::MAX_SWITCH_CASES;
 use crate::passes::{Form, KernelForm, Principal, Specialization, TableKind};
 use minijinja::Value;
 use serde::Serialize;
@@ -302,14 +303,6 @@ fn scene(
         },
     )
 }
-
-/// Cases of one `switch` at most. Lavapipe's LLVM back end (gallivm)
-/// keeps at most 80 levels of nested control flow
-/// (`LP_MAX_TGSI_NESTING`) and silently miscompiles past them, and a
-/// switch, like every early return, nests one level per case once lowered:
-/// 80 objects rendered black. So the shader's dispatch functions have one
-/// exit, and their switches run over ranges of at most this many cases.
-const MAX_SWITCH_CASES: usize = 32;
 
 /// Ascending ids in runs of at most [`MAX_SWITCH_CASES`], one switch each.
 fn switch_chunks(ids: &[usize]) -> Vec<Vec<usize>> {

@@ -25,6 +25,7 @@ use super::shading::Shading;
 use super::table::Table;
 use super::{Aabb, Form, PassEntry, Principal};
 use crate::ir;
+use crate::limits::{LANES, LOOP_ITERATIONS, UNROLLED_NESTING};
 
 /// Which kernel form to emit (`--kernel`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
@@ -166,12 +167,6 @@ impl Kernel {
 /// keeps the unrolled form, the design asked for, where it costs little.
 pub const UNROLLED_BUDGET_S: f64 = 0.2;
 
-/// The unrolled form is chosen only while its estimated control-flow
-/// nesting stays under this: lavapipe's LLVM back end keeps 80 levels
-/// (`LP_MAX_TGSI_NESTING`) and miscompiles deeper code without a word,
-/// and the estimate leaves out what inlining adds inside a level.
-pub const UNROLLED_NESTING: u32 = 60;
-
 /// The looped form casts shadow rays as passes of its loop when that saves
 /// at least this much estimated compile. Measured both ways (cold pipeline,
 /// 640×480 frame): spheres_30 0.61 → 0.30 s and 40–51 → 29–33 ms, a gain on
@@ -182,15 +177,6 @@ pub const UNROLLED_NESTING: u32 = 60;
 /// 1000 distinct objects save 0.15–0.21 s, and mixed_400's frame measured
 /// the same both ways (527 and 540 ms, 5 rounds).
 pub const SHADOW_PASS_SAVING_S: f64 = 0.15;
-
-/// Loop iterations one invocation may run. Lavapipe's LLVM back end
-/// (gallivm) ends every loop once the loops of an invocation have run
-/// 65,535 iterations between them (`LP_MAX_TGSI_LOOP_ITERATIONS`, "shared
-/// between every loop"), without a word: glass.ron past 21 bounces with
-/// min_weight 0 came out with a grey core, darker as depth grew, which the
-/// maths forbids. The looped form stops first and marks the pixel, so the
-/// renderer can refuse the picture; this is the margin it keeps.
-pub const LOOP_ITERATIONS: u32 = 65_000;
 
 /// Rays one invocation (one pixel, every sample) may trace within its share
 /// of [`LOOP_ITERATIONS`]: each ray runs one iteration of the trace loop and
@@ -203,12 +189,6 @@ pub fn ray_budget(module: &ir::Module, table: bool) -> u32 {
     let share = if table { LOOP_ITERATIONS / 4 } else { LOOP_ITERATIONS };
     (share.saturating_sub(k * k + k) / per_ray).max(1)
 }
-
-/// Lanes lavapipe runs in one SIMD vector (8 f32 with AVX2). Its loop limit
-/// counts iterations of the vector, which runs a loop while any lane is in
-/// it; a lane counting its own steps therefore stops all of them in time
-/// only if each lane keeps to 1/LANES of the limit.
-pub const LANES: u32 = 8;
 
 /// Steps (a node or a record visited) the walks of the hierarchy of one
 /// invocation may take, all rays together: three quarters of

@@ -18,10 +18,11 @@ mod shading;
 mod table;
 mod view;
 
+pub use crate::limits::{LANES, LOOP_ITERATIONS};
 pub use bounds::{Aabb, object_box, world_box};
 pub use classify::Form;
 pub use kernel::{
-    Estimate, Kernel, KernelChoice, KernelForm, LANES, LOOP_ITERATIONS, SHADOW_PASS_SAVING_S, UNROLLED_BUDGET_S,
+    Estimate, FirstPicture, GENERIC_NEAR, Kernel, KernelChoice, KernelForm, SHADOW_PASS_SAVING_S, UNROLLED_BUDGET_S,
     ray_bound, ray_budget, table_steps,
 };
 pub use numerics::{FIXED_OFFSET, Frame, Numerics, Offset, Roots, SCALED_OFFSET, TEXTURE_INSET};
