@@ -239,7 +239,7 @@ fn objects(module: &ir::Module, spec: &Specialization, names: &Names) -> Plan {
             let others: Vec<String> =
                 (0..object.quadrics.len()).filter(|&j| j != li).map(|j| format!("s{j}")).collect();
             // A plane's span ends at T_FAR, which is never a hit.
-            let roots: &[&str] = if spec.forms[oi][li] == Form::Plane { &["lo"] } else { &["lo", "hi"] };
+            let roots = spec.forms[oi][li].roots();
             for root in roots {
                 candidates.push(CandidateCtx {
                     root: format!("s{li}.{root}"),
@@ -712,7 +712,7 @@ fn table(module: &ir::Module, spec: &Specialization, options: &CodegenOptions, r
             let mut candidates = Vec::new();
             for (k, kind) in group.kinds.iter().enumerate() {
                 let others: Vec<String> = (0..group.kinds.len()).filter(|&j| j != k).map(|j| format!("s{j}")).collect();
-                let roots: &[&str] = if *kind == TableKind::Plane { &["lo"] } else { &["lo", "hi"] };
+                let roots = kind.roots();
                 for root in roots {
                     candidates.push(TableCandidateCtx {
                         root: format!("s{k}.{root}"),

@@ -34,7 +34,19 @@ pub enum Form {
     General,
 }
 
+/// The span fields of a quadric's crossings: a plane crosses a line once
+/// (its span is a half-line from `lo`), every other form up to twice.
+pub const ONE_ROOT: &[&str] = &["lo"];
+/// See [`ONE_ROOT`].
+pub const TWO_ROOTS: &[&str] = &["lo", "hi"];
+
 impl Form {
+    /// The span fields holding its crossings with a ray, which the object's
+    /// routine tests as candidates.
+    pub fn roots(&self) -> &'static [&'static str] {
+        if *self == Form::Plane { ONE_ROOT } else { TWO_ROOTS }
+    }
+
     /// The routine in words, for `inspect` and the pass log.
     pub fn describe(&self) -> &'static str {
         match self {

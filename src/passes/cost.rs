@@ -19,7 +19,7 @@ use super::{Form, Principal};
 /// direction).
 pub(super) fn object_size(forms: &[Form], principal: &[Option<Principal>], boxed: bool) -> usize {
     let n = forms.len();
-    let roots: usize = forms.iter().map(|f| if *f == Form::Plane { 1 } else { 2 }).sum();
+    let roots: usize = forms.iter().map(|f| f.roots().len()).sum();
     let turned = |f: &Form, p: &Option<Principal>| *f == Form::General && p.is_some();
     let spans: usize =
         forms.iter().zip(principal).map(|(f, p)| routine_size(f) + if turned(f, p) { ROTATION } else { 0 }).sum();

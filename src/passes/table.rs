@@ -84,6 +84,11 @@ pub enum TableKind {
 }
 
 impl TableKind {
+    /// The span fields holding its crossings, as [`Form::roots`].
+    pub fn roots(self) -> &'static [&'static str] {
+        if self == TableKind::Plane { super::classify::ONE_ROOT } else { super::classify::TWO_ROOTS }
+    }
+
     /// The table's vec4f records one quadric of this kind takes.
     pub fn records(self) -> usize {
         match self {
