@@ -119,7 +119,7 @@ impl ShaderSize {
 /// compiled with the passes off, for the size comparison.
 pub fn report(compiled: &Compiled, unspecialized: Option<&Compiled>, scene: &str) -> Report {
     let ir = &compiled.ir;
-    let features = ir.features();
+    let features = crate::passes::features_used(ir);
     let mut next = 0;
     let objects = ir
         .objects
@@ -197,7 +197,7 @@ fn material_features(m: &ir::Material) -> Vec<String> {
     out
 }
 
-fn feature_lists(ir: &ir::Module, f: &ir::Features) -> (Vec<String>, Vec<(String, String)>) {
+fn feature_lists(ir: &ir::Module, f: &crate::passes::Features) -> (Vec<String>, Vec<(String, String)>) {
     let notes = crate::passes::feature_notes(ir, f);
     let used = notes.iter().filter(|n| n.left_out.is_none()).map(|n| n.feature.to_string()).collect();
     let left = notes.into_iter().filter_map(|n| Some((n.feature.to_string(), n.left_out?))).collect();

@@ -356,28 +356,6 @@ impl Coeffs {
     }
 }
 
-/// What a scene needs from the shader; codegen emits nothing else.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub struct Features {
-    /// Some light exists, so shadow rays are traced.
-    pub shadows: bool,
-    /// Some light exists and some material has specular > 0.
-    pub specular: bool,
-    /// Some material has mirror > 0 and max_bounces > 0.
-    pub mirror: bool,
-    /// Some material has an ior and max_bounces > 0.
-    pub dielectric: bool,
-    /// More than one dielectric object (and max_bounces > 0): the ior
-    /// outside a surface depends on position (§6).
-    pub nested_dielectrics: bool,
-    /// Some material has a checker texture.
-    pub checker: bool,
-    /// Some material has a stripes texture.
-    pub stripes: bool,
-    /// Number of trace levels emitted: 1 + max_bounces when rays bounce, else 1.
-    pub trace_levels: u32,
-}
-
 impl Module {
     /// The scene in the frame whose origin is the eye (the tracing frame of
     /// the compiled shader, the generic shader and the reference).
@@ -407,25 +385,5 @@ impl Module {
         moved.camera.eye = DVec3::ZERO;
         moved.origin = self.origin + eye;
         moved
-    }
-
-    /// The features the scene's materials and lights use.
-    pub fn features(&self) -> Features {
-        let used = |f: &dyn Fn(&Material) -> bool| self.materials.iter().any(f);
-        let lit = !self.lights.is_empty();
-        let mirror = used(&|m| m.mirror > 0.0);
-        let dielectrics = self.materials.iter().filter(|m| m.ior.is_some()).count();
-        let dielectric_objects = self.objects.iter().filter(|o| self.materials[o.material].ior.is_some()).count();
-        let bounces = (mirror || dielectrics > 0) && self.max_bounces > 0;
-        Features {
-            shadows: lit,
-            specular: lit && used(&|m| m.specular > 0.0),
-            mirror: mirror && self.max_bounces > 0,
-            dielectric: dielectrics > 0 && self.max_bounces > 0,
-            nested_dielectrics: dielectric_objects > 1 && self.max_bounces > 0,
-            checker: used(&|m| matches!(m.surface, Surface::Checker { .. })),
-            stripes: used(&|m| matches!(m.surface, Surface::Stripes { .. })),
-            trace_levels: if bounces { self.max_bounces + 1 } else { 1 },
-        }
     }
 }

@@ -121,7 +121,7 @@ fn every_scene_keeps_its_features_and_the_general_form_has_all() {
         let name = path.file_name().unwrap().to_string_lossy().into_owned();
         let special = compile(&name, PassOptions::default());
         let general = compile(&name, PassOptions::none());
-        let f = special.ir.features();
+        let f = quadray::passes::features_used(&special.ir);
         let bounces = special.ir.max_bounces > 0;
         assert_eq!(uses_math(&special.validated.module, MathFunction::Reflect), f.mirror || f.dielectric, "{name}");
         assert_eq!(uses_math(&special.validated.module, MathFunction::Refract), f.dielectric, "{name}");
@@ -226,7 +226,7 @@ fn the_cost_model_counts_the_shading_cases_the_shader_has() {
         let outside =
             module.functions.iter().filter(|(_, f)| f.name.as_deref().is_some_and(|n| n.contains("outside_ior")));
         let dielectrics = compiled.ir.objects.iter().filter(|o| compiled.ir.materials[o.material].ior.is_some());
-        let nested = compiled.ir.features().nested_dielectrics;
+        let nested = quadray::passes::features_used(&compiled.ir).nested_dielectrics;
         assert_eq!(outside.count(), usize::from(nested), "{name}");
         assert_eq!(compiled.spec.shading.nested.len(), if nested { dielectrics.count() } else { 0 }, "{name}");
     }

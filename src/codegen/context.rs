@@ -800,7 +800,7 @@ fn light_ctx(light: &ir::Light, live: &Live) -> LightCtx {
 }
 
 /// `Surface(...)` arguments for a scene with no objects.
-fn empty_surface(features: &ir::Features) -> String {
+fn empty_surface(features: &crate::passes::Features) -> String {
     let mut fields = vec!["vec3f(0.0)".to_string(), "0.0".to_string()];
     let count = 2 * usize::from(features.specular) + usize::from(features.mirror) + usize::from(features.dielectric);
     fields.extend(std::iter::repeat_n("0.0".to_string(), count));

@@ -205,7 +205,7 @@ pub fn table_steps() -> u32 {
 /// largest total child weight one hit can give (mirror, plus 1 for the
 /// Fresnel pair of a dielectric), since every traced child weighs at least
 /// min_weight.
-pub fn ray_bound(module: &ir::Module, features: &ir::Features) -> f64 {
+pub fn ray_bound(module: &ir::Module, features: &super::Features) -> f64 {
     let growth = module
         .materials
         .iter()
@@ -229,7 +229,7 @@ pub(super) fn decide(
     bounds: &[Option<Aabb>],
     table: Option<&Table>,
     shading: &Shading,
-    features: &ir::Features,
+    features: &super::Features,
     choice: KernelChoice,
     log: &mut Vec<PassEntry>,
 ) -> Kernel {
@@ -367,7 +367,7 @@ pub const GENERIC_NEAR: f64 = 100.0;
 
 fn first_picture(
     module: &ir::Module,
-    features: &ir::Features,
+    features: &super::Features,
     rays: f64,
     pipeline_s: f64,
     choice: KernelChoice,

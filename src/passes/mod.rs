@@ -28,7 +28,7 @@ pub use kernel::{
 pub use numerics::{FIXED_OFFSET, Frame, Numerics, Offset, Roots, SCALED_OFFSET, TEXTURE_INSET};
 pub use primary::{Component, PrimaryRay, primary_ray};
 pub use principal::Principal;
-pub use prune::{FeatureNote, notes as feature_notes};
+pub use prune::{FeatureNote, Features, notes as feature_notes, used as features_used};
 pub use shading::{Shading, SurfaceCase};
 pub use table::{TABLE_MAX_ROWS, TABLE_MIN_MEMBERS, Table, TableChoice, TableGroup, TableKind};
 pub use view::sees_nothing;
@@ -71,7 +71,7 @@ pub struct Specialization {
     /// Per object: a box containing its interior, in the tracing frame, if tested.
     pub bounds: Vec<Option<Aabb>>,
     /// The features the shader contains.
-    pub features: ir::Features,
+    pub features: Features,
     /// The kernel's form and the estimates it was chosen by.
     pub kernel: Kernel,
     /// What each pass did, for `inspect`.

@@ -2,13 +2,13 @@
 //! uses; everything else stays out of the shader.
 
 use super::PassEntry;
-use crate::ir::{self, Features};
+use crate::ir::{self, Material, Surface};
 
 pub(super) fn prune(module: &ir::Module, enabled: bool, log: &mut Vec<PassEntry>) -> Features {
     if !enabled {
         return everything(module);
     }
-    let used = module.features();
+    let used = used(module);
     for note in notes(module, &used) {
         let decision = match note.left_out {
             None => "kept".to_string(),
@@ -71,5 +71,47 @@ fn everything(module: &ir::Module) -> Features {
         checker: true,
         stripes: true,
         trace_levels: module.max_bounces + 1,
+    }
+}
+
+/// What a scene needs from the shader; codegen emits nothing else.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Features {
+    /// Some light exists, so shadow rays are traced.
+    pub shadows: bool,
+    /// Some light exists and some material has specular > 0.
+    pub specular: bool,
+    /// Some material has mirror > 0 and max_bounces > 0.
+    pub mirror: bool,
+    /// Some material has an ior and max_bounces > 0.
+    pub dielectric: bool,
+    /// More than one dielectric object (and max_bounces > 0): the ior
+    /// outside a surface depends on position (§6).
+    pub nested_dielectrics: bool,
+    /// Some material has a checker texture.
+    pub checker: bool,
+    /// Some material has a stripes texture.
+    pub stripes: bool,
+    /// Number of trace levels emitted: 1 + max_bounces when rays bounce, else 1.
+    pub trace_levels: u32,
+}
+
+/// The features the scene's materials and lights use.
+pub fn used(module: &ir::Module) -> Features {
+    let used = |f: &dyn Fn(&Material) -> bool| module.materials.iter().any(f);
+    let lit = !module.lights.is_empty();
+    let mirror = used(&|m| m.mirror > 0.0);
+    let dielectrics = module.materials.iter().filter(|m| m.ior.is_some()).count();
+    let dielectric_objects = module.objects.iter().filter(|o| module.materials[o.material].ior.is_some()).count();
+    let bounces = (mirror || dielectrics > 0) && module.max_bounces > 0;
+    Features {
+        shadows: lit,
+        specular: lit && used(&|m| m.specular > 0.0),
+        mirror: mirror && module.max_bounces > 0,
+        dielectric: dielectrics > 0 && module.max_bounces > 0,
+        nested_dielectrics: dielectric_objects > 1 && module.max_bounces > 0,
+        checker: used(&|m| matches!(m.surface, Surface::Checker { .. })),
+        stripes: used(&|m| matches!(m.surface, Surface::Stripes { .. })),
+        trace_levels: if bounces { module.max_bounces + 1 } else { 1 },
     }
 }

@@ -25,7 +25,7 @@ pub(super) struct Routines {
 pub(super) fn decide(
     module: &ir::Module,
     forms: &[Vec<Form>],
-    features: &ir::Features,
+    features: &super::Features,
     classified: bool,
     numerics: &Numerics,
     log: &mut Vec<PassEntry>,
