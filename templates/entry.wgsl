@@ -50,7 +50,7 @@ fn primary_aov(o: vec3f, d: vec3f) -> vec4f {
             reached += 1.0;
         }
     }
-    return vec4f(reached / {{ lights }}.0, 0.0, 0.0, 1.0);
+    return vec4f(reached / {{ lights_f32 }}, 0.0, 0.0, 1.0);
 {% else %}
     return vec4f(1.0, 0.0, 0.0, 1.0);
 {% endif %}

@@ -83,11 +83,10 @@ struct LightSample {
 fn light_sample(i: u32, p: vec3f) -> LightSample {
     var light = LightSample(vec3f(0.0, 1.0, 0.0), T_FAR, vec3f(0.0));
 {% for chunk in lights %}
-{% set base = loop.index0 * max_cases %}
-    if i >= {{ base }}u && i < {{ base + chunk | length }}u {
+    if i >= {{ chunk[0].index }}u && i <= {{ (chunk | last).index }}u {
         switch i {
 {% for light in chunk %}
-            {{ "default" if loop.last else "case " ~ (base + loop.index0) ~ "u" }}: { // light {{ base + loop.index }}: {{ "point" if light.point else "directional" }}
+            {{ "default" if loop.last else "case " ~ light.index ~ "u" }}: { // light {{ light.number }}: {{ "point" if light.point else "directional" }}
 {% if light.point %}
                 let to_light = {{ light.position }} - p;
                 let dist = length(to_light);

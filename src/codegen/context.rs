@@ -79,6 +79,9 @@ struct NamedCtx {
 
 #[derive(Serialize)]
 struct LightCtx {
+    /// Its `light_sample` case, 0-based, and its number in words, 1-based.
+    index: usize,
+    number: usize,
     point: bool,
     position: String,
     to_light: String,
@@ -338,7 +341,7 @@ fn shading(
             ior: f32_literal(module.materials[module.objects[id].material].ior.unwrap_or(1.0)),
         })
         .collect();
-    let lights: Vec<LightCtx> = module.lights.iter().map(|l| light_ctx(l, live)).collect();
+    let lights: Vec<LightCtx> = module.lights.iter().enumerate().map(|(i, l)| light_ctx(i, l, live)).collect();
     let cases = surface_cases(module, spec, names, module.origin, live);
     (
         "shading.wgsl",
@@ -450,6 +453,7 @@ fn entry(
             aov => options.aov.map(|a| a.name()),
             objects => !module.objects.is_empty(),
             lights => module.lights.len(),
+            lights_f32 => f32_literal(module.lights.len() as f64),
         },
     )
 }
@@ -788,15 +792,12 @@ fn table_records(q: &ir::Quadric, form: &Form, principal: Option<&Principal>) ->
     }
 }
 
-fn light_ctx(light: &ir::Light, live: &Live) -> LightCtx {
-    match *light {
-        ir::Light::Point { position, color } => {
-            LightCtx { point: true, position: live.vec3(position), to_light: String::new(), color: live.vec3(color) }
-        }
-        ir::Light::Directional { to_light, color } => {
-            LightCtx { point: false, position: String::new(), to_light: live.vec3(to_light), color: live.vec3(color) }
-        }
-    }
+fn light_ctx(index: usize, light: &ir::Light, live: &Live) -> LightCtx {
+    let (point, position, to_light, color) = match *light {
+        ir::Light::Point { position, color } => (true, live.vec3(position), String::new(), live.vec3(color)),
+        ir::Light::Directional { to_light, color } => (false, String::new(), live.vec3(to_light), live.vec3(color)),
+    };
+    LightCtx { index, number: index + 1, point, position, to_light, color }
 }
 
 /// `Surface(...)` arguments for a scene with no objects.
