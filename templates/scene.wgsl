@@ -24,7 +24,7 @@ fn intersect_scene(o: vec3f, d: vec3f) -> Hit {
 fn surface_normal(id: u32, p: vec3f) -> vec3f {
     var g = vec3f(0.0, 1.0, 0.0);
 {% if table %}
-    if id >= 0x80000000u {
+    if id >= {{ tabulated }} {
         g = table_grad(id, p);
     }
 {% endif %}

@@ -197,10 +197,10 @@ fn table_search(o: vec3f, d: vec3f, nearest: Hit, shadow: bool) -> Hit {
 // Outward (unnormalised) normal of tabulated quadric `id` at p (one exit,
 // as surface_normal).
 fn table_grad(id: u32, p: vec3f) -> vec3f {
-    let r = id & 0x0fffffffu;
+    let r = id & {{ row_mask }};
     let a = qr_row(r);
     var g: vec3f;
-    switch id >> 28u {
+    switch id >> {{ kind_shift }} {
 {% for kind in kinds %}
         {{ "default" if loop.last else "case " ~ kind.nibble ~ "u" }}: { // {{ kind.name }}
 {% if kind.name == "sphere" %}

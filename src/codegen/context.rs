@@ -299,6 +299,7 @@ fn scene(
             quadrics => switch_chunks(&quadrics),
             max_cases => MAX_SWITCH_CASES,
             table => spec.table.is_some(),
+            tabulated => format!("0x{TABULATED:x}u"),
             shadows => spec.features.shadows,
             refine => !spec.refined.is_empty(),
             refined => switch_chunks(&spec.refined),
@@ -612,8 +613,15 @@ struct GroupCtx {
     candidates: Vec<TableCandidateCtx>,
 }
 
-/// The top four bits of the hit.quadric of a tabulated quadric of `kind`;
-/// literal quadrics are numbered from 0, far below.
+/// A tabulated quadric's hit.quadric: its kind's nibble in the top four
+/// bits (from [`KIND_SHIFT`]), its first row below ([`ROW_MASK`]). Every
+/// nibble has the top bit, [`TABULATED`], so literal quadrics, numbered
+/// from 0, lie far below.
+const KIND_SHIFT: u32 = 28;
+const ROW_MASK: u32 = (1 << KIND_SHIFT) - 1;
+const TABULATED: u32 = 1 << 31;
+
+/// The top four bits of the hit.quadric of a tabulated quadric of `kind`.
 fn kind_nibble(kind: TableKind) -> u32 {
     match kind {
         TableKind::Sphere => 8,
@@ -731,7 +739,11 @@ fn table(module: &ir::Module, spec: &Specialization, options: &CodegenOptions, r
         .collect();
     let kinds: Vec<KindCtx> = kinds
         .into_iter()
-        .map(|k| KindCtx { name: k.name(), nibble: kind_nibble(k), code: format!("0x{:x}u", kind_nibble(k) << 28) })
+        .map(|k| KindCtx {
+            name: k.name(),
+            nibble: kind_nibble(k),
+            code: format!("0x{:x}u", kind_nibble(k) << KIND_SHIFT),
+        })
         .collect();
     let non_casters = table.groups.iter().flat_map(|g| &g.members).any(|&oi| !module.objects[oi].shadows);
     let objects: usize = table.groups.iter().map(|g| g.members.len()).sum();
@@ -750,6 +762,8 @@ fn table(module: &ir::Module, spec: &Specialization, options: &CodegenOptions, r
                 rows => table.rows(),
                 texture_mask => u32_literal(abi::TABLE_TEXTURE_WIDTH - 1),
                 texture_shift => u32_literal(abi::TABLE_TEXTURE_WIDTH.trailing_zeros()),
+                kind_shift => u32_literal(KIND_SHIFT),
+                row_mask => format!("0x{ROW_MASK:08x}u"),
                 kinds => Value::from_serialize(&kinds),
                 groups => Value::from_serialize(&groups),
                 non_casters => non_casters,
