@@ -152,7 +152,7 @@ pub fn compile(scene: &scene::Scene, options: &CompileOptions) -> Result<Compile
         live_values: options.live_values,
         ..Default::default()
     };
-    let spec = passes::run(&traced, options.passes, options.numerics);
+    let spec = passes::run(&traced, passes::PassOptions { aov: options.aov, ..options.passes }, options.numerics);
     if let Some(why) = spec.kernel.refusal().or_else(|| spec.table.as_ref().and_then(passes::Table::refusal)) {
         return Err(Error::Kernel(why));
     }

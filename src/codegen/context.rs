@@ -121,7 +121,7 @@ pub(super) fn plan(
     plan.extend(quadrics(module, spec, options, &names));
     plan.extend(objects(module, spec, &names));
     plan.extend(table(module, spec, options, rows));
-    plan.push(scene(module, spec, options, &names));
+    plan.push(scene(module, spec, &names));
     plan.push(shading(module, spec, options, &names, &live));
     plan.extend(trace(module, spec, options, &live));
     plan.push(entry(module, spec, options, &live));
@@ -193,7 +193,7 @@ fn prelude(
             general => forms().any(|f| matches!(f, Form::General))
                 || spec.table.iter().flat_map(|t| &t.groups).any(|g| g.kinds.contains(&crate::passes::TableKind::General)),
             bounds => spec.bounds.iter().any(Option::is_some),
-            cut => marks_cuts(spec, options),
+            cut => spec.kernel.marks_cuts,
             aov_code => u32_literal(options.aov.map_or(0, |a| a.code())),
             values => values,
         },
@@ -266,12 +266,7 @@ fn objects(module: &ir::Module, spec: &Specialization, names: &Names) -> Plan {
     plan
 }
 
-fn scene(
-    module: &ir::Module,
-    spec: &Specialization,
-    options: &CodegenOptions,
-    names: &Names,
-) -> (&'static str, Option<String>, Value) {
+fn scene(module: &ir::Module, spec: &Specialization, names: &Names) -> (&'static str, Option<String>, Value) {
     let labels = &spec.shading.labels;
     let named = |id: usize| NamedCtx {
         id,
@@ -303,7 +298,7 @@ fn scene(
             shadows => spec.features.shadows,
             refine => !spec.refined.is_empty(),
             refined => switch_chunks(&spec.refined),
-            cast => casts(spec, options),
+            cast => spec.kernel.casts,
         },
     )
 }
@@ -311,19 +306,6 @@ fn scene(
 /// Ascending ids in runs of at most [`MAX_SWITCH_CASES`], one switch each.
 fn switch_chunks(ids: &[usize]) -> Vec<Vec<usize>> {
     ids.chunks(MAX_SWITCH_CASES).map(<[usize]>::to_vec).collect()
-}
-
-/// Whether the kernel sends shadow rays through the same `cast_ray` as path
-/// rays, as the kernel pass decided (a colour shader only).
-fn casts(spec: &Specialization, options: &CodegenOptions) -> bool {
-    spec.kernel.form == KernelForm::Looped && spec.kernel.shadow_passes && options.aov.is_none()
-}
-
-/// Whether the shader can run out of loop budget and marks the pixel cut
-/// (alpha 0): a looped colour kernel counts its rays, and a walk of the
-/// table counts its steps.
-fn marks_cuts(spec: &Specialization, options: &CodegenOptions) -> bool {
-    (spec.kernel.form == KernelForm::Looped && options.aov.is_none()) || spec.kernel.table_steps > 0
 }
 
 fn shading(
@@ -363,7 +345,7 @@ fn shading(
             max_cases => MAX_SWITCH_CASES,
             empty_surface => empty_surface(&features),
             nested => Value::from_serialize(&nested),
-            cast => casts(spec, options),
+            cast => spec.kernel.casts,
         },
     )
 }
@@ -385,7 +367,7 @@ fn trace(module: &ir::Module, spec: &Specialization, options: &CodegenOptions, l
         terms => terms.join(" + "),
     };
     let common = minijinja::context! {
-        cast => casts(spec, options),
+        cast => spec.kernel.casts,
         lights => module.lights.len(),
         ambient => ambient,
         min_weight => f32_literal(module.min_weight),
@@ -404,12 +386,7 @@ fn trace(module: &ir::Module, spec: &Specialization, options: &CodegenOptions, l
             minijinja::context! {
                 stack => spec.kernel.stack,
                 max_depth => u32_literal(features.trace_levels - 1),
-                // With `cast` the budget counts passes: a ray and one per light.
-                ray_budget => u32_literal(if casts(spec, options) {
-                    spec.kernel.ray_budget.saturating_mul(1 + module.lights.len() as u32)
-                } else {
-                    spec.kernel.ray_budget
-                }),
+                ray_budget => u32_literal(spec.kernel.loop_budget),
                 ..common
             },
         )],
@@ -446,7 +423,7 @@ fn entry(
             eye => vec3_literal(cam.eye),
             refine => !spec.refined.is_empty(),
             trace => if looped { "trace" } else { "trace_0" },
-            alpha => if marks_cuts(spec, options) { "select(1.0, 0.0, qr_cut)" } else { "1.0" },
+            alpha => if spec.kernel.marks_cuts { "select(1.0, 0.0, qr_cut)" } else { "1.0" },
             samples_per_axis => k,
             inv_k => f32_literal(1.0 / k as f64),
             inv_samples => f32_literal(1.0 / (k * k) as f64),

@@ -106,6 +106,17 @@ pub struct Kernel {
     pub table_steps: u32,
     /// The first picture, this shader's against the generic one's.
     pub first_picture: FirstPicture,
+    /// The emitted shader casts shadow rays as passes of its loop: the
+    /// looped colour kernel with [`Kernel::shadow_passes`] (an AOV traces
+    /// no loop).
+    pub casts: bool,
+    /// The shader may run out of loop budget and marks the pixel cut
+    /// (alpha 0): a looped colour kernel counts its rays, a walk of the
+    /// table its steps.
+    pub marks_cuts: bool,
+    /// The looped colour kernel's RAY_BUDGET: [`Kernel::ray_budget`], in
+    /// passes of the loop when it casts (a ray and one pass per light).
+    pub loop_budget: u32,
 }
 
 /// Time to the first picture, predicted: the compiled shader with its
@@ -231,6 +242,7 @@ pub(super) fn decide(
     shading: &Shading,
     features: &super::Features,
     choice: KernelChoice,
+    aov: Option<crate::abi::Aov>,
     log: &mut Vec<PassEntry>,
 ) -> Kernel {
     let routine = |oi: usize| object_size(&forms[oi], &principal[oi], bounds[oi].is_some());
@@ -342,6 +354,9 @@ pub(super) fn decide(
         KernelForm::Looped => looped.pipeline_s,
     };
     let first_picture = first_picture(module, features, rays, emitted_s, choice, log);
+    let looped_colour = form == KernelForm::Looped && aov.is_none();
+    let casts = looped_colour && shadow_passes;
+    let loop_budget = if casts { budget.saturating_mul(1 + module.lights.len() as u32) } else { budget };
     Kernel {
         form,
         choice,
@@ -355,6 +370,9 @@ pub(super) fn decide(
         shadow_passes,
         table_steps,
         first_picture,
+        casts,
+        marks_cuts: looped_colour || table_steps > 0,
+        loop_budget,
     }
 }
 

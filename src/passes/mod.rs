@@ -48,18 +48,35 @@ pub struct PassOptions {
     pub kernel: KernelChoice,
     /// Which repeated shapes share a routine and a table.
     pub table: TableChoice,
+    /// What the shader writes: the colour (None) or the primary ray's AOV,
+    /// which traces no bounce and casts no shadow pass.
+    pub aov: Option<crate::abi::Aov>,
 }
 
 impl Default for PassOptions {
     fn default() -> Self {
-        Self { classify: true, bounds: true, prune: true, kernel: KernelChoice::Auto, table: TableChoice::Auto }
+        Self {
+            classify: true,
+            bounds: true,
+            prune: true,
+            kernel: KernelChoice::Auto,
+            table: TableChoice::Auto,
+            aov: None,
+        }
     }
 }
 
 impl PassOptions {
     /// The unspecialised form.
     pub fn none() -> Self {
-        Self { classify: false, bounds: false, prune: false, kernel: KernelChoice::Auto, table: TableChoice::Never }
+        Self {
+            classify: false,
+            bounds: false,
+            prune: false,
+            kernel: KernelChoice::Auto,
+            table: TableChoice::Never,
+            aov: None,
+        }
     }
 }
 
@@ -135,6 +152,7 @@ pub fn run(module: &ir::Module, options: PassOptions, numerics: Numerics) -> Spe
         &shading,
         &features,
         options.kernel,
+        options.aov,
         &mut log,
     );
     let primary = primary::primary_ray(module);
