@@ -120,12 +120,8 @@ impl ShaderSize {
 pub fn report(compiled: &Compiled, unspecialized: Option<&Compiled>, scene: &str) -> Report {
     let ir = &compiled.ir;
     let features = crate::passes::features_used(ir);
-    let mut next = 0;
-    let objects = ir
-        .objects
-        .iter()
-        .zip(&compiled.spec.forms)
-        .map(|(o, forms)| ObjectReport {
+    let objects = (ir.objects.iter().zip(&compiled.spec.forms).zip(ir.quadric_ids()))
+        .map(|((o, forms), ids)| ObjectReport {
             name: o.name.clone(),
             material: ir.materials[o.material].name.clone(),
             casts_shadows: o.shadows,
@@ -133,14 +129,12 @@ pub fn report(compiled: &Compiled, unspecialized: Option<&Compiled>, scene: &str
                 .quadrics
                 .iter()
                 .zip(forms)
-                .map(|(q, form)| {
-                    next += 1;
-                    QuadricReport {
-                        function: format!("q{}", next - 1),
-                        kind: q.source,
-                        routine: form.describe(),
-                        coefficients: q.coeffs.to_array(),
-                    }
+                .zip(ids)
+                .map(|((q, form), id)| QuadricReport {
+                    function: format!("q{id}"),
+                    kind: q.source,
+                    routine: form.describe(),
+                    coefficients: q.coeffs.to_array(),
                 })
                 .collect(),
         })

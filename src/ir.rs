@@ -357,6 +357,19 @@ impl Coeffs {
 }
 
 impl Module {
+    /// Per object, the numbers of its quadrics across the scene (q0, q1, ...
+    /// in scene order): the one numbering the passes, the shader's
+    /// functions, `hit.quadric` and `inspect` share.
+    pub fn quadric_ids(&self) -> Vec<std::ops::Range<usize>> {
+        let mut first = 0;
+        (self.objects.iter())
+            .map(|o| {
+                first += o.quadrics.len();
+                first - o.quadrics.len()..first
+            })
+            .collect()
+    }
+
     /// The scene in the frame whose origin is the eye (the tracing frame of
     /// the compiled shader, the generic shader and the reference).
     ///

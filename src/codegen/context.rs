@@ -209,19 +209,16 @@ fn tabulated(spec: &Specialization, oi: usize) -> bool {
 /// One section per quadric, numbered across the scene.
 fn quadrics(module: &ir::Module, spec: &Specialization, options: &CodegenOptions, names: &Names) -> Plan {
     let mut plan = Plan::new();
-    let mut id = 0;
-    for (oi, object) in module.objects.iter().enumerate() {
+    for ((oi, object), ids) in module.objects.iter().enumerate().zip(module.quadric_ids()) {
         if tabulated(spec, oi) {
-            id += object.quadrics.len();
             continue;
         }
-        for (si, q) in object.quadrics.iter().enumerate() {
+        for ((si, q), id) in object.quadrics.iter().enumerate().zip(ids) {
             let form = &spec.forms[oi][si];
             let with_value = spec.inside_tests[oi] || spec.refined.contains(&id);
             let ctx = quadric_ctx(id, &names.objects[oi], si + 1, q, form, with_value, spec.principal[oi][si].as_ref());
             let ctx = minijinja::context! { naive_roots => options.numerics.roots == super::Roots::Naive, ..Value::from_serialize(&ctx) };
             plan.push(("quadric.wgsl", Some(object.name.clone()), ctx));
-            id += 1;
         }
     }
     plan
@@ -229,11 +226,9 @@ fn quadrics(module: &ir::Module, spec: &Specialization, options: &CodegenOptions
 
 /// One section per object: its nearest crossing, and its inside test if needed.
 fn objects(module: &ir::Module, spec: &Specialization, names: &Names) -> Plan {
-    let mut first = 0;
     let mut plan = Plan::new();
-    for (oi, object) in module.objects.iter().enumerate() {
-        let ids: Vec<usize> = (first..first + object.quadrics.len()).collect();
-        first += object.quadrics.len();
+    for ((oi, object), ids) in module.objects.iter().enumerate().zip(module.quadric_ids()) {
+        let ids: Vec<usize> = ids.collect();
         if tabulated(spec, oi) {
             continue;
         }
@@ -277,14 +272,10 @@ fn scene(module: &ir::Module, spec: &Specialization, names: &Names) -> (&'static
     let literal = || (0..module.objects.len()).filter(|&oi| !tabulated(spec, oi));
     let objects: Vec<NamedCtx> = literal().map(named).collect();
     let casters: Vec<NamedCtx> = literal().filter(|&id| module.objects[id].shadows).map(named).collect();
-    let mut quadrics = Vec::new();
-    let mut first = 0;
-    for (oi, object) in module.objects.iter().enumerate() {
-        if !tabulated(spec, oi) {
-            quadrics.extend(first..first + object.quadrics.len());
-        }
-        first += object.quadrics.len();
-    }
+    let quadrics: Vec<usize> = (module.quadric_ids().into_iter().enumerate())
+        .filter(|&(oi, _)| !tabulated(spec, oi))
+        .flat_map(|(_, ids)| ids)
+        .collect();
     (
         "scene.wgsl",
         None,

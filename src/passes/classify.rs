@@ -60,24 +60,18 @@ impl Form {
 }
 
 pub(super) fn classify(module: &ir::Module, enabled: bool, log: &mut Vec<PassEntry>) -> Vec<Vec<Form>> {
-    let mut next = 0;
-    module
-        .objects
-        .iter()
-        .map(|object| {
-            object
-                .quadrics
-                .iter()
-                .map(|q| {
+    (module.objects.iter().zip(module.quadric_ids()))
+        .map(|(object, ids)| {
+            (object.quadrics.iter().zip(ids))
+                .map(|(q, id)| {
                     let form = if enabled { quadric_form(q) } else { Form::General };
                     if enabled {
                         log.push(PassEntry {
                             pass: "classify",
-                            subject: format!("q{next} ({} of \"{}\")", q.source, object.name),
+                            subject: format!("q{id} ({} of \"{}\")", q.source, object.name),
                             decision: form.describe().into(),
                         });
                     }
-                    next += 1;
                     form
                 })
                 .collect()

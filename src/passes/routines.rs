@@ -30,18 +30,11 @@ pub(super) fn decide(
     numerics: &Numerics,
     log: &mut Vec<PassEntry>,
 ) -> Routines {
-    let mut id = 0;
     let mut refined = Vec::new();
-    let principal = module
-        .objects
-        .iter()
-        .zip(forms)
-        .map(|(object, forms)| {
-            object
-                .quadrics
-                .iter()
-                .zip(forms)
-                .map(|(q, form)| {
+    let principal = (module.objects.iter().zip(forms).zip(module.quadric_ids()))
+        .map(|((object, forms), ids)| {
+            (object.quadrics.iter().zip(forms).zip(ids))
+                .map(|((q, form), id)| {
                     let quadratic = matches!(form, Form::AxisAligned | Form::General);
                     if quadratic && numerics.newton {
                         refined.push(id);
@@ -61,7 +54,6 @@ pub(super) fn decide(
                             },
                         });
                     }
-                    id += 1;
                     centred.then(|| principal(&q.coeffs, *form == Form::AxisAligned))
                 })
                 .collect()

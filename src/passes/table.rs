@@ -183,12 +183,11 @@ pub(super) fn decide(
     choice: TableChoice,
     log: &mut Vec<PassEntry>,
 ) -> Option<Table> {
-    let mut first = 0;
+    let quadric_ids = module.quadric_ids();
     let mut candidates: Vec<(Vec<TableKind>, Vec<usize>)> = Vec::new();
     let mut boxes: Vec<Option<Aabb>> = vec![None; module.objects.len()];
     for (oi, object) in module.objects.iter().enumerate() {
-        let ids = first..first + object.quadrics.len();
-        first += object.quadrics.len();
+        let ids = quadric_ids[oi].clone();
         if choice == TableChoice::Never || inside_tests[oi] || ids.clone().any(|q| refined.contains(&q)) {
             continue;
         }
