@@ -14,9 +14,7 @@ const MAX_ID_MISMATCH: f64 = common::ID_MISMATCH;
 fn gpu_agrees_with_the_reference_on_every_scene() {
     let Some(gpu) = common::gpu() else { return };
     let mut failures = Vec::new();
-    for path in common::scene_files() {
-        let name = path.file_name().unwrap().to_string_lossy().into_owned();
-        let source = std::fs::read_to_string(&path).unwrap();
+    for (name, source) in common::scenes() {
         let options = CompileOptions { width: Some(160), height: Some(120), ..Default::default() };
         let color = quadray::compile_source(&source, &name, &options).unwrap();
         let ids = quadray::compile_source(&source, &name, &CompileOptions { aov: Some(Aov::Id), ..options }).unwrap();
@@ -59,9 +57,7 @@ fn gpu_agrees_with_the_reference_on_every_scene() {
 fn sixteen_samples_agree_within_half_a_level() {
     let Some(gpu) = common::gpu() else { return };
     let mut failures = Vec::new();
-    for path in common::scene_files() {
-        let name = path.file_name().unwrap().to_string_lossy().into_owned();
-        let source = std::fs::read_to_string(&path).unwrap();
+    for (name, source) in common::scenes() {
         let options = CompileOptions { width: Some(640), height: Some(480), samples: Some(16), ..Default::default() };
         let color = quadray::compile_source(&source, &name, &options).unwrap();
         let gpu_color = quadray::render(gpu, &color, Default::default()).unwrap().to_srgb8();

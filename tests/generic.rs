@@ -19,9 +19,7 @@ const MAX_DIFFERING: f64 = 0.0005;
 fn generic_agrees_with_the_compiled_shader_on_every_scene() {
     let Some(gpu) = common::gpu() else { return };
     let mut failures = Vec::new();
-    for path in common::scene_files() {
-        let name = path.file_name().unwrap().to_string_lossy().into_owned();
-        let source = std::fs::read_to_string(&path).unwrap();
+    for (name, source) in common::scenes() {
         let options = CompileOptions { width: Some(160), height: Some(120), ..Default::default() };
         let compiled = quadray::compile_source(&source, &name, &options).unwrap_or_else(|e| panic!("{}", e.report()));
 

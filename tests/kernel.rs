@@ -29,9 +29,7 @@ fn rmse_against_reference(gpu: &quadray::gpu::Gpu, compiled: &Compiled) -> f64 {
 fn both_forms_agree_with_each_other_and_the_reference_on_every_scene() {
     let Some(gpu) = common::gpu() else { return };
     let mut failures = Vec::new();
-    for path in common::scene_files() {
-        let name = path.file_name().unwrap().to_string_lossy().into_owned();
-        let source = std::fs::read_to_string(&path).unwrap();
+    for (name, source) in common::scenes() {
         let options = |kernel| CompileOptions {
             width: Some(160),
             height: Some(120),
@@ -63,9 +61,7 @@ fn both_forms_agree_with_each_other_and_the_reference_on_every_scene() {
 fn every_scene_at_32_bounces_agrees_with_the_reference() {
     let Some(gpu) = common::gpu() else { return };
     let mut failures = Vec::new();
-    for path in common::scene_files() {
-        let name = path.file_name().unwrap().to_string_lossy().into_owned();
-        let source = std::fs::read_to_string(&path).unwrap();
+    for (name, source) in common::scenes() {
         let options = CompileOptions { width: Some(160), height: Some(120), bounces: Some(32), ..Default::default() };
         let compiled = compile(&source, &name, &options);
         let image = quadray::render(gpu, &compiled, Default::default()).unwrap().to_srgb8();

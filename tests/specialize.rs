@@ -117,8 +117,7 @@ fn a_scene_without_lights_traces_no_shadow_ray() {
 
 #[test]
 fn every_scene_keeps_its_features_and_the_general_form_has_all() {
-    for path in common::scene_files() {
-        let name = path.file_name().unwrap().to_string_lossy().into_owned();
+    for (name, _) in common::scenes() {
         let special = compile(&name, PassOptions::default());
         let general = compile(&name, PassOptions::none());
         let f = quadray::passes::features_used(&special.ir);
@@ -146,8 +145,7 @@ fn passes_do_not_change_the_picture() {
     let rmse = |a: &quadray::image_io::FloatImage, b: &quadray::image_io::FloatImage| {
         quadray::metrics::compare_rgba8(&a.to_srgb8(), &b.to_srgb8()).unwrap().rmse
     };
-    for path in common::scene_files() {
-        let name = path.file_name().unwrap().to_string_lossy().into_owned();
+    for (name, _) in common::scenes() {
         let general = compile(&name, PassOptions::none());
         let truth = quadray::reference::render(&general.ir, &Default::default());
         let unspecialised = quadray::render(gpu, &general, Default::default()).unwrap();
@@ -213,8 +211,7 @@ fn switch_cases(module: &Module, name: &str) -> usize {
 /// testing each dielectric once.
 #[test]
 fn the_cost_model_counts_the_shading_cases_the_shader_has() {
-    for path in common::scene_files() {
-        let name = path.file_name().unwrap().to_string_lossy().into_owned();
+    for (name, _) in common::scenes() {
         let compiled = compile(&name, PassOptions::default());
         let module = &compiled.validated.module;
         let materials = compiled.ir.materials.len();

@@ -128,6 +128,17 @@ pub fn scene_files() -> Vec<std::path::PathBuf> {
     quadray::scene::files(concat!(env!("CARGO_MANIFEST_DIR"), "/scenes").as_ref()).unwrap()
 }
 
+/// The catalogue as (file name, source text), in name order: what the
+/// every-scene tests loop over.
+pub fn scenes() -> Vec<(String, String)> {
+    (scene_files().into_iter())
+        .map(|path| {
+            let name = path.file_name().unwrap().to_string_lossy().into_owned();
+            (name, std::fs::read_to_string(&path).unwrap())
+        })
+        .collect()
+}
+
 /// The accuracy suite's bound on the share of pixels whose primary-hit
 /// object differs from the reference's.
 pub const ID_MISMATCH: f64 = 0.001;
