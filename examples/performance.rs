@@ -1,7 +1,7 @@
 //! The tables of docs/performance.md: GPU time per frame of the compiled
 //! shader against `--no-specialize` and the generic shader, every scene, in
 //! one process on one adapter (scaling with the number of objects:
-//! examples/scaling.rs).
+//! cli/examples/scaling.rs).
 //! `cargo run --release --example performance > table.md`
 
 use quadray::CompileOptions;

@@ -127,6 +127,14 @@ impl Material {
     }
 }
 
+/// How far inside the surface a procedural texture is evaluated, as a
+/// share of its cell (a checker's size, a stripe's width): q = p − ε·n
+/// with ε = size·TEXTURE_INSET (docs/semantics.md §5), so that a texture
+/// on a plane at a cell boundary does not flicker with rounding there. The
+/// compiled shader, the generic shader and the reference all read it here: it is part of what a
+/// scene means.
+pub const TEXTURE_INSET: f64 = 1e-3;
+
 /// Where a material's colour comes from.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Surface {

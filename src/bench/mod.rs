@@ -7,12 +7,10 @@
 
 mod mixed;
 mod partial;
-mod plot;
 mod reference_cache;
 
 pub use mixed::{MIXED_KINDS, mixed_scene, mixed_scene_at};
 pub use partial::PartialCsv;
-pub use plot::plot;
 pub use reference_cache::{ConvergedReference, converged_reference};
 
 use crate::abi::Aov;

@@ -810,7 +810,7 @@ fn color_expr(surface: &Surface, origin: glam::DVec3, live: &Live) -> String {
             let (a, b) = ordered(a, b, odd);
             format!(
                 "checker(p - n_out * {}, {}, {}, {}, {})",
-                f32_literal(size * crate::passes::TEXTURE_INSET),
+                f32_literal(size * crate::ir::TEXTURE_INSET),
                 f32_literal(size),
                 vec3_literal(phase),
                 live.vec3(a),
@@ -824,7 +824,7 @@ fn color_expr(surface: &Surface, origin: glam::DVec3, live: &Live) -> String {
             let (a, b) = ordered(a, b, odd);
             format!(
                 "stripes((p - n_out * {}).{}, {}, {}, {}, {})",
-                f32_literal(width * crate::passes::TEXTURE_INSET),
+                f32_literal(width * crate::ir::TEXTURE_INSET),
                 ["x", "y", "z"][axis],
                 f32_literal(width),
                 f32_literal(phase[axis]),

@@ -342,7 +342,7 @@ fn pack_material(m: &ir::Material) -> GpuMaterial {
         shininess: m.shininess as f32,
         mirror: m.mirror as f32,
         ior: m.ior.unwrap_or(0.0) as f32,
-        epsilon: (scale * crate::passes::TEXTURE_INSET) as f32,
+        epsilon: (scale * crate::ir::TEXTURE_INSET) as f32,
         axis,
         _pad: 0,
     }

@@ -25,7 +25,7 @@ pub use kernel::{
     Estimate, FirstPicture, GENERIC_NEAR, Kernel, KernelChoice, KernelForm, SHADOW_PASS_SAVING_S, UNROLLED_BUDGET_S,
     ray_bound, ray_budget, table_steps,
 };
-pub use numerics::{FIXED_OFFSET, Frame, Numerics, Offset, Roots, SCALED_OFFSET, TEXTURE_INSET};
+pub use numerics::{FIXED_OFFSET, Frame, Numerics, Offset, Roots, SCALED_OFFSET};
 pub use primary::{Component, PrimaryRay, primary_ray};
 pub use principal::Principal;
 pub use prune::{FeatureNote, Features, notes as feature_notes, used as features_used};

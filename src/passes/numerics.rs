@@ -7,12 +7,6 @@
 pub const SCALED_OFFSET: f64 = 1e-5;
 /// Secondary-ray origin offset of [`Offset::Fixed`], in world units.
 pub const FIXED_OFFSET: f64 = 1e-3;
-/// How far inside the surface a procedural texture is evaluated, as a
-/// share of its cell (a checker's size, a stripe's width): q = p − ε·n
-/// with ε = size·TEXTURE_INSET (docs/semantics.md §5), so that a texture
-/// on a plane at a cell boundary does not flicker with rounding there. The
-/// compiled shader, the generic shader and the reference all read it here.
-pub const TEXTURE_INSET: f64 = 1e-3;
 
 /// The numerical methods of the generated shader, each switchable so its
 /// effect on accuracy can be measured against the naive form.

@@ -40,12 +40,12 @@ pub fn surface_color(surface: &Surface, p: DVec3, n_out: DVec3) -> DVec3 {
     match *surface {
         Surface::Solid(c) => c,
         Surface::Checker { a, b, size } => {
-            let q = p - n_out * (size * crate::passes::TEXTURE_INSET);
+            let q = p - n_out * (size * crate::ir::TEXTURE_INSET);
             let cell = (q / size).floor();
             if even(cell.x + cell.y + cell.z) { a } else { b }
         }
         Surface::Stripes { a, b, width, axis } => {
-            let q = p - n_out * (width * crate::passes::TEXTURE_INSET);
+            let q = p - n_out * (width * crate::ir::TEXTURE_INSET);
             let x = match axis {
                 0 => q.x,
                 1 => q.y,

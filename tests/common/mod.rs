@@ -123,9 +123,16 @@ impl Camera {
     }
 }
 
+/// The workspace's root (the folder of Cargo.lock): scenes/, tests/ and
+/// templates/ are there for the core crate's tests and the CLI's alike.
+pub fn root() -> &'static std::path::Path {
+    let package = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    package.ancestors().find(|dir| dir.join("Cargo.lock").is_file()).unwrap_or(package)
+}
+
 /// The catalogue: every scene in scenes/, in name order.
 pub fn scene_files() -> Vec<std::path::PathBuf> {
-    quadray::scene::files(concat!(env!("CARGO_MANIFEST_DIR"), "/scenes").as_ref()).unwrap()
+    quadray::scene::files(&root().join("scenes")).unwrap()
 }
 
 /// The catalogue as (file name, source text), in name order: what the

@@ -3,8 +3,8 @@
 //! Text uses a font shipped in the repository, so no system font library
 //! is needed.
 
-use super::Row;
 use plotters::prelude::*;
+use quadray::bench::Row;
 
 const FONT: &[u8] = include_bytes!("fonts/DejaVuSans.ttf");
 /// Errors below this (identical images) are drawn at it, on the log axis.

@@ -3,6 +3,7 @@
 //! against `quadray render`, and `quadray watch` driven through edits.
 
 mod chromium;
+#[path = "../../tests/common/mod.rs"]
 mod common;
 
 use chromium::Chromium;
@@ -12,6 +13,7 @@ use std::time::{Duration, Instant};
 
 fn quadray() -> Command {
     let mut command = Command::new(env!("CARGO_BIN_EXE_quadray"));
+    command.current_dir(common::root());
     command.env("XDG_RUNTIME_DIR", std::env::var_os("XDG_RUNTIME_DIR").unwrap_or_else(|| "/tmp".into()));
     command
 }
@@ -379,7 +381,7 @@ fn watch_recompiles_when_a_template_changes() {
     save(&scene, &watched_scene(0.5));
     let templates = dir.join("templates");
     std::fs::create_dir_all(&templates).unwrap();
-    let entry = std::fs::read_to_string("templates/entry.wgsl").unwrap();
+    let entry = std::fs::read_to_string(common::root().join("templates/entry.wgsl")).unwrap();
     std::fs::write(templates.join("entry.wgsl"), format!("// first layout\n{entry}")).unwrap();
     let watch = Watch::start_with(&scene, &["--templates".as_ref(), templates.as_os_str()]);
     let address = watch.url.trim_start_matches("http://").trim_end_matches('/').to_owned();

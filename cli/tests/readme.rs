@@ -5,14 +5,16 @@
 //! defaults the README gives are the ones the parser fills in, and the
 //! numbers it states about the bench's sweep are the sweep's.
 
+#[path = "../../tests/common/mod.rs"]
+mod common;
+
 use std::collections::BTreeSet;
-use std::path::Path;
 use std::process::Command;
 
 const COMMANDS: [&str; 8] = ["compile", "watch", "render", "check", "inspect", "bench", "stress", "diff"];
 
 fn readme() -> String {
-    std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md")).unwrap()
+    std::fs::read_to_string(common::root().join("README.md")).unwrap()
 }
 
 /// The README's text from the heading `## {title}` to the next `## `.
@@ -41,7 +43,11 @@ fn flags(text: &str) -> BTreeSet<String> {
 }
 
 fn help(command: &str) -> String {
-    let output = Command::new(env!("CARGO_BIN_EXE_quadray")).args([command, "--help"]).output().unwrap();
+    let output = Command::new(env!("CARGO_BIN_EXE_quadray"))
+        .current_dir(common::root())
+        .args([command, "--help"])
+        .output()
+        .unwrap();
     assert!(output.status.success(), "{command} --help");
     String::from_utf8(output.stdout).unwrap()
 }

@@ -1,13 +1,14 @@
 //! The `quadray` binary: exit codes, files kept on failure, shaders that
 //! round-trip through `compile` and `render`.
 
+#[path = "../../tests/common/mod.rs"]
 mod common;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 
 fn quadray(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_quadray")).args(args).output().expect("run quadray")
+    Command::new(env!("CARGO_BIN_EXE_quadray")).current_dir(common::root()).args(args).output().expect("run quadray")
 }
 
 fn code(output: &Output) -> i32 {
@@ -30,7 +31,7 @@ fn temp_dir(name: &str) -> PathBuf {
 }
 
 fn root(path: &str) -> String {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join(path).display().to_string()
+    common::root().join(path).display().to_string()
 }
 
 /// Every file in tests/bad/ is refused with exit code 2 (never a panic's
@@ -38,7 +39,7 @@ fn root(path: &str) -> String {
 /// tests/bad_input.rs snapshots).
 #[test]
 fn bad_scenes_exit_2_with_a_diagnostic() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/bad");
+    let dir = common::root().join("tests/bad");
     let mut files: Vec<PathBuf> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().path()).collect();
     files.retain(|p| p.extension().is_some_and(|e| e == "ron"));
     assert!(files.len() > 40, "{} bad scenes", files.len());
@@ -722,6 +723,7 @@ fn an_interrupted_bench_keeps_its_rows_and_the_old_csv() {
     let scene = root("tests/scenes/tiny.ron");
     // The full sweep at 1000 frames a setting is far from done when its first row lands.
     let mut child = Command::new(env!("CARGO_BIN_EXE_quadray"))
+        .current_dir(common::root())
         .args(["bench", &scene, "--width", "32", "--height", "24", "--runs", "1000", "-o", dir.to_str().unwrap()])
         .stdout(Stdio::null())
         .stderr(Stdio::piped())
@@ -774,6 +776,7 @@ fn a_killed_render_leaves_the_old_file_intact() {
     for delay_ms in [50u64, 300, 700, 1200] {
         std::fs::write(&out, b"the previous picture").unwrap();
         let mut child = Command::new(env!("CARGO_BIN_EXE_quadray"))
+            .current_dir(common::root())
             .args(["render", &scene, "-o", out.to_str().unwrap(), "--width", "800", "--height", "600"])
             .stderr(std::process::Stdio::null())
             .spawn()

@@ -2,15 +2,16 @@
 //! device lost, I/O, a compiler bug), 2 bad input (scene, shader file,
 //! flags, a user's templates).
 
-mod cli;
+mod commands;
+mod plot;
 
 use clap::Parser;
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
     quiet_mesa();
-    let args = cli::Args::parse();
-    match cli::run(args) {
+    let args = commands::Args::parse();
+    match commands::run(args) {
         Ok(()) => ExitCode::SUCCESS,
         Err(failure) => {
             eprint!("{}", failure.report);

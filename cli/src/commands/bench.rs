@@ -1,7 +1,6 @@
 use super::{Failure, adapter_line, progress_bar, read_input};
-use quadray::bench::{
-    BenchOptions, Built, CSV_HEADER, IdCache, PartialCsv, Row, converged_reference, measure, plot, sweep,
-};
+use crate::plot::plot;
+use quadray::bench::{BenchOptions, Built, CSV_HEADER, IdCache, PartialCsv, Row, converged_reference, measure, sweep};
 use quadray::gpu::{AdapterChoice, Gpu};
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex, PoisonError};
