@@ -176,18 +176,8 @@ fn material_features(m: &ir::Material) -> Vec<String> {
         Surface::Checker { size, .. } => format!("checker texture, size {size}"),
         Surface::Stripes { width, axis, .. } => format!("stripes along {}, width {width}", ["x", "y", "z"][axis]),
     }];
-    if m.diffuse > 0.0 {
-        out.push(format!("diffuse {}", m.diffuse));
-    }
-    if m.specular > 0.0 {
-        out.push(format!("specular {} (shininess {})", m.specular, m.shininess));
-    }
-    if m.mirror > 0.0 {
-        out.push(format!("mirror {}", m.mirror));
-    }
-    if let Some(ior) = m.ior {
-        out.push(format!("dielectric, ior {ior} (Fresnel)"));
-    }
+    let used = crate::terms::Term::ALL.iter().filter(|&&t| m.terms.uses(t));
+    out.extend(used.map(|&t| m.terms.show(t)));
     out
 }
 

@@ -5,6 +5,7 @@
 //! invariant stated here; codegen and the renderers only read it.
 //! `Debug` output is the printed form that snapshots record.
 
+use crate::terms::Terms;
 use glam::{DMat4, DVec3, DVec4};
 
 /// A lowered scene.
@@ -108,22 +109,16 @@ pub struct Material {
     pub name: String,
     /// Where the surface colour C comes from.
     pub surface: Surface,
-    /// Weight of the diffuse term (C·N·L), >= 0.
-    pub diffuse: f64,
-    /// Weight of the highlight (N·H)^shininess, >= 0; not tinted by C.
-    pub specular: f64,
-    /// Exponent of the highlight, >= 0.
-    pub shininess: f64,
-    /// Weight of the mirror reflection, in [0, 1]; not tinted by C.
-    pub mirror: f64,
-    /// Index of refraction (> 0) when the material is a dielectric.
-    pub ior: Option<f64>,
+    /// Its terms (diffuse, specular, mirror, dielectric: the one list,
+    /// [`crate::terms`]).
+    pub terms: Terms,
 }
 
 impl Material {
-    /// Whether a hit on this material spawns a reflected ray.
+    /// Whether a hit on this material spawns a reflected ray: it uses a
+    /// term that bounces (a mirror, a dielectric).
     pub fn reflects(&self) -> bool {
-        self.mirror > 0.0 || self.ior.is_some()
+        (crate::terms::Term::ALL.iter()).any(|&t| t.needs() == crate::terms::Needs::Bounces && self.terms.uses(t))
     }
 }
 

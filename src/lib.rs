@@ -36,6 +36,7 @@ mod pipeline;
 pub mod reference;
 pub mod scene;
 pub mod stress;
+pub mod terms;
 pub mod translate;
 pub mod validate;
 

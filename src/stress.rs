@@ -204,7 +204,7 @@ fn shadow_marks(
 ) -> Vec<ShadowMark> {
     let diffuse = |id: f32| -> bool {
         let k = id as usize;
-        k > 0 && ir.objects.get(k - 1).and_then(|o| ir.materials.get(o.material)).is_some_and(|m| m.diffuse > 0.0)
+        k > 0 && ir.objects.get(k - 1).and_then(|o| ir.materials.get(o.material)).is_some_and(|m| m.terms.diffuse > 0.0)
     };
     (0..ref_ids.len().min(gpu_ids.len()))
         .map(|i| {

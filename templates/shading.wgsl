@@ -39,18 +39,12 @@ fn stripes(x: f32, width: f32, phase: f32, a: vec3f, b: vec3f) -> vec3f {
 // What a hit sees of its material.
 struct Surface {
     color: vec3f,
-    diffuse: f32,
-{% if specular %}
-    specular: f32,
-    shininess: f32,
+{% for field in surface_fields %}
+{% if field.note %}
+    // {{ field.note }}
 {% endif %}
-{% if mirror %}
-    mirror: f32,
-{% endif %}
-{% if dielectric %}
-    // 0 for opaque materials.
-    ior: f32,
-{% endif %}
+    {{ field.name }}: {{ field.ty }},
+{% endfor %}
 }
 
 // The material at p of a hit with this surface case (hit.surface): one

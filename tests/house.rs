@@ -16,6 +16,7 @@ const LAYERS: &[&str] = &[
     "limits",
     "diagnostic",
     "abi",
+    "terms",
     "scene",
     "ir",
     "lower",

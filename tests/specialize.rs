@@ -6,6 +6,7 @@ mod common;
 use naga::{Expression, MathFunction, Module, Statement};
 use quadray::CompileOptions;
 use quadray::passes::PassOptions;
+use quadray::terms::Term;
 
 /// Compiles with the unrolled kernel, whose one function per trace level
 /// shows what prune left (tests/kernel.rs covers the looped form).
@@ -122,8 +123,12 @@ fn every_scene_keeps_its_features_and_the_general_form_has_all() {
         let general = compile(&name, PassOptions::none());
         let f = quadray::passes::features_used(&special.ir);
         let bounces = special.ir.max_bounces > 0;
-        assert_eq!(uses_math(&special.validated.module, MathFunction::Reflect), f.mirror || f.dielectric, "{name}");
-        assert_eq!(uses_math(&special.validated.module, MathFunction::Refract), f.dielectric, "{name}");
+        assert_eq!(
+            uses_math(&special.validated.module, MathFunction::Reflect),
+            f.has(Term::Mirror) || f.has(Term::Dielectric),
+            "{name}"
+        );
+        assert_eq!(uses_math(&special.validated.module, MathFunction::Refract), f.has(Term::Dielectric), "{name}");
         assert_eq!(uses_math(&general.validated.module, MathFunction::Refract), bounces, "{name}");
         assert_eq!(trace_levels(&general), general.ir.max_bounces as usize + 1, "{name}");
     }
@@ -222,7 +227,7 @@ fn the_cost_model_counts_the_shading_cases_the_shader_has() {
         assert_eq!(switch_cases(module, "surface_at"), materials, "{name}");
         let outside =
             module.functions.iter().filter(|(_, f)| f.name.as_deref().is_some_and(|n| n.contains("outside_ior")));
-        let dielectrics = compiled.ir.objects.iter().filter(|o| compiled.ir.materials[o.material].ior.is_some());
+        let dielectrics = compiled.ir.objects.iter().filter(|o| compiled.ir.materials[o.material].terms.ior.is_some());
         let nested = quadray::passes::features_used(&compiled.ir).nested_dielectrics;
         assert_eq!(outside.count(), usize::from(nested), "{name}");
         assert_eq!(compiled.spec.shading.nested.len(), if nested { dielectrics.count() } else { 0 }, "{name}");

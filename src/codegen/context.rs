@@ -6,6 +6,7 @@ use crate::abi;
 use crate::ir::{self, Coeffs, Surface};
 use crate::limits::MAX_SWITCH_CASES;
 use crate::passes::{Form, KernelForm, Principal, Specialization, TableKind};
+use crate::terms::{self, Field, Kind, Term, Value as TermValue};
 use minijinja::Value;
 use serde::Serialize;
 
@@ -306,13 +307,13 @@ fn shading(
     names: &Names,
     live: &Live,
 ) -> (&'static str, Option<String>, Value) {
-    let features = spec.features;
+    let features = &spec.features;
     // Tested last first: the last dielectric in scene order containing p wins.
     let nested: Vec<NestedCtx> = (spec.shading.nested.iter().rev())
         .map(|&id| NestedCtx {
             id,
             name: names.objects[id].clone(),
-            ior: f32_literal(module.materials[module.objects[id].material].ior.unwrap_or(1.0)),
+            ior: f32_literal(module.materials[module.objects[id].material].terms.ior.unwrap_or(1.0)),
         })
         .collect();
     let lights: Vec<LightCtx> = module.lights.iter().enumerate().map(|(i, l)| light_ctx(i, l, live)).collect();
@@ -326,15 +327,16 @@ fn shading(
             fixed_offset_value => f32_literal(crate::passes::FIXED_OFFSET),
             checker => features.checker,
             stripes => features.stripes,
-            specular => features.specular,
-            dielectric => features.dielectric,
-            mirror => features.mirror,
+            specular => features.has(Term::Specular),
+            dielectric => features.has(Term::Dielectric),
+            mirror => features.has(Term::Mirror),
             shadows => features.shadows,
             lights => Value::from_serialize(lights.chunks(MAX_SWITCH_CASES).collect::<Vec<_>>()),
             light_count => lights.len(),
             cases => Value::from_serialize(cases.chunks(MAX_SWITCH_CASES).collect::<Vec<_>>()),
             max_cases => MAX_SWITCH_CASES,
-            empty_surface => empty_surface(&features),
+            surface_fields => Value::from_serialize(surface_fields(features)),
+            empty_surface => empty_surface(features),
             nested => Value::from_serialize(&nested),
             cast => spec.kernel.casts,
         },
@@ -348,7 +350,7 @@ fn trace(module: &ir::Module, spec: &Specialization, options: &CodegenOptions, l
     if options.aov.is_some() {
         return Plan::new();
     }
-    let features = spec.features;
+    let features = &spec.features;
     // The light a hit sends back before its children: ambient, and (unless
     // `cast` turns shadow rays into passes of the loop) every light.
     let ambient = (module.ambient != glam::DVec3::ZERO).then(|| format!("{} * s.color", live.vec3(module.ambient)));
@@ -365,8 +367,8 @@ fn trace(module: &ir::Module, spec: &Specialization, options: &CodegenOptions, l
         objects => !module.objects.is_empty(),
         background => live.vec3(module.background),
         local => local,
-        mirror => features.mirror,
-        dielectric => features.dielectric,
+        mirror => features.has(Term::Mirror),
+        dielectric => features.has(Term::Dielectric),
         nested => !spec.shading.nested.is_empty(),
         refine => !spec.refined.is_empty(),
     };
@@ -782,12 +784,38 @@ fn light_ctx(index: usize, light: &ir::Light, live: &Live) -> LightCtx {
     LightCtx { index, number: index + 1, point, position, to_light, color }
 }
 
+/// A field of the WGSL `Surface` struct beside its colour.
+#[derive(Serialize)]
+struct SurfaceFieldCtx {
+    name: &'static str,
+    ty: &'static str,
+    note: &'static str,
+}
+
+/// The `Surface` fields of the terms the shader has, in the list's order.
+fn surface_fields(features: &crate::passes::Features) -> Vec<SurfaceFieldCtx> {
+    (features.terms.iter())
+        .flat_map(|t| t.fields())
+        .map(|f| SurfaceFieldCtx { name: f.name, ty: f.kind.wgsl(), note: f.note })
+        .collect()
+}
+
 /// `Surface(...)` arguments for a scene with no objects.
 fn empty_surface(features: &crate::passes::Features) -> String {
-    let mut fields = vec!["vec3f(0.0)".to_string(), "0.0".to_string()];
-    let count = 2 * usize::from(features.specular) + usize::from(features.mirror) + usize::from(features.dielectric);
-    fields.extend(std::iter::repeat_n("0.0".to_string(), count));
-    fields.join(", ")
+    let zero = |kind: Kind| if kind == Kind::Colour { "vec3f(0.0)" } else { "0.0" };
+    let fields = (features.terms.iter()).flat_map(|t| t.fields()).map(|f| zero(f.kind));
+    std::iter::once("vec3f(0.0)").chain(fields).collect::<Vec<_>>().join(", ")
+}
+
+/// A term's field value as WGSL: a watch draft's live fields read the
+/// uniform buffer, the rest are literals.
+fn term_value(field: &Field, value: TermValue, live: &Live) -> String {
+    match (value, field.live) {
+        (TermValue::Scalar(x), terms::Live::Live) => live.scalar(x),
+        (TermValue::Scalar(x), terms::Live::Literal) => f32_literal(x),
+        (TermValue::Colour(c), terms::Live::Live) => live.vec3(c),
+        (TermValue::Colour(c), terms::Live::Literal) => vec3_literal(c),
+    }
 }
 
 /// The colour expression of a material at hit point p, in a tracing frame
@@ -855,16 +883,10 @@ fn surface_cases(
                 objects.push(format!("{} in the table", in_table.len()));
             }
             let objects = objects.join(", ");
-            let mut fields = vec![color_expr(&m.surface, origin, live), live.scalar(m.diffuse)];
-            if features.specular {
-                fields.push(live.scalar(m.specular));
-                fields.push(live.scalar(m.shininess));
-            }
-            if features.mirror {
-                fields.push(f32_literal(m.mirror));
-            }
-            if features.dielectric {
-                fields.push(f32_literal(m.ior.unwrap_or(0.0)));
+            let mut fields = vec![color_expr(&m.surface, origin, live)];
+            for &term in &features.terms {
+                let values = m.terms.values(term).into_iter();
+                fields.extend(term.fields().iter().zip(values).map(|(field, value)| term_value(field, value, live)));
             }
             CaseCtx {
                 label: k as u32 + 1,

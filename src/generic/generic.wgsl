@@ -86,16 +86,12 @@ struct Material {
     color_b: vec3f,
     // Checker size or stripe width.
     scale: f32,
-    diffuse: f32,
-    specular: f32,
-    shininess: f32,
-    mirror: f32,
-    // 0 for opaque materials.
-    ior: f32,
     // How far against the outward normal the pattern is evaluated: scale·1e-3.
     epsilon: f32,
     // Stripes: 0 x, 1 y, 2 z.
     axis: u32,
+    // The terms of the one list (src/terms.rs); ior is 0 for opaque materials.
+    // material terms
 }
 
 const LIGHT_POINT: u32 = 0u;
@@ -315,12 +311,7 @@ fn stripes(x: f32, width: f32, a: vec3f, b: vec3f) -> vec3f {
 // What a hit sees of its material.
 struct Surface {
     color: vec3f,
-    diffuse: f32,
-    specular: f32,
-    shininess: f32,
-    mirror: f32,
-    // 0 for opaque materials.
-    ior: f32,
+    // surface terms
     // The index just outside the object at the hit point.
     ior_outside: f32,
 }
@@ -342,7 +333,11 @@ fn surface_at(k: u32, p: vec3f, n_out: vec3f, bounce: bool) -> Surface {
     if bounce && m.ior > 0.0 {
         ior_outside = outside_ior(k, p);
     }
-    return Surface(color, m.diffuse, m.specular, m.shininess, m.mirror, m.ior, ior_outside);
+    var s: Surface;
+    s.color = color;
+    // copy the terms
+    s.ior_outside = ior_outside;
+    return s;
 }
 
 // Light i as seen from p: unit direction l toward it, distance, colour.

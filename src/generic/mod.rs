@@ -29,6 +29,7 @@ use crate::codegen::Frame;
 use crate::gpu::{GenericPipeline, GenericScene, GpuError, RenderSettings};
 use crate::image_io::FloatImage;
 use crate::ir::{self, Light, Surface};
+use crate::terms;
 use crate::validate::{ValidateError, Validated};
 use bytemuck::{Pod, Zeroable};
 use std::sync::{LazyLock, OnceLock};
@@ -41,10 +42,14 @@ pub static GENERIC_WGSL: LazyLock<String> = LazyLock::new(|| {
     const MARK: &str = "// shared: ";
     include_str!("generic.wgsl")
         .lines()
-        .map(|line| match line.strip_prefix(MARK) {
-            Some(name) => crate::codegen::builtin_definition(name)
-                .unwrap_or_else(|| panic!("generic.wgsl shares {name}, which no built-in template defines")),
-            None => line.to_string(),
+        .map(|line| {
+            let (indent, text) = line.split_at(line.len() - line.trim_start().len());
+            let terms = text.strip_prefix("// ").and_then(|mark| term_lines(mark, indent));
+            match line.strip_prefix(MARK) {
+                Some(name) => crate::codegen::builtin_definition(name)
+                    .unwrap_or_else(|| panic!("generic.wgsl shares {name}, which no built-in template defines")),
+                None => terms.unwrap_or_else(|| line.to_string()),
+            }
         })
         .collect::<Vec<_>>()
         .join("\n")
@@ -136,7 +141,9 @@ pub const PATTERN_CHECKER: u32 = 1;
 /// `GpuMaterial::pattern`: `Stripes`.
 pub const PATTERN_STRIPES: u32 = 2;
 
-/// A material (WGSL `Material`, storage binding 5). 64 bytes.
+/// A material (WGSL `Material`, storage binding 5): its colour or pattern,
+/// then the terms of the one list ([`crate::terms::FIELDS`]) in WGSL's
+/// layout ([`term_offsets`]). 64 bytes.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
 pub struct GpuMaterial {
@@ -148,22 +155,52 @@ pub struct GpuMaterial {
     pub color_b: [f32; 3],
     /// offset 28: checker size or stripe width.
     pub scale: f32,
-    /// offset 32
-    pub diffuse: f32,
-    /// offset 36
-    pub specular: f32,
-    /// offset 40
-    pub shininess: f32,
-    /// offset 44
-    pub mirror: f32,
-    /// offset 48: 0 for opaque materials.
-    pub ior: f32,
-    /// offset 52: scale · 1e-3, how far inside the pattern is evaluated.
+    /// offset 32: scale · TEXTURE_INSET, how far inside the pattern is evaluated.
     pub epsilon: f32,
-    /// offset 56: stripes axis, 0 x, 1 y, 2 z.
+    /// offset 36: stripes axis, 0 x, 1 y, 2 z.
     pub axis: u32,
-    /// offset 60..64: the WGSL struct's size rounds up to its 16-byte alignment.
-    pub _pad: u32,
+    /// offset 40 ([`TERMS_AT`]): the terms' fields, each at its offset in
+    /// [`term_offsets`], then the padding to the struct's 16-byte alignment.
+    pub terms: [f32; TERM_WORDS],
+}
+
+/// Byte offset of the terms in [`GpuMaterial`].
+pub const TERMS_AT: usize = 40;
+
+/// The byte offset in the WGSL `Material` of each field of
+/// [`crate::terms::FIELDS`], and the struct's size, by WGSL's layout rules:
+/// an f32 aligns to 4 bytes, a vec3f to 16 and takes 12, and the struct
+/// rounds up to its 16-byte alignment.
+pub const fn term_offsets() -> ([usize; terms::FIELDS.len()], usize) {
+    let mut offsets = [0; terms::FIELDS.len()];
+    let mut at = TERMS_AT;
+    let mut i = 0;
+    while i < terms::FIELDS.len() {
+        let (align, size) = match terms::FIELDS[i].kind {
+            terms::Kind::Colour => (16, 12),
+            terms::Kind::Scalar | terms::Kind::Optional => (4, 4),
+        };
+        at = at.next_multiple_of(align);
+        offsets[i] = at;
+        at += size;
+        i += 1;
+    }
+    (offsets, at.next_multiple_of(16))
+}
+
+/// Words of [`GpuMaterial::terms`].
+pub const TERM_WORDS: usize = (term_offsets().1 - TERMS_AT) / 4;
+
+/// The WGSL the generic shader's `// material terms`, `// surface terms`
+/// and `// copy the terms` lines stand for: the fields of the one list.
+fn term_lines(mark: &str, indent: &str) -> Option<String> {
+    let line = |f: &terms::Field| match mark {
+        "material terms" | "surface terms" => format!("{indent}{}: {},", f.name, f.kind.wgsl()),
+        _ => format!("{indent}s.{0} = m.{0};", f.name),
+    };
+    ["material terms", "surface terms", "copy the terms"]
+        .contains(&mark)
+        .then(|| terms::FIELDS.iter().map(line).collect::<Vec<_>>().join("\n"))
 }
 
 /// `GpuLight::kind`: a point light.
@@ -190,7 +227,7 @@ const _: () = {
     assert!(size_of::<Header>() == 192);
     assert!(size_of::<GpuQuadric>() == 64);
     assert!(size_of::<GpuObject>() == 16);
-    assert!(size_of::<GpuMaterial>() == 64);
+    assert!(size_of::<GpuMaterial>() == term_offsets().1);
     assert!(size_of::<GpuLight>() == 32);
 };
 
@@ -332,19 +369,23 @@ fn pack_material(m: &ir::Material) -> GpuMaterial {
         Surface::Checker { a, b, size } => (a, PATTERN_CHECKER, b, size, 0),
         Surface::Stripes { a, b, width, axis } => (a, PATTERN_STRIPES, b, width, axis as u32),
     };
+    let mut terms = [0.0f32; TERM_WORDS];
+    let values = terms::Term::ALL.iter().flat_map(|&t| m.terms.values(t));
+    for (value, at) in values.zip(term_offsets().0) {
+        let word = (at - TERMS_AT) / 4;
+        match value {
+            terms::Value::Scalar(x) => terms[word] = x as f32,
+            terms::Value::Colour(c) => terms[word..word + 3].copy_from_slice(&v3(c)),
+        }
+    }
     GpuMaterial {
         color_a: v3(color_a),
         pattern,
         color_b: v3(color_b),
         scale: scale as f32,
-        diffuse: m.diffuse as f32,
-        specular: m.specular as f32,
-        shininess: m.shininess as f32,
-        mirror: m.mirror as f32,
-        ior: m.ior.unwrap_or(0.0) as f32,
         epsilon: (scale * crate::ir::TEXTURE_INSET) as f32,
         axis,
-        _pad: 0,
+        terms,
     }
 }
 
@@ -369,7 +410,7 @@ pub fn validate_generic() -> Result<Validated, ValidateError> {
 ///   and one component at a time (the lens scene: 1,361 → 497 ms).
 pub fn generic_module(module: &ir::Module) -> Result<&'static naga::Module, ValidateError> {
     static MODULES: [OnceLock<Result<naga::Module, ValidateError>>; 32] = [const { OnceLock::new() }; 32];
-    let tree = module.max_bounces > 0 && module.materials.iter().any(|m| m.ior.is_some());
+    let tree = module.max_bounces > 0 && module.materials.iter().any(|m| m.terms.ior.is_some());
     let grid = module.image.samples_per_axis > 1;
     let bounces = module.max_bounces > 0 && module.materials.iter().any(ir::Material::reflects);
     let one_light = module.lights.len() == 1;
@@ -555,23 +596,19 @@ mod tests {
                 ("shadows", offset_of!(GpuObject, shadows)),
             ],
         );
-        check(
-            "Material",
-            size_of::<GpuMaterial>(),
-            &[
-                ("color_a", offset_of!(GpuMaterial, color_a)),
-                ("pattern", offset_of!(GpuMaterial, pattern)),
-                ("color_b", offset_of!(GpuMaterial, color_b)),
-                ("scale", offset_of!(GpuMaterial, scale)),
-                ("diffuse", offset_of!(GpuMaterial, diffuse)),
-                ("specular", offset_of!(GpuMaterial, specular)),
-                ("shininess", offset_of!(GpuMaterial, shininess)),
-                ("mirror", offset_of!(GpuMaterial, mirror)),
-                ("ior", offset_of!(GpuMaterial, ior)),
-                ("epsilon", offset_of!(GpuMaterial, epsilon)),
-                ("axis", offset_of!(GpuMaterial, axis)),
-            ],
-        );
+        // The colour and pattern, then the terms' fields from the one list
+        // where the packing puts them.
+        let mut material = vec![
+            ("color_a", offset_of!(GpuMaterial, color_a)),
+            ("pattern", offset_of!(GpuMaterial, pattern)),
+            ("color_b", offset_of!(GpuMaterial, color_b)),
+            ("scale", offset_of!(GpuMaterial, scale)),
+            ("epsilon", offset_of!(GpuMaterial, epsilon)),
+            ("axis", offset_of!(GpuMaterial, axis)),
+        ];
+        material.extend(terms::FIELDS.iter().map(|f| f.name).zip(term_offsets().0));
+        check("Material", size_of::<GpuMaterial>(), &material);
+        assert_eq!(offset_of!(GpuMaterial, terms), TERMS_AT);
         check(
             "Light",
             size_of::<GpuLight>(),
@@ -623,8 +660,11 @@ mod tests {
         let floor = &packed.materials[packed.objects[0].material as usize];
         assert_eq!(floor.pattern, PATTERN_CHECKER);
         assert_eq!(floor.epsilon, 1e-3f32);
-        let glass = packed.materials.iter().find(|m| m.ior > 0.0).unwrap();
-        assert_eq!(glass.ior, 1.5);
+        // ior's word, where the layout test has WGSL read it.
+        let ior = terms::FIELDS.iter().position(|f| f.name == "ior").unwrap();
+        let ior = (term_offsets().0[ior] - TERMS_AT) / 4;
+        let glass = packed.materials.iter().find(|m| m.terms[ior] > 0.0).unwrap();
+        assert_eq!(glass.terms[ior], 1.5);
     }
 
     #[test]

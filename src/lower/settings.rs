@@ -5,6 +5,7 @@ use super::place::Place;
 use super::{LowerError, MAX_IMAGE_SIDE, MAX_SAMPLES};
 use crate::ir;
 use crate::scene;
+use crate::terms::{Check, Terms};
 use glam::DVec3;
 
 pub(super) fn camera(camera: &scene::Camera) -> Result<ir::Camera, LowerError> {
@@ -81,18 +82,62 @@ pub(super) fn material(index: usize, name: &str, m: &scene::Material) -> Result<
             axis: axis.index(),
         },
     };
-    let mirror = non_negative(&at("mirror"), m.mirror)?;
-    if mirror > 1.0 {
-        return Err(at("mirror").error(format!("{mirror} is outside 0..1")));
+    Ok(ir::Material { name: name.to_string(), surface, terms: terms(m, &at)? })
+}
+
+// The terms' checks, expanded from the one list (`crate::terms`).
+macro_rules! lower_terms {
+    ($(
+        $term:ident {
+            feature: $feature:literal,
+            needs: $needs:ident,
+            used: |$u:ident| $used:expr,
+            shown: |$s:ident| $shown:expr,
+            absent: $absent:literal,
+            example: $example:literal,
+            fields: { $( $(#[$doc:meta])* $field:ident : $kind:ident = $default:expr, $check:ident, $live:ident, $note:literal; )+ },
+        },
+    )+) => {
+        fn terms(m: &scene::Material, at: &dyn Fn(&'static str) -> Place) -> Result<Terms, LowerError> {
+            Ok(Terms { $($($field: Checked::checked(&m.$field, Check::$check, &at(stringify!($field)))?,)+)+ })
+        }
+    };
+}
+
+crate::terms::material_terms!(lower_terms);
+
+/// A scene value checked into its IR value.
+trait Checked: Sized {
+    type Ir;
+    fn checked(&self, check: Check, place: &Place) -> Result<Self::Ir, LowerError>;
+}
+
+impl Checked for f64 {
+    type Ir = f64;
+    fn checked(&self, check: Check, place: &Place) -> Result<f64, LowerError> {
+        match check {
+            Check::NonNegative => non_negative(place, *self),
+            Check::Unit => {
+                let v = non_negative(place, *self)?;
+                if v > 1.0 { Err(place.error(format!("{v} is outside 0..1"))) } else { Ok(v) }
+            }
+            Check::Positive => positive(place, *self),
+        }
     }
-    let ior = m.ior.map(|v| positive(&at("ior"), v)).transpose()?;
-    Ok(ir::Material {
-        name: name.to_string(),
-        surface,
-        diffuse: non_negative(&at("diffuse"), m.diffuse)?,
-        specular: non_negative(&at("specular"), m.specular)?,
-        shininess: non_negative(&at("shininess"), m.shininess)?,
-        mirror,
-        ior,
-    })
+}
+
+impl Checked for Option<f64> {
+    type Ir = Option<f64>;
+    fn checked(&self, check: Check, place: &Place) -> Result<Option<f64>, LowerError> {
+        self.map(|v| v.checked(check, place)).transpose()
+    }
+}
+
+impl Checked for scene::Vec3 {
+    type Ir = DVec3;
+    fn checked(&self, check: Check, place: &Place) -> Result<DVec3, LowerError> {
+        let c = color(place, *self)?;
+        [c.x, c.y, c.z].into_iter().try_for_each(|v| v.checked(check, place).map(drop))?;
+        Ok(c)
+    }
 }

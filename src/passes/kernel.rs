@@ -26,6 +26,7 @@ use super::table::Table;
 use super::{Aabb, Form, PassEntry, Principal};
 use crate::ir;
 use crate::limits::{LANES, LOOP_ITERATIONS, UNROLLED_NESTING};
+use crate::terms::Term;
 
 /// Which kernel form to emit (`--kernel`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
@@ -220,10 +221,12 @@ pub fn ray_bound(module: &ir::Module, features: &super::Features) -> f64 {
     let growth = module
         .materials
         .iter()
-        .map(|m| m.mirror.max(0.0) + if m.ior.is_some() && features.dielectric { 1.0 } else { 0.0 })
+        .map(|m| {
+            m.terms.mirror.max(0.0) + if m.terms.ior.is_some() && features.has(Term::Dielectric) { 1.0 } else { 0.0 }
+        })
         .fold(0.0f64, f64::max);
     let depth = features.trace_levels.saturating_sub(1);
-    let branches = features.dielectric;
+    let branches = features.has(Term::Dielectric);
     let mut total = 1.0;
     for d in 1..=depth {
         let by_count = if branches { 2f64.powi(d as i32) } else { 1.0 };
@@ -268,18 +271,18 @@ pub(super) fn decide(
     };
     let cases = shading.cases.len().max(1);
     let mut level = search + shadow + SHADE_BASE + SHADE_PER_LIGHT * module.lights.len() + SHADE_PER_CASE * cases;
-    if features.dielectric {
+    if features.has(Term::Dielectric) {
         level += DIELECTRIC + outside_ior_size(shading.nested.iter().map(|&oi| module.objects[oi].quadrics.len()));
     }
     let levels = features.trace_levels.max(1);
-    let stack = if features.dielectric { module.max_bounces } else { 0 };
+    let stack = if features.has(Term::Dielectric) { module.max_bounces } else { 0 };
     let seconds = |size: usize| pipeline_seconds(size, Shape { table: table.is_some(), stack: false });
     let looped_seconds = |size: usize| pipeline_seconds(size, Shape { table: table.is_some(), stack: stack > 0 });
     // Each unrolled level nests its child inside a loop and an if (a
     // dielectric's two branches) or one if (a mirror); the search and the
     // shading add a few levels of their own.
     // The walk of a table nests its loop and the leaf's tests 3 deeper.
-    let per_level = if features.dielectric { 2 } else { 1 };
+    let per_level = if features.has(Term::Dielectric) { 2 } else { 1 };
     let walk_nesting = if table.is_some() { 3 } else { 0 };
     let unrolled_size = level * levels as usize;
     let unrolled = Estimate {

@@ -3,6 +3,8 @@
 
 use super::PassEntry;
 use crate::ir::{self, Material, Surface};
+use crate::terms::{Needs, Term};
+use std::collections::BTreeSet;
 
 pub(super) fn prune(module: &ir::Module, enabled: bool, log: &mut Vec<PassEntry>) -> Features {
     if !enabled {
@@ -29,25 +31,24 @@ pub struct FeatureNote {
 }
 
 /// The table of features and why each is out: the one place that words it,
-/// for the prune pass's log and for `inspect`.
+/// for the prune pass's log and for `inspect`. The material terms' rows
+/// come from the one list ([`crate::terms`]); a term that is always in the
+/// shader has none.
 pub fn notes(module: &ir::Module, f: &Features) -> Vec<FeatureNote> {
     let reflective = module.materials.iter().any(|m| m.reflects());
-    let dielectrics = module.objects.iter().filter(|o| module.materials[o.material].ior.is_some()).count();
+    let dielectrics = module.objects.iter().filter(|o| module.materials[o.material].terms.ior.is_some()).count();
     let no_bounce = if reflective { "max_bounces is 0" } else { "no material is a mirror or dielectric" };
-    let at_zero = module.max_bounces == 0;
-    let entries: [(&'static str, bool, String); 8] = [
-        ("shadow rays", f.shadows, "the scene has no lights".into()),
-        (
-            "specular term",
-            f.specular,
-            if f.shadows { "no material has specular > 0".into() } else { "no lights".into() },
-        ),
-        ("mirror reflection", f.mirror, if at_zero { no_bounce.into() } else { "no material has mirror > 0".into() }),
-        (
-            "refraction and Fresnel",
-            f.dielectric,
-            if at_zero && dielectrics > 0 { no_bounce.into() } else { "no dielectric material".into() },
-        ),
+    let mut entries: Vec<(&'static str, bool, String)> =
+        vec![("shadow rays", f.shadows, "the scene has no lights".into())];
+    for &term in Term::ALL {
+        let unmet = match term.needs() {
+            Needs::Always => continue,
+            Needs::Lights => (!f.shadows).then_some("no lights"),
+            Needs::Bounces => (module.max_bounces == 0).then_some(no_bounce),
+        };
+        entries.push((term.feature(), f.has(term), unmet.unwrap_or(term.absent()).to_string()));
+    }
+    entries.extend([
         (
             "ior of enclosing dielectrics",
             f.nested_dielectrics,
@@ -56,18 +57,18 @@ pub fn notes(module: &ir::Module, f: &Features) -> Vec<FeatureNote> {
         ("checker texture", f.checker, "no material uses it".into()),
         ("stripes texture", f.stripes, "no material uses it".into()),
         ("trace levels beyond 0", f.trace_levels > 1, format!("{no_bounce}: no secondary ray is ever spawned")),
-    ];
+    ]);
     entries.into_iter().map(|(feature, kept, why)| FeatureNote { feature, left_out: (!kept).then_some(why) }).collect()
 }
 
 /// Every feature, as a generic shader would carry it.
 fn everything(module: &ir::Module) -> Features {
+    let bounces = module.max_bounces > 0;
+    let terms = (Term::ALL.iter()).filter(|t| t.needs() != Needs::Bounces || bounces).copied().collect();
     Features {
         shadows: true,
-        specular: true,
-        mirror: module.max_bounces > 0,
-        dielectric: module.max_bounces > 0,
-        nested_dielectrics: module.max_bounces > 0,
+        terms,
+        nested_dielectrics: bounces,
         checker: true,
         stripes: true,
         trace_levels: module.max_bounces + 1,
@@ -75,16 +76,13 @@ fn everything(module: &ir::Module) -> Features {
 }
 
 /// What a scene needs from the shader; codegen emits nothing else.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
 pub struct Features {
     /// Some light exists, so shadow rays are traced.
     pub shadows: bool,
-    /// Some light exists and some material has specular > 0.
-    pub specular: bool,
-    /// Some material has mirror > 0 and max_bounces > 0.
-    pub mirror: bool,
-    /// Some material has an ior and max_bounces > 0.
-    pub dielectric: bool,
+    /// The material terms the shader has: those some material uses whose
+    /// needs the scene meets (a light, bounces), and those always there.
+    pub terms: BTreeSet<Term>,
     /// More than one dielectric object (and max_bounces > 0): the ior
     /// outside a surface depends on position (§6).
     pub nested_dielectrics: bool,
@@ -96,19 +94,29 @@ pub struct Features {
     pub trace_levels: u32,
 }
 
+impl Features {
+    /// Whether the shader has material term `term`.
+    pub fn has(&self, term: Term) -> bool {
+        self.terms.contains(&term)
+    }
+}
+
 /// The features the scene's materials and lights use.
 pub fn used(module: &ir::Module) -> Features {
     let used = |f: &dyn Fn(&Material) -> bool| module.materials.iter().any(f);
     let lit = !module.lights.is_empty();
-    let mirror = used(&|m| m.mirror > 0.0);
-    let dielectrics = module.materials.iter().filter(|m| m.ior.is_some()).count();
-    let dielectric_objects = module.objects.iter().filter(|o| module.materials[o.material].ior.is_some()).count();
-    let bounces = (mirror || dielectrics > 0) && module.max_bounces > 0;
+    let dielectric_objects = module.objects.iter().filter(|o| module.materials[o.material].terms.ior.is_some()).count();
+    let bounces = used(&|m| m.reflects()) && module.max_bounces > 0;
+    let terms = (Term::ALL.iter().copied())
+        .filter(|&t| match t.needs() {
+            Needs::Always => true,
+            Needs::Lights => lit && used(&|m| m.terms.uses(t)),
+            Needs::Bounces => module.max_bounces > 0 && used(&|m| m.terms.uses(t)),
+        })
+        .collect();
     Features {
         shadows: lit,
-        specular: lit && used(&|m| m.specular > 0.0),
-        mirror: mirror && module.max_bounces > 0,
-        dielectric: dielectrics > 0 && module.max_bounces > 0,
+        terms,
         nested_dielectrics: dielectric_objects > 1 && module.max_bounces > 0,
         checker: used(&|m| matches!(m.surface, Surface::Checker { .. })),
         stripes: used(&|m| matches!(m.surface, Surface::Stripes { .. })),

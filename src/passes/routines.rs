@@ -62,7 +62,7 @@ pub(super) fn decide(
     let inside_tests = module
         .objects
         .iter()
-        .map(|o| features.nested_dielectrics && module.materials[o.material].ior.is_some())
+        .map(|o| features.nested_dielectrics && module.materials[o.material].terms.ior.is_some())
         .collect();
     Routines { principal, inside_tests, refined }
 }

@@ -50,7 +50,7 @@ pub(super) fn decide(module: &ir::Module, inside_tests: &[bool], log: &mut Vec<P
         labels.push(k as u32 + 1);
     }
     let nested: Vec<usize> = (0..module.objects.len())
-        .filter(|&oi| inside_tests[oi] && module.materials[module.objects[oi].material].ior.is_some())
+        .filter(|&oi| inside_tests[oi] && module.materials[module.objects[oi].material].terms.ior.is_some())
         .collect();
     log.push(PassEntry {
         pass: "shading",

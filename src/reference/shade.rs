@@ -61,7 +61,7 @@ pub fn surface_color(surface: &Surface, p: DVec3, n_out: DVec3) -> DVec3 {
 pub fn outside_ior(module: &Module, k: usize, p: DVec3) -> f64 {
     let mut ior = 1.0;
     for (j, object) in module.objects.iter().enumerate() {
-        let other = module.materials.get(object.material).and_then(|m| m.ior);
+        let other = module.materials.get(object.material).and_then(|m| m.terms.ior);
         match other {
             Some(eta) if j != k && contains_point(object, p) => ior = eta,
             _ => {}
@@ -125,9 +125,9 @@ impl Tracer<'_> {
         if depth >= module.max_bounces {
             return radiance; // children would have depth > max_bounces
         }
-        let mut reflect_weight = material.mirror;
+        let mut reflect_weight = material.terms.mirror;
         let mut refracted = None;
-        if let Some(eta) = material.ior {
+        if let Some(eta) = material.terms.ior {
             let outside = outside_ior(module, hit.object, p);
             let (n1, n2) = if entering { (outside, eta) } else { (eta, outside) };
             let cos_i = -d.dot(n);
@@ -167,8 +167,9 @@ impl Tracer<'_> {
                 continue;
             };
             let n_dot_h = n.dot((l - d).normalize_or_zero());
-            let highlight = if n_dot_h > 0.0 { material.specular * n_dot_h.powf(material.shininess) } else { 0.0 };
-            sum += light_color * (material.diffuse * n_dot_l * color + DVec3::splat(highlight));
+            let highlight =
+                if n_dot_h > 0.0 { material.terms.specular * n_dot_h.powf(material.terms.shininess) } else { 0.0 };
+            sum += light_color * (material.terms.diffuse * n_dot_l * color + DVec3::splat(highlight));
         }
         sum
     }

@@ -2,6 +2,7 @@
 
 use super::*;
 use crate::ir::{Camera, Coeffs, Image, Light, Material, Module, Object, Quadric, Surface};
+use crate::terms::Terms;
 use glam::DVec3;
 
 fn v(x: f64, y: f64, z: f64) -> DVec3 {
@@ -40,15 +41,7 @@ fn sphere(center: DVec3, r: f64) -> Coeffs {
 }
 
 fn material(color: DVec3) -> Material {
-    Material {
-        name: "m".into(),
-        surface: Surface::Solid(color),
-        diffuse: 1.0,
-        specular: 0.0,
-        shininess: 32.0,
-        mirror: 0.0,
-        ior: None,
-    }
+    Material { name: "m".into(), surface: Surface::Solid(color), terms: Terms::default() }
 }
 
 fn object(material: usize, quadrics: &[Coeffs]) -> Object {
@@ -199,9 +192,9 @@ fn camera_rays_follow_the_pixel_grid() {
 /// Unit sphere at the origin seen from (0,0,5): the centre ray hits (0,0,1), N = z.
 fn lit_sphere() -> Module {
     let mut mat = material(v(0.5, 0.25, 1.0));
-    mat.diffuse = 0.8;
-    mat.specular = 0.5;
-    mat.shininess = 4.0;
+    mat.terms.diffuse = 0.8;
+    mat.terms.specular = 0.5;
+    mat.terms.shininess = 4.0;
     let mut m = module(v(0.0, 0.0, 5.0), vec![mat], vec![object(0, &[sphere(DVec3::ZERO, 1.0)])]);
     m.ambient = v(0.1, 0.2, 0.3);
     m.lights = vec![Light::Point { position: v(0.0, 4.0, 4.0), color: v(1.0, 0.5, 2.0) }];
@@ -264,8 +257,8 @@ fn fresnel_at_normal_incidence_and_beyond_the_critical_angle() {
 /// A glass slab −1 <= z <= 1 (ior 1.5) seen face-on, lit only by the background.
 fn glass_slab(max_bounces: u32) -> Module {
     let mut glass = material(DVec3::ONE);
-    glass.diffuse = 0.0;
-    glass.ior = Some(1.5);
+    glass.terms.diffuse = 0.0;
+    glass.terms.ior = Some(1.5);
     let slab = Coeffs { zz: 1.0, c: -1.0, ..Default::default() };
     let mut m = module(v(0.0, 0.0, 5.0), vec![glass], vec![object(0, &[slab])]);
     m.background = v(0.25, 0.5, 1.0);
@@ -301,8 +294,8 @@ fn min_weight_prunes_weak_rays() {
 fn mirror_reflects_the_background_while_depth_allows() {
     // Floor y <= 0, perfect mirror, camera looking straight down.
     let mut chrome = material(DVec3::ONE);
-    chrome.diffuse = 0.0;
-    chrome.mirror = 1.0;
+    chrome.terms.diffuse = 0.0;
+    chrome.terms.mirror = 1.0;
     let mut m = module(v(0.0, 3.0, 0.0), vec![chrome], vec![object(0, &[Coeffs { y: 1.0, ..Default::default() }])]);
     m.camera.forward = -DVec3::Y;
     m.camera.up = -DVec3::Z;
@@ -330,7 +323,7 @@ fn checker_uses_the_floor_toward_minus_infinity_below_the_surface() {
 #[test]
 fn outside_ior_is_the_last_other_dielectric_containing_the_point() {
     // Water (1.33) and oil (1.4) both contain the origin; glass is object 2.
-    let with_ior = |ior| Material { ior: Some(ior), ..material(DVec3::ONE) };
+    let with_ior = |ior| Material { terms: Terms { ior: Some(ior), ..Terms::default() }, ..material(DVec3::ONE) };
     let big = sphere(DVec3::ZERO, 10.0);
     let objects = vec![object(0, &[big]), object(1, &[big]), object(2, &[sphere(DVec3::ZERO, 1.0)])];
     let m = module(DVec3::ZERO, vec![with_ior(1.33), with_ior(1.4), with_ior(1.5)], objects);

@@ -3,62 +3,54 @@
 use super::{Axis, Vec3};
 use serde::Deserialize;
 
-/// A Phong-Blinn material with optional mirror and dielectric terms.
-///
-/// ```
-/// let m: quadray::scene::Material = quadray::scene::from_str(
-///     "(color: (0.9, 0.9, 0.9), diffuse: 0.05, specular: 0.8, shininess: 200.0, mirror: 0.9)").unwrap();
-/// assert_eq!(m.ior, None);
-/// let glass: quadray::scene::Material = quadray::scene::from_str("(diffuse: 0.0, ior: Some(1.5))").unwrap();
-/// assert_eq!(glass.ior, Some(1.5));
-/// ```
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Material {
-    /// Surface colour; give this or `texture`, not both. Default (1, 1, 1).
-    #[serde(default)]
-    pub color: Option<Vec3>,
-    /// A procedural colour, evaluated in world space.
-    #[serde(default)]
-    pub texture: Option<Texture>,
-    /// Default 1.
-    #[serde(default = "one")]
-    pub diffuse: f64,
-    /// Default 0.
-    #[serde(default)]
-    pub specular: f64,
-    /// Phong-Blinn exponent. Default 32.
-    #[serde(default = "default_shininess")]
-    pub shininess: f64,
-    /// Reflectance of the mirror term, 0..1. Default 0.
-    #[serde(default)]
-    pub mirror: f64,
-    /// Index of refraction; present means the material is a dielectric. Default None.
-    #[serde(default)]
-    pub ior: Option<f64>,
-}
-
-impl Default for Material {
-    /// White, fully diffuse, no specular, mirror or dielectric term.
-    fn default() -> Self {
-        Self {
-            color: None,
-            texture: None,
-            diffuse: 1.0,
-            specular: 0.0,
-            shininess: default_shininess(),
-            mirror: 0.0,
-            ior: None,
+// The scene's material type, expanded from the one list of terms.
+macro_rules! scene_material {
+    ($(
+        $term:ident {
+            feature: $feature:literal,
+            needs: $needs:ident,
+            used: |$u:ident| $used:expr,
+            shown: |$s:ident| $shown:expr,
+            absent: $absent:literal,
+            example: $example:literal,
+            fields: { $( $(#[$doc:meta])* $field:ident : $kind:ident = $default:expr, $check:ident, $live:ident, $note:literal; )+ },
+        },
+    )+) => {
+        /// A Phong-Blinn material with optional mirror and dielectric terms:
+        /// a colour or a texture, and the terms of the one list
+        /// (`crate::terms`), each defaulting as its doc says.
+        ///
+        /// ```
+        /// let m: quadray::scene::Material = quadray::scene::from_str(
+        ///     "(color: (0.9, 0.9, 0.9), diffuse: 0.05, specular: 0.8, shininess: 200.0, mirror: 0.9)").unwrap();
+        /// assert_eq!(m.ior, None);
+        /// let glass: quadray::scene::Material = quadray::scene::from_str("(diffuse: 0.0, ior: Some(1.5))").unwrap();
+        /// assert_eq!(glass.ior, Some(1.5));
+        /// ```
+        #[derive(Debug, Clone, Deserialize)]
+        #[serde(deny_unknown_fields, default)]
+        pub struct Material {
+            /// Surface colour; give this or `texture`, not both. Default (1, 1, 1).
+            pub color: Option<Vec3>,
+            /// A procedural colour, evaluated in world space.
+            pub texture: Option<Texture>,
+            $($(
+                $(#[$doc])*
+                pub $field: crate::terms::scene_type!($kind),
+            )+)+
         }
-    }
+
+        impl Default for Material {
+            /// White, and each term at its default: fully diffuse, no
+            /// specular, mirror or dielectric term.
+            fn default() -> Self {
+                Self { color: None, texture: None, $($($field: $default,)+)+ }
+            }
+        }
+    };
 }
 
-fn one() -> f64 {
-    1.0
-}
-fn default_shininess() -> f64 {
-    32.0
-}
+crate::terms::material_terms!(scene_material);
 
 /// Procedural textures.
 ///
