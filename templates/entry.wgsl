@@ -39,14 +39,12 @@ fn primary_aov(o: vec3f, d: vec3f) -> vec4f {
 {% if lights %}
     // The share of lights that reach the hit: in front of the facing
     // normal and not blocked.
-    let p = {{ "refined_hit_point(o, d, hit)" if refine else "o + d * hit.t" }};
-    let n_out = normalize(surface_normal(hit.quadric, p));
-    let n = select(n_out, -n_out, dot(n_out, d) > 0.0);
-    let origin = offset_origin(p, o, n);
+    let h = surface_hit(o, d, hit);
+    let origin = offset_origin(h.p, o, h.n);
     var reached = 0.0;
     for (var i = 0u; i < {{ lights }}u; i++) {
-        let light = light_sample(i, p);
-        if dot(n, light.l) > 0.0 && !occluded(origin, light.l, light.dist) {
+        let light = light_sample(i, h.p);
+        if dot(h.n, light.l) > 0.0 && !occluded(origin, light.l, light.dist) {
             reached += 1.0;
         }
     }

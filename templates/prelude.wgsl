@@ -37,19 +37,9 @@ const T_FAR: f32 = 1e30f;
 var<private> qr_cut: bool = false;
 {% endif %}
 
-// The part of a ray inside one quadric: [lo, hi], or everything but
-// (lo, hi) when `outside` is set. lo = hi = -1 encodes all or nothing.
-struct Span {
-    lo: f32,
-    hi: f32,
-    outside: bool,
-}
+{{ library.Span }}
 
-// The nearest boundary crossing of one object, and the quadric crossed.
-struct Candidate {
-    t: f32,
-    quadric: u32,
-}
+{{ library.Candidate }}
 
 // The nearest hit of a ray; object is 1-based, 0 for a miss; surface is
 // the case of surface_at that shades it.
@@ -60,22 +50,9 @@ struct Hit {
     surface: u32,
 }
 
-// Root tests combine with `&`, not `&&`: each part is cheap and pure, and
-// a short-circuit is a branch. In a loop, SwiftShader's compile grew with
-// those branches past 300 s for mirrors.ron's looped kernel (0.7 s with
-// `&`); lavapipe's frames are the same either way.
-fn in_span(s: Span, t: f32) -> bool {
-    return ((t >= s.lo) & (t <= s.hi)) != s.outside;
-}
+{{ library.in_span }}
 
-// Inside of 2·half_b·t + c <= 0, a half-line (or all / nothing).
-fn span_linear(half_b: f32, c: f32) -> Span {
-    if half_b == 0.0 {
-        return Span(-1.0, -1.0, c <= 0.0);
-    }
-    let root = -c / (2.0 * half_b);
-    return Span(root, T_FAR, half_b > 0.0);
-}
+{{ library.span_linear }}
 {% if slab %}
 
 // Inside of the slab |x - m| <= h along the ray, with x - m = x0 + t·nd.
@@ -128,26 +105,9 @@ fn span_quadratic(a: f32, half_b: f32, c: f32) -> Span {
     return Span(min(t0, t1), max(t0, t1), a < 0.0);
 }
 {% else %}
-// Inside of a·t² + 2·half_b·t + c <= 0: between the roots when a > 0, the
-// two pieces outside them when a < 0. Roots in the form without
-// cancellation: q = -(half_b + sign(half_b)·sqrt(disc)), t = q/a and c/q.
-fn span_quadratic(a: f32, half_b: f32, c: f32) -> Span {
-    if a == 0.0 {
-        return span_linear(half_b, c);
-    }
-    let disc = half_b * half_b - a * c;
-    if disc < 0.0 {
-        return Span(-1.0, -1.0, a < 0.0);
-    }
-    return span_roots(a, half_b, c, disc);
-}
+{{ library.span_quadratic }}
 
-fn span_roots(a: f32, half_b: f32, c: f32, disc: f32) -> Span {
-    let q = -(half_b + select(-1.0, 1.0, half_b >= 0.0) * sqrt(disc));
-    let t0 = q / a;
-    let t1 = select(c / q, 0.0, q == 0.0);
-    return Span(min(t0, t1), max(t0, t1), a < 0.0);
-}
+{{ library.span_roots }}
 {% if centred %}
 
 // A quadric in its principal frame, f(u) = Σ qᵢuᵢ² + 2·l·u + c, u measured

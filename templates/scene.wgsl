@@ -62,7 +62,7 @@ fn surface_value(id: u32, p: vec3f) -> f32 {
 // on the quadric crossed: f'(t) = 2·(½∇f)·d. Skipped where the step would
 // move more than a hundredth of t, which includes a tangent ray (f' = 0:
 // the test fails before any division) and a quadric not refined (f = 0).
-fn refined_hit_point(o: vec3f, d: vec3f, hit: Hit) -> vec3f {
+fn hit_point(o: vec3f, d: vec3f, hit: Hit) -> vec3f {
     let p = o + d * hit.t;
     let slope = 2.0 * dot(surface_normal(hit.quadric, p), d);
     let f = surface_value(hit.quadric, p);
@@ -71,6 +71,18 @@ fn refined_hit_point(o: vec3f, d: vec3f, hit: Hit) -> vec3f {
     }
     return p;
 }
+{% elif surface_hit %}
+
+// The hit point as solved: no quadric is refined.
+fn hit_point(o: vec3f, d: vec3f, hit: Hit) -> vec3f {
+    return o + d * hit.t;
+}
+{% endif %}
+{% if surface_hit %}
+
+{{ library.SurfaceHit }}
+
+{{ library.surface_hit }}
 {% endif %}
 {% if cast %}
 

@@ -16,24 +16,11 @@ fn offset_origin(p: vec3f, o: vec3f, n: vec3f) -> vec3f {
 {% endif %}
 {% if checker %}
 
-// Colour a where the cells floor(p/size + phase) sum to an even number.
-// The compiler folds the tracing frame's origin into phase (its fraction of
-// a cell) and into the order of a and b (the parity of its whole cells), so
-// p stays small and precise far from the world origin.
-fn checker(p: vec3f, size: f32, phase: vec3f, a: vec3f, b: vec3f) -> vec3f {
-    let cell = floor(p / size + phase);
-    let s = cell.x + cell.y + cell.z;
-    return select(b, a, s - 2.0 * floor(0.5 * s) == 0.0);
-}
+{{ library.checker }}
 {% endif %}
 {% if stripes %}
 
-// Colour a where floor(x/width + phase) is even, x the chosen coordinate;
-// phase and the order of a and b as for checker.
-fn stripes(x: f32, width: f32, phase: f32, a: vec3f, b: vec3f) -> vec3f {
-    let s = floor(x / width + phase);
-    return select(b, a, s - 2.0 * floor(0.5 * s) == 0.0);
-}
+{{ library.stripes }}
 {% endif %}
 
 // What a hit sees of its material.
@@ -67,12 +54,7 @@ fn surface_at(surface: u32, p: vec3f, n_out: vec3f) -> Surface {
 }
 {% if shadows %}
 
-// Light i as seen from p: unit direction l toward it, distance, colour.
-struct LightSample {
-    l: vec3f,
-    dist: f32,
-    color: vec3f,
-}
+{{ library.LightSample }}
 
 fn light_sample(i: u32, p: vec3f) -> LightSample {
     var light = LightSample(vec3f(0.0, 1.0, 0.0), T_FAR, vec3f(0.0));
@@ -128,22 +110,7 @@ fn direct_light(p: vec3f, o: vec3f, n: vec3f, d: vec3f, s: Surface) -> vec3f {
 {% endif %}
 {% if dielectric %}
 
-// Exact unpolarised Fresnel reflectance for a ray d meeting a surface with
-// normal n (facing the ray) from index n1 into n2; 1 under total internal
-// reflection. Returns (F, refracted direction).
-fn fresnel(d: vec3f, n: vec3f, n1: f32, n2: f32) -> vec4f {
-    let cos_i = min(-dot(d, n), 1.0);
-    let eta = n1 / n2;
-    let sin2_t = eta * eta * max(0.0, 1.0 - cos_i * cos_i);
-    if sin2_t >= 1.0 {
-        return vec4f(1.0, 0.0, 0.0, 0.0);
-    }
-    let cos_t = sqrt(1.0 - sin2_t);
-    let rs = (n1 * cos_i - n2 * cos_t) / (n1 * cos_i + n2 * cos_t);
-    let rp = (n1 * cos_t - n2 * cos_i) / (n1 * cos_t + n2 * cos_i);
-    let refracted = refract(d, n, eta);
-    return vec4f(0.5 * (rs * rs + rp * rp), refracted);
-}
+{{ library.fresnel }}
 {% endif %}
 {% if nested %}
 

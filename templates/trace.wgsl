@@ -20,11 +20,11 @@ fn trace_{{ level }}(o: vec3f, d: vec3f, w: f32) -> vec3f {
     if hit.object == 0u {
         return {{ background }};
     }
-    let p = {{ "refined_hit_point(o, d, hit)" if refine else "o + d * hit.t" }};
-    let n_out = normalize(surface_normal(hit.quadric, p));
-    let entering = dot(n_out, d) < 0.0;
-    let n = select(-n_out, n_out, entering);
-    let s = surface_at(hit.surface, p, n_out);
+    let h = surface_hit(o, d, hit);
+    let p = h.p;
+    let n = h.n;
+    let entering = h.entering;
+    let s = surface_at(hit.surface, p, h.n_out);
     var color = {{ local }};
 {% if not last and dielectric %}
     // The two branches of the ray tree, reflected and refracted, through

@@ -1,9 +1,9 @@
 {% macro surface() %}
-            let p = {{ "refined_hit_point(o, d, hit)" if refine else "o + d * hit.t" }};
-            let n_out = normalize(surface_normal(hit.quadric, p));
-            let entering = dot(n_out, d) < 0.0;
-            let n = select(-n_out, n_out, entering);
-            let s = surface_at(hit.surface, p, n_out);
+            let h = surface_hit(o, d, hit);
+            let p = h.p;
+            let n = h.n;
+            let entering = h.entering;
+            let s = surface_at(hit.surface, p, h.n_out);
 {% endmacro %}
 {% macro children(object) %}
             if ray.depth < {{ max_depth }} {

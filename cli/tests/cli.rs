@@ -1116,7 +1116,7 @@ fn numerics_and_pass_flags_reach_the_shader() {
             "trace(vec3f(0.0f, 1.6f, 5.5f), primary_direction",
             "trace(vec3f(0.0f, 0.0f, 0.0f), primary_direction",
         ),
-        ("--newton", &quadric, "refined_hit_point(", "\u{0}"),
+        ("--newton", &quadric, "fn surface_value(", "\u{0}"),
         ("--no-specialize", &sphere, "\u{0}", "span_sphere("),
     ];
     for (flag, scene, only_flag, only_default) in cases {

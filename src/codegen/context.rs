@@ -290,6 +290,7 @@ fn scene(module: &ir::Module, spec: &Specialization, names: &Names) -> (&'static
             shadows => spec.features.shadows,
             refine => !spec.refined.is_empty(),
             refined => switch_chunks(&spec.refined),
+            surface_hit => spec.kernel.shades_hits,
             cast => spec.kernel.casts,
         },
     )

@@ -4,11 +4,13 @@
 //! traced back to its template and scene object.
 
 mod context;
+mod library;
 pub mod literal;
 mod templates;
 
 pub use crate::passes::{Frame, Numerics, Offset, Roots};
-pub use templates::{NAMES as TEMPLATE_NAMES, Templates, builtin_definition};
+pub use library::{LIBRARY_WGSL, definition as library_definition, definitions as library_definitions};
+pub use templates::{NAMES as TEMPLATE_NAMES, Templates};
 
 use crate::ir;
 use crate::passes::Specialization;

@@ -29,33 +29,6 @@ const BUILTIN: [&str; 10] = [
     include_str!("../../templates/entry.wgsl"),
 ];
 
-/// The definition of `fn name` (or `struct name`) in the built-in
-/// templates, from its line to the closing brace at column 0, with the
-/// comment lines just above it: the one home of the helpers the generic
-/// shader shares with the compiled one. The variant under
-/// `{% if naive_roots %}` is passed over (the generic shader solves roots in
-/// the stable form). None if no template defines it, or the definition holds
-/// template syntax.
-pub fn builtin_definition(name: &str) -> Option<String> {
-    let (function, structure) = (format!("fn {name}("), format!("struct {name} {{"));
-    for source in BUILTIN {
-        let lines: Vec<&str> = source.lines().collect();
-        for first in (0..lines.len()).filter(|&i| lines[i].starts_with(&function) || lines[i] == structure) {
-            let last = first + lines[first..].iter().position(|l| *l == "}")?;
-            let mut start = first;
-            while start > 0 && lines[start - 1].starts_with("//") {
-                start -= 1;
-            }
-            if start > 0 && lines[start - 1].contains("naive_roots") {
-                continue;
-            }
-            let text = lines[start..=last].join("\n");
-            return (!text.contains("{{") && !text.contains("{%")).then_some(text);
-        }
-    }
-    None
-}
-
 /// The template sources a compilation uses.
 #[derive(Debug, Clone)]
 pub struct Templates {
@@ -106,6 +79,7 @@ impl Templates {
         env.set_trim_blocks(true);
         env.set_lstrip_blocks(true);
         env.set_keep_trailing_newline(true);
+        env.add_global("library", minijinja::Value::from_serialize(super::library::definitions()));
         for (name, source) in &self.sources {
             env.add_template_owned(*name, source.clone())?;
         }

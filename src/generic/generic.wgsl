@@ -137,9 +137,9 @@ const BOUNCES: bool = true;
 // this true for such scenes, whose light term has no loop: 270 → 240 ms.
 const ONE_LIGHT: bool = false;
 
-// shared: Span
+// library: Span
 
-// shared: Candidate
+// library: Candidate
 
 // The nearest hit of a ray; object is 1-based, 0 for a miss.
 struct Hit {
@@ -148,19 +148,33 @@ struct Hit {
     quadric: u32,
 }
 
-// shared: in_span
+// library: in_span
 
-// shared: span_linear
+// library: span_linear
 
-// shared: span_quadratic
+// library: span_quadratic
 
-// shared: span_roots
+// library: span_roots
 
 // Q p + l = ∇f(p)/2, the outward (unnormalised) normal.
 fn quadric_grad(q: Quadric, p: vec3f) -> vec3f {
     let ph = vec4f(p, 1.0);
     return vec3f(dot(q.r0, ph), dot(q.r1, ph), dot(q.r2, ph));
 }
+
+// The outward (unnormalised) normal of quadric q (0-based) at p, and a
+// hit's point: what the library's surface_hit reads.
+fn surface_normal(q: u32, p: vec3f) -> vec3f {
+    return quadric_grad(quadrics[q], p);
+}
+
+fn hit_point(o: vec3f, d: vec3f, hit: Hit) -> vec3f {
+    return o + d * hit.t;
+}
+
+// library: SurfaceHit
+
+// library: surface_hit
 
 fn quadric_value(q: Quadric, p: vec3f) -> f32 {
     let g = quadric_grad(q, p);
@@ -295,18 +309,9 @@ fn offset_origin(p: vec3f, o: vec3f, n: vec3f) -> vec3f {
     return p + n * (header.offset_scale * m + 1e-30f);
 }
 
-// Colour a where floor(x/size) + floor(y/size) + floor(z/size) is even.
-fn checker(p: vec3f, size: f32, a: vec3f, b: vec3f) -> vec3f {
-    let cell = floor(p / size);
-    let s = cell.x + cell.y + cell.z;
-    return select(b, a, s - 2.0 * floor(0.5 * s) == 0.0);
-}
+// library: checker
 
-// Colour a where floor(x/width) is even, x the chosen coordinate.
-fn stripes(x: f32, width: f32, a: vec3f, b: vec3f) -> vec3f {
-    let s = floor(x / width);
-    return select(b, a, s - 2.0 * floor(0.5 * s) == 0.0);
-}
+// library: stripes
 
 // What a hit sees of its material.
 struct Surface {
@@ -324,9 +329,9 @@ fn surface_at(k: u32, p: vec3f, n_out: vec3f, bounce: bool) -> Surface {
     if m.pattern != PATTERN_SOLID {
         let q = (p + header.origin) - n_out * m.epsilon;
         if m.pattern == PATTERN_CHECKER {
-            color = checker(q, m.scale, m.color_a, m.color_b);
+            color = checker(q, m.scale, vec3f(0.0), m.color_a, m.color_b);
         } else {
-            color = stripes(q[m.axis], m.scale, m.color_a, m.color_b);
+            color = stripes(q[m.axis], m.scale, 0.0, m.color_a, m.color_b);
         }
     }
     var ior_outside = 1.0;
@@ -340,12 +345,7 @@ fn surface_at(k: u32, p: vec3f, n_out: vec3f, bounce: bool) -> Surface {
     return s;
 }
 
-// Light i as seen from p: unit direction l toward it, distance, colour.
-struct LightSample {
-    l: vec3f,
-    dist: f32,
-    color: vec3f,
-}
+// library: LightSample
 
 fn light_sample(i: u32, p: vec3f) -> LightSample {
     let light = lights[i];
@@ -386,7 +386,7 @@ fn direct_light(p: vec3f, o: vec3f, n: vec3f, d: vec3f, s: Surface) -> vec3f {
     return sum;
 }
 
-// shared: fresnel
+// library: fresnel
 
 // A ray of the tree with the product of the weights on its path from the
 // primary ray; it contributes weight · (its local shading).
@@ -403,13 +403,11 @@ fn trace_once(o: vec3f, d: vec3f) -> vec3f {
     if hit.object == 0u {
         return header.background;
     }
-    let p = o + d * hit.t;
-    let n_out = normalize(quadric_grad(quadrics[hit.quadric], p));
-    let n = select(-n_out, n_out, dot(n_out, d) < 0.0);
-    let s = surface_at(hit.object - 1u, p, n_out, false);
+    let h = surface_hit(o, d, hit);
+    let s = surface_at(hit.object - 1u, h.p, h.n_out, false);
     var color = header.ambient * s.color;
     if header.light_count > 0u {
-        color += direct_light(p, o, n, d, s);
+        color += direct_light(h.p, o, h.n, d, s);
     }
     return color;
 }
@@ -429,10 +427,11 @@ fn trace(eye: vec3f, dir: vec3f) -> vec3f {
         if hit.object == 0u {
             total += ray.weight * header.background;
         } else {
-            let p = ray.o + ray.d * hit.t;
-            let n_out = normalize(quadric_grad(quadrics[hit.quadric], p));
-            let entering = dot(n_out, ray.d) < 0.0;
-            let n = select(-n_out, n_out, entering);
+            let h = surface_hit(ray.o, ray.d, hit);
+            let p = h.p;
+            let n_out = h.n_out;
+            let entering = h.entering;
+            let n = h.n;
             let bounce = ray.depth < header.max_bounces;
             let s = surface_at(hit.object - 1u, p, n_out, bounce);
             var color = header.ambient * s.color;

@@ -34,20 +34,21 @@ use crate::validate::{ValidateError, Validated};
 use bytemuck::{Pod, Zeroable};
 use std::sync::{LazyLock, OnceLock};
 
-/// The generic shader's source: `generic.wgsl`, where each `// shared: NAME`
-/// line stands for the helper of that name as the built-in templates define
-/// it ([`crate::codegen::builtin_definition`]), so that the two shaders
-/// share one text of the span, root and Fresnel helpers.
+/// The generic shader's source: `generic.wgsl`, where each `// library: NAME`
+/// line stands for that definition of the WGSL library the compiled shaders
+/// share ([`crate::codegen::library_definition`]), and the material-term
+/// marks for the fields of the one list.
 pub static GENERIC_WGSL: LazyLock<String> = LazyLock::new(|| {
-    const MARK: &str = "// shared: ";
+    const MARK: &str = "// library: ";
     include_str!("generic.wgsl")
         .lines()
         .map(|line| {
             let (indent, text) = line.split_at(line.len() - line.trim_start().len());
             let terms = text.strip_prefix("// ").and_then(|mark| term_lines(mark, indent));
             match line.strip_prefix(MARK) {
-                Some(name) => crate::codegen::builtin_definition(name)
-                    .unwrap_or_else(|| panic!("generic.wgsl shares {name}, which no built-in template defines")),
+                Some(name) => crate::codegen::library_definition(name)
+                    .unwrap_or_else(|| panic!("generic.wgsl includes {name}, which the library lacks"))
+                    .to_string(),
                 None => terms.unwrap_or_else(|| line.to_string()),
             }
         })
@@ -512,16 +513,22 @@ mod tests {
         assert_eq!(entry[0].name, "qr_main");
     }
 
-    /// Every shared helper came from the templates, once, word for word.
+    /// Every library definition is in the generic shader once, word for
+    /// word, and in the compiled showcase (spans, roots, Fresnel, the
+    /// checker, the light sample and the hit) as well.
     #[test]
-    fn shared_helpers_are_the_templates_own() {
-        assert!(!GENERIC_WGSL.contains("// shared:"));
-        for name in ["Span", "Candidate", "in_span", "span_linear", "span_quadratic", "span_roots", "fresnel"] {
-            let text = crate::codegen::builtin_definition(name).unwrap();
-            assert_eq!(GENERIC_WGSL.matches(&text).count(), 1, "{name}");
+    fn the_library_is_shared_word_for_word() {
+        assert!(!GENERIC_WGSL.contains("// library:"));
+        let source = include_str!("../../scenes/showcase.ron");
+        let showcase = crate::compile_source(source, "showcase.ron", &Default::default()).unwrap().shader.wgsl;
+        for (name, text) in crate::codegen::library_definitions() {
+            assert_eq!(GENERIC_WGSL.matches(text.as_str()).count(), 1, "{name} in the generic shader");
+            if *name != "stripes" {
+                assert_eq!(showcase.matches(text.as_str()).count(), 1, "{name} in the compiled showcase");
+            }
         }
         // The stable roots, not the textbook ones.
-        assert!(crate::codegen::builtin_definition("span_quadratic").unwrap().contains("span_roots"));
+        assert!(crate::codegen::library_definition("span_quadratic").unwrap().contains("span_roots"));
     }
 
     #[test]

@@ -115,6 +115,10 @@ pub struct Kernel {
     /// (alpha 0): a looped colour kernel counts its rays, a walk of the
     /// table its steps.
     pub marks_cuts: bool,
+    /// The shader shades hits (`surface_hit`): some object exists, and the
+    /// output is the colour or the shadow AOV, whose hits need a facing
+    /// normal; id, depth and normal read the hit alone.
+    pub shades_hits: bool,
     /// The looped colour kernel's RAY_BUDGET: [`Kernel::ray_budget`], in
     /// passes of the loop when it casts (a ray and one pass per light).
     pub loop_budget: u32,
@@ -375,6 +379,7 @@ pub(super) fn decide(
         first_picture,
         casts,
         marks_cuts: looped_colour || table_steps > 0,
+        shades_hits: !module.objects.is_empty() && aov.is_none_or(|a| a == crate::abi::Aov::Shadow),
         loop_budget,
     }
 }

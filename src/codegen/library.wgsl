@@ -1,0 +1,115 @@
+// The WGSL the compiled shaders and the generic one share, template-free:
+// each definition, with the comment lines just above it, is inserted where
+// a template writes {{ library.NAME }} or generic.wgsl a `// library: NAME`
+// line (src/codegen/library.rs). A definition ends at the first line that
+// is a lone closing brace.
+
+// The part of a ray inside one quadric: [lo, hi], or everything but
+// (lo, hi) when `outside` is set. lo = hi = -1 encodes all or nothing.
+struct Span {
+    lo: f32,
+    hi: f32,
+    outside: bool,
+}
+
+// The nearest boundary crossing of one object, and the quadric crossed.
+struct Candidate {
+    t: f32,
+    quadric: u32,
+}
+
+// Root tests combine with `&`, not `&&`: each part is cheap and pure, and
+// a short-circuit is a branch. In a loop, SwiftShader's compile grew with
+// those branches past 300 s for mirrors.ron's looped kernel (0.7 s with
+// `&`); lavapipe's frames are the same either way.
+fn in_span(s: Span, t: f32) -> bool {
+    return ((t >= s.lo) & (t <= s.hi)) != s.outside;
+}
+
+// Inside of 2·half_b·t + c <= 0, a half-line (or all / nothing).
+fn span_linear(half_b: f32, c: f32) -> Span {
+    if half_b == 0.0 {
+        return Span(-1.0, -1.0, c <= 0.0);
+    }
+    let root = -c / (2.0 * half_b);
+    return Span(root, T_FAR, half_b > 0.0);
+}
+
+// Inside of a·t² + 2·half_b·t + c <= 0: between the roots when a > 0, the
+// two pieces outside them when a < 0. Roots in the form without
+// cancellation: q = -(half_b + sign(half_b)·sqrt(disc)), t = q/a and c/q.
+fn span_quadratic(a: f32, half_b: f32, c: f32) -> Span {
+    if a == 0.0 {
+        return span_linear(half_b, c);
+    }
+    let disc = half_b * half_b - a * c;
+    if disc < 0.0 {
+        return Span(-1.0, -1.0, a < 0.0);
+    }
+    return span_roots(a, half_b, c, disc);
+}
+
+fn span_roots(a: f32, half_b: f32, c: f32, disc: f32) -> Span {
+    let q = -(half_b + select(-1.0, 1.0, half_b >= 0.0) * sqrt(disc));
+    let t0 = q / a;
+    let t1 = select(c / q, 0.0, q == 0.0);
+    return Span(min(t0, t1), max(t0, t1), a < 0.0);
+}
+
+// Colour a where the cells floor(p/size + phase) sum to an even number.
+// The compiler folds the tracing frame's origin into phase (its fraction of
+// a cell) and into the order of a and b (the parity of its whole cells), so
+// p stays small and precise far from the world origin.
+fn checker(p: vec3f, size: f32, phase: vec3f, a: vec3f, b: vec3f) -> vec3f {
+    let cell = floor(p / size + phase);
+    let s = cell.x + cell.y + cell.z;
+    return select(b, a, s - 2.0 * floor(0.5 * s) == 0.0);
+}
+
+// Colour a where floor(x/width + phase) is even, x the chosen coordinate;
+// phase and the order of a and b as for checker.
+fn stripes(x: f32, width: f32, phase: f32, a: vec3f, b: vec3f) -> vec3f {
+    let s = floor(x / width + phase);
+    return select(b, a, s - 2.0 * floor(0.5 * s) == 0.0);
+}
+
+// Light i as seen from p: unit direction l toward it, distance, colour.
+struct LightSample {
+    l: vec3f,
+    dist: f32,
+    color: vec3f,
+}
+
+// Exact unpolarised Fresnel reflectance for a ray d meeting a surface with
+// normal n (facing the ray) from index n1 into n2; 1 under total internal
+// reflection. Returns (F, refracted direction).
+fn fresnel(d: vec3f, n: vec3f, n1: f32, n2: f32) -> vec4f {
+    let cos_i = min(-dot(d, n), 1.0);
+    let eta = n1 / n2;
+    let sin2_t = eta * eta * max(0.0, 1.0 - cos_i * cos_i);
+    if sin2_t >= 1.0 {
+        return vec4f(1.0, 0.0, 0.0, 0.0);
+    }
+    let cos_t = sqrt(1.0 - sin2_t);
+    let rs = (n1 * cos_i - n2 * cos_t) / (n1 * cos_i + n2 * cos_t);
+    let rp = (n1 * cos_t - n2 * cos_i) / (n1 * cos_t + n2 * cos_i);
+    let refracted = refract(d, n, eta);
+    return vec4f(0.5 * (rs * rs + rp * rp), refracted);
+}
+
+// Where a ray o + t·d meets its nearest hit: the point, the outward
+// normal, whether the ray enters the object, and the normal facing the
+// ray. The shader defines hit_point (refined or not) and surface_normal.
+struct SurfaceHit {
+    p: vec3f,
+    n_out: vec3f,
+    entering: bool,
+    n: vec3f,
+}
+
+fn surface_hit(o: vec3f, d: vec3f, hit: Hit) -> SurfaceHit {
+    let p = hit_point(o, d, hit);
+    let n_out = normalize(surface_normal(hit.quadric, p));
+    let entering = dot(n_out, d) < 0.0;
+    return SurfaceHit(p, n_out, entering, select(-n_out, n_out, entering));
+}
