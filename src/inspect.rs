@@ -60,7 +60,7 @@ pub struct QuadricReport {
     pub function: String,
     /// The scene shape it came from (`Sphere`, `Slab`, ...).
     pub kind: &'static str,
-    /// The routine the classify pass chose.
+    /// The routine the passes chose, as its WGSL comment words it.
     pub routine: &'static str,
     /// xx, yy, zz, xy, xz, yz, x, y, z, c in world space.
     pub coefficients: [f64; 10],
@@ -120,20 +120,21 @@ impl ShaderSize {
 pub fn report(compiled: &Compiled, unspecialized: Option<&Compiled>, scene: &str) -> Report {
     let ir = &compiled.ir;
     let features = crate::passes::features_used(ir);
-    let objects = (ir.objects.iter().zip(&compiled.spec.forms).zip(ir.quadric_ids()))
-        .map(|((o, forms), ids)| ObjectReport {
+    let spec = &compiled.spec;
+    let objects = (ir.objects.iter().zip(spec.forms.iter().zip(&spec.principal)).zip(ir.quadric_ids()))
+        .map(|((o, (forms, principal)), ids)| ObjectReport {
             name: o.name.clone(),
             material: ir.materials[o.material].name.clone(),
             casts_shadows: o.shadows,
             quadrics: o
                 .quadrics
                 .iter()
-                .zip(forms)
+                .zip(forms.iter().zip(principal))
                 .zip(ids)
-                .map(|((q, form), id)| QuadricReport {
+                .map(|((q, (form, principal)), id)| QuadricReport {
                     function: format!("q{id}"),
                     kind: q.source,
-                    routine: form.describe(),
+                    routine: form.routine(principal.as_ref()),
                     coefficients: q.coeffs.to_array(),
                 })
                 .collect(),

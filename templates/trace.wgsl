@@ -1,3 +1,5 @@
+{# The light a hit sends back before its children: ambient, and every light. #}
+{% macro local() %}{% if ambient and direct %}{{ ambient }} * s.color + direct_light(p, o, n, d, s){% elif ambient %}{{ ambient }} * s.color{% elif direct %}direct_light(p, o, n, d, s){% else %}vec3f(0.0){% endif %}{% endmacro %}
 
 {% if level == 0 and not last %}
 // A reflected or refracted ray is traced while its path weight is positive
@@ -25,7 +27,7 @@ fn trace_{{ level }}(o: vec3f, d: vec3f, w: f32) -> vec3f {
     let n = h.n;
     let entering = h.entering;
     let s = surface_at(hit.surface, p, h.n_out);
-    var color = {{ local }};
+    var color = {{ local() }};
 {% if not last and dielectric %}
     // The two branches of the ray tree, reflected and refracted, through
     // one call site so the inlined code stays linear in depth.

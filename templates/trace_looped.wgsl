@@ -1,3 +1,5 @@
+{# The light a hit sends back before its children: ambient, and every light. #}
+{% macro local() %}{% if ambient and direct %}{{ ambient }} * s.color + direct_light(p, o, n, d, s){% elif ambient %}{{ ambient }} * s.color{% elif direct %}direct_light(p, o, n, d, s){% else %}vec3f(0.0){% endif %}{% endmacro %}
 {% macro surface() %}
             let h = surface_hit(o, d, hit);
             let p = h.p;
@@ -153,7 +155,7 @@ fn trace(o0: vec3f, d0: vec3f) -> vec3f {
             color += ray.w * {{ background }};
         } else {
 {{ surface() }}{% if ambient %}
-            color += ray.w * ({{ ambient }});
+            color += ray.w * ({{ ambient }} * s.color);
 {% endif %}
             shade = Shading(p, o, d, n, offset_origin(p, o, n), entering, s{{ ", hit.object" if nested }});
             light = 0u;
@@ -167,7 +169,7 @@ fn trace(o0: vec3f, d0: vec3f) -> vec3f {
         if hit.object == 0u {
             color += ray.w * {{ background }};
         } else {
-{{ surface() }}            color += ray.w * ({{ local }});
+{{ surface() }}            color += ray.w * ({{ local() }});
 {% if dielectric or mirror %}
 {{ children("hit.object") }}{% endif %}
         }

@@ -233,3 +233,33 @@ fn the_cost_model_counts_the_shading_cases_the_shader_has() {
         assert_eq!(compiled.spec.shading.nested.len(), if nested { dielectrics.count() } else { 0 }, "{name}");
     }
 }
+
+/// `inspect` words each quadric's routine exactly as the comment above its
+/// routine in the WGSL does, on every catalogue scene: one description, in
+/// the passes, read by both.
+#[test]
+fn inspect_describes_each_routine_as_its_wgsl_comment_does() {
+    let mut centred = 0;
+    for (name, _) in common::scenes() {
+        let compiled = compile(&name, PassOptions::default());
+        let report = quadray::inspect::report(&compiled, None, &name);
+        let wgsl = &compiled.shader.wgsl;
+        for object in &report.objects {
+            for q in &object.quadrics {
+                let comment = (wgsl.lines())
+                    .find(|l| l.starts_with(&format!("// {}: shape", q.function)))
+                    .or_else(|| wgsl.contains("QR_TABLE").then_some(""))
+                    .unwrap_or_else(|| panic!("{name}: no comment for {}", q.function));
+                if !comment.is_empty() {
+                    assert!(
+                        comment.ends_with(&format!("; {}", q.routine)),
+                        "{name}: {comment:?} against {:?}",
+                        q.routine
+                    );
+                }
+                centred += usize::from(q.routine.contains("centred"));
+            }
+        }
+    }
+    assert!(centred > 0, "no catalogue quadric is traced in its centred frame");
+}

@@ -140,7 +140,7 @@ pub fn generate(module: &ir::Module, spec: &Specialization, options: &CodegenOpt
         source,
         user: options.templates.user,
     })?;
-    let rows = context::table_rows(module, spec);
+    let rows = crate::passes::table_rows(module, spec);
     let (plan, values) = context::plan(module, spec, options, &rows);
     let mut out =
         Writer { wgsl: String::new(), lines: 1, sections: Vec::new(), env: &env, user: options.templates.user };

@@ -57,6 +57,19 @@ impl Form {
             Form::General => "general quadratic: all ten coefficients",
         }
     }
+
+    /// The routine of a quadric of this form, traced in its centred frame
+    /// where it has a `principal` one: what its WGSL comment and `inspect`
+    /// say.
+    pub fn routine(&self, principal: Option<&super::Principal>) -> &'static str {
+        match (self, principal) {
+            (Form::AxisAligned, Some(_)) => "axis-aligned quadratic, centred in f64; discriminant from u × d",
+            (Form::General, Some(_)) => {
+                "general quadratic in its principal frame (f64 eigenvectors), centred; discriminant from u × d"
+            }
+            _ => self.describe(),
+        }
+    }
 }
 
 pub(super) fn classify(module: &ir::Module, enabled: bool, log: &mut Vec<PassEntry>) -> Vec<Vec<Form>> {

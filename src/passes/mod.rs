@@ -16,6 +16,7 @@ mod prune;
 mod routines;
 mod shading;
 mod table;
+mod table_layout;
 mod view;
 
 pub use crate::limits::{LANES, LOOP_ITERATIONS};
@@ -29,8 +30,9 @@ pub use numerics::{FIXED_OFFSET, Frame, Numerics, Offset, Roots, SCALED_OFFSET};
 pub use primary::{Component, PrimaryRay, primary_ray};
 pub use principal::Principal;
 pub use prune::{FeatureNote, Features, notes as feature_notes, used as features_used};
-pub use shading::{Shading, SurfaceCase};
+pub use shading::{CaseColour, Shading, SurfaceCase};
 pub use table::{TABLE_MAX_ROWS, TABLE_MIN_MEMBERS, Table, TableChoice, TableGroup, TableKind};
+pub use table_layout::{KIND_SHIFT, ROW_MASK, Starts, TABULATED, TableRow, kind_code, table_rows};
 pub use view::sees_nothing;
 
 use crate::ir;
@@ -109,6 +111,41 @@ pub struct Specialization {
     pub table: Option<Table>,
     /// The primary ray's direction, each component about its zero line.
     pub primary: PrimaryRay,
+}
+
+/// The span helpers a shader's routines call, by the forms the passes
+/// chose (prelude.wgsl emits only these).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SpanHelpers {
+    /// span_quadratic: some quadric is neither a plane nor a slab.
+    pub quadratic: bool,
+    /// span_centred: some quadric is traced in its centred frame.
+    pub centred: bool,
+    /// span_sphere.
+    pub sphere: bool,
+    /// span_slab.
+    pub slab: bool,
+    /// span_general: for General forms, and for table records of the
+    /// General kind (any quadratic, with --naive-roots).
+    pub general: bool,
+    /// hits_box: some object has a literal box.
+    pub boxes: bool,
+}
+
+impl Specialization {
+    /// The span helpers the routines of this shader call.
+    pub fn span_helpers(&self) -> SpanHelpers {
+        let forms = || self.forms.iter().flatten();
+        let general_records = self.table.iter().flat_map(|t| &t.groups).any(|g| g.kinds.contains(&TableKind::General));
+        SpanHelpers {
+            quadratic: forms().any(|f| !matches!(f, Form::Plane | Form::Slab { .. })),
+            centred: self.principal.iter().flatten().any(Option::is_some),
+            sphere: forms().any(|f| matches!(f, Form::Sphere { .. })),
+            slab: forms().any(|f| matches!(f, Form::Slab { .. })),
+            general: forms().any(|f| matches!(f, Form::General)) || general_records,
+            boxes: self.bounds.iter().any(Option::is_some),
+        }
+    }
 }
 
 /// One line of a pass's log.

@@ -11,7 +11,8 @@
 //! rays hitting different glass runs it once.
 
 use super::PassEntry;
-use crate::ir;
+use crate::ir::{self, Surface, TEXTURE_INSET};
+use glam::DVec3;
 
 /// The shading decisions.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -33,6 +34,75 @@ pub struct SurfaceCase {
     pub material: usize,
     /// The objects it shades, in scene order.
     pub members: Vec<usize>,
+    /// Its colour in the tracing frame.
+    #[serde(skip)]
+    pub colour: CaseColour,
+}
+
+/// A material's colour as the shader evaluates it in a tracing frame whose
+/// origin is `origin` in world space. Textures live in world space, p +
+/// origin: the whole cells of origin / cell decide which colour is even,
+/// and its fraction is a phase. Both are split off here in f64, so the
+/// shader never adds the (possibly large) origin to p.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum CaseColour {
+    /// One colour.
+    Solid(DVec3),
+    /// checker(p − n_out·inset, size, phase, even, odd).
+    Checker {
+        /// How far inside the surface it is evaluated (size · TEXTURE_INSET).
+        inset: f64,
+        /// Side of a cell.
+        size: f64,
+        /// The origin's fraction of a cell.
+        phase: DVec3,
+        /// The colours of the frame's even and odd cells.
+        even: DVec3,
+        /// See `even`.
+        odd: DVec3,
+    },
+    /// stripes((p − n_out·inset)[axis], width, phase, even, odd).
+    Stripes {
+        /// How far inside the surface it is evaluated (width · TEXTURE_INSET).
+        inset: f64,
+        /// 0, 1 or 2 for x, y or z.
+        axis: usize,
+        /// Thickness of a layer.
+        width: f64,
+        /// The origin's fraction of a layer along the axis.
+        phase: f64,
+        /// The colours of the frame's even and odd layers.
+        even: DVec3,
+        /// See `even`.
+        odd: DVec3,
+    },
+}
+
+impl CaseColour {
+    /// `surface` seen from a frame with origin `origin`.
+    pub fn of(surface: &Surface, origin: DVec3) -> CaseColour {
+        let split = |v: DVec3, cell: f64| {
+            let cells = (v / cell).floor();
+            let odd = (cells.x + cells.y + cells.z).rem_euclid(2.0) == 1.0;
+            (v / cell - cells, odd)
+        };
+        let ordered = |a, b, odd: bool| if odd { (b, a) } else { (a, b) };
+        match *surface {
+            Surface::Solid(c) => CaseColour::Solid(c),
+            Surface::Checker { a, b, size } => {
+                let (phase, odd) = split(origin, size);
+                let (even, odd) = ordered(a, b, odd);
+                CaseColour::Checker { inset: size * TEXTURE_INSET, size, phase, even, odd }
+            }
+            Surface::Stripes { a, b, width, axis } => {
+                let mut along = DVec3::ZERO;
+                along[axis] = origin[axis];
+                let (phase, odd) = split(along, width);
+                let (even, odd) = ordered(a, b, odd);
+                CaseColour::Stripes { inset: width * TEXTURE_INSET, axis, width, phase: phase[axis], even, odd }
+            }
+        }
+    }
 }
 
 pub(super) fn decide(module: &ir::Module, inside_tests: &[bool], log: &mut Vec<PassEntry>) -> Shading {
@@ -42,7 +112,8 @@ pub(super) fn decide(module: &ir::Module, inside_tests: &[bool], log: &mut Vec<P
         let k = match cases.iter().position(|c| c.material == object.material) {
             Some(k) => k,
             None => {
-                cases.push(SurfaceCase { material: object.material, members: Vec::new() });
+                let colour = CaseColour::of(&module.materials[object.material].surface, module.origin);
+                cases.push(SurfaceCase { material: object.material, members: Vec::new(), colour });
                 cases.len() - 1
             }
         };

@@ -135,15 +135,18 @@ pub struct Table {
 /// exact below 2^24.
 pub const TABLE_MAX_ROWS: usize = 1 << 24;
 
+impl TableGroup {
+    /// Rows of one member's record: a header, then its quadrics' records.
+    pub fn record_rows(&self) -> usize {
+        1 + self.kinds.iter().map(|k| k.records()).sum::<usize>()
+    }
+}
+
 impl Table {
     /// QR_TABLE's rows: two per node, and per object a header and its
     /// quadrics' records.
     pub fn rows(&self) -> usize {
-        let records: usize = self
-            .groups
-            .iter()
-            .map(|g| g.members.len() * (1 + g.kinds.iter().map(|k| k.records()).sum::<usize>()))
-            .sum();
+        let records: usize = self.groups.iter().map(|g| g.members.len() * g.record_rows()).sum();
         2 * self.nodes.len() + records
     }
 

@@ -1,0 +1,95 @@
+//! entry.wgsl: the primary rays, the samples and the entry point.
+
+use super::super::CodegenOptions;
+use super::super::literal::{f32_literal, vec3_literal};
+use super::Live;
+use crate::ir;
+use crate::passes::{KernelForm, Specialization};
+use minijinja::Value;
+use serde::Serialize;
+
+/// What entry.wgsl receives.
+#[derive(Serialize)]
+struct EntryCtx {
+    /// The primary direction's scale per pixel (the plain form).
+    x_scale: String,
+    y_scale: String,
+    /// Each component about its zero line (passes::primary), or None for
+    /// the plain form a draft keeps.
+    components: Option<[String; 3]>,
+    forward: String,
+    right: String,
+    up: String,
+    eye: String,
+    /// The trace function of the kernel form.
+    trace: &'static str,
+    alpha: &'static str,
+    samples_per_axis: u32,
+    inv_k: String,
+    inv_samples: String,
+    workgroup: [u32; 2],
+    aov: Option<&'static str>,
+    objects: bool,
+    lights: usize,
+    lights_f32: String,
+}
+
+pub(super) fn entry(
+    module: &ir::Module,
+    spec: &Specialization,
+    options: &CodegenOptions,
+    live: &Live,
+) -> (&'static str, Option<String>, Value) {
+    let cam = &module.camera;
+    let (w, h) = (module.image.width as f64, module.image.height as f64);
+    let k = module.image.samples_per_axis;
+    let looped = spec.kernel.form == KernelForm::Looped;
+    let ctx = EntryCtx {
+        x_scale: f32_literal(2.0 / w),
+        y_scale: f32_literal(2.0 / h),
+        // A draft's camera is live: it keeps the form of forward, right and up.
+        components: (!live.on).then(|| spec.primary.components.map(|c| component_expr(&c))),
+        forward: live.vec3(cam.forward),
+        right: live.vec3(cam.right * (cam.tan_half_fov * w / h)),
+        up: live.vec3(cam.up * cam.tan_half_fov),
+        eye: vec3_literal(cam.eye),
+        trace: if looped { "trace" } else { "trace_0" },
+        alpha: if spec.kernel.marks_cuts { "select(1.0, 0.0, qr_cut)" } else { "1.0" },
+        samples_per_axis: k,
+        inv_k: f32_literal(1.0 / k as f64),
+        inv_samples: f32_literal(1.0 / (k * k) as f64),
+        workgroup: options.workgroup,
+        aov: options.aov.map(|a| a.name()),
+        objects: !module.objects.is_empty(),
+        lights: module.lights.len(),
+        lights_f32: f32_literal(module.lights.len() as f64),
+    };
+    ("entry.wgsl", None, Value::from_serialize(&ctx))
+}
+
+/// One component of the primary direction, about its zero line
+/// (passes::primary): `px` and `s` are the template's pixel and offset.
+fn component_expr(c: &crate::passes::Component) -> String {
+    // `base - v` written with the sign folded in.
+    let minus = |base: String, v: f64| match v {
+        0.0 => base,
+        v if v < 0.0 => format!("({base} + {})", f32_literal(-v)),
+        v => format!("({base} - {})", f32_literal(v)),
+    };
+    let difference = |axis: &str, (whole, fraction): (f64, f64)| {
+        format!("({} + {})", minus(format!("f32(px.{axis})"), whole), minus(format!("s.{axis}"), fraction))
+    };
+    let mut text = String::new();
+    for (coefficient, axis, at) in [(c.alpha, "x", c.x0), (c.beta, "y", c.y0)] {
+        if coefficient != 0.0 {
+            let sign = if text.is_empty() { "" } else { " + " };
+            text += &format!("{sign}{} * {}", f32_literal(coefficient), difference(axis, at));
+        }
+    }
+    match (text.is_empty(), c.value) {
+        (true, v) => f32_literal(v),
+        (false, 0.0) => text,
+        (false, v) if v < 0.0 => format!("{text} - {}", f32_literal(-v)),
+        (false, v) => format!("{text} + {}", f32_literal(v)),
+    }
+}

@@ -1,0 +1,62 @@
+//! prelude.wgsl: the header, the shared structs and the span helpers the
+//! scene's routines use.
+
+use super::super::CodegenOptions;
+use super::super::literal::{comment_text, u32_literal};
+use crate::ir;
+use crate::passes::Specialization;
+use minijinja::Value;
+use serde::Serialize;
+
+/// What prelude.wgsl receives.
+#[derive(Serialize)]
+struct PreludeCtx {
+    version: &'static str,
+    scene: String,
+    /// The eye's world position when the shader traces in its frame.
+    eye: Option<String>,
+    width: String,
+    height: String,
+    samples: String,
+    /// The span helpers the routines call (passes::SpanHelpers).
+    quadratic: bool,
+    centred: bool,
+    naive_roots: bool,
+    spheres: bool,
+    slab: bool,
+    general: bool,
+    bounds: bool,
+    cut: bool,
+    aov_code: String,
+    /// Rows of the `qr_values` uniform (0: none).
+    values: usize,
+}
+
+pub(super) fn prelude(
+    module: &ir::Module,
+    spec: &Specialization,
+    options: &CodegenOptions,
+    values: usize,
+) -> (&'static str, Option<String>, Value) {
+    let helpers = spec.span_helpers();
+    let o = module.origin;
+    let ctx = PreludeCtx {
+        version: env!("CARGO_PKG_VERSION"),
+        scene: comment_text(&options.scene_name),
+        eye: (o != glam::DVec3::ZERO).then(|| format!("({}, {}, {})", o.x, o.y, o.z)),
+        width: u32_literal(module.image.width),
+        height: u32_literal(module.image.height),
+        samples: u32_literal(module.image.samples()),
+        quadratic: helpers.quadratic,
+        centred: helpers.centred,
+        naive_roots: options.numerics.roots == crate::passes::Roots::Naive,
+        spheres: helpers.sphere,
+        slab: helpers.slab,
+        general: helpers.general,
+        bounds: helpers.boxes,
+        cut: spec.kernel.marks_cuts,
+        aov_code: u32_literal(options.aov.map_or(0, |a| a.code())),
+        values,
+    };
+    ("prelude.wgsl", None, Value::from_serialize(&ctx))
+}

@@ -1,0 +1,201 @@
+//! shading.wgsl: the materials' cases, the lights, the light term, Fresnel
+//! and the index outside nested dielectrics.
+
+use super::super::CodegenOptions;
+use super::super::literal::{f32_literal, vec3_literal};
+use super::{Live, Names, tabulated};
+use crate::ir;
+use crate::limits::MAX_SWITCH_CASES;
+use crate::passes::{CaseColour, Specialization};
+use crate::terms::{self, Field, Kind, Term, Value as TermValue};
+use minijinja::Value;
+use serde::Serialize;
+
+#[derive(Serialize, Clone)]
+struct LightCtx {
+    /// Its `light_sample` case, 0-based, and its number in words, 1-based.
+    index: usize,
+    number: usize,
+    point: bool,
+    position: String,
+    to_light: String,
+    color: String,
+}
+
+/// A dielectric the index outside another is tested against.
+#[derive(Serialize)]
+struct NestedCtx {
+    id: usize,
+    name: String,
+    ior: String,
+}
+
+#[derive(Serialize, Clone)]
+struct CaseCtx {
+    label: u32,
+    comment: String,
+    /// The `Surface(...)` constructor arguments.
+    fields: String,
+}
+
+/// What shading.wgsl receives.
+#[derive(Serialize)]
+struct ShadingCtx {
+    /// The ray-offset method and its constants.
+    scaled_offset: bool,
+    scaled_offset_value: String,
+    fixed_offset_value: String,
+    checker: bool,
+    stripes: bool,
+    /// The material terms with code of their own here.
+    specular: bool,
+    dielectric: bool,
+    mirror: bool,
+    shadows: bool,
+    /// The lights, in switches of at most `max_cases`.
+    light_count: usize,
+    lights: Vec<Vec<LightCtx>>,
+    /// The `surface_at` cases, in switches of at most `max_cases`.
+    cases: Vec<Vec<CaseCtx>>,
+    max_cases: usize,
+    /// The `Surface` struct's fields beside its colour.
+    surface_fields: Vec<SurfaceFieldCtx>,
+    empty_surface: String,
+    /// The dielectrics the index outside another tests, last first.
+    nested: Vec<NestedCtx>,
+    cast: bool,
+}
+
+pub(super) fn shading(
+    module: &ir::Module,
+    spec: &Specialization,
+    options: &CodegenOptions,
+    names: &Names,
+    live: &Live,
+) -> (&'static str, Option<String>, Value) {
+    let features = &spec.features;
+    // Tested last first: the last dielectric in scene order containing p wins.
+    let nested: Vec<NestedCtx> = (spec.shading.nested.iter().rev())
+        .map(|&id| NestedCtx {
+            id,
+            name: names.objects[id].clone(),
+            ior: f32_literal(module.materials[module.objects[id].material].terms.ior.unwrap_or(1.0)),
+        })
+        .collect();
+    let lights: Vec<LightCtx> = module.lights.iter().enumerate().map(|(i, l)| light_ctx(i, l, live)).collect();
+    let cases = surface_cases(module, spec, names, live);
+    let ctx = ShadingCtx {
+        scaled_offset: options.numerics.offset == crate::passes::Offset::Scaled,
+        scaled_offset_value: f32_literal(crate::passes::SCALED_OFFSET),
+        fixed_offset_value: f32_literal(crate::passes::FIXED_OFFSET),
+        checker: features.checker,
+        stripes: features.stripes,
+        specular: features.has(Term::Specular),
+        dielectric: features.has(Term::Dielectric),
+        mirror: features.has(Term::Mirror),
+        shadows: features.shadows,
+        light_count: lights.len(),
+        lights: lights.chunks(MAX_SWITCH_CASES).map(<[LightCtx]>::to_vec).collect(),
+        cases: cases.chunks(MAX_SWITCH_CASES).map(<[CaseCtx]>::to_vec).collect(),
+        max_cases: MAX_SWITCH_CASES,
+        surface_fields: surface_fields(features),
+        empty_surface: empty_surface(features),
+        nested,
+        cast: spec.kernel.casts,
+    };
+    ("shading.wgsl", None, Value::from_serialize(&ctx))
+}
+
+fn light_ctx(index: usize, light: &ir::Light, live: &Live) -> LightCtx {
+    let (point, position, to_light, color) = match *light {
+        ir::Light::Point { position, color } => (true, live.vec3(position), String::new(), live.vec3(color)),
+        ir::Light::Directional { to_light, color } => (false, String::new(), live.vec3(to_light), live.vec3(color)),
+    };
+    LightCtx { index, number: index + 1, point, position, to_light, color }
+}
+
+/// A field of the WGSL `Surface` struct beside its colour.
+#[derive(Serialize)]
+struct SurfaceFieldCtx {
+    name: &'static str,
+    ty: &'static str,
+    note: &'static str,
+}
+
+/// The `Surface` fields of the terms the shader has, in the list's order.
+fn surface_fields(features: &crate::passes::Features) -> Vec<SurfaceFieldCtx> {
+    (features.terms.iter())
+        .flat_map(|t| t.fields())
+        .map(|f| SurfaceFieldCtx { name: f.name, ty: f.kind.wgsl(), note: f.note })
+        .collect()
+}
+
+/// `Surface(...)` arguments for a scene with no objects.
+fn empty_surface(features: &crate::passes::Features) -> String {
+    let zero = |kind: Kind| if kind == Kind::Colour { "vec3f(0.0)" } else { "0.0" };
+    let fields = (features.terms.iter()).flat_map(|t| t.fields()).map(|f| zero(f.kind));
+    std::iter::once("vec3f(0.0)").chain(fields).collect::<Vec<_>>().join(", ")
+}
+
+/// A term's field value as WGSL: a watch draft's live fields read the
+/// uniform buffer, the rest are literals.
+fn term_value(field: &Field, value: TermValue, live: &Live) -> String {
+    match (value, field.live) {
+        (TermValue::Scalar(x), terms::Live::Live) => live.scalar(x),
+        (TermValue::Scalar(x), terms::Live::Literal) => f32_literal(x),
+        (TermValue::Colour(c), terms::Live::Live) => live.vec3(c),
+        (TermValue::Colour(c), terms::Live::Literal) => vec3_literal(c),
+    }
+}
+
+/// The colour expression of a case at hit point p.
+fn color_expr(colour: CaseColour, live: &Live) -> String {
+    match colour {
+        CaseColour::Solid(c) => live.vec3(c),
+        CaseColour::Checker { inset, size, phase, even, odd } => format!(
+            "checker(p - n_out * {}, {}, {}, {}, {})",
+            f32_literal(inset),
+            f32_literal(size),
+            vec3_literal(phase),
+            live.vec3(even),
+            live.vec3(odd)
+        ),
+        CaseColour::Stripes { inset, axis, width, phase, even, odd } => format!(
+            "stripes((p - n_out * {}).{}, {}, {}, {}, {})",
+            f32_literal(inset),
+            ["x", "y", "z"][axis],
+            f32_literal(width),
+            f32_literal(phase),
+            live.vec3(even),
+            live.vec3(odd)
+        ),
+    }
+}
+
+/// One `switch` case per material (the shading pass's cases).
+fn surface_cases(module: &ir::Module, spec: &Specialization, names: &Names, live: &Live) -> Vec<CaseCtx> {
+    let features = &spec.features;
+    (spec.shading.cases.iter())
+        .enumerate()
+        .map(|(k, case)| {
+            let (mi, members) = (case.material, &case.members);
+            let m = &module.materials[mi];
+            let (in_table, literal): (Vec<usize>, Vec<usize>) = members.iter().partition(|&&o| tabulated(spec, o));
+            let mut objects: Vec<String> = literal.iter().map(|&o| format!("\"{}\"", names.objects[o])).collect();
+            if !in_table.is_empty() {
+                objects.push(format!("{} in the table", in_table.len()));
+            }
+            let objects = objects.join(", ");
+            let mut fields = vec![color_expr(case.colour, live)];
+            for &term in &features.terms {
+                let values = m.terms.values(term).into_iter();
+                fields.extend(term.fields().iter().zip(values).map(|(field, value)| term_value(field, value, live)));
+            }
+            CaseCtx {
+                label: k as u32 + 1,
+                comment: format!("material \"{}\": {objects}", names.materials[mi]),
+                fields: fields.join(", "),
+            }
+        })
+        .collect()
+}

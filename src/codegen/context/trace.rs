@@ -1,0 +1,86 @@
+//! trace.wgsl (a level of the unrolled form) and trace_looped.wgsl.
+
+use super::super::CodegenOptions;
+use super::super::literal::{f32_literal, u32_literal};
+use super::{Live, Plan};
+use crate::ir;
+use crate::passes::{KernelForm, Specialization};
+use crate::terms::Term;
+use minijinja::Value;
+use serde::Serialize;
+
+/// What trace.wgsl and trace_looped.wgsl both receive.
+#[derive(Serialize, Clone)]
+struct TraceCommon {
+    cast: bool,
+    lights: usize,
+    /// The ambient light (an expression), when there is some.
+    ambient: Option<String>,
+    /// The hit is lit by `direct_light` (some light, and shadow rays are
+    /// not passes of the loop).
+    direct: bool,
+    min_weight: String,
+    objects: bool,
+    background: String,
+    mirror: bool,
+    dielectric: bool,
+    nested: bool,
+}
+
+/// One level of the unrolled form.
+#[derive(Serialize)]
+struct LevelCtx {
+    #[serde(flatten)]
+    common: TraceCommon,
+    level: u32,
+    last: bool,
+}
+
+/// The looped form.
+#[derive(Serialize)]
+struct LoopCtx {
+    #[serde(flatten)]
+    common: TraceCommon,
+    stack: u32,
+    max_depth: String,
+    ray_budget: String,
+}
+
+/// The trace sections of the kernel form the passes chose: one per level
+/// unrolled, or the one loop. An AOV shader has none: it writes the primary
+/// hit's quantity instead.
+pub(super) fn trace(module: &ir::Module, spec: &Specialization, options: &CodegenOptions, live: &Live) -> Plan {
+    if options.aov.is_some() {
+        return Plan::new();
+    }
+    let features = &spec.features;
+    let common = TraceCommon {
+        cast: spec.kernel.casts,
+        lights: module.lights.len(),
+        ambient: (module.ambient != glam::DVec3::ZERO).then(|| live.vec3(module.ambient)),
+        direct: features.shadows,
+        min_weight: f32_literal(module.min_weight),
+        objects: !module.objects.is_empty(),
+        background: live.vec3(module.background),
+        mirror: features.has(Term::Mirror),
+        dielectric: features.has(Term::Dielectric),
+        nested: !spec.shading.nested.is_empty(),
+    };
+    match spec.kernel.form {
+        KernelForm::Looped => {
+            let ctx = LoopCtx {
+                common,
+                stack: spec.kernel.stack,
+                max_depth: u32_literal(features.trace_levels - 1),
+                ray_budget: u32_literal(spec.kernel.loop_budget),
+            };
+            vec![("trace_looped.wgsl", None, Value::from_serialize(&ctx))]
+        }
+        KernelForm::Unrolled => (0..features.trace_levels)
+            .map(|level| {
+                let ctx = LevelCtx { common: common.clone(), level, last: level + 1 == features.trace_levels };
+                ("trace.wgsl", None, Value::from_serialize(&ctx))
+            })
+            .collect(),
+    }
+}
