@@ -191,3 +191,38 @@ fn the_core_crate_carries_none_of_the_command_lines_weight() {
         assert!(!names.contains(heavy), "the core crate depends on {heavy}: it belongs to cli/");
     }
 }
+
+/// Decisions that once lived in codegen and now belong to the passes (the
+/// texture phase, the inset, the case count, the table's layout and codes,
+/// values collected behind a RefCell), and templates that compute: none may
+/// come back. Codegen formats; templates lay out.
+#[test]
+fn codegen_formats_and_templates_only_lay_out() {
+    let root = common::root();
+    let decisions = [
+        ("rem_euclid", "a texture's phase parity (passes::CaseColour)"),
+        (".floor()", "a texture's phase (passes::CaseColour)"),
+        ("TEXTURE_INSET", "the texture inset (passes::CaseColour)"),
+        ("materials.len()", "a count of shading cases (passes::shading)"),
+        ("const KIND_SHIFT", "the table's codes (passes::table_layout)"),
+        ("fn kind_code", "the table's codes (passes::table_layout)"),
+        ("fn table_rows", "the table's rows (passes::table_layout)"),
+        ("RefCell", "values collected behind interior mutability"),
+    ];
+    let mut problems = Vec::new();
+    for path in rust_files(&root.join("src/codegen")) {
+        let code = code(&path);
+        for (marker, what) in decisions {
+            if code.contains(marker) {
+                problems.push(format!("{} has {marker:?}: {what} is the passes' decision", path.display()));
+            }
+        }
+    }
+    for name in quadray::codegen::TEMPLATE_NAMES {
+        let text = std::fs::read_to_string(root.join("templates").join(name)).unwrap();
+        if text.contains("{% set") {
+            problems.push(format!("templates/{name} computes a value with {{% set %}}: Rust computes"));
+        }
+    }
+    assert!(problems.is_empty(), "{}", problems.join("\n"));
+}

@@ -364,32 +364,6 @@ fn every_catalogue_scene_renders_finite_values() {
     }
 }
 
-/// `cargo test --release --lib reference::tests::showcase_timing -- --ignored --nocapture`
-#[test]
-#[ignore = "timing, run by hand in release"]
-fn showcase_timing() {
-    let m = load("showcase.ron", 640, 480);
-    let start = std::time::Instant::now();
-    let image = render(&m, &ReferenceOptions::default());
-    let elapsed = start.elapsed();
-    println!("showcase 640×480 reference render: {elapsed:.2?} on {} threads", rayon::current_num_threads());
-    assert_eq!(image.non_finite(), 0);
-}
-
-/// `cargo test --release --lib reference::tests::showcase_against_docs_png -- --ignored --nocapture`
-/// compares with the GPU picture in docs/ and writes target/reference-*.png.
-#[test]
-#[ignore = "writes files; run by hand"]
-fn showcase_against_docs_png() {
-    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
-    let ours = render(&load("showcase.ron", 640, 480), &ReferenceOptions::default()).to_srgb8();
-    let gpu = image::open(root.join("docs/showcase.png")).expect("docs/showcase.png").to_rgba8();
-    let c = crate::metrics::compare_rgba8(&ours, &gpu).expect("same size");
-    println!("{c:?}");
-    ours.save(root.join("target/reference-showcase.png")).expect("write");
-    crate::metrics::difference_image(&ours, &gpu).save(root.join("target/reference-diff.png")).expect("write");
-}
-
 mod properties {
     use super::*;
     use proptest::prelude::*;

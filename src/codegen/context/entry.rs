@@ -38,7 +38,7 @@ pub(super) fn entry(
     module: &ir::Module,
     spec: &Specialization,
     options: &CodegenOptions,
-    live: &Live,
+    live: &mut Live,
 ) -> (&'static str, Option<String>, Value) {
     let cam = &module.camera;
     let (w, h) = (module.image.width as f64, module.image.height as f64);

@@ -32,17 +32,17 @@ pub(super) fn plan(
         objects: module.objects.iter().map(|o| comment_text(&o.name)).collect(),
         materials: module.materials.iter().map(|m| comment_text(&m.name)).collect(),
     };
-    let live = Live { on: options.live_values, rows: Default::default() };
+    let mut live = Live { on: options.live_values, rows: Vec::new() };
     let mut plan: Plan = Vec::new();
     plan.extend(quadric::quadrics(module, spec, options, &names));
     plan.extend(object::objects(module, spec, &names));
     plan.extend(table::table(module, spec, options, rows));
     plan.push(scene::scene(module, spec, &names));
-    plan.push(shading::shading(module, spec, options, &names, &live));
-    plan.extend(trace::trace(module, spec, options, &live));
-    plan.push(entry::entry(module, spec, options, &live));
+    plan.push(shading::shading(module, spec, options, &names, &mut live));
+    plan.extend(trace::trace(module, spec, options, &mut live));
+    plan.push(entry::entry(module, spec, options, &mut live));
     // The prelude declares qr_values, whose length is known only now.
-    let values = live.rows.into_inner();
+    let values = live.rows;
     plan.insert(0, prelude::prelude(module, spec, options, values.len()));
     (plan, values)
 }
@@ -54,21 +54,20 @@ pub(super) fn plan(
 /// pipeline. Each value takes one row; the text names the row.
 struct Live {
     on: bool,
-    rows: std::cell::RefCell<Vec<[f32; 4]>>,
+    rows: Vec<[f32; 4]>,
 }
 
 impl Live {
-    fn row(&self, row: [f64; 3]) -> usize {
-        let mut rows = self.rows.borrow_mut();
-        rows.push([row[0] as f32, row[1] as f32, row[2] as f32, 0.0]);
-        rows.len() - 1
+    fn row(&mut self, row: [f64; 3]) -> usize {
+        self.rows.push([row[0] as f32, row[1] as f32, row[2] as f32, 0.0]);
+        self.rows.len() - 1
     }
 
-    fn vec3(&self, v: glam::DVec3) -> String {
+    fn vec3(&mut self, v: glam::DVec3) -> String {
         if self.on { format!("qr_values[{}].xyz", self.row(v.to_array())) } else { vec3_literal(v) }
     }
 
-    fn scalar(&self, x: f64) -> String {
+    fn scalar(&mut self, x: f64) -> String {
         if self.on { format!("qr_values[{}].x", self.row([x, 0.0, 0.0])) } else { f32_literal(x) }
     }
 }

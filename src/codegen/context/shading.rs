@@ -71,7 +71,7 @@ pub(super) fn shading(
     spec: &Specialization,
     options: &CodegenOptions,
     names: &Names,
-    live: &Live,
+    live: &mut Live,
 ) -> (&'static str, Option<String>, Value) {
     let features = &spec.features;
     // Tested last first: the last dielectric in scene order containing p wins.
@@ -106,7 +106,7 @@ pub(super) fn shading(
     ("shading.wgsl", None, Value::from_serialize(&ctx))
 }
 
-fn light_ctx(index: usize, light: &ir::Light, live: &Live) -> LightCtx {
+fn light_ctx(index: usize, light: &ir::Light, live: &mut Live) -> LightCtx {
     let (point, position, to_light, color) = match *light {
         ir::Light::Point { position, color } => (true, live.vec3(position), String::new(), live.vec3(color)),
         ir::Light::Directional { to_light, color } => (false, String::new(), live.vec3(to_light), live.vec3(color)),
@@ -139,7 +139,7 @@ fn empty_surface(features: &crate::passes::Features) -> String {
 
 /// A term's field value as WGSL: a watch draft's live fields read the
 /// uniform buffer, the rest are literals.
-fn term_value(field: &Field, value: TermValue, live: &Live) -> String {
+fn term_value(field: &Field, value: TermValue, live: &mut Live) -> String {
     match (value, field.live) {
         (TermValue::Scalar(x), terms::Live::Live) => live.scalar(x),
         (TermValue::Scalar(x), terms::Live::Literal) => f32_literal(x),
@@ -149,7 +149,7 @@ fn term_value(field: &Field, value: TermValue, live: &Live) -> String {
 }
 
 /// The colour expression of a case at hit point p.
-fn color_expr(colour: CaseColour, live: &Live) -> String {
+fn color_expr(colour: CaseColour, live: &mut Live) -> String {
     match colour {
         CaseColour::Solid(c) => live.vec3(c),
         CaseColour::Checker { inset, size, phase, even, odd } => format!(
@@ -173,7 +173,7 @@ fn color_expr(colour: CaseColour, live: &Live) -> String {
 }
 
 /// One `switch` case per material (the shading pass's cases).
-fn surface_cases(module: &ir::Module, spec: &Specialization, names: &Names, live: &Live) -> Vec<CaseCtx> {
+fn surface_cases(module: &ir::Module, spec: &Specialization, names: &Names, live: &mut Live) -> Vec<CaseCtx> {
     let features = &spec.features;
     (spec.shading.cases.iter())
         .enumerate()

@@ -49,7 +49,7 @@ struct LoopCtx {
 /// The trace sections of the kernel form the passes chose: one per level
 /// unrolled, or the one loop. An AOV shader has none: it writes the primary
 /// hit's quantity instead.
-pub(super) fn trace(module: &ir::Module, spec: &Specialization, options: &CodegenOptions, live: &Live) -> Plan {
+pub(super) fn trace(module: &ir::Module, spec: &Specialization, options: &CodegenOptions, live: &mut Live) -> Plan {
     if options.aov.is_some() {
         return Plan::new();
     }
