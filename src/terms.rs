@@ -19,7 +19,8 @@
 /// without it gives when no material uses it; a material that uses it, as
 /// RON fields (tests/terms.rs); and its fields: name, kind, default, check,
 /// whether a watch draft may change it live (`Live`) or the shader bakes it
-/// (`Literal`, it shapes the code), and a comment for the WGSL struct.
+/// (`Literal`, it shapes the code), a comment for the WGSL struct, and the
+/// range random test scenes draw it from.
 macro_rules! material_terms {
     ($($then:ident)::+) => {
         $($then)::+! {
@@ -32,7 +33,7 @@ macro_rules! material_terms {
                 example: "diffuse: 0.2",
                 fields: {
                     /// Weight of the diffuse term (C·N·L), >= 0. Default 1.
-                    diffuse: Scalar = 1.0, NonNegative, Live, "";
+                    diffuse: Scalar = 1.0, NonNegative, Live, "", 0.0..1.0;
                 },
             },
             Specular {
@@ -44,9 +45,9 @@ macro_rules! material_terms {
                 example: "specular: 0.8, shininess: 20.0",
                 fields: {
                     /// Weight of the highlight (N·H)^shininess, >= 0; not tinted by the colour. Default 0.
-                    specular: Scalar = 0.0, NonNegative, Live, "";
+                    specular: Scalar = 0.0, NonNegative, Live, "", 0.0..1.0;
                     /// Phong-Blinn exponent, >= 0. Default 32.
-                    shininess: Scalar = 32.0, NonNegative, Live, "";
+                    shininess: Scalar = 32.0, NonNegative, Live, "", 0.0..300.0;
                 },
             },
             Mirror {
@@ -58,7 +59,7 @@ macro_rules! material_terms {
                 example: "mirror: 0.8",
                 fields: {
                     /// Reflectance of the mirror term, 0..1; not tinted by the colour. Default 0.
-                    mirror: Scalar = 0.0, Unit, Literal, "";
+                    mirror: Scalar = 0.0, Unit, Literal, "", 0.0..1.0;
                 },
             },
             Dielectric {
@@ -70,7 +71,7 @@ macro_rules! material_terms {
                 example: "diffuse: 0.0, ior: Some(1.5)",
                 fields: {
                     /// Index of refraction, > 0; present means the material is a dielectric. Default None.
-                    ior: Optional = None, Positive, Literal, "0 for opaque materials.";
+                    ior: Optional = None, Positive, Literal, "0 for opaque materials.", 1.0..2.5;
                 },
             },
         }
@@ -102,7 +103,7 @@ macro_rules! define_terms {
             shown: |$s:ident| $shown:expr,
             absent: $absent:literal,
             example: $example:literal,
-            fields: { $( $(#[$doc:meta])* $field:ident : $kind:ident = $default:expr, $check:ident, $live:ident, $note:literal; )+ },
+            fields: { $( $(#[$doc:meta])* $field:ident : $kind:ident = $default:expr, $check:ident, $live:ident, $note:literal, $lo:literal..$hi:literal; )+ },
         },
     )+) => {
         /// A term a material can have beside its colour, in the order the
@@ -121,6 +122,7 @@ macro_rules! define_terms {
             kind: Kind::$kind,
             live: Live::$live,
             note: $note,
+            random: ($lo, $hi),
         }),+),+];
 
         impl Term {
@@ -155,6 +157,7 @@ macro_rules! define_terms {
                         kind: Kind::$kind,
                         live: Live::$live,
                         note: $note,
+                        random: ($lo, $hi),
                     }),+],)+
                 }
             }
@@ -209,7 +212,7 @@ pub enum Needs {
 }
 
 /// One field of a term.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Field {
     /// Its name: the same in the scene, the IR and the WGSL structs.
     pub name: &'static str,
@@ -219,6 +222,9 @@ pub struct Field {
     pub live: Live,
     /// A comment for the WGSL struct's field; empty for none.
     pub note: &'static str,
+    /// The values random scenes draw it from (tests/common/random.rs), each
+    /// component of a colour alike.
+    pub random: (f64, f64),
 }
 
 /// The kind of a field.

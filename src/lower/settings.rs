@@ -95,7 +95,7 @@ macro_rules! lower_terms {
             shown: |$s:ident| $shown:expr,
             absent: $absent:literal,
             example: $example:literal,
-            fields: { $( $(#[$doc:meta])* $field:ident : $kind:ident = $default:expr, $check:ident, $live:ident, $note:literal; )+ },
+            fields: { $( $(#[$doc:meta])* $field:ident : $kind:ident = $default:expr, $check:ident, $live:ident, $note:literal, $lo:literal..$hi:literal; )+ },
         },
     )+) => {
         fn terms(m: &scene::Material, at: &dyn Fn(&'static str) -> Place) -> Result<Terms, LowerError> {

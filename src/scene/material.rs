@@ -13,7 +13,7 @@ macro_rules! scene_material {
             shown: |$s:ident| $shown:expr,
             absent: $absent:literal,
             example: $example:literal,
-            fields: { $( $(#[$doc:meta])* $field:ident : $kind:ident = $default:expr, $check:ident, $live:ident, $note:literal; )+ },
+            fields: { $( $(#[$doc:meta])* $field:ident : $kind:ident = $default:expr, $check:ident, $live:ident, $note:literal, $lo:literal..$hi:literal; )+ },
         },
     )+) => {
         /// A Phong-Blinn material with optional mirror and dielectric terms:

@@ -4,6 +4,7 @@
 
 use proptest::prelude::*;
 use quadray::scene::{self, Axis, Light, Material, NamedMap, Object, Scene, Shape, Texture, Transform};
+use quadray::terms::{FIELDS, Kind};
 
 fn number(lo: f64, hi: f64) -> impl Strategy<Value = f64> {
     lo..hi
@@ -107,6 +108,9 @@ fn shape() -> impl Strategy<Value = Shape> {
     ]
 }
 
+/// A material: a colour or texture, and every field of the one list of
+/// terms (`quadray::terms::FIELDS`) drawn from its range, an optional one
+/// absent half the time; written as RON and parsed, as a user's would be.
 fn material() -> impl Strategy<Value = Material> {
     let texture = prop_oneof![
         (color(), color(), number(0.1, 2.0)).prop_map(|(a, b, size)| Texture::Checker { a, b, size }),
@@ -119,23 +123,25 @@ fn material() -> impl Strategy<Value = Material> {
     ];
     let surface =
         prop_oneof![Just((None, None)), color().prop_map(|c| (Some(c), None)), texture.prop_map(|t| (None, Some(t)))];
-    (
-        surface,
-        number(0.0, 1.0),
-        number(0.0, 1.0),
-        number(0.0, 300.0),
-        number(0.0, 1.0),
-        prop::option::of(number(1.0, 2.5)),
+    let fields = FIELDS.len();
+    (surface, prop::collection::vec(0.0f64..1.0, 3 * fields), prop::collection::vec(prop::bool::ANY, fields)).prop_map(
+        |((color, texture), draws, present)| {
+            let mut ron = Vec::new();
+            for (k, field) in FIELDS.iter().enumerate() {
+                let (lo, hi) = field.random;
+                let at = |i: usize| lo + draws[3 * k + i] * (hi - lo);
+                ron.push(match field.kind {
+                    Kind::Scalar => format!("{}: {}", field.name, at(0)),
+                    Kind::Optional if present[k] => format!("{}: Some({})", field.name, at(0)),
+                    Kind::Optional => continue,
+                    Kind::Colour => format!("{}: ({}, {}, {})", field.name, at(0), at(1), at(2)),
+                });
+            }
+            let terms: Material =
+                scene::from_str(&format!("({})", ron.join(", "))).expect("the list's ranges are valid");
+            Material { color, texture, ..terms }
+        },
     )
-        .prop_map(|((color, texture), diffuse, specular, shininess, mirror, ior)| Material {
-            color,
-            texture,
-            diffuse,
-            specular,
-            shininess,
-            mirror,
-            ior,
-        })
 }
 
 fn light() -> impl Strategy<Value = Light> {
