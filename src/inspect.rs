@@ -155,7 +155,7 @@ pub fn report(compiled: &Compiled, unspecialized: Option<&Compiled>, scene: &str
     let (used, left_out) = feature_lists(ir, &features);
     Report {
         scene: scene.to_string(),
-        image: [ir.image.width, ir.image.height, ir.image.samples()],
+        image: [ir.image.width, ir.image.height, ir.image.samples],
         max_bounces: ir.max_bounces,
         objects,
         materials,

@@ -65,21 +65,41 @@ pub struct Camera {
     pub tan_half_fov: f64,
 }
 
-/// Output size and the per-pixel sample grid (§3).
+/// Output size and the samples per pixel (§3).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Image {
     /// Pixels per row.
     pub width: u32,
     /// Rows of pixels.
     pub height: u32,
-    /// k of the k×k sample grid; at least 1.
-    pub samples_per_axis: u32,
+    /// Samples per pixel, in 1..=MAX_SAMPLES.
+    pub samples: u32,
+}
+
+/// The step of the R2 sequence in 32-bit fixed point: round(2³² / φ) and
+/// round(2³² / φ²) for the plastic number φ ≈ 1.3247179572 (§3).
+pub const R2_STEP: [u32; 2] = [3_242_174_889, 2_447_445_414];
+
+/// The 32-bit PCG hash (PCG-RXS-M-XS) that shifts each pixel's samples (§3).
+pub fn pcg(v: u32) -> u32 {
+    let state = v.wrapping_mul(747_796_405).wrapping_add(2_891_336_453);
+    let word = ((state >> ((state >> 28) + 4)) ^ state).wrapping_mul(277_803_737);
+    (word >> 22) ^ word
 }
 
 impl Image {
-    /// Samples per pixel: k².
-    pub fn samples(&self) -> u32 {
-        self.samples_per_axis * self.samples_per_axis
+    /// The offset in [0, 1)² of sample `i` of pixel (px, py) (§3): the pixel
+    /// centre when the pixel has one sample, else the R2 sequence shifted
+    /// by a hash of the pixel, in wrapping 32-bit integers, so that every
+    /// renderer takes the same offsets exactly.
+    pub fn sample_offset(&self, px: u32, py: u32, i: u32) -> (f64, f64) {
+        if self.samples <= 1 {
+            return (0.5, 0.5);
+        }
+        let hx = pcg(px ^ pcg(py));
+        let seed = [hx, pcg(hx)];
+        let [x, y] = [0, 1].map(|k| f64::from(seed[k].wrapping_add(i.wrapping_mul(R2_STEP[k])) >> 8) / 16_777_216.0);
+        (x, y)
     }
 }
 

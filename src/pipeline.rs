@@ -12,7 +12,7 @@ pub struct CompileOptions {
     pub width: Option<u32>,
     /// Replaces `image.height`.
     pub height: Option<u32>,
-    /// Replaces `image.samples` (a square).
+    /// Replaces `image.samples`.
     pub samples: Option<u32>,
     /// Replaces `max_bounces`.
     pub bounces: Option<u32>,

@@ -18,6 +18,14 @@ fn primary_direction(px: vec2u, s: vec2f) -> vec3f {
 }
 {% endif %}
 
+{% if samples > 1 and not aov %}
+
+{{ library.pcg }}
+
+{{ library.sample_seed }}
+
+{{ library.sample_offset }}
+{% endif %}
 {% if aov %}
 
 // The {{ aov }} AOV of the primary ray through the pixel centre.
@@ -68,16 +76,14 @@ fn qr_main(@builtin(global_invocation_id) gid: vec3u) {
     qr_output[gid.y * qr_tile.size.x + gid.x] = vec4f(value.xyz, {{ alpha }});
 }
 {% else %}
-{% if samples_per_axis == 1 %}
+{% if samples == 1 %}
     let color = {{ trace }}({{ eye }}, primary_direction(px, vec2f(0.5)));
 {% else %}
-    // A {{ samples_per_axis }}×{{ samples_per_axis }} grid of samples at ((i + 0.5)/k, (j + 0.5)/k).
+    // {{ samples }} samples, the R2 sequence shifted per pixel (docs/semantics.md §3).
+    let seed = sample_seed(px);
     var sum = vec3f(0.0);
-    for (var j = 0u; j < {{ samples_per_axis }}u; j++) {
-        for (var i = 0u; i < {{ samples_per_axis }}u; i++) {
-            let s = (vec2f(f32(i), f32(j)) + 0.5) * {{ inv_k }};
-            sum += {{ trace }}({{ eye }}, primary_direction(px, s));
-        }
+    for (var i = 0u; i < {{ samples }}u; i++) {
+        sum += {{ trace }}({{ eye }}, primary_direction(px, sample_offset(seed, i)));
     }
     let color = sum * {{ inv_samples }};
 {% endif %}

@@ -77,10 +77,10 @@ fn warnings_point_into_the_file() {
 #[test]
 fn overridden_values_are_not_pointed_at_in_the_file() {
     let source = std::fs::read_to_string("scenes/sphere.ron").unwrap();
-    let options = quadray::CompileOptions { samples: Some(3), ..Default::default() };
-    let err = quadray::compile_source(&source, "sphere.ron", &options).expect_err("3 samples is refused");
+    let options = quadray::CompileOptions { samples: Some(257), ..Default::default() };
+    let err = quadray::compile_source(&source, "sphere.ron", &options).expect_err("257 samples is refused");
     assert!(err.is_bad_input());
-    assert_eq!(err.report(), "error: image.samples: 3 is not a square k² in 1..=256 (1, 4, 9, 16, ...)\n");
+    assert_eq!(err.report(), "error: image.samples: 257 is outside 1..=256\n");
 }
 
 /// An empty scene is valid: it renders the background.

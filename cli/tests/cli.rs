@@ -287,10 +287,10 @@ fn wrong_flags_are_named_with_their_real_ranges() {
     for (args, says) in [
         (vec!["--width", "0"], "1..=16384"),
         (vec!["--height=-3"], "1..=16384"),
-        (vec!["--samples=-4"], "square k² in 1..=256"),
-        (vec!["--samples", "-4"], "square k² in 1..=256"),
-        (vec!["--samples", "3"], "square k² in 1..=256"),
-        (vec!["--samples", "1024"], "square k² in 1..=256"),
+        (vec!["--samples=-4"], "-4 is outside 1..=256"),
+        (vec!["--samples", "-4"], "-4 is outside 1..=256"),
+        (vec!["--samples", "0"], "0 is outside 1..=256"),
+        (vec!["--samples", "1024"], "1024 is outside 1..=256"),
     ] {
         let mut all = vec!["check", scene.as_str()];
         all.extend(&args);
@@ -1048,8 +1048,11 @@ fn samples_and_bounces_override_the_scene() {
     let same = quadray(&["diff", default.to_str().unwrap(), deep.to_str().unwrap(), "--max-rmse", "0.002"]);
     assert_eq!(code(&same), 0, "mirrors.ron's own max_bounces is 8: {}", String::from_utf8_lossy(&same.stdout));
     assert!(four.exists());
-    let bad = quadray(&["render", scene.as_str(), "--samples", "3", "-o", dir.join("bad.png").to_str().unwrap()]);
-    assert_eq!(code(&bad), 2, "3 samples is not a square: {}", stderr(&bad));
+    let (three, run) = render("three", &["--samples", "3"]);
+    assert_eq!(code(&run), 0, "any count of samples: {}", stderr(&run));
+    assert!(three.exists());
+    let bad = quadray(&["render", scene.as_str(), "--samples", "300", "-o", dir.join("bad.png").to_str().unwrap()]);
+    assert_eq!(code(&bad), 2, "300 samples is past the limit: {}", stderr(&bad));
 }
 
 /// `--templates DIR` with a real folder: its files replace the built-in

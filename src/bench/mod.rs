@@ -291,7 +291,7 @@ pub fn measure(
         renderer: setting.renderer,
         width: options.width,
         height: options.height,
-        samples: compiled.ir.image.samples(),
+        samples: compiled.ir.image.samples,
         max_bounces: compiled.ir.max_bounces,
         kernel,
         table,

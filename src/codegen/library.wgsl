@@ -113,3 +113,24 @@ fn surface_hit(o: vec3f, d: vec3f, hit: Hit) -> SurfaceHit {
     let entering = dot(n_out, d) < 0.0;
     return SurfaceHit(p, n_out, entering, select(-n_out, n_out, entering));
 }
+
+// The 32-bit PCG hash (PCG-RXS-M-XS) that shifts a pixel's samples.
+fn pcg(v: u32) -> u32 {
+    let state = v * 747796405u + 2891336453u;
+    let word = ((state >> ((state >> 28u) + 4u)) ^ state) * 277803737u;
+    return (word >> 22u) ^ word;
+}
+
+// The shift of pixel px's samples, in 32-bit fixed point (docs/semantics.md §3).
+fn sample_seed(px: vec2u) -> vec2u {
+    let h = pcg(px.x ^ pcg(px.y));
+    return vec2u(h, pcg(h));
+}
+
+// Sample i's offset in the pixel: the R2 sequence (steps 2³²/φ and 2³²/φ²,
+// φ the plastic number) from the pixel's seed, in wrapping integers so that
+// every renderer takes the same offsets; the top 24 bits are exact in f32.
+fn sample_offset(seed: vec2u, i: u32) -> vec2f {
+    let u = (seed + i * vec2u(3242174889u, 2447445414u)) >> vec2u(8u);
+    return vec2f(u) * (1.0 / 16777216.0);
+}

@@ -35,7 +35,7 @@ struct Header {
     ambient: vec3f,
     height: u32,
     background: vec3f,
-    samples_per_axis: u32,
+    samples: u32,
     // The tracing frame's origin in world space: the scene is traced with
     // the eye at the origin (quadrics and lights moved on the host, in f64),
     // textures are evaluated at world positions p + origin.
@@ -43,7 +43,7 @@ struct Header {
     max_bounces: u32,
     object_count: u32,
     light_count: u32,
-    inv_k: f32,
+    _unused: f32,
     inv_samples: f32,
     // Secondary-ray origin offset, relative to max(|p|∞, |o|∞).
     offset_scale: f32,
@@ -123,10 +123,10 @@ const T_FAR: f32 = 1e30f;
 // full, the lighter child would be dropped (its contribution lost).
 const STACK_SIZE: u32 = 32u;
 
-// Whether pixels take a grid of samples. The host loads a module with this
-// false for scenes of one sample per pixel: lavapipe runs everything inside
-// a loop with a run-time trip count at about half speed, even one trip.
-const SAMPLE_GRID: bool = true;
+// Whether pixels take more than one sample. The host loads a module with
+// this false for scenes of one sample per pixel: lavapipe runs everything
+// inside a loop with a run-time trip count at about half speed, even one trip.
+const SAMPLES: bool = true;
 
 // Whether a ray can have children (a mirror or a dielectric, and
 // max_bounces > 0). The host loads a module with this false otherwise,
@@ -489,6 +489,12 @@ fn trace(eye: vec3f, dir: vec3f) -> vec3f {
     return total;
 }
 
+// library: pcg
+
+// library: sample_seed
+
+// library: sample_offset
+
 // The primary ray through sample offset s of pixel px (docs/semantics.md),
 // each component α·(X − X₀) + β·(Y − Y₀) + value about a pixel where it
 // vanishes, so that the differences are exact and a small component (a
@@ -511,16 +517,13 @@ fn qr_main(@builtin(global_invocation_id) gid: vec3u) {
         return;
     }
     let px = qr_tile.origin + gid.xy;
-    // A k×k grid of samples at ((i + 0.5)/k, (j + 0.5)/k), or the pixel
-    // centre alone in the module for one sample per pixel.
+    // The pixel's samples, the R2 sequence shifted per pixel (docs/semantics.md
+    // §3), or its centre alone in the module for one sample per pixel.
     var sum = vec3f(0.0);
-    if SAMPLE_GRID {
-        let k = header.samples_per_axis;
-        for (var j = 0u; j < k; j++) {
-            for (var i = 0u; i < k; i++) {
-                let s = (vec2f(f32(i), f32(j)) + 0.5) * header.inv_k;
-                sum += trace(header.eye, primary_direction(px, s));
-            }
+    if SAMPLES {
+        let seed = sample_seed(px);
+        for (var i = 0u; i < header.samples; i++) {
+            sum += trace(header.eye, primary_direction(px, sample_offset(seed, i)));
         }
     } else {
         sum = trace(header.eye, primary_direction(px, vec2f(0.5)));

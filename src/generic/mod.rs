@@ -78,8 +78,8 @@ pub struct Header {
     pub height: u32,
     /// offset 32
     pub background: [f32; 3],
-    /// offset 44: k of the k×k sample grid.
-    pub samples_per_axis: u32,
+    /// offset 44: samples per pixel (§3).
+    pub samples: u32,
     /// offset 48: where the tracing frame's origin (the eye) lies in world
     /// space; textures are evaluated at p + origin.
     pub origin: [f32; 3],
@@ -89,9 +89,9 @@ pub struct Header {
     pub object_count: u32,
     /// offset 68
     pub light_count: u32,
-    /// offset 72: 1/k.
-    pub inv_k: f32,
-    /// offset 76: 1/k².
+    /// offset 72: unused.
+    pub _unused: f32,
+    /// offset 76: 1/samples.
     pub inv_samples: f32,
     /// offset 80: secondary-ray origin offset relative to max(|p|∞, |o|∞).
     pub offset_scale: f32,
@@ -298,7 +298,7 @@ pub fn pack_in_frame(world: &ir::Module, frame: Frame) -> Packed {
     let origin = traced.origin;
     let module = &traced;
     let cam = &module.camera;
-    let k = module.image.samples_per_axis;
+    let samples = module.image.samples;
     let primary = crate::passes::primary_ray(module);
     let header = Header {
         eye: v3(cam.eye),
@@ -306,13 +306,13 @@ pub fn pack_in_frame(world: &ir::Module, frame: Frame) -> Packed {
         ambient: v3(module.ambient),
         height: module.image.height,
         background: v3(module.background),
-        samples_per_axis: k,
+        samples,
         origin: v3(origin),
         max_bounces: module.max_bounces,
         object_count: module.objects.len() as u32,
         light_count: module.lights.len() as u32,
-        inv_k: (1.0 / k as f64) as f32,
-        inv_samples: (1.0 / (k * k) as f64) as f32,
+        _unused: 0.0,
+        inv_samples: (1.0 / f64::from(samples)) as f32,
         offset_scale: crate::passes::SCALED_OFFSET as f32,
         min_weight: module.min_weight as f32,
         _pad: [0.0; 2],
@@ -412,12 +412,12 @@ pub fn validate_generic() -> Result<Validated, ValidateError> {
 pub fn generic_module(module: &ir::Module) -> Result<&'static naga::Module, ValidateError> {
     static MODULES: [OnceLock<Result<naga::Module, ValidateError>>; 32] = [const { OnceLock::new() }; 32];
     let tree = module.max_bounces > 0 && module.materials.iter().any(|m| m.terms.ior.is_some());
-    let grid = module.image.samples_per_axis > 1;
+    let many = module.image.samples > 1;
     let bounces = module.max_bounces > 0 && module.materials.iter().any(ir::Material::reflects);
     let one_light = module.lights.len() == 1;
     let uniform = fits_uniform(module);
     let key = usize::from(tree)
-        | usize::from(grid) << 1
+        | usize::from(many) << 1
         | usize::from(bounces) << 2
         | usize::from(one_light) << 3
         | usize::from(uniform) << 4;
@@ -426,7 +426,7 @@ pub fn generic_module(module: &ir::Module) -> Result<&'static naga::Module, Vali
         if !tree {
             source = source.replace(&stack_line(STACK_SIZE), &stack_line(1));
         }
-        for (name, on) in FLAGS.iter().zip([grid, bounces, one_light]) {
+        for (name, on) in FLAGS.iter().zip([many, bounces, one_light]) {
             source = source.replace(&flag_line(name, !on), &flag_line(name, on));
         }
         if uniform {
@@ -468,7 +468,7 @@ fn uniform_line(name: &str, ty: &str, size: usize) -> String {
 
 /// The boolean constants of [`GENERIC_WGSL`] a variant sets: the sample
 /// grid, rays with children, exactly one light.
-const FLAGS: [&str; 3] = ["SAMPLE_GRID", "BOUNCES", "ONE_LIGHT"];
+const FLAGS: [&str; 3] = ["SAMPLES", "BOUNCES", "ONE_LIGHT"];
 
 /// The line of [`GENERIC_WGSL`] that declares flag `name` with `value`.
 fn flag_line(name: &str, value: bool) -> String {
@@ -514,13 +514,14 @@ mod tests {
     }
 
     /// Every library definition is in the generic shader once, word for
-    /// word, and in the compiled showcase (spans, roots, Fresnel, the
-    /// checker, the light sample and the hit) as well.
+    /// word, and in the compiled showcase at 4 samples (spans, roots,
+    /// Fresnel, the checker, the light sample, the hit, the samples) as well.
     #[test]
     fn the_library_is_shared_word_for_word() {
         assert!(!GENERIC_WGSL.contains("// library:"));
         let source = include_str!("../../scenes/showcase.ron");
-        let showcase = crate::compile_source(source, "showcase.ron", &Default::default()).unwrap().shader.wgsl;
+        let options = crate::CompileOptions { samples: Some(4), ..Default::default() };
+        let showcase = crate::compile_source(source, "showcase.ron", &options).unwrap().shader.wgsl;
         for (name, text) in crate::codegen::library_definitions() {
             assert_eq!(GENERIC_WGSL.matches(text.as_str()).count(), 1, "{name} in the generic shader");
             if *name != "stripes" {
@@ -570,12 +571,12 @@ mod tests {
                 ("ambient", offset_of!(Header, ambient)),
                 ("height", offset_of!(Header, height)),
                 ("background", offset_of!(Header, background)),
-                ("samples_per_axis", offset_of!(Header, samples_per_axis)),
+                ("samples", offset_of!(Header, samples)),
                 ("origin", offset_of!(Header, origin)),
                 ("max_bounces", offset_of!(Header, max_bounces)),
                 ("object_count", offset_of!(Header, object_count)),
                 ("light_count", offset_of!(Header, light_count)),
-                ("inv_k", offset_of!(Header, inv_k)),
+                ("_unused", offset_of!(Header, _unused)),
                 ("inv_samples", offset_of!(Header, inv_samples)),
                 ("offset_scale", offset_of!(Header, offset_scale)),
                 ("min_weight", offset_of!(Header, min_weight)),

@@ -37,13 +37,10 @@ pub(super) fn image(image: &scene::ImageSettings) -> Result<ir::Image, LowerErro
             return Err(at(field).error(format!("{value} is outside 1..={MAX_IMAGE_SIDE}")));
         }
     }
-    // Checked in u64: the square of the root of u32::MAX's neighbours overflows u32.
-    let k = (image.samples as f64).sqrt().round() as u64;
-    if image.samples == 0 || k * k != image.samples as u64 || image.samples > MAX_SAMPLES {
-        return Err(at("samples")
-            .error(format!("{} is not a square k² in 1..={MAX_SAMPLES} (1, 4, 9, 16, ...)", image.samples)));
+    if image.samples == 0 || image.samples > MAX_SAMPLES {
+        return Err(at("samples").error(format!("{} is outside 1..={MAX_SAMPLES}", image.samples)));
     }
-    Ok(ir::Image { width: image.width, height: image.height, samples_per_axis: k as u32 })
+    Ok(ir::Image { width: image.width, height: image.height, samples: image.samples })
 }
 
 pub(super) fn light(index: usize, light: &scene::Light) -> Result<ir::Light, LowerError> {

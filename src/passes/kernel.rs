@@ -196,14 +196,13 @@ pub const SHADOW_PASS_SAVING_S: f64 = 0.15;
 
 /// Rays one invocation (one pixel, every sample) may trace within its share
 /// of [`LOOP_ITERATIONS`]: each ray runs one iteration of the trace loop and
-/// one of the light loop per light, and the sample grid loops k² + k times.
+/// one of the light loop per light, and the sample loop once per sample.
 /// Without a table the rays have every iteration; with one, a quarter, the
 /// walks of the hierarchy the rest ([`table_steps`]).
 pub fn ray_budget(module: &ir::Module, table: bool) -> u32 {
-    let k = module.image.samples_per_axis.max(1);
     let per_ray = 1 + module.lights.len() as u32;
     let share = if table { LOOP_ITERATIONS / 4 } else { LOOP_ITERATIONS };
-    (share.saturating_sub(k * k + k) / per_ray).max(1)
+    (share.saturating_sub(super::cost::sample_loop_iterations(module.image.samples)) / per_ray).max(1)
 }
 
 /// Steps (a node or a record visited) the walks of the hierarchy of one
@@ -300,7 +299,7 @@ pub(super) fn decide(
     let shadow_passes = features.shadows && shadow_saving_s >= SHADOW_PASS_SAVING_S;
     let looped_size = if shadow_passes { level - shadow } else { level } + LOOP_OVERHEAD;
     let looped = Estimate { size: looped_size, nesting: 6 + walk_nesting, pipeline_s: looped_seconds(looped_size) };
-    let rays = ray_bound(module, features) * f64::from(module.image.samples());
+    let rays = ray_bound(module, features) * f64::from(module.image.samples);
     let budget = ray_budget(module, table.is_some());
     let over_budget = rays > f64::from(budget);
 
@@ -402,11 +401,11 @@ fn first_picture(
     let counts: Vec<usize> = module.objects.iter().map(|o| o.quadrics.len()).collect();
     let lights = if features.shadows { module.lights.len() } else { 0 };
     let pixel_samples =
-        u64::from(module.image.width) * u64::from(module.image.height) * u64::from(module.image.samples());
-    let samples = f64::from(module.image.samples());
+        u64::from(module.image.width) * u64::from(module.image.height) * u64::from(module.image.samples);
+    let samples = f64::from(module.image.samples);
     let generic_s = generic_picture_seconds(pixel_samples, lights, counts.iter().sum(), rays / samples);
     let compiled_s = COMPILED_FIXED_S + pipeline_s;
-    let generic_iterations = generic_iterations(&counts, lights, rays, module.image.samples_per_axis);
+    let generic_iterations = generic_iterations(&counts, lights, rays, module.image.samples);
     let within = generic_iterations <= f64::from(LOOP_ITERATIONS);
     let inside = |b: Aabb| b.min.iter().chain(&b.max).all(|x| x.abs() <= GENERIC_NEAR);
     let near = module.origin.length() <= GENERIC_NEAR
@@ -496,8 +495,8 @@ mod tests {
         let options = crate::passes::PassOptions { kernel: KernelChoice::Unrolled, ..Default::default() };
         let spec = crate::passes::run(&module, options, Default::default());
         assert!(
-            spec.kernel.refusal().unwrap().contains("more than 64998 rays"),
-            "no light: one iteration per ray, two for the grid"
+            spec.kernel.refusal().unwrap().contains("more than 65000 rays"),
+            "no light: one iteration per ray, none for one sample"
         );
         scene.min_weight = 1.0 / 1024.0;
         let spec = crate::passes::run(&crate::lower::lower(&scene).unwrap(), options, Default::default());
@@ -561,9 +560,11 @@ mod budget_tests {
             crate::lower::lower(&crate::scene::parse(&source, "t.ron").unwrap()).unwrap()
         };
         let light = "Point(position: (0.0, 5.0, 0.0), color: (1.0, 1.0, 1.0))";
-        // One sample: the grid loops 1 + 1 times; no light: one iteration per ray.
-        assert_eq!(super::ray_budget(&scene("", 1), false), 64_998);
-        // Two lights: three iterations per ray. 16 samples: 16 + 4 for the grid.
-        assert_eq!(super::ray_budget(&scene(&format!("{light}, {light}"), 16), false), (65_000 - 20) / 3);
+        // One sample: no sample loop; no light: one iteration per ray.
+        assert_eq!(super::ray_budget(&scene("", 1), false), 65_000);
+        // Two lights: three iterations per ray. 16 samples: 16 for the loop.
+        assert_eq!(super::ray_budget(&scene(&format!("{light}, {light}"), 16), false), (65_000 - 16) / 3);
+        // Any count: 7 samples, 7 iterations.
+        assert_eq!(super::ray_budget(&scene("", 7), false), 65_000 - 7);
     }
 }

@@ -34,7 +34,7 @@ impl Default for ReferenceOptions {
 }
 
 /// The colour image: linear RGBA f32 (alpha 1), row-major, top row first,
-/// the unclamped average of the k×k samples, as the GPU's output buffer.
+/// the unclamped average of its samples (§3), as the GPU's output buffer.
 /// Rays are traced in the frame centred on the eye, as the shader traces
 /// them, so that scenes far from the origin keep every digit.
 ///
@@ -54,26 +54,25 @@ impl Default for ReferenceOptions {
 /// assert_eq!(image.rgb(0, 0), [0.0, 0.0, 1.0]); // the background
 /// ```
 pub fn render(module: &ir::Module, options: &ReferenceOptions) -> FloatImage {
-    let ir::Image { width, height, samples_per_axis } = module.image;
+    let image = module.image;
+    let ir::Image { width, height, samples } = image;
     let mut pixels = vec![0.0f32; width as usize * height as usize * 4];
     if width == 0 || height == 0 {
         return FloatImage { width, height, pixels };
     }
-    let k = samples_per_axis.max(1);
+    let samples = samples.max(1);
     let module = &module.centred_on_eye();
     let tracer = Tracer { module, origin: module.origin };
     let progress = Progress::new(options.progress, height);
     pixels.par_chunks_mut(width as usize * 4).enumerate().for_each(|(py, row)| {
         for (px, out) in row.chunks_exact_mut(4).enumerate() {
             let mut sum = DVec3::ZERO;
-            for j in 0..k {
-                for i in 0..k {
-                    let (sx, sy) = ((i as f64 + 0.5) / k as f64, (j as f64 + 0.5) / k as f64);
-                    let ray = primary_ray(&module.camera, &module.image, px as u32, py as u32, sx, sy);
-                    sum += tracer.trace(&ray, 0, 1.0);
-                }
+            for i in 0..samples {
+                let (sx, sy) = image.sample_offset(px as u32, py as u32, i);
+                let ray = primary_ray(&module.camera, &module.image, px as u32, py as u32, sx, sy);
+                sum += tracer.trace(&ray, 0, 1.0);
             }
-            let c = sum / f64::from(k * k);
+            let c = sum / f64::from(samples);
             out.copy_from_slice(&[c.x as f32, c.y as f32, c.z as f32, 1.0]);
         }
         progress.row_done();

@@ -158,7 +158,8 @@ pub struct ImageSettings {
     /// Default 480.
     #[serde(default = "default_height")]
     pub height: u32,
-    /// Samples per pixel, a square k² (a k×k grid). Default 1.
+    /// Samples per pixel, in 1..=256: the pixel centre for 1, else the R2
+    /// sequence shifted per pixel (docs/semantics.md §3). Default 1.
     #[serde(default = "default_samples")]
     pub samples: u32,
 }

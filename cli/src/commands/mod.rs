@@ -51,7 +51,7 @@ pub struct SceneOverrides {
     /// Image height in pixels.
     #[arg(long, allow_negative_numbers = true, value_parser = parse_side)]
     pub height: Option<u32>,
-    /// Samples per pixel, a square (1, 4, 9, 16, ...).
+    /// Samples per pixel, 1..=256 (the pixel centre for 1).
     #[arg(long, allow_negative_numbers = true, value_parser = parse_samples)]
     pub samples: Option<u32>,
     /// Deepest reflected or refracted ray (max_bounces).
@@ -328,16 +328,12 @@ fn parse_side(text: &str) -> Result<u32, String> {
     }
 }
 
-/// `--samples`: a square k² in the range the scene's `samples` takes.
+/// `--samples`: a count in the range the scene's `samples` takes.
 fn parse_samples(text: &str) -> Result<u32, String> {
     let max = quadray::lower::MAX_SAMPLES;
-    let square = |v: i64| {
-        let k = (v as f64).sqrt().round() as i64;
-        k * k == v
-    };
     match text.parse::<i64>() {
-        Ok(v) if (1..=i64::from(max)).contains(&v) && square(v) => Ok(v as u32),
-        _ => Err(format!("{text} is not a square k² in 1..={max} (1, 4, 9, 16, ...)")),
+        Ok(v) if (1..=i64::from(max)).contains(&v) => Ok(v as u32),
+        _ => Err(format!("{text} is outside 1..={max}")),
     }
 }
 

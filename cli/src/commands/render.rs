@@ -203,7 +203,7 @@ fn render_on_cpu(args: &RenderArgs, compiled: &quadray::Compiled, aov: Option<Ao
         args.output.display(),
         ir.image.width,
         ir.image.height,
-        rays(aov, ir.image.samples()),
+        rays(aov, ir.image.samples),
         started.elapsed()
     );
     (rendered, summary)

@@ -24,8 +24,7 @@ struct EntryCtx {
     /// The trace function of the kernel form.
     trace: &'static str,
     alpha: &'static str,
-    samples_per_axis: u32,
-    inv_k: String,
+    samples: u32,
     inv_samples: String,
     workgroup: [u32; 2],
     aov: Option<&'static str>,
@@ -42,7 +41,7 @@ pub(super) fn entry(
 ) -> (&'static str, Option<String>, Value) {
     let cam = &module.camera;
     let (w, h) = (module.image.width as f64, module.image.height as f64);
-    let k = module.image.samples_per_axis;
+    let samples = module.image.samples;
     let looped = spec.kernel.form == KernelForm::Looped;
     let ctx = EntryCtx {
         x_scale: f32_literal(2.0 / w),
@@ -55,9 +54,8 @@ pub(super) fn entry(
         eye: vec3_literal(cam.eye),
         trace: if looped { "trace" } else { "trace_0" },
         alpha: if spec.kernel.marks_cuts { "select(1.0, 0.0, qr_cut)" } else { "1.0" },
-        samples_per_axis: k,
-        inv_k: f32_literal(1.0 / k as f64),
-        inv_samples: f32_literal(1.0 / (k * k) as f64),
+        samples,
+        inv_samples: f32_literal(1.0 / f64::from(samples)),
         workgroup: options.workgroup,
         aov: options.aov.map(|a| a.name()),
         objects: !module.objects.is_empty(),

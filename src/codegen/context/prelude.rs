@@ -46,7 +46,7 @@ pub(super) fn prelude(
         eye: (o != glam::DVec3::ZERO).then(|| format!("({}, {}, {})", o.x, o.y, o.z)),
         width: u32_literal(module.image.width),
         height: u32_literal(module.image.height),
-        samples: u32_literal(module.image.samples()),
+        samples: u32_literal(module.image.samples),
         quadratic: helpers.quadratic,
         centred: helpers.centred,
         naive_roots: options.numerics.roots == crate::passes::Roots::Naive,
