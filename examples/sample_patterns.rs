@@ -1,7 +1,7 @@
 //! The sample pattern against the regular grid it replaced, on the f64
 //! reference tracer (so only the pattern differs): RMSE in 8-bit sRGB levels
-//! of each picture against a converged one (K×K jittered strata, a pattern
-//! independent of both), over the whole picture and over the far floor (the
+//! of each picture against a converged one (K×K jittered strata,
+//! `reference::render_converged`, a pattern independent of both), over the whole picture and over the far floor (the
 //! floor's pixels more than 10 units from the eye, where the checker's
 //! frequency passes the samples'). Also the converged picture at (K/2)² strata
 //! against it: how converged it is.
@@ -12,23 +12,12 @@
 use glam::DVec3;
 use quadray::Aov;
 use quadray::image_io::FloatImage;
-use quadray::reference::{Tracer, primary_ray, render_aov};
+use quadray::reference::{Tracer, primary_ray, render_aov, render_converged};
 use rayon::prelude::*;
 
 enum Pattern {
     Grid(u32),
     R2(u32),
-    /// k×k strata, each jittered by a SplitMix64 stream of the pixel: the
-    /// converged picture, independent of both patterns measured.
-    Jitter(u32),
-}
-
-fn splitmix(state: &mut u64) -> f64 {
-    *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    let mut z = *state;
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
 }
 
 fn picture(module: &quadray::ir::Module, pattern: &Pattern) -> FloatImage {
@@ -41,15 +30,6 @@ fn picture(module: &quadray::ir::Module, pattern: &Pattern) -> FloatImage {
             Pattern::Grid(k) => (0..k * k)
                 .map(|s| ((f64::from(s % k) + 0.5) / f64::from(k), (f64::from(s / k) + 0.5) / f64::from(k)))
                 .collect(),
-            Pattern::Jitter(k) => {
-                let mut state = (u64::from(py) << 32 | u64::from(px)) ^ 0x5EED;
-                let kf = f64::from(k);
-                (0..k * k)
-                    .map(|s| {
-                        ((f64::from(s % k) + splitmix(&mut state)) / kf, (f64::from(s / k) + splitmix(&mut state)) / kf)
-                    })
-                    .collect()
-            }
             Pattern::R2(n) => {
                 let image = quadray::ir::Image { samples: n, ..image };
                 (0..n).map(|i| image.sample_offset(px, py, i)).collect()
@@ -109,7 +89,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let (id, depth) = (render_aov(&module, Aov::Id), render_aov(&module, Aov::Depth));
         let far: Vec<bool> = id.data.iter().zip(&depth.data).map(|(&i, &d)| Some(i) == floor && d > 10.0).collect();
         let all = vec![true; far.len()];
-        let converged = picture(&module, &Pattern::Jitter(reference));
+        let converged = render_converged(&module, reference, &Default::default());
         let row = |label: String, image: &FloatImage| {
             println!(
                 "| {name} | {label} | {:.2} | {:.2} |",
@@ -120,7 +100,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let half = reference / 2;
         row(
             format!("{half}×{half} jittered (a quarter of the reference's samples)"),
-            &picture(&module, &Pattern::Jitter(half)),
+            &render_converged(&module, half, &Default::default()),
         );
         row("1 sample (pixel centre)".into(), &picture(&module, &Pattern::R2(1)));
         for k in [2, 4, 8] {

@@ -107,3 +107,18 @@ fn the_offsets_cover_the_pixel_evenly_for_any_count() {
         }
     }
 }
+
+/// The bench's converged reference (jittered strata) is exact on the cut
+/// wall for an even strata count: each column of strata lies wholly on
+/// one side of the pixel's centre line, so the middle column is half lit.
+#[test]
+fn the_converged_reference_splits_the_cut_wall_exactly() {
+    let compiled = quadray::compile_source(&scene(1), "samples.ron", &CompileOptions::default()).unwrap();
+    for strata in [2, 4, 16] {
+        let image = quadray::reference::render_converged(&compiled.ir, strata, &Default::default());
+        for py in 0..H {
+            assert_eq!(image.rgb(W / 2, py)[0], 0.5, "{strata}×{strata} strata, row {py}");
+            assert_eq!((image.rgb(0, py)[0], image.rgb(W - 1, py)[0]), (1.0, 0.0));
+        }
+    }
+}

@@ -1,6 +1,7 @@
 //! The converged reference a bench measures error against: the f64 CPU
-//! render at 12 bounces and 16 samples, rays whose weight falls below 1e-4
-//! not traced. Cached on disk, keyed by the scene's text, the image size and
+//! render at 12 bounces and 16 × 16 jittered strata per pixel (a pattern
+//! independent of the renderers' own, `reference::render_converged`), rays
+//! whose weight falls below 1e-4 not traced. Cached on disk, keyed by the scene's text, the image size and
 //! the quadray version, so it is computed once.
 
 use crate::Error;
@@ -11,8 +12,8 @@ use std::path::Path;
 
 /// Bounces of the converged reference.
 pub const REFERENCE_BOUNCES: u32 = 12;
-/// Samples per pixel of the converged reference.
-pub const REFERENCE_SAMPLES: u32 = 16;
+/// Strata per side of each pixel of the converged reference: 256 samples.
+pub const REFERENCE_STRATA: u32 = 16;
 /// Rays whose weight falls below this are not traced.
 pub const REFERENCE_MIN_WEIGHT: f64 = 1e-4;
 
@@ -35,7 +36,8 @@ pub fn converged_reference(
     // DefaultHasher::new() has fixed keys: the same text hashes the same way
     // in every run of one build; the version in the key covers the rest.
     let mut hasher = std::collections::hash_map::DefaultHasher::new();
-    (source, width, height, env!("CARGO_PKG_VERSION"), REFERENCE_BOUNCES, REFERENCE_SAMPLES).hash(&mut hasher);
+    (source, width, height, env!("CARGO_PKG_VERSION"), REFERENCE_BOUNCES, REFERENCE_STRATA, "jittered")
+        .hash(&mut hasher);
     let path = cache_dir.join(format!("reference-{:016x}.f32", hasher.finish()));
     let count = (width * height) as usize;
     if let Ok(bytes) = std::fs::read(&path) {
@@ -50,12 +52,11 @@ pub fn converged_reference(
     let mut scene = crate::scene::parse(source, name)?;
     scene.image.width = width;
     scene.image.height = height;
-    scene.image.samples = REFERENCE_SAMPLES;
     scene.max_bounces = REFERENCE_BOUNCES;
     scene.min_weight = REFERENCE_MIN_WEIGHT;
     let ir = crate::lower::lower(&scene).map_err(|error| Error::Lower { error, diagnostic: None })?;
     let reference = crate::reference::ReferenceOptions { progress: false };
-    let image = crate::reference::render(&ir, &reference);
+    let image = crate::reference::render_converged(&ir, REFERENCE_STRATA, &reference);
     let ids = crate::reference::render_aov(&ir, Aov::Id).data;
     let bytes: Vec<u8> = image.pixels.iter().chain(&ids).flat_map(|v| v.to_le_bytes()).collect();
     let _ = std::fs::create_dir_all(cache_dir);

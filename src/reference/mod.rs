@@ -55,24 +55,62 @@ impl Default for ReferenceOptions {
 /// ```
 pub fn render(module: &ir::Module, options: &ReferenceOptions) -> FloatImage {
     let image = module.image;
-    let ir::Image { width, height, samples } = image;
+    let samples = image.samples.max(1);
+    render_with(module, options, &|px, py, out| out.extend((0..samples).map(|i| image.sample_offset(px, py, i))))
+}
+
+/// The colour image with `strata` × `strata` jittered samples per pixel,
+/// whatever the scene's own samples: each stratum's point drawn from a
+/// SplitMix64 stream seeded by the pixel. A pattern independent of the
+/// renderers' own (§3), so that the picture it converges to can judge
+/// theirs (the bench's converged reference).
+pub fn render_converged(module: &ir::Module, strata: u32, options: &ReferenceOptions) -> FloatImage {
+    let k = strata.max(1);
+    render_with(module, options, &|px, py, out| {
+        let mut state = (u64::from(py) << 32 | u64::from(px)) ^ 0x5EED;
+        let kf = f64::from(k);
+        out.extend((0..k * k).map(|s| {
+            let x = (f64::from(s % k) + splitmix(&mut state)) / kf;
+            (x, (f64::from(s / k) + splitmix(&mut state)) / kf)
+        }))
+    })
+}
+
+/// A uniform number in [0, 1) from a SplitMix64 stream.
+fn splitmix(state: &mut u64) -> f64 {
+    *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    let mut z = *state;
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+}
+
+/// Renders each pixel as the average of the rays through the offsets
+/// `offsets` writes for it.
+fn render_with(
+    module: &ir::Module,
+    options: &ReferenceOptions,
+    offsets: &(dyn Fn(u32, u32, &mut Vec<(f64, f64)>) + Sync),
+) -> FloatImage {
+    let ir::Image { width, height, .. } = module.image;
     let mut pixels = vec![0.0f32; width as usize * height as usize * 4];
     if width == 0 || height == 0 {
         return FloatImage { width, height, pixels };
     }
-    let samples = samples.max(1);
     let module = &module.centred_on_eye();
     let tracer = Tracer { module, origin: module.origin };
     let progress = Progress::new(options.progress, height);
     pixels.par_chunks_mut(width as usize * 4).enumerate().for_each(|(py, row)| {
+        let mut points = Vec::new();
         for (px, out) in row.chunks_exact_mut(4).enumerate() {
+            points.clear();
+            offsets(px as u32, py as u32, &mut points);
             let mut sum = DVec3::ZERO;
-            for i in 0..samples {
-                let (sx, sy) = image.sample_offset(px as u32, py as u32, i);
+            for &(sx, sy) in &points {
                 let ray = primary_ray(&module.camera, &module.image, px as u32, py as u32, sx, sy);
                 sum += tracer.trace(&ray, 0, 1.0);
             }
-            let c = sum / f64::from(samples);
+            let c = sum / points.len().max(1) as f64;
             out.copy_from_slice(&[c.x as f32, c.y as f32, c.z as f32, 1.0]);
         }
         progress.row_done();
