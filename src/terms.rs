@@ -1,6 +1,6 @@
 //! The terms a material can have beside its colour, listed once.
 //!
-//! [`material_terms!`] is the list. Each stage expands it into its own part:
+//! `material_terms!` is the list. Each stage expands it into its own part:
 //! the scene's fields and defaults (`scene::Material`), their checks
 //! (`lower`), and here the [`Term`]s with what prune, codegen, the generic
 //! shader and `inspect` read of them, and [`Terms`], the checked values the
@@ -9,9 +9,11 @@
 //! the reference's `shade.rs`; tests/terms.rs fails, naming the term and
 //! the renderer, where one of them ignores a term.
 //!
-//! A new term is one entry here, its shading in those renderers, the random
-//! scenes of the tests (a struct literal there stops compiling) and its
-//! definition in docs/semantics.md §4.
+//! A new term is one entry here, its shading in those renderers (for a term
+//! that spawns rays, both trace templates and the kernel's ray bound too),
+//! its definition in docs/semantics.md §4 and its row in the README's field
+//! table (cli/tests/readme.rs names a missing one). The random test scenes
+//! draw every field from the list.
 
 /// The list. Per term: the feature as prune's notes and `inspect` name it;
 /// what it needs to show at all (`Always`, `Lights`, `Bounces`); when a
@@ -22,8 +24,8 @@
 /// (`Literal`, it shapes the code), a comment for the WGSL struct, and the
 /// range random test scenes draw it from.
 macro_rules! material_terms {
-    ($($then:ident)::+) => {
-        $($then)::+! {
+    ($($then:ident)::+ $([$($args:tt)*])?) => {
+        $($then)::+! { $([$($args)*])?
             Diffuse {
                 feature: "diffuse term",
                 needs: Always,
@@ -93,6 +95,27 @@ macro_rules! ir_type {
     (Optional) => { Option<f64> };
     (Colour) => { glam::DVec3 };
 }
+
+/// The list's fields alone, in order, for the stages that need only them
+/// (the scene's struct, the lowering's checks):
+/// `material_terms!(crate::terms::fields_of [callback])` calls
+/// `callback! { $(#[doc])* name: Kind = default, Check; ... }`.
+macro_rules! fields_of {
+    ([$($then:ident)::+] $(
+        $term:ident {
+            feature: $feature:literal,
+            needs: $needs:ident,
+            used: |$u:ident| $used:expr,
+            shown: |$s:ident| $shown:expr,
+            absent: $absent:literal,
+            example: $example:literal,
+            fields: { $( $(#[$doc:meta])* $field:ident : $kind:ident = $default:expr, $check:ident, $live:ident, $note:literal, $lo:literal..$hi:literal; )+ },
+        },
+    )+) => {
+        $($then)::+! { $($( $(#[$doc])* $field: $kind = $default, $check; )+)+ }
+    };
+}
+pub(crate) use fields_of;
 
 macro_rules! define_terms {
     ($(

@@ -84,24 +84,14 @@ pub(super) fn material(index: usize, name: &str, m: &scene::Material) -> Result<
 
 // The terms' checks, expanded from the one list (`crate::terms`).
 macro_rules! lower_terms {
-    ($(
-        $term:ident {
-            feature: $feature:literal,
-            needs: $needs:ident,
-            used: |$u:ident| $used:expr,
-            shown: |$s:ident| $shown:expr,
-            absent: $absent:literal,
-            example: $example:literal,
-            fields: { $( $(#[$doc:meta])* $field:ident : $kind:ident = $default:expr, $check:ident, $live:ident, $note:literal, $lo:literal..$hi:literal; )+ },
-        },
-    )+) => {
+    ($( $(#[$doc:meta])* $field:ident : $kind:ident = $default:expr, $check:ident; )+) => {
         fn terms(m: &scene::Material, at: &dyn Fn(&'static str) -> Place) -> Result<Terms, LowerError> {
-            Ok(Terms { $($($field: Checked::checked(&m.$field, Check::$check, &at(stringify!($field)))?,)+)+ })
+            Ok(Terms { $($field: Checked::checked(&m.$field, Check::$check, &at(stringify!($field)))?,)+ })
         }
     };
 }
 
-crate::terms::material_terms!(lower_terms);
+crate::terms::material_terms!(crate::terms::fields_of[lower_terms]);
 
 /// A scene value checked into its IR value.
 trait Checked: Sized {

@@ -5,17 +5,7 @@ use serde::Deserialize;
 
 // The scene's material type, expanded from the one list of terms.
 macro_rules! scene_material {
-    ($(
-        $term:ident {
-            feature: $feature:literal,
-            needs: $needs:ident,
-            used: |$u:ident| $used:expr,
-            shown: |$s:ident| $shown:expr,
-            absent: $absent:literal,
-            example: $example:literal,
-            fields: { $( $(#[$doc:meta])* $field:ident : $kind:ident = $default:expr, $check:ident, $live:ident, $note:literal, $lo:literal..$hi:literal; )+ },
-        },
-    )+) => {
+    ($( $(#[$doc:meta])* $field:ident : $kind:ident = $default:expr, $check:ident; )+) => {
         /// A Phong-Blinn material with optional mirror and dielectric terms:
         /// a colour or a texture, and the terms of the one list
         /// (`crate::terms`), each defaulting as its doc says.
@@ -34,23 +24,23 @@ macro_rules! scene_material {
             pub color: Option<Vec3>,
             /// A procedural colour, evaluated in world space.
             pub texture: Option<Texture>,
-            $($(
+            $(
                 $(#[$doc])*
                 pub $field: crate::terms::scene_type!($kind),
-            )+)+
+            )+
         }
 
         impl Default for Material {
             /// White, and each term at its default: fully diffuse, no
             /// specular, mirror or dielectric term.
             fn default() -> Self {
-                Self { color: None, texture: None, $($($field: $default,)+)+ }
+                Self { color: None, texture: None, $($field: $default,)+ }
             }
         }
     };
 }
 
-crate::terms::material_terms!(scene_material);
+crate::terms::material_terms!(crate::terms::fields_of[scene_material]);
 
 /// Procedural textures.
 ///
