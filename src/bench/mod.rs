@@ -81,7 +81,7 @@ pub fn sweep(quick: bool) -> Vec<Setting> {
     for &b in bounces {
         out.push(Setting { bounces: Some(b), ..Setting::base(&format!("max_bounces={b}")) });
     }
-    let samples: &[u32] = if quick { &[4] } else { &[4, 9, 16] };
+    let samples: &[u32] = if quick { &[4] } else { &[4, 16, 64] };
     for &s in samples {
         out.push(Setting { samples: Some(s), ..Setting::base(&format!("samples={s}")) });
     }
