@@ -184,3 +184,24 @@ fn the_shape_transform_applies_before_the_objects() {
         &[v(3.0, 0.0, -1.6), v(3.0, 0.6, -1.0), v(3.0, 0.0, 0.0)],
     );
 }
+
+/// `fov_x` sets the horizontal field of view: tan(fov_y/2) =
+/// tan(fov_x/2)·height/width, so a 90° fov_x at 800×400 is the camera of
+/// fov_y = 2·atan(1/2) ≈ 53.13°, and a picture's left and right edges are
+/// 45° off the view direction.
+#[test]
+fn fov_x_sets_the_horizontal_field_of_view() {
+    let lower = |fov: &str| {
+        let source = format!(
+            "Scene(camera: (eye: (0.0, 0.0, 5.0), look_at: (0.0, 0.0, 0.0), {fov}), image: (width: 800, height: 400))"
+        );
+        quadray::lower::lower(&quadray::scene::parse(&source, "fov.ron").unwrap()).unwrap().camera
+    };
+    let wide = lower("fov_x: 90.0");
+    assert!((wide.tan_half_fov - 0.5).abs() < 1e-15, "{}", wide.tan_half_fov);
+    // The edge ray: forward + tan_half_fov·(w/h)·right, at 45°.
+    let edge = wide.forward + wide.right * (wide.tan_half_fov * 2.0);
+    assert!((edge.angle_between(wide.forward).to_degrees() - 45.0).abs() < 1e-12);
+    let tall = lower(&format!("fov_y: {:?}", 2.0 * 0.5f64.atan().to_degrees()));
+    assert!((tall.tan_half_fov - wide.tan_half_fov).abs() < 1e-15);
+}

@@ -112,7 +112,7 @@ fn readme_defaults_are_the_parsers() {
     let v3 = |(a, b, c): (f64, f64, f64)| format!("({a}, {b}, {c})");
     let expected: Vec<(&str, String)> = vec![
         ("camera.up", v3(scene.camera.up)),
-        ("camera.fov_y", scene.camera.fov_y.to_string()),
+        ("camera.fov_y", scene.camera.vertical_fov(640, 480).to_string()),
         ("image.width", scene.image.width.to_string()),
         ("image.height", scene.image.height.to_string()),
         ("image.samples", scene.image.samples.to_string()),

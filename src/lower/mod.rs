@@ -66,8 +66,8 @@ pub struct Warning {
 
 /// Lowers a parsed scene to the IR.
 pub fn lower(scene: &Scene) -> Result<ir::Module, LowerError> {
-    let camera = settings::camera(&scene.camera)?;
     let image = settings::image(&scene.image)?;
+    let camera = settings::camera(&scene.camera, &image)?;
     if scene.max_bounces > MAX_BOUNCES {
         return Err(Place::root()
             .field("max_bounces")

@@ -8,7 +8,7 @@ use crate::scene;
 use crate::terms::{Check, Terms};
 use glam::DVec3;
 
-pub(super) fn camera(camera: &scene::Camera) -> Result<ir::Camera, LowerError> {
+pub(super) fn camera(camera: &scene::Camera, image: &ir::Image) -> Result<ir::Camera, LowerError> {
     let at = |field| Place::root().field("camera").field(field);
     let eye = vector(&at("eye"), camera.eye)?;
     let look_at = vector(&at("look_at"), camera.look_at)?;
@@ -23,11 +23,23 @@ pub(super) fn camera(camera: &scene::Camera) -> Result<ir::Camera, LowerError> {
             .also(&at("look_at"), "the view direction ends here"));
     }
     let right = right.normalize();
-    let fov = number(&at("fov_y"), camera.fov_y)?;
-    if !(fov > 0.0 && fov < 180.0) {
-        return Err(at("fov_y").error(format!("{fov} is outside (0, 180) degrees")));
-    }
-    Ok(ir::Camera { eye, forward, right, up: right.cross(forward), tan_half_fov: (fov.to_radians() / 2.0).tan() })
+    let checked = |field: &'static str, fov: f64| {
+        let fov = number(&at(field), fov)?;
+        if fov > 0.0 && fov < 180.0 {
+            Ok(fov)
+        } else {
+            Err(at(field).error(format!("{fov} is outside (0, 180) degrees")))
+        }
+    };
+    let (w, h) = (f64::from(image.width), f64::from(image.height));
+    let tan_half_fov = match (camera.fov_y, camera.fov_x) {
+        (Some(_), Some(_)) => {
+            return Err(at("fov_x").error("give fov_x or fov_y, not both").also(&at("fov_y"), "fov_y given here"));
+        }
+        (None, Some(x)) => (checked("fov_x", x)?.to_radians() / 2.0).tan() * h / w,
+        (y, None) => (checked("fov_y", y.unwrap_or(scene::DEFAULT_FOV_Y))?.to_radians() / 2.0).tan(),
+    };
+    Ok(ir::Camera { eye, forward, right, up: right.cross(forward), tan_half_fov })
 }
 
 pub(super) fn image(image: &scene::ImageSettings) -> Result<ir::Image, LowerError> {

@@ -112,7 +112,11 @@ impl Default for Scene {
 /// ```
 /// let c: quadray::scene::Camera = quadray::scene::from_str(
 ///     "(eye: (0.0, 1.5, 6.0), look_at: (0.0, 0.8, 0.0), up: (0.0, 1.0, 0.0), fov_y: 40.0)").unwrap();
-/// assert_eq!(c.fov_y, 40.0);
+/// assert_eq!(c.vertical_fov(640, 480), 40.0);
+/// // The horizontal field of view instead: 2·atan(tan(60°/2)·480/640).
+/// let wide: quadray::scene::Camera = quadray::scene::from_str(
+///     "(eye: (0.0, 1.5, 6.0), look_at: (0.0, 0.8, 0.0), fov_x: 60.0)").unwrap();
+/// assert!((wide.vertical_fov(640, 480) - 46.826).abs() < 1e-3);
 /// ```
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -124,23 +128,43 @@ pub struct Camera {
     /// Default (0, 1, 0).
     #[serde(default = "default_up")]
     pub up: Vec3,
-    /// Vertical field of view in degrees, in (0, 180). Default 40.
-    #[serde(default = "default_fov")]
-    pub fov_y: f64,
+    /// Vertical field of view in degrees, in (0, 180). Default 40 when
+    /// neither it nor `fov_x` is given.
+    #[serde(default)]
+    pub fov_y: Option<f64>,
+    /// Horizontal field of view in degrees, in (0, 180), instead of `fov_y`.
+    #[serde(default)]
+    pub fov_x: Option<f64>,
 }
+
+impl Camera {
+    /// The vertical field of view in degrees of a `width` × `height`
+    /// picture: `fov_y`, or the one `fov_x` gives, tan(fov_y/2) =
+    /// tan(fov_x/2)·height/width, or the default 40.
+    pub fn vertical_fov(&self, width: u32, height: u32) -> f64 {
+        match (self.fov_y, self.fov_x) {
+            (Some(y), _) => y,
+            (None, Some(x)) => {
+                let tan_y = (x.to_radians() / 2.0).tan() * f64::from(height) / f64::from(width);
+                2.0 * tan_y.atan().to_degrees()
+            }
+            (None, None) => DEFAULT_FOV_Y,
+        }
+    }
+}
+
+/// The vertical field of view when a camera gives none, in degrees.
+pub const DEFAULT_FOV_Y: f64 = 40.0;
 
 impl Default for Camera {
     /// At (0, 0, 5) looking at the origin.
     fn default() -> Self {
-        Self { eye: (0.0, 0.0, 5.0), look_at: (0.0, 0.0, 0.0), up: default_up(), fov_y: default_fov() }
+        Self { eye: (0.0, 0.0, 5.0), look_at: (0.0, 0.0, 0.0), up: default_up(), fov_y: None, fov_x: None }
     }
 }
 
 fn default_up() -> Vec3 {
     (0.0, 1.0, 0.0)
-}
-fn default_fov() -> f64 {
-    40.0
 }
 
 /// Output size and anti-aliasing.

@@ -223,7 +223,7 @@ fn object_hit(quadrics: &[Placed], d: V) -> Option<f64> {
 /// the object's index + 1, as `render --aov id` writes it.
 pub fn id_image(scene: &Scene, width: u32, height: u32) -> Vec<u32> {
     let c = &scene.camera;
-    let camera = Camera::new(v(c.eye), v(c.look_at), v(c.up), c.fov_y, width, height);
+    let camera = Camera::new(v(c.eye), v(c.look_at), v(c.up), c.vertical_fov(width, height), width, height);
     let objects = placed(scene);
     let mut ids = Vec::with_capacity((width * height) as usize);
     for py in 0..height {

@@ -118,7 +118,7 @@ pub fn decode([r, g, b]: [u8; 3]) -> u32 {
 fn camera(scene: &Scene) -> String {
     let c = &scene.camera;
     let (w, h) = (scene.image.width, scene.image.height);
-    let cam = Camera::new(c.eye.into(), c.look_at.into(), c.up.into(), c.fov_y, w, h);
+    let cam = Camera::new(c.eye.into(), c.look_at.into(), c.up.into(), c.vertical_fov(w, h), w, h);
     let scale = |v: [f64; 3], k: f64| (v[0] * k, v[1] * k, v[2] * k);
     let right = scale(cam.right, 2.0 * cam.tan * cam.width / cam.height);
     let up = scale(cam.up, 2.0 * cam.tan);

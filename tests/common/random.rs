@@ -166,7 +166,13 @@ pub fn valid_scene() -> impl Strategy<Value = Scene> {
             let names: Vec<String> = (0..materials.len()).map(|i| format!("m{i}")).collect();
             Scene {
                 // The view runs along −z, never along the up axis y.
-                camera: scene::Camera { eye: (look_at.0, look_at.1, 8.0), look_at, up: (0.0, 1.0, 0.0), fov_y },
+                camera: scene::Camera {
+                    eye: (look_at.0, look_at.1, 8.0),
+                    look_at,
+                    up: (0.0, 1.0, 0.0),
+                    fov_y: Some(fov_y),
+                    fov_x: None,
+                },
                 image: scene::ImageSettings { width: 64, height: 48, samples: 4 },
                 max_bounces,
                 min_weight: scene::DEFAULT_MIN_WEIGHT,
