@@ -13,7 +13,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let module = quadray::compile_source(&source, "showcase.ron", &options).map_err(|e| e.report())?.ir;
     let start = std::time::Instant::now();
     let image = render(&module, &ReferenceOptions::default());
-    println!("showcase 640×480 reference render: {:.2?} on {} threads", start.elapsed(), rayon_threads());
+    println!("showcase 640×480 reference render: {:.2?} on {} threads", start.elapsed(), available_threads());
     let ours = image.to_srgb8();
     let gpu = image::open(root.join("docs/showcase.png"))?.to_rgba8();
     let c = quadray::metrics::compare_rgba8(&ours, &gpu)?;
@@ -24,6 +24,6 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     Ok(())
 }
 
-fn rayon_threads() -> usize {
+fn available_threads() -> usize {
     std::thread::available_parallelism().map_or(1, usize::from)
 }

@@ -9,11 +9,9 @@
 //! `cargo run --release --example sample_patterns -- [WIDTH HEIGHT K] [SCENES...]`
 //! (default 320 240 32 showcase.ron textured.ron)
 
-use glam::DVec3;
 use quadray::Aov;
 use quadray::image_io::FloatImage;
-use quadray::reference::{Tracer, primary_ray, render_aov, render_converged};
-use rayon::prelude::*;
+use quadray::reference::{render, render_aov, render_converged, render_offsets};
 
 enum Pattern {
     Grid(u32),
@@ -21,35 +19,20 @@ enum Pattern {
 }
 
 fn picture(module: &quadray::ir::Module, pattern: &Pattern) -> FloatImage {
-    let module = module.centred_on_eye();
-    let tracer = Tracer { module: &module, origin: module.origin };
-    let image = module.image;
-    let (w, h) = (image.width, image.height);
-    let offsets = |px: u32, py: u32| -> Vec<(f64, f64)> {
-        match *pattern {
-            Pattern::Grid(k) => (0..k * k)
-                .map(|s| ((f64::from(s % k) + 0.5) / f64::from(k), (f64::from(s / k) + 0.5) / f64::from(k)))
-                .collect(),
-            Pattern::R2(n) => {
-                let image = quadray::ir::Image { samples: n, ..image };
-                (0..n).map(|i| image.sample_offset(px, py, i)).collect()
-            }
+    match *pattern {
+        Pattern::Grid(k) => {
+            let kf = f64::from(k);
+            let grid = |_, _, out: &mut Vec<(f64, f64)>| {
+                out.extend((0..k * k).map(|s| ((f64::from(s % k) + 0.5) / kf, (f64::from(s / k) + 0.5) / kf)))
+            };
+            render_offsets(module, &Default::default(), &grid)
         }
-    };
-    let mut pixels = vec![0.0f32; (w * h * 4) as usize];
-    pixels.par_chunks_mut(w as usize * 4).enumerate().for_each(|(py, row)| {
-        for (px, out) in row.chunks_exact_mut(4).enumerate() {
-            let points = offsets(px as u32, py as u32);
-            let mut sum = DVec3::ZERO;
-            for &(sx, sy) in &points {
-                let ray = primary_ray(&module.camera, &module.image, px as u32, py as u32, sx, sy);
-                sum += tracer.trace(&ray, 0, 1.0);
-            }
-            let c = sum / points.len() as f64;
-            out.copy_from_slice(&[c.x as f32, c.y as f32, c.z as f32, 1.0]);
+        Pattern::R2(n) => {
+            let module =
+                quadray::ir::Module { image: quadray::ir::Image { samples: n, ..module.image }, ..module.clone() };
+            render(&module, &Default::default())
         }
-    });
-    FloatImage { width: w, height: h, pixels }
+    }
 }
 
 /// RMSE in 8-bit sRGB levels over the pixels `mask` keeps.

@@ -56,7 +56,7 @@ impl Default for ReferenceOptions {
 pub fn render(module: &ir::Module, options: &ReferenceOptions) -> FloatImage {
     let image = module.image;
     let samples = image.samples.max(1);
-    render_with(module, options, &|px, py, out| out.extend((0..samples).map(|i| image.sample_offset(px, py, i))))
+    render_offsets(module, options, &|px, py, out| out.extend((0..samples).map(|i| image.sample_offset(px, py, i))))
 }
 
 /// The colour image with `strata` × `strata` jittered samples per pixel,
@@ -66,7 +66,7 @@ pub fn render(module: &ir::Module, options: &ReferenceOptions) -> FloatImage {
 /// theirs (the bench's converged reference).
 pub fn render_converged(module: &ir::Module, strata: u32, options: &ReferenceOptions) -> FloatImage {
     let k = strata.max(1);
-    render_with(module, options, &|px, py, out| {
+    render_offsets(module, options, &|px, py, out| {
         let mut state = (u64::from(py) << 32 | u64::from(px)) ^ 0x5EED;
         let kf = f64::from(k);
         out.extend((0..k * k).map(|s| {
@@ -85,9 +85,11 @@ fn splitmix(state: &mut u64) -> f64 {
     ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
 }
 
-/// Renders each pixel as the average of the rays through the offsets
-/// `offsets` writes for it.
-fn render_with(
+/// The colour image with each pixel the average of the rays through the
+/// offsets in [0, 1)² that `offsets(px, py, out)` appends for it: the loop
+/// [`render`] and [`render_converged`] share, open to patterns of one's own
+/// (`examples/sample_patterns.rs` traces the old regular grid with it).
+pub fn render_offsets(
     module: &ir::Module,
     options: &ReferenceOptions,
     offsets: &(dyn Fn(u32, u32, &mut Vec<(f64, f64)>) + Sync),
