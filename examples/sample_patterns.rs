@@ -3,19 +3,23 @@
 //! of each picture against a converged one (K×K jittered strata,
 //! `reference::render_converged`, a pattern independent of both), over the whole picture and over the far floor (the
 //! floor's pixels more than 10 units from the eye, where the checker's
-//! frequency passes the samples'). Also the converged picture at (K/2)² strata
-//! against it: how converged it is.
+//! frequency passes the samples'), with textures point sampled and
+//! box-filtered over each sample's ray cone (docs/semantics.md §5). Also the
+//! converged picture at (K/2)² strata against it: how converged it is.
 //!
 //! `cargo run --release --example sample_patterns -- [WIDTH HEIGHT K] [SCENES...]`
 //! (default 320 240 32 showcase.ron textured.ron)
 
 use quadray::Aov;
 use quadray::image_io::FloatImage;
+use quadray::ir::TextureFilter;
 use quadray::reference::{render, render_aov, render_converged, render_offsets};
 
 enum Pattern {
+    /// k × k regular points, textures point sampled.
     Grid(u32),
-    R2(u32),
+    /// n samples of the R2 sequence, textures point sampled or box-filtered.
+    R2(u32, TextureFilter),
 }
 
 fn picture(module: &quadray::ir::Module, pattern: &Pattern) -> FloatImage {
@@ -25,11 +29,11 @@ fn picture(module: &quadray::ir::Module, pattern: &Pattern) -> FloatImage {
             let grid = |_, _, out: &mut Vec<(f64, f64)>| {
                 out.extend((0..k * k).map(|s| ((f64::from(s % k) + 0.5) / kf, (f64::from(s / k) + 0.5) / kf)))
             };
-            render_offsets(module, &Default::default(), &grid)
+            render_offsets(module, &Default::default(), 0.0, &grid)
         }
-        Pattern::R2(n) => {
-            let module =
-                quadray::ir::Module { image: quadray::ir::Image { samples: n, ..module.image }, ..module.clone() };
+        Pattern::R2(n, texture_filter) => {
+            let image = quadray::ir::Image { samples: n, texture_filter, ..module.image };
+            let module = quadray::ir::Module { image, ..module.clone() };
             render(&module, &Default::default())
         }
     }
@@ -85,10 +89,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             format!("{half}×{half} jittered (a quarter of the reference's samples)"),
             &render_converged(&module, half, &Default::default()),
         );
-        row("1 sample (pixel centre)".into(), &picture(&module, &Pattern::R2(1)));
+        row("1 sample (pixel centre), point".into(), &picture(&module, &Pattern::R2(1, TextureFilter::Point)));
+        row("1 sample (pixel centre), box-filtered".into(), &picture(&module, &Pattern::R2(1, TextureFilter::Box)));
         for k in [2, 4, 8] {
-            row(format!("grid {k}×{k}"), &picture(&module, &Pattern::Grid(k)));
-            row(format!("R2, {} samples", k * k), &picture(&module, &Pattern::R2(k * k)));
+            row(format!("grid {k}×{k}, point"), &picture(&module, &Pattern::Grid(k)));
+            row(format!("R2, {} samples, point", k * k), &picture(&module, &Pattern::R2(k * k, TextureFilter::Point)));
+            row(
+                format!("R2, {} samples, box-filtered", k * k),
+                &picture(&module, &Pattern::R2(k * k, TextureFilter::Box)),
+            );
         }
         println!("| {name} | far-floor pixels | {} of {} | |", far.iter().filter(|&&f| f).count(), far.len());
     }

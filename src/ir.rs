@@ -74,6 +74,21 @@ pub struct Image {
     pub height: u32,
     /// Samples per pixel, in 1..=MAX_SAMPLES.
     pub samples: u32,
+    /// How procedural textures are sampled (§5).
+    pub texture_filter: TextureFilter,
+}
+
+/// The most boxes a filtered texture's footprint is split into along the
+/// ray (§5.1); library.wgsl's `footprint` writes it as 8.0.
+pub const MAX_TEXTURE_TAPS: u32 = 8;
+
+/// How a procedural texture is sampled at a hit (§5).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+pub enum TextureFilter {
+    /// Box-filtered over the footprint of the sample's ray cone.
+    Box,
+    /// At the hit point alone.
+    Point,
 }
 
 /// The step of the R2 sequence in 32-bit fixed point: round(2³² / φ) and
@@ -88,6 +103,18 @@ pub fn pcg(v: u32) -> u32 {
 }
 
 impl Image {
+    /// The spread of each sample's ray cone when a pixel has `samples`
+    /// samples (§5): its width grows by this per unit of path length. A
+    /// pixel's side at unit distance along the view is 2·tan(fov_y/2)/H;
+    /// each of n samples covers 1/√n of it. 0 when textures are point
+    /// sampled.
+    pub fn cone_spread(&self, camera: &Camera, samples: u32) -> f64 {
+        match self.texture_filter {
+            TextureFilter::Point => 0.0,
+            TextureFilter::Box => 2.0 * camera.tan_half_fov / f64::from(self.height) / f64::from(samples.max(1)).sqrt(),
+        }
+    }
+
     /// The offset in [0, 1)² of sample `i` of pixel (px, py) (§3): the pixel
     /// centre when the pixel has one sample, else the R2 sequence shifted
     /// by a hash of the pixel, in wrapping 32-bit integers, so that every
@@ -380,6 +407,13 @@ impl Coeffs {
 }
 
 impl Module {
+    /// Whether textures are box-filtered over ray cones (§5.1): some
+    /// material has one, and the image's filter is Box.
+    pub fn filters_textures(&self) -> bool {
+        self.image.texture_filter == TextureFilter::Box
+            && self.materials.iter().any(|m| !matches!(m.surface, Surface::Solid(_)))
+    }
+
     /// Per object, the numbers of its quadrics across the scene (q0, q1, ...
     /// in scene order): the one numbering the passes, the shader's
     /// functions, `hit.quadric` and `inspect` share.

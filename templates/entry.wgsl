@@ -77,13 +77,13 @@ fn qr_main(@builtin(global_invocation_id) gid: vec3u) {
 }
 {% else %}
 {% if samples == 1 %}
-    let color = {{ trace }}({{ eye }}, primary_direction(px, vec2f(0.5)));
+    let color = {{ trace }}({{ eye }}, primary_direction(px, vec2f(0.5)){% if cone %}, vec2f(0.0, {{ cone }}){% endif %});
 {% else %}
     // {{ samples }} samples, the R2 sequence shifted per pixel (docs/semantics.md §3).
     let seed = sample_seed(px);
     var sum = vec3f(0.0);
     for (var i = 0u; i < {{ samples }}u; i++) {
-        sum += {{ trace }}({{ eye }}, primary_direction(px, sample_offset(seed, i)));
+        sum += {{ trace }}({{ eye }}, primary_direction(px, sample_offset(seed, i)){% if cone %}, vec2f(0.0, {{ cone }}){% endif %});
     }
     let color = sum * {{ inv_samples }};
 {% endif %}

@@ -14,6 +14,22 @@ fn offset_origin(p: vec3f, o: vec3f, n: vec3f) -> vec3f {
     return p + n * {{ fixed_offset_value }};
 }
 {% endif %}
+{% if filtered %}
+
+{{ library.square_box }}
+
+{{ library.Footprint }}
+
+{{ library.footprint }}
+{% if checker %}
+
+{{ library.checker_box }}
+{% endif %}
+{% if stripes %}
+
+{{ library.stripes_box }}
+{% endif %}
+{% else %}
 {% if checker %}
 
 {{ library.checker }}
@@ -21,6 +37,7 @@ fn offset_origin(p: vec3f, o: vec3f, n: vec3f) -> vec3f {
 {% if stripes %}
 
 {{ library.stripes }}
+{% endif %}
 {% endif %}
 
 // What a hit sees of its material.
@@ -35,9 +52,9 @@ struct Surface {
 }
 
 // The material at p of a hit with this surface case (hit.surface): one
-// case per material. One
+// case per material{% if filtered %}, textures averaged over the footprint fp{% endif %}. One
 // exit, ranges of at most {{ max_cases }} cases (see surface_normal).
-fn surface_at(surface: u32, p: vec3f, n_out: vec3f) -> Surface {
+fn surface_at(surface: u32, p: vec3f, n_out: vec3f{% if filtered %}, fp: Footprint{% endif %}) -> Surface {
     var s: Surface;
 {% for chunk in cases %}
     if surface >= {{ chunk[0].label }}u && surface <= {{ (chunk | last).label }}u {

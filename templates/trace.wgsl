@@ -8,14 +8,14 @@ const MIN_WEIGHT: f32 = {{ min_weight }};
 
 {% endif %}
 {% if level == 0 %}
-// Primary rays{% if last %}, the only depth traced{% endif %}.
-fn trace_0(o: vec3f, d: vec3f) -> vec3f {
+// Primary rays{% if last %}, the only depth traced{% endif %}{% if filtered %}; cone is the ray cone's width at o and its spread{% endif %}.
+fn trace_0(o: vec3f, d: vec3f{% if filtered %}, cone: vec2f{% endif %}) -> vec3f {
 {% if not last %}
     let w = 1.0;
 {% endif %}
 {% else %}
-// Rays of depth {{ level }}{% if last %}, the deepest traced{% endif %}; w is the path weight.
-fn trace_{{ level }}(o: vec3f, d: vec3f, w: f32) -> vec3f {
+// Rays of depth {{ level }}{% if last %}, the deepest traced{% endif %}; w is the path weight{% if filtered %}, cone the ray cone's width at o and its spread{% endif %}.
+fn trace_{{ level }}(o: vec3f, d: vec3f, w: f32{% if filtered %}, cone: vec2f{% endif %}) -> vec3f {
 {% endif %}
 {% if objects %}
     let hit = intersect_scene(o, d);
@@ -26,7 +26,13 @@ fn trace_{{ level }}(o: vec3f, d: vec3f, w: f32) -> vec3f {
     let p = h.p;
     let n = h.n;
     let entering = h.entering;
+{% if filtered %}
+    // The cone's width at the hit: its textures' footprint (§5).
+    let width = cone.x + cone.y * hit.t;
+    let s = surface_at(hit.surface, p, h.n_out, footprint(d, h.n_out, width));
+{% else %}
     let s = surface_at(hit.surface, p, h.n_out);
+{% endif %}
     var color = {{ local() }};
 {% if not last and dielectric %}
     // The two branches of the ray tree, reflected and refracted, through
@@ -51,12 +57,12 @@ fn trace_{{ level }}(o: vec3f, d: vec3f, w: f32) -> vec3f {
         if wi > 0.0 && w * wi >= MIN_WEIGHT {
             let child_o = offset_origin(p, o, select(n, -n, i == 1u));
             let child_d = select(reflect(d, n), refracted, i == 1u);
-            color += wi * trace_{{ level + 1 }}(child_o, child_d, w * wi);
+            color += wi * trace_{{ level + 1 }}(child_o, child_d, w * wi{% if filtered %}, vec2f(width, cone.y){% endif %});
         }
     }
 {% elif not last and mirror %}
     if s.mirror > 0.0 && w * s.mirror >= MIN_WEIGHT {
-        color += s.mirror * trace_{{ level + 1 }}(offset_origin(p, o, n), reflect(d, n), w * s.mirror);
+        color += s.mirror * trace_{{ level + 1 }}(offset_origin(p, o, n), reflect(d, n), w * s.mirror{% if filtered %}, vec2f(width, cone.y){% endif %});
     }
 {% endif %}
     return color;

@@ -5,7 +5,13 @@
             let p = h.p;
             let n = h.n;
             let entering = h.entering;
+{% if filtered %}
+            // The cone's width at the hit: its textures' footprint (§5).
+            let width = ray.width + spread * hit.t;
+            let s = surface_at(hit.surface, p, h.n_out, footprint(d, h.n_out, width));
+{% else %}
             let s = surface_at(hit.surface, p, h.n_out);
+{% endif %}
 {% endmacro %}
 {% macro children(object) %}
             if ray.depth < {{ max_depth }} {
@@ -23,7 +29,7 @@
                     reflected += f.x;
                     let w = ray.w * (1.0 - f.x);
                     if w > 0.0 && w >= MIN_WEIGHT {
-                        pending[count] = Ray(offset_origin(p, o, -n), f.yzw, w, ray.depth + 1u);
+                        pending[count] = Ray(offset_origin(p, o, -n), f.yzw, w, ray.depth + 1u{{ ", width" if filtered }});
                         count++;
                     }
                 }
@@ -32,7 +38,7 @@
                 let w = ray.w * s.mirror;
 {% endif %}
                 if w > 0.0 && w >= MIN_WEIGHT {
-                    ray = Ray(offset_origin(p, o, n), reflect(d, n), w, ray.depth + 1u);
+                    ray = Ray(offset_origin(p, o, n), reflect(d, n), w, ray.depth + 1u{{ ", width" if filtered }});
                     continue;
                 }
             }
@@ -55,12 +61,16 @@ const RAY_BUDGET: u32 = {{ ray_budget }};
 var<private> qr_traced: u32 = 0u;
 
 // A ray of the tree: origin, direction, the product of the mirror and
-// Fresnel weights on its path from the primary ray, and its depth.
+// Fresnel weights on its path from the primary ray, and its depth{% if filtered %}; the
+// width of its cone at o (§5){% endif %}.
 struct Ray {
     o: vec3f,
     d: vec3f,
     w: f32,
     depth: u32,
+{% if filtered %}
+    width: f32,
+{% endif %}
 }
 
 {% if cast %}
@@ -77,6 +87,10 @@ struct Shading {
     start: vec3f,
     entering: bool,
     s: Surface,
+{% if filtered %}
+    // The cone's width at the hit, its children's at their origin.
+    width: f32,
+{% endif %}
 {% if nested %}
     // The object hit (1-based), for the index outside it.
     object: u32,
@@ -94,8 +108,15 @@ struct Shading {
 {% else %}
 // No dielectric: each ray has at most one child, a chain with nothing pending.
 {% endif %}
+{% if filtered %}
+// cone: the primary ray's cone, its width at o0 and its spread.
+fn trace(o0: vec3f, d0: vec3f, cone: vec2f) -> vec3f {
+    let spread = cone.y;
+    var ray = Ray(o0, d0, 1.0, 0u, cone.x);
+{% else %}
 fn trace(o0: vec3f, d0: vec3f) -> vec3f {
     var ray = Ray(o0, d0, 1.0, 0u);
+{% endif %}
     var color = vec3f(0.0);
 {% if stack > 0 %}
     var pending: array<Ray, {{ stack }}>;
@@ -150,6 +171,9 @@ fn trace(o0: vec3f, d0: vec3f) -> vec3f {
             let entering = shade.entering;
 {% endif %}
             let s = shade.s;
+{% if filtered %}
+            let width = shade.width;
+{% endif %}
 {{ children("shade.object") }}{% endif %}
         } else if hit.object == 0u {
             color += ray.w * {{ background }};
@@ -157,7 +181,7 @@ fn trace(o0: vec3f, d0: vec3f) -> vec3f {
 {{ surface() }}{% if ambient %}
             color += ray.w * ({{ ambient }} * s.color);
 {% endif %}
-            shade = Shading(p, o, d, n, offset_origin(p, o, n), entering, s{{ ", hit.object" if nested }});
+            shade = Shading(p, o, d, n, offset_origin(p, o, n), entering, s{{ ", width" if filtered }}{{ ", hit.object" if nested }});
             light = 0u;
             continue;
         }

@@ -15,9 +15,11 @@ const SIZE: (u32, u32) = (161, 121);
 const MAX_ID_MISMATCH: f64 = 0.0001;
 /// Largest colour RMSE (1/255) of the robust numerics, but for the scenes below.
 const MAX_RMSE: f64 = 1.1;
-/// Measured above MAX_RMSE, with their own limits: grazing refraction at the
-/// glass ball's rim, which no precision makes well-conditioned.
-const KNOWN_RMSE: &[(&str, f64)] = &[("tangent_sphere.ron", 2.5)];
+/// Measured above MAX_RMSE, with their own limits: none since textures are
+/// box-filtered. tangent_sphere.ron (grazing refraction at the glass ball's
+/// rim, which no precision makes well-conditioned, seeing the checker floor
+/// through it) was at most 2.5; its rim now sees the floor's average.
+const KNOWN_RMSE: &[(&str, f64)] = &[];
 /// Largest share of lit diffuse pixels wrongly in shadow, robust numerics.
 const MAX_ACNE: f64 = 0.0002;
 

@@ -73,6 +73,74 @@ fn stripes(x: f32, width: f32, phase: f32, a: vec3f, b: vec3f) -> vec3f {
     return select(b, a, s - 2.0 * floor(0.5 * s) == 0.0);
 }
 
+// The square wave (-1)^floor(x) box-filtered over [x - w/2, x + w/2], w
+// in cells: its integral, a triangle wave, differenced across the box and
+// divided by w. x is first folded into its period [0, 2), exactly, so the
+// difference keeps its digits; below w = 1e-3 the cancellation would cost
+// more than the filter changes, and the point value is taken.
+fn square_box(x: f32, w: f32) -> f32 {
+    let f = x - 2.0 * floor(0.5 * x);
+    let lo = f - 0.5 * w;
+    let hi = f + 0.5 * w;
+    let integral_lo = 1.0 - abs(1.0 - (lo - 2.0 * floor(0.5 * lo)));
+    let integral_hi = 1.0 - abs(1.0 - (hi - 2.0 * floor(0.5 * hi)));
+    return select(select(-1.0, 1.0, f < 1.0), (integral_hi - integral_lo) / w, w >= 1e-3);
+}
+
+// Where a ray cone meets a surface, the footprint a texture is averaged
+// over (docs/semantics.md §5): `taps` boxes of widths w along the world
+// axes, centred `step` apart along the ray's direction in the surface,
+// that together cover the ellipse the cone cuts, `width` across the ray
+// and width/|n·d| along it. One box over the whole ellipse would average a
+// checker seen diagonally to grey where its cells keep their colour.
+struct Footprint {
+    w: vec3f,
+    step: vec3f,
+    taps: u32,
+}
+
+// The footprint of a cone `width` across, for a ray along unit d meeting a
+// surface of unit normal n: ceil(1/|n·d|) taps, at most 8, so that each
+// box is about as long as it is wide (one for a cone of width 0); |n·d| is
+// held at 1e-4 or more.
+fn footprint(d: vec3f, n: vec3f, width: f32) -> Footprint {
+    let across = cross(n, d);
+    let sine = length(across);
+    if sine < 1e-6 {
+        // Head-on: a disc, whatever the axes in the surface.
+        return Footprint(width * sqrt(max(vec3f(0.0), 1.0 - n * n)), vec3f(0.0), 1u);
+    }
+    let u = across / sine;
+    let v = cross(n, u);
+    let c = max(abs(dot(n, d)), 1e-4);
+    let taps = select(u32(min(ceil(1.0 / c), 8.0)), 1u, width == 0.0);
+    let part = width / c / f32(taps);
+    return Footprint(sqrt(width * width * u * u + part * part * v * v), v * part, taps);
+}
+
+// checker averaged over footprint f: per box, the product of the filtered
+// square waves is the filtered parity; the boxes' mean mixes a and b.
+fn checker_box(p: vec3f, size: f32, phase: vec3f, a: vec3f, b: vec3f, f: Footprint) -> vec3f {
+    let k = f.w / size;
+    var parity = 0.0;
+    for (var i = 0u; i < f.taps; i++) {
+        let q = (p + f.step * (f32(i) - 0.5 * f32(f.taps - 1u))) / size + phase;
+        parity += square_box(q.x, k.x) * square_box(q.y, k.y) * square_box(q.z, k.z);
+    }
+    return mix(b, a, 0.5 + 0.5 * parity / f32(f.taps));
+}
+
+// stripes averaged over footprint f, x and step the chosen coordinate's
+// and w its width.
+fn stripes_box(x: f32, width: f32, phase: f32, a: vec3f, b: vec3f, step: f32, w: f32, taps: u32) -> vec3f {
+    var parity = 0.0;
+    for (var i = 0u; i < taps; i++) {
+        let q = (x + step * (f32(i) - 0.5 * f32(taps - 1u))) / width + phase;
+        parity += square_box(q, w / width);
+    }
+    return mix(b, a, 0.5 + 0.5 * parity / f32(taps));
+}
+
 // Light i as seen from p: unit direction l toward it, distance, colour.
 struct LightSample {
     l: vec3f,

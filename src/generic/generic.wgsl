@@ -43,7 +43,9 @@ struct Header {
     max_bounces: u32,
     object_count: u32,
     light_count: u32,
-    _unused: f32,
+    // Each sample's ray cone widens by this per unit of path length; 0
+    // when textures are point sampled (docs/semantics.md §5).
+    spread: f32,
     inv_samples: f32,
     // Secondary-ray origin offset, relative to max(|p|∞, |o|∞).
     offset_scale: f32,
@@ -309,9 +311,15 @@ fn offset_origin(p: vec3f, o: vec3f, n: vec3f) -> vec3f {
     return p + n * (header.offset_scale * m + 1e-30f);
 }
 
-// library: checker
+// library: square_box
 
-// library: stripes
+// library: Footprint
+
+// library: footprint
+
+// library: checker_box
+
+// library: stripes_box
 
 // What a hit sees of its material.
 struct Surface {
@@ -321,17 +329,18 @@ struct Surface {
     ior_outside: f32,
 }
 
-// The material of object k (0-based) at p; the outside index only when the
-// hit spawns rays (`bounce`), the only time it is read.
-fn surface_at(k: u32, p: vec3f, n_out: vec3f, bounce: bool) -> Surface {
+// The material of object k (0-based) at p, textures averaged over the
+// footprint fp (zero widths: the point value); the outside index only when
+// the hit spawns rays (`bounce`), the only time it is read.
+fn surface_at(k: u32, p: vec3f, n_out: vec3f, fp: Footprint, bounce: bool) -> Surface {
     let m = materials[objects[k].material];
     var color = m.color_a;
     if m.pattern != PATTERN_SOLID {
         let q = (p + header.origin) - n_out * m.epsilon;
         if m.pattern == PATTERN_CHECKER {
-            color = checker(q, m.scale, vec3f(0.0), m.color_a, m.color_b);
+            color = checker_box(q, m.scale, vec3f(0.0), m.color_a, m.color_b, fp);
         } else {
-            color = stripes(q[m.axis], m.scale, 0.0, m.color_a, m.color_b);
+            color = stripes_box(q[m.axis], m.scale, 0.0, m.color_a, m.color_b, fp.step[m.axis], fp.w[m.axis], fp.taps);
         }
     }
     var ior_outside = 1.0;
@@ -389,22 +398,25 @@ fn direct_light(p: vec3f, o: vec3f, n: vec3f, d: vec3f, s: Surface) -> vec3f {
 // library: fresnel
 
 // A ray of the tree with the product of the weights on its path from the
-// primary ray; it contributes weight · (its local shading).
+// primary ray; it contributes weight · (its local shading). width: its
+// cone's width at o (§5).
 struct Ray {
     o: vec3f,
     weight: f32,
     d: vec3f,
     depth: u32,
+    width: f32,
 }
 
-// The radiance of a ray that has no children: its hit's local light.
+// The radiance of a primary ray that has no children: its hit's local light.
 fn trace_once(o: vec3f, d: vec3f) -> vec3f {
     let hit = intersect_scene(o, d);
     if hit.object == 0u {
         return header.background;
     }
     let h = surface_hit(o, d, hit);
-    let s = surface_at(hit.object - 1u, h.p, h.n_out, false);
+    let fp = footprint(d, h.n_out, header.spread * hit.t);
+    let s = surface_at(hit.object - 1u, h.p, h.n_out, fp, false);
     var color = header.ambient * s.color;
     if header.light_count > 0u {
         color += direct_light(h.p, o, h.n, d, s);
@@ -419,7 +431,7 @@ fn trace(eye: vec3f, dir: vec3f) -> vec3f {
     }
     var stack: array<Ray, STACK_SIZE>;
     var top = 0u;
-    var ray = Ray(eye, 1.0, dir, 0u);
+    var ray = Ray(eye, 1.0, dir, 0u, 0.0);
     var total = vec3f(0.0);
     loop {
         let hit = intersect_scene(ray.o, ray.d);
@@ -433,7 +445,9 @@ fn trace(eye: vec3f, dir: vec3f) -> vec3f {
             let entering = h.entering;
             let n = h.n;
             let bounce = ray.depth < header.max_bounces;
-            let s = surface_at(hit.object - 1u, p, n_out, bounce);
+            // The cone's width at the hit: its textures' footprint (§5).
+            let width = ray.width + header.spread * hit.t;
+            let s = surface_at(hit.object - 1u, p, n_out, footprint(ray.d, n_out, width), bounce);
             var color = header.ambient * s.color;
             if header.light_count > 0u {
                 color += direct_light(p, ray.o, n, ray.d, s);
@@ -454,8 +468,8 @@ fn trace(eye: vec3f, dir: vec3f) -> vec3f {
                 // Children too faint to matter are not traced (semantics §7).
                 let path = ray.weight * w;
                 w = select(vec2f(0.0), w, path > vec2f(0.0) & path >= vec2f(header.min_weight));
-                let reflect_ray = Ray(offset_origin(p, ray.o, n), ray.weight * w.x, reflect(ray.d, n), depth);
-                let refract_ray = Ray(offset_origin(p, ray.o, -n), ray.weight * w.y, refracted, depth);
+                let reflect_ray = Ray(offset_origin(p, ray.o, n), ray.weight * w.x, reflect(ray.d, n), depth, width);
+                let refract_ray = Ray(offset_origin(p, ray.o, -n), ray.weight * w.y, refracted, depth, width);
                 if w.x > 0.0 && w.y > 0.0 {
                     // Continue with the heavier child, keep the other for later.
                     var lighter = refract_ray;

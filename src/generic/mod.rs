@@ -89,8 +89,9 @@ pub struct Header {
     pub object_count: u32,
     /// offset 68
     pub light_count: u32,
-    /// offset 72: unused.
-    pub _unused: f32,
+    /// offset 72: each sample's ray-cone spread, 0 for point-sampled
+    /// textures (§5).
+    pub spread: f32,
     /// offset 76: 1/samples.
     pub inv_samples: f32,
     /// offset 80: secondary-ray origin offset relative to max(|p|∞, |o|∞).
@@ -311,7 +312,7 @@ pub fn pack_in_frame(world: &ir::Module, frame: Frame) -> Packed {
         max_bounces: module.max_bounces,
         object_count: module.objects.len() as u32,
         light_count: module.lights.len() as u32,
-        _unused: 0.0,
+        spread: module.image.cone_spread(cam, samples) as f32,
         inv_samples: (1.0 / f64::from(samples)) as f32,
         offset_scale: crate::passes::SCALED_OFFSET as f32,
         min_weight: module.min_weight as f32,
@@ -515,19 +516,30 @@ mod tests {
 
     /// Every library definition is in the generic shader once, word for
     /// word, and in the compiled showcase at 4 samples (spans, roots,
-    /// Fresnel, the checker, the light sample, the hit, the samples) as well.
+    /// Fresnel, the filtered checker, the light sample, the hit, the
+    /// samples) as well; the point-sampled textures, which the generic
+    /// shader takes as a footprint of width 0, in the showcase with
+    /// `texture_filter: Point`.
     #[test]
     fn the_library_is_shared_word_for_word() {
         assert!(!GENERIC_WGSL.contains("// library:"));
         let source = include_str!("../../scenes/showcase.ron");
         let options = crate::CompileOptions { samples: Some(4), ..Default::default() };
         let showcase = crate::compile_source(source, "showcase.ron", &options).unwrap().shader.wgsl;
+        let point = source.replace("image: (", "image: (texture_filter: Point, ");
+        let point = crate::compile_source(&point, "showcase.ron", &options).unwrap().shader.wgsl;
         for (name, text) in crate::codegen::library_definitions() {
-            assert_eq!(GENERIC_WGSL.matches(text.as_str()).count(), 1, "{name} in the generic shader");
-            if *name != "stripes" {
-                assert_eq!(showcase.matches(text.as_str()).count(), 1, "{name} in the compiled showcase");
+            let point_only = ["checker", "stripes"].contains(name);
+            let in_generic = if point_only { 0 } else { 1 };
+            assert_eq!(GENERIC_WGSL.matches(text.as_str()).count(), in_generic, "{name} in the generic shader");
+            let compiled = if point_only { &point } else { &showcase };
+            if !name.starts_with("stripes") {
+                assert_eq!(compiled.matches(text.as_str()).count(), 1, "{name} in the compiled showcase");
             }
         }
+        // The tap limit the shaders write is the one the passes budget for.
+        let footprint = crate::codegen::library_definition("footprint").unwrap();
+        assert!(footprint.contains(&format!("{}.0", crate::ir::MAX_TEXTURE_TAPS)));
         // The stable roots, not the textbook ones.
         assert!(crate::codegen::library_definition("span_quadratic").unwrap().contains("span_roots"));
     }
@@ -576,7 +588,7 @@ mod tests {
                 ("max_bounces", offset_of!(Header, max_bounces)),
                 ("object_count", offset_of!(Header, object_count)),
                 ("light_count", offset_of!(Header, light_count)),
-                ("_unused", offset_of!(Header, _unused)),
+                ("spread", offset_of!(Header, spread)),
                 ("inv_samples", offset_of!(Header, inv_samples)),
                 ("offset_scale", offset_of!(Header, offset_scale)),
                 ("min_weight", offset_of!(Header, min_weight)),

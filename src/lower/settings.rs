@@ -52,7 +52,11 @@ pub(super) fn image(image: &scene::ImageSettings) -> Result<ir::Image, LowerErro
     if image.samples == 0 || image.samples > MAX_SAMPLES {
         return Err(at("samples").error(format!("{} is outside 1..={MAX_SAMPLES}", image.samples)));
     }
-    Ok(ir::Image { width: image.width, height: image.height, samples: image.samples })
+    let texture_filter = match image.texture_filter {
+        scene::TextureFilter::Box => ir::TextureFilter::Box,
+        scene::TextureFilter::Point => ir::TextureFilter::Point,
+    };
+    Ok(ir::Image { width: image.width, height: image.height, samples: image.samples, texture_filter })
 }
 
 pub(super) fn light(index: usize, light: &scene::Light) -> Result<ir::Light, LowerError> {

@@ -139,13 +139,14 @@ pub fn generic_picture_seconds(pixel_samples: u64, lights: usize, quadrics: usiz
 /// Loop iterations the generic shader may run for one pixel, at most, given
 /// at most `rays` rays per pixel: per ray a pass over every object, its
 /// quadrics and each candidate's inside tests against the others, the same
-/// per light for the shadow ray, and the lights; per pixel the sample loop.
+/// per light for the shadow ray, the lights and a filtered texture's `taps`;
+/// per pixel the sample loop.
 /// Lavapipe ends an invocation's loops past 65,535 iterations without a
 /// word ([`super::LOOP_ITERATIONS`]), so past that the generic shader's
 /// picture would be wrong and it is not chosen.
-pub fn generic_iterations(quadric_counts: &[usize], lights: usize, rays: f64, samples: u32) -> f64 {
+pub fn generic_iterations(quadric_counts: &[usize], lights: usize, taps: u32, rays: f64, samples: u32) -> f64 {
     let per_pass: usize = quadric_counts.iter().map(|&q| 1 + q + 2 * q * q).sum();
-    let per_ray = (per_pass * (1 + lights) + lights) as f64;
+    let per_ray = (per_pass * (1 + lights) + lights) as f64 + f64::from(taps);
     rays * per_ray + f64::from(sample_loop_iterations(samples))
 }
 

@@ -195,14 +195,20 @@ pub const UNROLLED_BUDGET_S: f64 = 0.2;
 pub const SHADOW_PASS_SAVING_S: f64 = 0.15;
 
 /// Rays one invocation (one pixel, every sample) may trace within its share
-/// of [`LOOP_ITERATIONS`]: each ray runs one iteration of the trace loop and
-/// one of the light loop per light, and the sample loop once per sample.
-/// Without a table the rays have every iteration; with one, a quarter, the
-/// walks of the hierarchy the rest ([`table_steps`]).
+/// of [`LOOP_ITERATIONS`]: each ray runs one iteration of the trace loop,
+/// one of the light loop per light and, where textures are filtered, up to
+/// MAX_TEXTURE_TAPS of a texture's tap loop; the sample loop runs once per
+/// sample. Without a table the rays have every iteration; with one, a
+/// quarter, the walks of the hierarchy the rest ([`table_steps`]).
 pub fn ray_budget(module: &ir::Module, table: bool) -> u32 {
-    let per_ray = 1 + module.lights.len() as u32;
+    let per_ray = 1 + module.lights.len() as u32 + tap_iterations(module);
     let share = if table { LOOP_ITERATIONS / 4 } else { LOOP_ITERATIONS };
     (share.saturating_sub(super::cost::sample_loop_iterations(module.image.samples)) / per_ray).max(1)
+}
+
+/// The most iterations a hit's texture runs in its tap loop (§5.1).
+fn tap_iterations(module: &ir::Module) -> u32 {
+    if module.filters_textures() { ir::MAX_TEXTURE_TAPS } else { 0 }
 }
 
 /// Steps (a node or a record visited) the walks of the hierarchy of one
@@ -405,7 +411,7 @@ fn first_picture(
     let samples = f64::from(module.image.samples);
     let generic_s = generic_picture_seconds(pixel_samples, lights, counts.iter().sum(), rays / samples);
     let compiled_s = COMPILED_FIXED_S + pipeline_s;
-    let generic_iterations = generic_iterations(&counts, lights, rays, module.image.samples);
+    let generic_iterations = generic_iterations(&counts, lights, tap_iterations(module), rays, module.image.samples);
     let within = generic_iterations <= f64::from(LOOP_ITERATIONS);
     let inside = |b: Aabb| b.min.iter().chain(&b.max).all(|x| x.abs() <= GENERIC_NEAR);
     let near = module.origin.length() <= GENERIC_NEAR
@@ -551,14 +557,15 @@ mod first_picture_tests {
 mod budget_tests {
     #[test]
     fn the_budget_shares_lavapipes_iterations_between_rays_lights_and_samples() {
-        let scene = |lights: &str, samples: u32| {
+        let textured = |lights: &str, samples: u32, material: &str| {
             let source = format!(
                 r#"Scene(camera: (eye: (0.0, 0.0, 5.0), look_at: (0.0, 0.0, 0.0)), image: (samples: {samples}),
-                lights: [{lights}], materials: {{ "m": () }},
+                lights: [{lights}], materials: {{ "m": ({material}) }},
                 objects: [(name: "a", material: "m", shape: [Sphere(center: (0.0, 0.0, 0.0), radius: 1.0)])])"#
             );
             crate::lower::lower(&crate::scene::parse(&source, "t.ron").unwrap()).unwrap()
         };
+        let scene = |lights: &str, samples: u32| textured(lights, samples, "");
         let light = "Point(position: (0.0, 5.0, 0.0), color: (1.0, 1.0, 1.0))";
         // One sample: no sample loop; no light: one iteration per ray.
         assert_eq!(super::ray_budget(&scene("", 1), false), 65_000);
@@ -566,5 +573,9 @@ mod budget_tests {
         assert_eq!(super::ray_budget(&scene(&format!("{light}, {light}"), 16), false), (65_000 - 16) / 3);
         // Any count: 7 samples, 7 iterations.
         assert_eq!(super::ray_budget(&scene("", 7), false), 65_000 - 7);
+        // A filtered texture: up to 8 tap iterations a hit, besides its ray
+        // and its light.
+        let checker = "texture: Checker(a: (1.0, 1.0, 1.0), b: (0.0, 0.0, 0.0), size: 1.0)";
+        assert_eq!(super::ray_budget(&textured(light, 1, checker), false), 65_000 / 10);
     }
 }

@@ -56,6 +56,11 @@ pub fn notes(module: &ir::Module, f: &Features) -> Vec<FeatureNote> {
         ),
         ("checker texture", f.checker, "no material uses it".into()),
         ("stripes texture", f.stripes, "no material uses it".into()),
+        (
+            "texture filtering (ray cones)",
+            f.filtered_textures,
+            if f.checker || f.stripes { "image.texture_filter is Point" } else { "no material has a texture" }.into(),
+        ),
         ("trace levels beyond 0", f.trace_levels > 1, format!("{no_bounce}: no secondary ray is ever spawned")),
     ]);
     entries.into_iter().map(|(feature, kept, why)| FeatureNote { feature, left_out: (!kept).then_some(why) }).collect()
@@ -71,6 +76,7 @@ fn everything(module: &ir::Module) -> Features {
         nested_dielectrics: bounces,
         checker: true,
         stripes: true,
+        filtered_textures: module.image.texture_filter == ir::TextureFilter::Box,
         trace_levels: module.max_bounces + 1,
     }
 }
@@ -90,6 +96,9 @@ pub struct Features {
     pub checker: bool,
     /// Some material has a stripes texture.
     pub stripes: bool,
+    /// Textures are box-filtered over each ray's cone (§5): rays carry
+    /// their cone's width. Only with a texture and the Box filter.
+    pub filtered_textures: bool,
     /// Number of trace levels emitted: 1 + max_bounces when rays bounce, else 1.
     pub trace_levels: u32,
 }
@@ -114,12 +123,15 @@ pub fn used(module: &ir::Module) -> Features {
             Needs::Bounces => module.max_bounces > 0 && used(&|m| m.terms.uses(t)),
         })
         .collect();
+    let checker = used(&|m| matches!(m.surface, Surface::Checker { .. }));
+    let stripes = used(&|m| matches!(m.surface, Surface::Stripes { .. }));
     Features {
         shadows: lit,
         terms,
         nested_dielectrics: dielectric_objects > 1 && module.max_bounces > 0,
-        checker: used(&|m| matches!(m.surface, Surface::Checker { .. })),
-        stripes: used(&|m| matches!(m.surface, Surface::Stripes { .. })),
+        checker,
+        stripes,
+        filtered_textures: module.filters_textures(),
         trace_levels: if bounces { module.max_bounces + 1 } else { 1 },
     }
 }

@@ -10,7 +10,7 @@ mod tests;
 
 pub use aov::{Aov, AovImage, render_aov};
 pub use intersect::{Hit, Inside, Ray, contains_point, inside_along_ray, intersect, object_hit, occluded};
-pub use shade::{ORIGIN_OFFSET, Tracer, fresnel, offset_origin, outside_ior, surface_color};
+pub use shade::{Footprint, ORIGIN_OFFSET, Tracer, fresnel, offset_origin, outside_ior, square_box, surface_color};
 
 use crate::image_io::FloatImage;
 use crate::ir;
@@ -56,17 +56,22 @@ impl Default for ReferenceOptions {
 pub fn render(module: &ir::Module, options: &ReferenceOptions) -> FloatImage {
     let image = module.image;
     let samples = image.samples.max(1);
-    render_offsets(module, options, &|px, py, out| out.extend((0..samples).map(|i| image.sample_offset(px, py, i))))
+    let spread = image.cone_spread(&module.camera, samples);
+    render_offsets(module, options, spread, &|px, py, out| {
+        out.extend((0..samples).map(|i| image.sample_offset(px, py, i)))
+    })
 }
 
 /// The colour image with `strata` × `strata` jittered samples per pixel,
 /// whatever the scene's own samples: each stratum's point drawn from a
 /// SplitMix64 stream seeded by the pixel. A pattern independent of the
 /// renderers' own (§3), so that the picture it converges to can judge
-/// theirs (the bench's converged reference).
+/// theirs (the bench's converged reference). Textures are point sampled
+/// whatever the scene's filter: the average of many point samples is the
+/// pixel's true colour, which the filter approximates (§5).
 pub fn render_converged(module: &ir::Module, strata: u32, options: &ReferenceOptions) -> FloatImage {
     let k = strata.max(1);
-    render_offsets(module, options, &|px, py, out| {
+    render_offsets(module, options, 0.0, &|px, py, out| {
         let mut state = (u64::from(py) << 32 | u64::from(px)) ^ 0x5EED;
         let kf = f64::from(k);
         out.extend((0..k * k).map(|s| {
@@ -89,9 +94,11 @@ fn splitmix(state: &mut u64) -> f64 {
 /// offsets in [0, 1)² that `offsets(px, py, out)` appends for it: the loop
 /// [`render`] and [`render_converged`] share, open to patterns of one's own
 /// (`examples/sample_patterns.rs` traces the old regular grid with it).
+/// `spread` is each sample's cone spread ([`ir::Image::cone_spread`]).
 pub fn render_offsets(
     module: &ir::Module,
     options: &ReferenceOptions,
+    spread: f64,
     offsets: &(dyn Fn(u32, u32, &mut Vec<(f64, f64)>) + Sync),
 ) -> FloatImage {
     let ir::Image { width, height, .. } = module.image;
@@ -100,7 +107,7 @@ pub fn render_offsets(
         return FloatImage { width, height, pixels };
     }
     let module = &module.centred_on_eye();
-    let tracer = Tracer { module, origin: module.origin };
+    let tracer = Tracer { module, origin: module.origin, spread };
     let progress = Progress::new(options.progress, height);
     pixels.par_chunks_mut(width as usize * 4).enumerate().for_each(|(py, row)| {
         let mut points = Vec::new();
@@ -110,7 +117,7 @@ pub fn render_offsets(
             let mut sum = DVec3::ZERO;
             for &(sx, sy) in &points {
                 let ray = primary_ray(&module.camera, &module.image, px as u32, py as u32, sx, sy);
-                sum += tracer.trace(&ray, 0, 1.0);
+                sum += tracer.trace(&ray, 0, 1.0, 0.0);
             }
             let c = sum / points.len().max(1) as f64;
             out.copy_from_slice(&[c.x as f32, c.y as f32, c.z as f32, 1.0]);

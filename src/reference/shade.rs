@@ -34,25 +34,82 @@ pub fn fresnel(cos_i: f64, n1: f64, n2: f64) -> (f64, Option<f64>) {
     (0.5 * (rs * rs + rp * rp), Some(cos_t))
 }
 
-/// The material colour C at p (§5); `n_out` is the unflipped outward normal.
-pub fn surface_color(surface: &Surface, p: DVec3, n_out: DVec3) -> DVec3 {
-    let even = |v: f64| v.rem_euclid(2.0) == 0.0;
+/// The material colour C at p (§5); `n_out` is the unflipped outward
+/// normal and `footprint` the boxes each texture is averaged over
+/// ([`Footprint::POINT`]: the point value).
+pub fn surface_color(surface: &Surface, p: DVec3, n_out: DVec3, footprint: &Footprint) -> DVec3 {
+    let taps = f64::from(footprint.taps);
+    // The boxes' centres: `step` apart, about q.
+    let centres = |q: DVec3| (0..footprint.taps).map(move |i| q + footprint.step * (f64::from(i) - 0.5 * (taps - 1.0)));
     match *surface {
         Surface::Solid(c) => c,
         Surface::Checker { a, b, size } => {
             let q = p - n_out * (size * crate::ir::TEXTURE_INSET);
-            let cell = (q / size).floor();
-            if even(cell.x + cell.y + cell.z) { a } else { b }
+            let k = footprint.w / size;
+            let parity: f64 = centres(q)
+                .map(|c| c / size)
+                .map(|c| square_box(c.x, k.x) * square_box(c.y, k.y) * square_box(c.z, k.z))
+                .sum();
+            b.lerp(a, 0.5 + 0.5 * parity / taps)
         }
         Surface::Stripes { a, b, width, axis } => {
             let q = p - n_out * (width * crate::ir::TEXTURE_INSET);
-            let x = match axis {
-                0 => q.x,
-                1 => q.y,
-                _ => q.z,
-            };
-            if even((x / width).floor()) { a } else { b }
+            let parity: f64 = centres(q).map(|c| square_box(c[axis] / width, footprint.w[axis] / width)).sum();
+            b.lerp(a, 0.5 + 0.5 * parity / taps)
         }
+    }
+}
+
+/// The square wave (−1)^⌊x⌋ averaged over [x − w/2, x + w/2] (§5): its
+/// integral, the triangle wave T, differenced across the box over w; the
+/// point value below w = 1e-3, as the shaders take it.
+pub fn square_box(x: f64, w: f64) -> f64 {
+    let point = if x.rem_euclid(2.0) < 1.0 { 1.0 } else { -1.0 };
+    if w < 1e-3 {
+        return point;
+    }
+    let integral = |y: f64| 1.0 - (1.0 - y.rem_euclid(2.0)).abs();
+    (integral(x + 0.5 * w) - integral(x - 0.5 * w)) / w
+}
+
+/// Where a ray cone meets a surface, what a texture is averaged over (§5):
+/// `taps` boxes of widths `w` along the world axes, centred `step` apart.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Footprint {
+    /// Each box's width along x, y and z.
+    pub w: DVec3,
+    /// From one box's centre to the next.
+    pub step: DVec3,
+    /// How many boxes, 1..=MAX_TAPS.
+    pub taps: u32,
+}
+
+impl Footprint {
+    /// The most boxes a footprint is split into.
+    pub const MAX_TAPS: u32 = crate::ir::MAX_TEXTURE_TAPS;
+
+    /// The hit point alone.
+    pub const POINT: Footprint = Footprint { w: DVec3::ZERO, step: DVec3::ZERO, taps: 1 };
+
+    /// The footprint of a cone `width` across, for a ray along unit d
+    /// meeting a surface of unit normal n: an ellipse `width` across the
+    /// ray and width/|n·d| along it (|n·d| held at 1e-4 or more), cut along
+    /// the ray into ⌈1/|n·d|⌉ parts (at most MAX_TAPS; one for width 0),
+    /// each covered by the box bounding it.
+    pub fn of(d: DVec3, n: DVec3, width: f64) -> Footprint {
+        let across = n.cross(d);
+        let sine = across.length();
+        if sine < 1e-6 {
+            let w = width * (DVec3::ONE - n * n).max(DVec3::ZERO).map(f64::sqrt);
+            return Footprint { w, step: DVec3::ZERO, taps: 1 };
+        }
+        let u = across / sine;
+        let v = n.cross(u);
+        let c = n.dot(d).abs().max(1e-4);
+        let taps = if width == 0.0 { 1.0 } else { (1.0 / c).ceil().min(f64::from(Self::MAX_TAPS)) };
+        let part = width / c / taps;
+        let w = (width * width * u * u + part * part * v * v).map(f64::sqrt);
+        Footprint { w, step: v * part, taps: taps as u32 }
     }
 }
 
@@ -101,12 +158,16 @@ pub struct Tracer<'a> {
     /// Where the module's frame has its origin in world space, where
     /// textures are defined ([`crate::ir::Module::centred_on_eye`]).
     pub origin: DVec3,
+    /// How fast a ray's cone widens per unit of path length
+    /// ([`crate::ir::Image::cone_spread`]; 0: textures point sampled).
+    pub spread: f64,
 }
 
 impl Tracer<'_> {
     /// trace(ray, depth) of §4; `weight` is the product of the mirror and
-    /// Fresnel factors on the path from the primary ray (1 there).
-    pub fn trace(&self, ray: &Ray, depth: u32, weight: f64) -> DVec3 {
+    /// Fresnel factors on the path from the primary ray (1 there), `width`
+    /// its cone's width at the ray's origin (0 at the eye, §5).
+    pub fn trace(&self, ray: &Ray, depth: u32, weight: f64, width: f64) -> DVec3 {
         let module = self.module;
         let Some(hit) = intersect(module, ray, 0.0) else {
             return module.background;
@@ -119,7 +180,9 @@ impl Tracer<'_> {
         let n_out = hit.normal;
         let entering = n_out.dot(d) < 0.0;
         let n = if entering { n_out } else { -n_out };
-        let color = surface_color(&material.surface, p + self.origin, n_out);
+        // The cone's width at the hit; children start with it (§5).
+        let width = width + self.spread * hit.t;
+        let color = surface_color(&material.surface, p + self.origin, n_out, &Footprint::of(d, n_out, width));
         let mut radiance = module.ambient * color + self.direct(material, color, p, n, d);
 
         if depth >= module.max_bounces {
@@ -143,20 +206,20 @@ impl Tracer<'_> {
         if reflect_weight > 0.0 {
             let dir = (d - 2.0 * d.dot(n) * n).normalize_or_zero();
             let child = Ray { origin: offset_origin(p, n), dir };
-            radiance += reflect_weight * self.child(&child, depth, weight * reflect_weight);
+            radiance += reflect_weight * self.child(&child, depth, weight * reflect_weight, width);
         }
         match refracted {
-            Some((w, child)) if w > 0.0 => radiance += w * self.child(&child, depth, weight * w),
+            Some((w, child)) if w > 0.0 => radiance += w * self.child(&child, depth, weight * w, width),
             _ => {}
         }
         radiance
     }
 
-    fn child(&self, ray: &Ray, depth: u32, weight: f64) -> DVec3 {
+    fn child(&self, ray: &Ray, depth: u32, weight: f64, width: f64) -> DVec3 {
         if weight < self.module.min_weight {
             return DVec3::ZERO;
         }
-        self.trace(ray, depth + 1, weight)
+        self.trace(ray, depth + 1, weight, width)
     }
 
     /// Σ over visible lights of light ⊙ (diffuse·C·N·L + specular·(N·H)^shininess).

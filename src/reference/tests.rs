@@ -1,7 +1,7 @@
 //! The reference renderer against values worked out by hand (in comments).
 
 use super::*;
-use crate::ir::{Camera, Coeffs, Image, Light, Material, Module, Object, Quadric, Surface};
+use crate::ir::{Camera, Coeffs, Image, Light, Material, Module, Object, Quadric, Surface, TextureFilter};
 use crate::terms::Terms;
 use glam::DVec3;
 
@@ -57,7 +57,7 @@ fn object(material: usize, quadrics: &[Coeffs]) -> Object {
 fn module(eye: DVec3, materials: Vec<Material>, objects: Vec<Object>) -> Module {
     Module {
         camera: Camera { eye, forward: -DVec3::Z, right: DVec3::X, up: DVec3::Y, tan_half_fov: 1.0 },
-        image: Image { width: 1, height: 1, samples: 1 },
+        image: Image { width: 1, height: 1, samples: 1, texture_filter: TextureFilter::Point },
         max_bounces: 5,
         min_weight: 0.0,
         ambient: DVec3::ZERO,
@@ -179,12 +179,12 @@ fn planes_give_half_lines() {
 fn camera_rays_follow_the_pixel_grid() {
     // 2×2, 90°: pixel (0,0)'s centre is at u = (0.25·2 − 1)·1·1 = −0.5, v = 0.5.
     let cam = Camera { eye: v(1.0, 2.0, 3.0), forward: -DVec3::Z, right: DVec3::X, up: DVec3::Y, tan_half_fov: 1.0 };
-    let image = Image { width: 2, height: 2, samples: 1 };
+    let image = Image { width: 2, height: 2, samples: 1, texture_filter: TextureFilter::Point };
     let r = primary_ray(&cam, &image, 0, 0, 0.5, 0.5);
     assert_eq!(r.origin, cam.eye);
     assert!((r.dir - v(-0.5, 0.5, -1.0) / 1.5f64.sqrt()).length() < 1e-15);
     // Bottom-right corner of a 4×2 image: u = 2·2 = ... (1·2 − 1)·1·2 = 2, v = −1.
-    let wide = Image { width: 4, height: 2, samples: 1 };
+    let wide = Image { width: 4, height: 2, samples: 1, texture_filter: TextureFilter::Point };
     let r = primary_ray(&cam, &wide, 3, 1, 1.0, 1.0);
     assert!((r.dir - v(2.0, -1.0, -1.0) / 6f64.sqrt()).length() < 1e-15);
 }
@@ -312,12 +312,12 @@ fn checker_uses_the_floor_toward_minus_infinity_below_the_surface() {
     // On the plane y = 0 with n = y, q.y = −0.001: floor −1.
     let (a, b) = (DVec3::ONE, DVec3::ZERO);
     let checker = Surface::Checker { a, b, size: 1.0 };
-    assert_eq!(surface_color(&checker, v(0.5, 0.0, 0.5), DVec3::Y), b); // 0 − 1 + 0
-    assert_eq!(surface_color(&checker, v(1.5, 0.0, 0.5), DVec3::Y), a); // 1 − 1 + 0
-    assert_eq!(surface_color(&checker, v(-0.5, 0.0, 0.5), DVec3::Y), a); // −1 − 1 + 0
+    assert_eq!(surface_color(&checker, v(0.5, 0.0, 0.5), DVec3::Y, &Footprint::POINT), b); // 0 − 1 + 0
+    assert_eq!(surface_color(&checker, v(1.5, 0.0, 0.5), DVec3::Y, &Footprint::POINT), a); // 1 − 1 + 0
+    assert_eq!(surface_color(&checker, v(-0.5, 0.0, 0.5), DVec3::Y, &Footprint::POINT), a); // −1 − 1 + 0
     let stripes = Surface::Stripes { a, b, width: 2.0, axis: 0 };
-    assert_eq!(surface_color(&stripes, v(-1.0, 0.0, 0.0), DVec3::Y), b); // ⌊−0.5⌋ = −1
-    assert_eq!(surface_color(&stripes, v(-3.0, 0.0, 0.0), DVec3::Y), a); // ⌊−1.5⌋ = −2
+    assert_eq!(surface_color(&stripes, v(-1.0, 0.0, 0.0), DVec3::Y, &Footprint::POINT), b); // ⌊−0.5⌋ = −1
+    assert_eq!(surface_color(&stripes, v(-3.0, 0.0, 0.0), DVec3::Y, &Footprint::POINT), a); // ⌊−1.5⌋ = −2
 }
 
 #[test]

@@ -186,11 +186,31 @@ pub struct ImageSettings {
     /// sequence shifted per pixel (docs/semantics.md §3). Default 1.
     #[serde(default = "default_samples")]
     pub samples: u32,
+    /// How procedural textures are sampled: `Box`, filtered over each
+    /// sample's footprint so that a far checker does not alias, or
+    /// `Point`, at the hit point alone (docs/semantics.md §5). Default Box.
+    #[serde(default)]
+    pub texture_filter: TextureFilter,
+}
+
+/// How a procedural texture is sampled at a hit (docs/semantics.md §5).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+pub enum TextureFilter {
+    /// Box-filtered over the footprint of the sample's ray cone.
+    #[default]
+    Box,
+    /// At the hit point alone.
+    Point,
 }
 
 impl Default for ImageSettings {
     fn default() -> Self {
-        Self { width: default_width(), height: default_height(), samples: default_samples() }
+        Self {
+            width: default_width(),
+            height: default_height(),
+            samples: default_samples(),
+            texture_filter: TextureFilter::Box,
+        }
     }
 }
 

@@ -176,13 +176,13 @@ pub struct Exemption {
     pub pixels: usize,
 }
 
-/// Measured on lavapipe: transformed.ron 88 pixels of row 24, whose centres
-/// lie 0.006 pixels below the horizon (the floor is hit 1e5 and more away,
-/// where no precision picks the same cell twice); the limit has a margin of
-/// 1.25×. Every other pixel meets MAX_RMSE. cylinder.ron (3 pixels of its
-/// horizon row 8) left the list when the primary ray's components were
-/// written about their zero lines.
-pub const EXEMPTIONS: &[Exemption] = &[Exemption { scene: "transformed.ron", row: 24, pixels: 110 }];
+/// None since textures are box-filtered (docs/semantics.md §5.1): the far
+/// floor at the horizon is the cells' average there, which rounding does
+/// not move. transformed.ron (88 pixels of row 24, whose centres lie 0.006
+/// pixels below the horizon, the floor hit 1e5 and more away) left the list
+/// then; cylinder.ron (3 pixels of its horizon row 8) when the primary
+/// ray's components were written about their zero lines.
+pub const EXEMPTIONS: &[Exemption] = &[];
 
 /// Checks a GPU picture of a catalogue scene against the reference's with
 /// the accuracy suite's rule: RMSE at most MAX_RMSE, but for an exempted

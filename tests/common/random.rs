@@ -173,7 +173,7 @@ pub fn valid_scene() -> impl Strategy<Value = Scene> {
                     fov_y: Some(fov_y),
                     fov_x: None,
                 },
-                image: scene::ImageSettings { width: 64, height: 48, samples: 4 },
+                image: scene::ImageSettings { width: 64, height: 48, samples: 4, ..Default::default() },
                 max_bounces,
                 min_weight: scene::DEFAULT_MIN_WEIGHT,
                 ambient,

@@ -26,6 +26,8 @@ struct EntryCtx {
     alpha: &'static str,
     samples: u32,
     inv_samples: String,
+    /// The spread of each sample's ray cone, when textures are filtered.
+    cone: Option<String>,
     workgroup: [u32; 2],
     aov: Option<&'static str>,
     objects: bool,
@@ -56,6 +58,8 @@ pub(super) fn entry(
         alpha: if spec.kernel.marks_cuts { "select(1.0, 0.0, qr_cut)" } else { "1.0" },
         samples,
         inv_samples: f32_literal(1.0 / f64::from(samples)),
+        cone: (spec.features.filtered_textures && options.aov.is_none())
+            .then(|| live.scalar(module.image.cone_spread(cam, samples))),
         workgroup: options.workgroup,
         aov: options.aov.map(|a| a.name()),
         objects: !module.objects.is_empty(),

@@ -47,6 +47,8 @@ struct ShadingCtx {
     fixed_offset_value: String,
     checker: bool,
     stripes: bool,
+    /// Textures are box-filtered over a footprint `surface_at` receives.
+    filtered: bool,
     /// The material terms with code of their own here.
     specular: bool,
     dielectric: bool,
@@ -90,6 +92,7 @@ pub(super) fn shading(
         fixed_offset_value: f32_literal(crate::passes::FIXED_OFFSET),
         checker: features.checker,
         stripes: features.stripes,
+        filtered: features.filtered_textures,
         specular: features.has(Term::Specular),
         dielectric: features.has(Term::Dielectric),
         mirror: features.has(Term::Mirror),
@@ -148,27 +151,32 @@ fn term_value(field: &Field, value: TermValue, live: &mut Live) -> String {
     }
 }
 
-/// The colour expression of a case at hit point p.
-fn color_expr(colour: CaseColour, live: &mut Live) -> String {
+/// The colour expression of a case at hit point p; a filtered texture
+/// averages over the footprint `fp`.
+fn color_expr(colour: CaseColour, filtered: bool, live: &mut Live) -> String {
+    let (box_suffix, footprint) = if filtered { ("_box", ", fp") } else { ("", "") };
     match colour {
         CaseColour::Solid(c) => live.vec3(c),
         CaseColour::Checker { inset, size, phase, even, odd } => format!(
-            "checker(p - n_out * {}, {}, {}, {}, {})",
+            "checker{box_suffix}(p - n_out * {}, {}, {}, {}, {}{footprint})",
             f32_literal(inset),
             f32_literal(size),
             vec3_literal(phase),
             live.vec3(even),
             live.vec3(odd)
         ),
-        CaseColour::Stripes { inset, axis, width, phase, even, odd } => format!(
-            "stripes((p - n_out * {}).{}, {}, {}, {}, {})",
-            f32_literal(inset),
-            ["x", "y", "z"][axis],
-            f32_literal(width),
-            f32_literal(phase),
-            live.vec3(even),
-            live.vec3(odd)
-        ),
+        CaseColour::Stripes { inset, axis, width, phase, even, odd } => {
+            let axis = ["x", "y", "z"][axis];
+            format!(
+                "stripes{box_suffix}((p - n_out * {}).{axis}, {}, {}, {}, {}{})",
+                f32_literal(inset),
+                f32_literal(width),
+                f32_literal(phase),
+                live.vec3(even),
+                live.vec3(odd),
+                if filtered { format!(", fp.step.{axis}, fp.w.{axis}, fp.taps") } else { String::new() }
+            )
+        }
     }
 }
 
@@ -186,7 +194,7 @@ fn surface_cases(module: &ir::Module, spec: &Specialization, names: &Names, live
                 objects.push(format!("{} in the table", in_table.len()));
             }
             let objects = objects.join(", ");
-            let mut fields = vec![color_expr(case.colour, live)];
+            let mut fields = vec![color_expr(case.colour, features.filtered_textures, live)];
             for &term in &features.terms {
                 let values = m.terms.values(term).into_iter();
                 fields.extend(term.fields().iter().zip(values).map(|(field, value)| term_value(field, value, live)));

@@ -25,6 +25,8 @@ struct TraceCommon {
     mirror: bool,
     dielectric: bool,
     nested: bool,
+    /// Rays carry their cone for the textures' footprint (§5).
+    filtered: bool,
 }
 
 /// One level of the unrolled form.
@@ -65,6 +67,7 @@ pub(super) fn trace(module: &ir::Module, spec: &Specialization, options: &Codege
         mirror: features.has(Term::Mirror),
         dielectric: features.has(Term::Dielectric),
         nested: !spec.shading.nested.is_empty(),
+        filtered: features.filtered_textures,
     };
     match spec.kernel.form {
         KernelForm::Looped => {
