@@ -56,6 +56,13 @@ pub const HEIGHT: &str = "QR_HEIGHT";
 pub const SAMPLES: &str = "QR_SAMPLES";
 /// Optional: what the output holds (0 or absent: colour; see [`Aov::code`]).
 pub const AOV: &str = "QR_AOV";
+/// Optional: the `f32` colour threshold of an adaptive shader
+/// (docs/semantics.md §3.1). With it the shader runs twice over a picture:
+/// where a pixel's qr_output alpha is 0 (a fresh buffer) it traces the
+/// centre and writes its colour and 1 + its 24-bit key; where the renderer
+/// then set alpha to −1 it traces QR_SAMPLES samples (alpha 1, or 0 if
+/// cut); where it set 1 it keeps the pixel.
+pub const ADAPTIVE: &str = "QR_ADAPTIVE";
 /// (group, binding) of the tile uniform: the tile's origin and size in
 /// pixels, as two `vec2u` (`qr_tile`).
 pub const TILE_BINDING: (u32, u32) = (0, 0);
@@ -111,7 +118,7 @@ impl TableMemory {
 }
 
 /// What a shader says about the image it renders.
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Abi {
     /// Image width in pixels, from [`WIDTH`].
     pub width: u32,
@@ -127,6 +134,8 @@ pub struct Abi {
     pub aov: Option<Aov>,
     /// The rows of [`TABLE`] as f32 bits, four a row; None without a table.
     pub table: Option<Vec<u32>>,
+    /// The threshold of an adaptive shader, from [`ADAPTIVE`].
+    pub adaptive: Option<f32>,
 }
 
 /// Why a module is not a shader the renderer can run.
@@ -214,6 +223,11 @@ fn read_table_from(module: &Module, given: Option<Vec<u32>>) -> Result<Abi, AbiE
         Some(Expression::Literal(Literal::U32(code))) => Some(Aov::from_code(*code).ok_or(AbiError::BadConstant(AOV))?),
         Some(_) => return Err(AbiError::BadConstant(AOV)),
     };
+    let adaptive = match find(ADAPTIVE).map(|(_, c)| &module.global_expressions[c.init]) {
+        None => None,
+        Some(Expression::Literal(Literal::F32(v))) if (0.0..=1.0).contains(v) => Some(*v),
+        Some(_) => return Err(AbiError::BadConstant(ADAPTIVE)),
+    };
     let width = constant(WIDTH)?;
     let height = constant(HEIGHT)?;
     let samples = constant(SAMPLES)?;
@@ -277,7 +291,16 @@ fn read_table_from(module: &Module, given: Option<Vec<u32>>) -> Result<Abi, AbiE
         (Some((_, g)), Some(rows)) if declares(module, g, TableMemory::for_rows(rows.len() / 4), rows.len() / 4) => {}
         _ => return Err(AbiError::BadTable),
     }
-    Ok(Abi { width, height, samples, entry_point: entry.name.clone(), workgroup: entry.workgroup_size, aov, table })
+    Ok(Abi {
+        width,
+        height,
+        samples,
+        entry_point: entry.name.clone(),
+        workgroup: entry.workgroup_size,
+        aov,
+        table,
+        adaptive,
+    })
 }
 
 /// Whether `qr_table` is declared as the table's memory asks.

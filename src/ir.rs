@@ -66,7 +66,7 @@ pub struct Camera {
 }
 
 /// Output size and the samples per pixel (§3).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Image {
     /// Pixels per row.
     pub width: u32,
@@ -76,6 +76,24 @@ pub struct Image {
     pub samples: u32,
     /// How procedural textures are sampled (§5).
     pub texture_filter: TextureFilter,
+    /// Adaptive anti-aliasing (§3.1): the colour threshold past which a
+    /// pixel first traced at its centre is refined with `samples`; None:
+    /// every pixel takes `samples`.
+    pub adaptive: Option<f64>,
+}
+
+/// The discontinuity key of a primary ray (§3.1): an FNV-1a style hash
+/// over what its tree met, in the order traced: each hit's 1-based object
+/// id, then each light found blocked at it (i + 2³¹), then its reflected and
+/// refracted subtrees. Kept to 24 bits, exact in an f32.
+pub const KEY_BITS: u32 = 24;
+
+/// The key's multiplier, FNV's 32-bit prime.
+pub const KEY_PRIME: u32 = 16_777_619;
+
+/// `key` after meeting `value` (an object id, or a blocked light's i + 2³¹).
+pub fn key_step(key: u32, value: u32) -> u32 {
+    (key ^ value).wrapping_mul(KEY_PRIME)
 }
 
 /// The most boxes a filtered texture's footprint is split into along the

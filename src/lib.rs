@@ -18,6 +18,7 @@
 #![warn(missing_docs)]
 
 pub mod abi;
+pub mod adaptive;
 pub mod bench;
 pub mod codegen;
 pub mod diagnostic;
@@ -43,5 +44,6 @@ pub mod validate;
 pub use abi::Aov;
 pub use error::Error;
 pub use pipeline::{
-    CompileOptions, Compiled, compile, compile_source, load_shader, refuse_cut_trees, render, render_module,
+    CompileOptions, Compiled, Rendered, compile, compile_source, load_shader, refuse_cut_trees, render, render_counted,
+    render_module,
 };

@@ -14,6 +14,9 @@ pub struct CompileOptions {
     pub height: Option<u32>,
     /// Replaces `image.samples`.
     pub samples: Option<u32>,
+    /// Replaces `image.adaptive` and `image.threshold`: Some(t) refines
+    /// adaptively past threshold t, None keeps the scene's.
+    pub adaptive: Option<f64>,
     /// Replaces `max_bounces`.
     pub bounces: Option<u32>,
     /// Replaces `min_weight`.
@@ -41,6 +44,7 @@ impl Default for CompileOptions {
             width: None,
             height: None,
             samples: None,
+            adaptive: None,
             bounces: None,
             min_weight: None,
             templates: Templates::builtin(),
@@ -62,6 +66,10 @@ impl CompileOptions {
                 Override::Width(v) => scene.image.width = v,
                 Override::Height(v) => scene.image.height = v,
                 Override::Samples(v) => scene.image.samples = v,
+                Override::Threshold(v) => {
+                    scene.image.adaptive = true;
+                    scene.image.threshold = v;
+                }
                 Override::Bounces(v) => scene.max_bounces = v,
                 Override::MinWeight(v) => scene.min_weight = v,
             }
@@ -88,6 +96,9 @@ impl CompileOptions {
         if let Some(v) = self.samples {
             out.push((&["image", "samples"], Override::Samples(v)));
         }
+        if let Some(v) = self.adaptive {
+            out.push((&["image", "threshold"], Override::Threshold(v)));
+        }
         if let Some(v) = self.bounces {
             out.push((&["max_bounces"], Override::Bounces(v)));
         }
@@ -104,6 +115,7 @@ enum Override {
     Width(u32),
     Height(u32),
     Samples(u32),
+    Threshold(f64),
     Bounces(u32),
     MinWeight(f64),
 }
@@ -197,9 +209,52 @@ pub fn render_module(
     abi: &abi::Abi,
     settings: gpu::RenderSettings,
 ) -> Result<image_io::FloatImage, Error> {
-    let pixels = gpu::render(gpu, module, abi, settings)?;
+    render_counted(gpu, module, abi, settings).map(|r| r.image)
+}
+
+/// A picture and, for an adaptive shader, how many pixels were refined.
+pub struct Rendered {
+    /// The picture.
+    pub image: image_io::FloatImage,
+    /// Pixels traced again with the shader's samples (§3.1); None when the
+    /// shader is not adaptive.
+    pub refined: Option<usize>,
+}
+
+/// Renders any validated quadray shader on the GPU; an adaptive one
+/// ([`abi::ADAPTIVE`]) in its two passes, the pixels to refine decided
+/// between them from the first pass's colours and keys
+/// ([`crate::adaptive::refine_mask`]).
+pub fn render_counted(
+    gpu: &gpu::Gpu,
+    module: &naga::Module,
+    abi: &abi::Abi,
+    settings: gpu::RenderSettings,
+) -> Result<Rendered, Error> {
+    let (width, height) = (abi.width, abi.height);
+    let Some(threshold) = abi.adaptive else {
+        let pixels = gpu::render(gpu, module, abi, settings)?;
+        refuse_cut_trees(&pixels)?;
+        return Ok(Rendered { image: image_io::FloatImage { width, height, pixels }, refined: None });
+    };
+    let mut refined = 0;
+    let mut mark = |first: &[f32]| {
+        let keys: Vec<u32> = first.chunks_exact(4).map(|p| (p[3] - 1.0).max(0.0) as u32).collect();
+        let mask = crate::adaptive::refine_mask(width, height, first, &keys, f64::from(threshold));
+        refined = mask.iter().filter(|&&m| m).count();
+        let mut seed = first.to_vec();
+        for (pixel, &m) in seed.chunks_exact_mut(4).zip(&mask) {
+            // A cut first pass keeps its 0, reported below.
+            if pixel[3] != 0.0 {
+                pixel[3] = if m { -1.0 } else { 1.0 };
+            }
+        }
+        seed
+    };
+    let (first, pixels) = gpu::render_twice(gpu, module, abi, settings, &mut mark)?;
+    refuse_cut_trees(&first)?;
     refuse_cut_trees(&pixels)?;
-    Ok(image_io::FloatImage { width: abi.width, height: abi.height, pixels })
+    Ok(Rendered { image: image_io::FloatImage { width, height, pixels }, refined: Some(refined) })
 }
 
 /// An error when some pixel says its rays were cut (alpha 0: a ray tree

@@ -14,6 +14,11 @@
 const QR_WIDTH: u32 = {{ width }};
 const QR_HEIGHT: u32 = {{ height }};
 const QR_SAMPLES: u32 = {{ samples }};
+{% if adaptive %}
+// Adaptive (docs/semantics.md §3.1): a pixel whose key or colour differs
+// from a neighbour's by more than this is refined with QR_SAMPLES samples.
+const QR_ADAPTIVE: f32 = {{ adaptive }};
+{% endif %}
 // What qr_output holds: 0 colour, 1 object id, 2 depth, 3 normal, 4 shadow.
 const QR_AOV: u32 = {{ aov_code }};
 
@@ -35,6 +40,17 @@ const T_FAR: f32 = 1e30f;
 
 // Whether this invocation ran out of loop budget (its pixel is marked cut).
 var<private> qr_cut: bool = false;
+{% endif %}
+{% if adaptive %}
+
+// What this invocation's rays met (docs/semantics.md §3.1): each hit's
+// object, then the lights found blocked there, in the order traced.
+var<private> qr_key: u32 = 0u;
+
+// qr_key after meeting an object id, or a blocked light's index + 2³¹.
+fn key_step(value: u32) {
+    qr_key = (qr_key ^ value) * {{ key_prime }}u;
+}
 {% endif %}
 
 {{ library.Span }}

@@ -117,9 +117,19 @@ fn direct_light(p: vec3f, o: vec3f, n: vec3f, d: vec3f, s: Surface) -> vec3f {
     var sum = vec3f(0.0);
     for (var i = 0u; i < {{ light_count }}u; i++) {
         let light = light_sample(i, p);
+{% if adaptive %}
+        if dot(n, light.l) > 0.0 {
+            if occluded(origin, light.l, light.dist) {
+                key_step(i | 0x80000000u);
+            } else {
+                sum += light_term(light, n, d, s);
+            }
+        }
+{% else %}
         if dot(n, light.l) > 0.0 && !occluded(origin, light.l, light.dist) {
             sum += light_term(light, n, d, s);
         }
+{% endif %}
     }
     return sum;
 }

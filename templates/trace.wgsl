@@ -22,6 +22,9 @@ fn trace_{{ level }}(o: vec3f, d: vec3f, w: f32{% if filtered %}, cone: vec2f{% 
     if hit.object == 0u {
         return {{ background }};
     }
+{% if adaptive %}
+    key_step(hit.object);
+{% endif %}
     let h = surface_hit(o, d, hit);
     let p = h.p;
     let n = h.n;

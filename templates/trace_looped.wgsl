@@ -1,6 +1,9 @@
 {# The light a hit sends back before its children: ambient, and every light. #}
 {% macro local() %}{% if ambient and direct %}{{ ambient }} * s.color + direct_light(p, o, n, d, s){% elif ambient %}{{ ambient }} * s.color{% elif direct %}direct_light(p, o, n, d, s){% else %}vec3f(0.0){% endif %}{% endmacro %}
 {% macro surface() %}
+{% if adaptive %}
+            key_step(hit.object);
+{% endif %}
             let h = surface_hit(o, d, hit);
             let p = h.p;
             let n = h.n;
@@ -156,6 +159,10 @@ fn trace(o0: vec3f, d0: vec3f) -> vec3f {
         if shadow {
             if hit.object == 0u {
                 color += ray.w * light_term(sample, shade.n, shade.d, shade.s);
+{% if adaptive %}
+            } else if dot(shade.n, sample.l) > 0.0 {
+                key_step(light | 0x80000000u);
+{% endif %}
             }
             light++;
             if light < {{ lights }}u {

@@ -25,6 +25,7 @@ const LAYERS: &[&str] = &[
     "validate",
     "translate",
     "image_io",
+    "adaptive",
     "gpu",
     "reference",
     "error",

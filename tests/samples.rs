@@ -90,8 +90,13 @@ fn every_renderer_takes_the_documented_samples() {
 /// off by about √N/2, 8 at 256), and no two points coincide.
 #[test]
 fn the_offsets_cover_the_pixel_evenly_for_any_count() {
-    let image =
-        quadray::ir::Image { width: 64, height: 64, samples: 0, texture_filter: quadray::ir::TextureFilter::Point };
+    let image = quadray::ir::Image {
+        width: 64,
+        height: 64,
+        samples: 0,
+        texture_filter: quadray::ir::TextureFilter::Point,
+        adaptive: None,
+    };
     for n in [2u32, 3, 5, 7, 12, 16, 33, 64, 100, 256] {
         let image = quadray::ir::Image { samples: n, ..image };
         for (px, py) in [(0, 0), (17, 3), (63, 41)] {

@@ -39,8 +39,33 @@ pub fn render(gpu: &Gpu, module: &naga::Module, abi: &Abi, settings: RenderSetti
     let pipeline = create_pipeline(gpu, module, abi)?;
     let table = table_resource(gpu, abi);
     let extra = table_entry(table.as_ref());
-    let frame = run_tiles(gpu, &pipeline, abi.workgroup, abi.width, abi.height, settings, &extra, None)?;
+    let frame = run_tiles(gpu, &pipeline, abi.workgroup, abi.width, abi.height, settings, &extra, None, None)?;
     Ok(frame.pixels)
+}
+
+/// What a second pass over a picture starts from: the first pass's pixels,
+/// as the caller marked them (an adaptive shader's alphas, see
+/// [`crate::abi::ADAPTIVE`]).
+pub type Refine<'a> = &'a mut dyn FnMut(&[f32]) -> Vec<f32>;
+
+/// Renders a validated module twice with one pipeline: a first pass into
+/// fresh (zeroed) output, then a second into output holding what `refine`
+/// makes of the first pass's pixels. Returns both passes' pixels.
+pub fn render_twice(
+    gpu: &Gpu,
+    module: &naga::Module,
+    abi: &Abi,
+    settings: RenderSettings,
+    refine: Refine<'_>,
+) -> Result<(Vec<f32>, Vec<f32>), GpuError> {
+    let pipeline = create_pipeline(gpu, module, abi)?;
+    let table = table_resource(gpu, abi);
+    let extra = table_entry(table.as_ref());
+    let (w, h) = (abi.width, abi.height);
+    let first = run_tiles(gpu, &pipeline, abi.workgroup, w, h, settings, &extra, None, None)?.pixels;
+    let seed = refine(&first);
+    let second = run_tiles(gpu, &pipeline, abi.workgroup, w, h, settings, &extra, None, Some(&seed))?.pixels;
+    Ok((first, second))
 }
 
 /// Where a shader's table was uploaded (see [`crate::abi::TableMemory`]).
@@ -130,6 +155,7 @@ pub(crate) fn run_tiles(
     settings: RenderSettings,
     extra: &[wgpu::BindGroupEntry],
     timer: Option<&TileTimer>,
+    seed: Option<&[f32]>,
 ) -> Result<Frame, GpuError> {
     let device = &gpu.device;
     let limits = device.limits();
@@ -191,9 +217,22 @@ pub(crate) fn run_tiles(
         let output = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("qr_output"),
             size: total,
-            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
+        if let Some(seed) = seed {
+            // Each tile's rows of the full picture, at its offset.
+            let mut contents = vec![0.0f32; (total / 4) as usize];
+            for (t, offset) in batch.iter().zip(&offsets) {
+                let [x, y, w, h] = t.map(|v| v as usize);
+                let base = (*offset / 4) as usize;
+                for row in 0..h {
+                    let start = ((y + row) * w_px + x) * 4;
+                    contents[base + row * w * 4..base + (row + 1) * w * 4].copy_from_slice(&seed[start..start + w * 4]);
+                }
+            }
+            gpu.queue.write_buffer(&output, 0, bytemuck::cast_slice(&contents));
+        }
         let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
         let layout = pipeline.get_bind_group_layout(0);
         let bind_groups: Vec<wgpu::BindGroup> = batch
@@ -315,7 +354,7 @@ pub(crate) fn time_tiles(
     let mut pixels = Vec::new();
     for i in 0..warmup + runs.max(1) {
         let started = Instant::now();
-        let frame = run_tiles(gpu, pipeline, workgroup, width, height, settings, extra, timer.as_ref())?;
+        let frame = run_tiles(gpu, pipeline, workgroup, width, height, settings, extra, timer.as_ref(), None)?;
         let seconds = frame.device_ns.map_or_else(|| started.elapsed().as_secs_f64(), |ns| ns * 1e-9);
         if i >= warmup {
             frames.push(seconds);
@@ -347,7 +386,7 @@ pub fn time_render(
     let pipeline = create_pipeline(gpu, module, abi)?;
     let table = table_resource(gpu, abi);
     let extra = table_entry(table.as_ref());
-    run_tiles(gpu, &pipeline, abi.workgroup, 1, 1, settings, &extra, None)?;
+    run_tiles(gpu, &pipeline, abi.workgroup, 1, 1, settings, &extra, None, None)?;
     let pipeline_seconds = started.elapsed().as_secs_f64();
     time_tiles(
         gpu,

@@ -100,6 +100,7 @@ impl GenericPipeline {
             workgroup: entry.workgroup_size,
             aov: None,
             table: None,
+            adaptive: None,
         };
         let pipeline = create_pipeline(gpu, module, &abi)?;
         // The variant whose scene arrays are uniform buffers (binding 3 tells).
@@ -120,6 +121,7 @@ impl GenericPipeline {
             scene.height,
             settings,
             &buffers.entries(),
+            None,
             None,
         )?;
         Ok(frame.pixels)

@@ -100,6 +100,7 @@ impl Prepared {
             workgroup,
             aov: None,
             table: None,
+            adaptive: None,
         };
         let pipeline = create_pipeline(gpu, module, &abi)?;
         let device = &gpu.device;

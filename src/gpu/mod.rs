@@ -11,7 +11,9 @@ mod readback;
 mod timing;
 
 pub use device::{AdapterChoice, Gpu, GpuError};
-pub use dispatch::{Frame, GPU_TILE, RenderSettings, TimedRender, Timing, default_tile, render, time_render};
+pub use dispatch::{
+    Frame, GPU_TILE, Refine, RenderSettings, TimedRender, Timing, default_tile, render, render_twice, time_render,
+};
 pub use generic::{GenericPipeline, GenericScene};
 pub use kernel::{Dispatch, run_kernel, time_dispatch};
 pub use timing::TimeSource;

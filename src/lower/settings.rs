@@ -56,7 +56,15 @@ pub(super) fn image(image: &scene::ImageSettings) -> Result<ir::Image, LowerErro
         scene::TextureFilter::Box => ir::TextureFilter::Box,
         scene::TextureFilter::Point => ir::TextureFilter::Point,
     };
-    Ok(ir::Image { width: image.width, height: image.height, samples: image.samples, texture_filter })
+    if !(0.0..=1.0).contains(&image.threshold) {
+        return Err(at("threshold").error(format!("{} is outside 0..=1 (a share of 8-bit levels)", image.threshold)));
+    }
+    if image.adaptive && image.samples == 1 {
+        return Err(at("adaptive")
+            .error("an adaptive image refines pixels with `samples`, which is 1 here: give samples > 1".to_string()));
+    }
+    let adaptive = image.adaptive.then_some(image.threshold);
+    Ok(ir::Image { width: image.width, height: image.height, samples: image.samples, texture_filter, adaptive })
 }
 
 pub(super) fn light(index: usize, light: &scene::Light) -> Result<ir::Light, LowerError> {

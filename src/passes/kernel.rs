@@ -122,6 +122,9 @@ pub struct Kernel {
     /// The looped colour kernel's RAY_BUDGET: [`Kernel::ray_budget`], in
     /// passes of the loop when it casts (a ray and one pass per light).
     pub loop_budget: u32,
+    /// The colour shader refines adaptively (§3.1) past this threshold:
+    /// one entry for both passes, keying each primary ray's tree.
+    pub adaptive: Option<f64>,
 }
 
 /// Time to the first picture, predicted: the compiled shader with its
@@ -386,6 +389,7 @@ pub(super) fn decide(
         marks_cuts: looped_colour || table_steps > 0,
         shades_hits: !module.objects.is_empty() && aov.is_none_or(|a| a == crate::abi::Aov::Shadow),
         loop_budget,
+        adaptive: module.image.adaptive.filter(|_| aov.is_none()),
     }
 }
 
@@ -417,7 +421,9 @@ fn first_picture(
     let near = module.origin.length() <= GENERIC_NEAR
         && module.objects.iter().all(|o| super::bounds::object_box(o).is_none_or(inside));
     let faster = generic_s + GENERIC_PIPELINE_S < compiled_s;
-    let generic = choice == KernelChoice::Auto && faster && within && near;
+    // The generic shader samples every pixel alike: an adaptive image is this shader's.
+    let adaptive = module.image.adaptive.is_some();
+    let generic = choice == KernelChoice::Auto && faster && within && near && !adaptive;
     log.push(PassEntry {
         pass: "kernel",
         subject: "first picture".into(),
@@ -431,6 +437,7 @@ fn first_picture(
                 (true, _, false) => format!(
                     "; the generic shader is checked only on scenes within {GENERIC_NEAR} of the origin and the eye"
                 ),
+                (true, true, true) if adaptive => "; the generic shader does not refine adaptively".to_string(),
                 (true, true, true) if !generic => "; a kernel form was asked for".to_string(),
                 _ => String::new(),
             }

@@ -10,7 +10,9 @@ mod tests;
 
 pub use aov::{Aov, AovImage, render_aov};
 pub use intersect::{Hit, Inside, Ray, contains_point, inside_along_ray, intersect, object_hit, occluded};
-pub use shade::{Footprint, ORIGIN_OFFSET, Tracer, fresnel, offset_origin, outside_ior, square_box, surface_color};
+pub use shade::{
+    Footprint, LightAt, ORIGIN_OFFSET, Tracer, fresnel, light_at, offset_origin, outside_ior, square_box, surface_color,
+};
 
 use crate::image_io::FloatImage;
 use crate::ir;
@@ -54,12 +56,38 @@ impl Default for ReferenceOptions {
 /// assert_eq!(image.rgb(0, 0), [0.0, 0.0, 1.0]); // the background
 /// ```
 pub fn render(module: &ir::Module, options: &ReferenceOptions) -> FloatImage {
+    render_counted(module, options).0
+}
+
+/// [`render`], and for an adaptive image (§3.1) how many pixels were
+/// refined: a first pass traces each pixel's centre with its key, then the
+/// pixels [`crate::adaptive::refine_mask`] picks take the image's samples.
+pub fn render_counted(module: &ir::Module, options: &ReferenceOptions) -> (FloatImage, Option<usize>) {
     let image = module.image;
     let samples = image.samples.max(1);
     let spread = image.cone_spread(&module.camera, samples);
-    render_offsets(module, options, spread, &|px, py, out| {
-        out.extend((0..samples).map(|i| image.sample_offset(px, py, i)))
-    })
+    let pattern = |px, py, out: &mut Vec<(f64, f64)>| out.extend((0..samples).map(|i| image.sample_offset(px, py, i)));
+    let Some(threshold) = image.adaptive else {
+        return (render_offsets(module, options, spread, &pattern), None);
+    };
+    let one = image.cone_spread(&module.camera, 1);
+    let centre = |_, _, out: &mut Vec<(f64, f64)>| out.push((0.5, 0.5));
+    let (mut first, keys) = render_keyed(module, options, one, &centre);
+    let mask = crate::adaptive::refine_mask(image.width, image.height, &first.pixels, &keys, threshold);
+    let refined = mask.iter().filter(|&&m| m).count();
+    let width = image.width as usize;
+    let again = |px: u32, py: u32, out: &mut Vec<(f64, f64)>| {
+        if mask[py as usize * width + px as usize] {
+            pattern(px, py, out);
+        }
+    };
+    let (second, _) = render_keyed(module, options, spread, &again);
+    for (i, pixel) in first.pixels.chunks_exact_mut(4).enumerate() {
+        if mask[i] {
+            pixel.copy_from_slice(&second.pixels[i * 4..i * 4 + 4]);
+        }
+    }
+    (first, Some(refined))
 }
 
 /// The colour image with `strata` × `strata` jittered samples per pixel,
@@ -101,31 +129,45 @@ pub fn render_offsets(
     spread: f64,
     offsets: &(dyn Fn(u32, u32, &mut Vec<(f64, f64)>) + Sync),
 ) -> FloatImage {
+    render_keyed(module, options, spread, offsets).0
+}
+
+/// [`render_offsets`], and each pixel's discontinuity key (§3.1) over all
+/// its rays in order, kept to [`ir::KEY_BITS`].
+fn render_keyed(
+    module: &ir::Module,
+    options: &ReferenceOptions,
+    spread: f64,
+    offsets: &(dyn Fn(u32, u32, &mut Vec<(f64, f64)>) + Sync),
+) -> (FloatImage, Vec<u32>) {
     let ir::Image { width, height, .. } = module.image;
     let mut pixels = vec![0.0f32; width as usize * height as usize * 4];
+    let mut keys = vec![0u32; width as usize * height as usize];
     if width == 0 || height == 0 {
-        return FloatImage { width, height, pixels };
+        return (FloatImage { width, height, pixels }, keys);
     }
     let module = &module.centred_on_eye();
     let tracer = Tracer { module, origin: module.origin, spread };
     let progress = Progress::new(options.progress, height);
-    pixels.par_chunks_mut(width as usize * 4).enumerate().for_each(|(py, row)| {
+    let rows = pixels.par_chunks_mut(width as usize * 4).zip(keys.par_chunks_mut(width as usize));
+    rows.enumerate().for_each(|(py, (row, row_keys))| {
         let mut points = Vec::new();
-        for (px, out) in row.chunks_exact_mut(4).enumerate() {
+        for (px, (out, key)) in row.chunks_exact_mut(4).zip(row_keys).enumerate() {
             points.clear();
             offsets(px as u32, py as u32, &mut points);
             let mut sum = DVec3::ZERO;
             for &(sx, sy) in &points {
                 let ray = primary_ray(&module.camera, &module.image, px as u32, py as u32, sx, sy);
-                sum += tracer.trace(&ray, 0, 1.0, 0.0);
+                sum += tracer.trace(&ray, 0, 1.0, 0.0, key);
             }
+            *key &= (1 << ir::KEY_BITS) - 1;
             let c = sum / points.len().max(1) as f64;
             out.copy_from_slice(&[c.x as f32, c.y as f32, c.z as f32, 1.0]);
         }
         progress.row_done();
     });
     progress.finish();
-    FloatImage { width, height, pixels }
+    (FloatImage { width, height, pixels }, keys)
 }
 
 /// The primary ray of sample offset (sx, sy) ∈ [0,1)² in pixel (px, py),

@@ -139,16 +139,34 @@ pub fn toward_light(light: &Light, p: DVec3) -> (DVec3, f64, DVec3) {
     }
 }
 
+/// What a light does at p with shading normal N.
+pub enum LightAt {
+    /// N·L <= 0: the surface faces away.
+    Behind,
+    /// The shadow ray (from p offset along N) is blocked.
+    Blocked,
+    /// It reaches p: (L, N·L, light colour).
+    Reaches(DVec3, f64, DVec3),
+}
+
 /// Whether the light reaches p with shading normal N: N·L > 0 and the shadow
-/// ray (from p offset along N) is not blocked. Returns (L, N·L, light colour).
-pub fn light_reaches(module: &Module, light: &Light, p: DVec3, n: DVec3) -> Option<(DVec3, f64, DVec3)> {
+/// ray (from p offset along N) is not blocked.
+pub fn light_at(module: &Module, light: &Light, p: DVec3, n: DVec3) -> LightAt {
     let (l, dist, color) = toward_light(light, p);
     let n_dot_l = n.dot(l);
     if n_dot_l <= 0.0 {
-        return None;
+        return LightAt::Behind;
     }
     let shadow = Ray { origin: offset_origin(p, n), dir: l };
-    if occluded(module, &shadow, dist) { None } else { Some((l, n_dot_l, color)) }
+    if occluded(module, &shadow, dist) { LightAt::Blocked } else { LightAt::Reaches(l, n_dot_l, color) }
+}
+
+/// [`light_at`] when it reaches p: (L, N·L, light colour).
+pub fn light_reaches(module: &Module, light: &Light, p: DVec3, n: DVec3) -> Option<(DVec3, f64, DVec3)> {
+    match light_at(module, light, p, n) {
+        LightAt::Reaches(l, n_dot_l, color) => Some((l, n_dot_l, color)),
+        _ => None,
+    }
 }
 
 /// Recursive Whitted tracer over one module.
@@ -166,8 +184,10 @@ pub struct Tracer<'a> {
 impl Tracer<'_> {
     /// trace(ray, depth) of §4; `weight` is the product of the mirror and
     /// Fresnel factors on the path from the primary ray (1 there), `width`
-    /// its cone's width at the ray's origin (0 at the eye, §5).
-    pub fn trace(&self, ray: &Ray, depth: u32, weight: f64, width: f64) -> DVec3 {
+    /// its cone's width at the ray's origin (0 at the eye, §5); `key` the
+    /// primary ray's discontinuity key so far (§3.1), stepped by each hit
+    /// and each light found blocked there.
+    pub fn trace(&self, ray: &Ray, depth: u32, weight: f64, width: f64, key: &mut u32) -> DVec3 {
         let module = self.module;
         let Some(hit) = intersect(module, ray, 0.0) else {
             return module.background;
@@ -175,6 +195,7 @@ impl Tracer<'_> {
         let Some(material) = module.objects.get(hit.object).and_then(|o| module.materials.get(o.material)) else {
             return DVec3::ZERO; // not valid IR: every object names a material
         };
+        *key = crate::ir::key_step(*key, hit.object as u32 + 1);
         let d = ray.dir;
         let p = ray.at(hit.t);
         let n_out = hit.normal;
@@ -183,7 +204,7 @@ impl Tracer<'_> {
         // The cone's width at the hit; children start with it (§5).
         let width = width + self.spread * hit.t;
         let color = surface_color(&material.surface, p + self.origin, n_out, &Footprint::of(d, n_out, width));
-        let mut radiance = module.ambient * color + self.direct(material, color, p, n, d);
+        let mut radiance = module.ambient * color + self.direct(material, color, p, n, d, key);
 
         if depth >= module.max_bounces {
             return radiance; // children would have depth > max_bounces
@@ -206,28 +227,33 @@ impl Tracer<'_> {
         if reflect_weight > 0.0 {
             let dir = (d - 2.0 * d.dot(n) * n).normalize_or_zero();
             let child = Ray { origin: offset_origin(p, n), dir };
-            radiance += reflect_weight * self.child(&child, depth, weight * reflect_weight, width);
+            radiance += reflect_weight * self.child(&child, depth, weight * reflect_weight, width, key);
         }
         match refracted {
-            Some((w, child)) if w > 0.0 => radiance += w * self.child(&child, depth, weight * w, width),
+            Some((w, child)) if w > 0.0 => radiance += w * self.child(&child, depth, weight * w, width, key),
             _ => {}
         }
         radiance
     }
 
-    fn child(&self, ray: &Ray, depth: u32, weight: f64, width: f64) -> DVec3 {
+    fn child(&self, ray: &Ray, depth: u32, weight: f64, width: f64, key: &mut u32) -> DVec3 {
         if weight < self.module.min_weight {
             return DVec3::ZERO;
         }
-        self.trace(ray, depth + 1, weight, width)
+        self.trace(ray, depth + 1, weight, width, key)
     }
 
     /// Σ over visible lights of light ⊙ (diffuse·C·N·L + specular·(N·H)^shininess).
-    fn direct(&self, material: &Material, color: DVec3, p: DVec3, n: DVec3, d: DVec3) -> DVec3 {
+    fn direct(&self, material: &Material, color: DVec3, p: DVec3, n: DVec3, d: DVec3, key: &mut u32) -> DVec3 {
         let mut sum = DVec3::ZERO;
-        for light in &self.module.lights {
-            let Some((l, n_dot_l, light_color)) = light_reaches(self.module, light, p, n) else {
-                continue;
+        for (i, light) in self.module.lights.iter().enumerate() {
+            let (l, n_dot_l, light_color) = match light_at(self.module, light, p, n) {
+                LightAt::Reaches(l, n_dot_l, color) => (l, n_dot_l, color),
+                LightAt::Blocked => {
+                    *key = crate::ir::key_step(*key, i as u32 | 1 << 31);
+                    continue;
+                }
+                LightAt::Behind => continue,
             };
             let n_dot_h = n.dot((l - d).normalize_or_zero());
             let highlight =

@@ -191,6 +191,21 @@ pub struct ImageSettings {
     /// `Point`, at the hit point alone (docs/semantics.md §5). Default Box.
     #[serde(default)]
     pub texture_filter: TextureFilter,
+    /// Adaptive anti-aliasing: a first pass at one sample (the centre)
+    /// per pixel, then `samples` only where a pixel differs from a
+    /// neighbour, in what its rays hit or in colour by more than
+    /// `threshold` (docs/semantics.md §3.1). Default false: every pixel
+    /// takes `samples`.
+    #[serde(default)]
+    pub adaptive: bool,
+    /// The colour difference, in [0, 1] units of 8-bit sRGB on any channel,
+    /// past which an adaptive pixel is refined. Default 0.05.
+    #[serde(default = "default_threshold")]
+    pub threshold: f64,
+}
+
+fn default_threshold() -> f64 {
+    0.05
 }
 
 /// How a procedural texture is sampled at a hit (docs/semantics.md §5).
@@ -210,6 +225,8 @@ impl Default for ImageSettings {
             height: default_height(),
             samples: default_samples(),
             texture_filter: TextureFilter::Box,
+            adaptive: false,
+            threshold: default_threshold(),
         }
     }
 }

@@ -54,6 +54,11 @@ pub struct SceneOverrides {
     /// Samples per pixel, 1..=256 (the pixel centre for 1).
     #[arg(long, allow_negative_numbers = true, value_parser = parse_samples)]
     pub samples: Option<u32>,
+    /// Adaptive anti-aliasing: one sample per pixel, then `samples` where a
+    /// pixel differs from a neighbour in what its rays met or in colour by
+    /// more than T (a share of 8-bit levels, 0..=1; docs/semantics.md §3.1).
+    #[arg(long, value_name = "T")]
+    pub adaptive: Option<f64>,
     /// Deepest reflected or refracted ray (max_bounces).
     #[arg(long)]
     pub bounces: Option<u32>,
@@ -144,6 +149,7 @@ impl SceneOverrides {
         self.width.is_none()
             && self.height.is_none()
             && self.samples.is_none()
+            && self.adaptive.is_none()
             && self.bounces.is_none()
             && !self.no_specialize
             && !self.naive_roots
@@ -365,6 +371,7 @@ fn compile_scene_with(
         width: overrides.width,
         height: overrides.height,
         samples: overrides.samples,
+        adaptive: overrides.adaptive,
         bounces: overrides.bounces,
         min_weight: overrides.min_weight,
         templates,

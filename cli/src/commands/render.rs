@@ -111,6 +111,7 @@ pub fn run(args: RenderArgs) -> Result<(), Failure> {
                 let summary = report(
                     &args.output,
                     &compiled.abi,
+                    None,
                     &format!("{} (generic shader)", gpu.describe()),
                     compiled_in,
                     started.elapsed() - compiled_in,
@@ -118,10 +119,12 @@ pub fn run(args: RenderArgs) -> Result<(), Failure> {
                 (gpu_output(image, None), summary)
             }
             Some(gpu) => {
-                let image = quadray::render(&gpu, &compiled, RenderSettings { tile: args.tile })?;
+                let (module, abi) = (&compiled.validated.module, &compiled.abi);
+                let rendered = quadray::render_counted(&gpu, module, abi, RenderSettings { tile: args.tile })?;
+                let device = gpu.describe();
                 let summary =
-                    report(&args.output, &compiled.abi, &gpu.describe(), compiled_in, started.elapsed() - compiled_in);
-                (gpu_output(image, aov), summary)
+                    report(&args.output, abi, rendered.refined, &device, compiled_in, started.elapsed() - compiled_in);
+                (gpu_output(rendered.image, aov), summary)
             }
             None => render_on_cpu(&args, &compiled, aov),
         }
@@ -178,19 +181,23 @@ fn render_shader_file(args: &RenderArgs) -> Result<(Rendered, String), Failure> 
     quadray::image_io::format_for(&args.output, abi.aov).map_err(Failure::bad_input)?;
     let gpu = Gpu::new(&AdapterChoice { name: args.adapter.clone() }).map_err(Failure::runtime)?;
     let compiled_in = started.elapsed();
-    let image = quadray::render_module(&gpu, &validated.module, &abi, RenderSettings { tile: args.tile })?;
-    let summary = report(&args.output, &abi, &gpu.describe(), compiled_in, started.elapsed() - compiled_in);
-    Ok((gpu_output(image, abi.aov), summary))
+    let rendered = quadray::render_counted(&gpu, &validated.module, &abi, RenderSettings { tile: args.tile })?;
+    let summary =
+        report(&args.output, &abi, rendered.refined, &gpu.describe(), compiled_in, started.elapsed() - compiled_in);
+    Ok((gpu_output(rendered.image, abi.aov), summary))
 }
 
 /// The f64 reference renders the lowered IR, the same whatever shader was compiled.
 fn render_on_cpu(args: &RenderArgs, compiled: &quadray::Compiled, aov: Option<Aov>) -> (Rendered, String) {
     let started = Instant::now();
     let ir = &compiled.ir;
+    let mut refined = None;
     let rendered = match aov {
         None => {
             let options = quadray::reference::ReferenceOptions { progress: true, ..Default::default() };
-            Rendered::Color(quadray::reference::render(ir, &options))
+            let (image, count) = quadray::reference::render_counted(ir, &options);
+            refined = count;
+            Rendered::Color(image)
         }
         Some(aov) => {
             let image = quadray::reference::render_aov(ir, aov);
@@ -203,7 +210,7 @@ fn render_on_cpu(args: &RenderArgs, compiled: &quadray::Compiled, aov: Option<Ao
         args.output.display(),
         ir.image.width,
         ir.image.height,
-        rays(aov, ir.image.samples),
+        rays(aov, ir.image.samples, refined, ir.image.width * ir.image.height),
         started.elapsed()
     );
     (rendered, summary)
@@ -223,6 +230,7 @@ fn gpu_output(image: quadray::image_io::FloatImage, aov: Option<Aov>) -> Rendere
 fn report(
     output: &Path,
     abi: &quadray::abi::Abi,
+    refined: Option<usize>,
     device: &str,
     compile: std::time::Duration,
     render: std::time::Duration,
@@ -232,15 +240,20 @@ fn report(
         output.display(),
         abi.width,
         abi.height,
-        rays(abi.aov, abi.samples),
+        rays(abi.aov, abi.samples, refined, abi.width * abi.height),
     )
 }
 
-/// What one pixel traced, for the summary line: an AOV traces one primary ray.
-fn rays(aov: Option<Aov>, samples: u32) -> String {
-    match aov {
-        Some(_) => "one primary ray per pixel".to_string(),
-        None => format!("{samples} sample(s)"),
+/// What one pixel traced, for the summary line: an AOV traces one primary
+/// ray; an adaptive render says how many of its `pixels` it refined.
+fn rays(aov: Option<Aov>, samples: u32, refined: Option<usize>, pixels: u32) -> String {
+    match (aov, refined) {
+        (Some(_), _) => "one primary ray per pixel".to_string(),
+        (None, Some(n)) => format!(
+            "adaptive: 1 sample, {samples} at {n} refined pixels ({:.1}%)",
+            100.0 * n as f64 / f64::from(pixels.max(1))
+        ),
+        (None, None) => format!("{samples} sample(s)"),
     }
 }
 

@@ -28,6 +28,11 @@ struct EntryCtx {
     inv_samples: String,
     /// The spread of each sample's ray cone, when textures are filtered.
     cone: Option<String>,
+    /// Adaptive (§3.1): the first pass's one-sample cone spread, the key's mask.
+    adaptive: bool,
+    cone_one: Option<String>,
+    key_mask: String,
+    cuts: bool,
     workgroup: [u32; 2],
     aov: Option<&'static str>,
     objects: bool,
@@ -60,6 +65,11 @@ pub(super) fn entry(
         inv_samples: f32_literal(1.0 / f64::from(samples)),
         cone: (spec.features.filtered_textures && options.aov.is_none())
             .then(|| live.scalar(module.image.cone_spread(cam, samples))),
+        adaptive: spec.kernel.adaptive.is_some(),
+        cone_one: (spec.features.filtered_textures && spec.kernel.adaptive.is_some())
+            .then(|| live.scalar(module.image.cone_spread(cam, 1))),
+        key_mask: format!("0x{:X}", (1u32 << ir::KEY_BITS) - 1),
+        cuts: spec.kernel.marks_cuts,
         workgroup: options.workgroup,
         aov: options.aov.map(|a| a.name()),
         objects: !module.objects.is_empty(),

@@ -30,6 +30,9 @@ struct PreludeCtx {
     aov_code: String,
     /// Rows of the `qr_values` uniform (0: none).
     values: usize,
+    /// The adaptive threshold, when the shader refines.
+    adaptive: Option<String>,
+    key_prime: u32,
 }
 
 pub(super) fn prelude(
@@ -57,6 +60,8 @@ pub(super) fn prelude(
         cut: spec.kernel.marks_cuts,
         aov_code: u32_literal(options.aov.map_or(0, |a| a.code())),
         values,
+        adaptive: spec.kernel.adaptive.map(super::super::literal::f32_literal),
+        key_prime: ir::KEY_PRIME,
     };
     ("prelude.wgsl", None, Value::from_serialize(&ctx))
 }

@@ -49,6 +49,8 @@ struct ShadingCtx {
     stripes: bool,
     /// Textures are box-filtered over a footprint `surface_at` receives.
     filtered: bool,
+    /// Blocked lights step the pixel's discontinuity key (§3.1).
+    adaptive: bool,
     /// The material terms with code of their own here.
     specular: bool,
     dielectric: bool,
@@ -93,6 +95,7 @@ pub(super) fn shading(
         checker: features.checker,
         stripes: features.stripes,
         filtered: features.filtered_textures,
+        adaptive: spec.kernel.adaptive.is_some(),
         specular: features.has(Term::Specular),
         dielectric: features.has(Term::Dielectric),
         mirror: features.has(Term::Mirror),

@@ -27,6 +27,8 @@ struct TraceCommon {
     nested: bool,
     /// Rays carry their cone for the textures' footprint (§5).
     filtered: bool,
+    /// Each hit steps the pixel's discontinuity key (§3.1).
+    adaptive: bool,
 }
 
 /// One level of the unrolled form.
@@ -68,6 +70,7 @@ pub(super) fn trace(module: &ir::Module, spec: &Specialization, options: &Codege
         dielectric: features.has(Term::Dielectric),
         nested: !spec.shading.nested.is_empty(),
         filtered: features.filtered_textures,
+        adaptive: spec.kernel.adaptive.is_some(),
     };
     match spec.kernel.form {
         KernelForm::Looped => {

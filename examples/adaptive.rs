@@ -1,0 +1,66 @@
+//! Adaptive anti-aliasing against fixed sample counts (docs/semantics.md
+//! §3.1), on the GPU: each picture's RMSE in 8-bit sRGB levels against a
+//! converged f64 reference (K×K jittered strata, point-sampled textures),
+//! its warm render time (the best of three whole `render_counted` calls
+//! after one, the pipeline from the driver's cache; an adaptive render is
+//! both passes and the mark between them) and the share of pixels refined.
+//!
+//! `cargo run --release --example adaptive -- [WIDTH HEIGHT K] [SCENES...]`
+//! (default 320 240 16 showcase.ron glass.ron mirrors.ron textured.ron crowd.ron)
+
+use quadray::image_io::FloatImage;
+use std::time::Instant;
+
+fn rmse(a: &FloatImage, b: &FloatImage) -> f64 {
+    quadray::metrics::compare_rgba8(&a.to_srgb8(), &b.to_srgb8()).unwrap().rmse * 255.0
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let numbers: Vec<u32> = args.iter().map_while(|a| a.parse().ok()).collect();
+    let (width, height, k) = match numbers[..] {
+        [w, h, k, ..] => (w, h, k),
+        _ => (320, 240, 16),
+    };
+    let mut scenes: Vec<String> = args[numbers.len()..].to_vec();
+    if scenes.is_empty() {
+        scenes = ["showcase", "glass", "mirrors", "textured", "crowd"].map(|s| format!("{s}.ron")).to_vec();
+    }
+    let gpu = quadray::gpu::Gpu::new(&Default::default())?;
+    println!("{width}×{height} on {}; against {k}×{k} jittered strata\n", gpu.describe());
+    println!("| scene | picture | RMSE /255 | render ms (warm) | refined |");
+    println!("|---|---|---|---|---|");
+    for name in scenes {
+        let source = std::fs::read_to_string(std::path::Path::new("scenes").join(&name))?;
+        let base = quadray::CompileOptions { width: Some(width), height: Some(height), ..Default::default() };
+        let truth = {
+            let module = quadray::compile_source(&source, &name, &base).map_err(|e| e.report())?.ir;
+            quadray::reference::render_converged(&module, k, &Default::default())
+        };
+        let mut settings: Vec<(String, u32, Option<f64>)> =
+            [1, 4, 16].map(|n| (format!("fixed {n}"), n, None)).to_vec();
+        for t in [0.02, 0.05, 0.1, 0.2, 1.0] {
+            settings.push((format!("adaptive 16, threshold {t}"), 16, Some(t)));
+        }
+        for (label, samples, adaptive) in settings {
+            let options = quadray::CompileOptions { samples: Some(samples), adaptive, ..base.clone() };
+            let compiled = quadray::compile_source(&source, &name, &options).map_err(|e| e.report())?;
+            let (module, abi) = (&compiled.validated.module, &compiled.abi);
+            let mut best = f64::INFINITY;
+            let mut last = None;
+            for round in 0..4 {
+                let started = Instant::now();
+                let rendered = quadray::render_counted(&gpu, module, abi, Default::default())?;
+                if round > 0 {
+                    best = best.min(started.elapsed().as_secs_f64());
+                }
+                last = Some(rendered);
+            }
+            let rendered = last.unwrap();
+            let share =
+                rendered.refined.map_or("".into(), |n| format!("{:.1}%", 100.0 * n as f64 / f64::from(width * height)));
+            println!("| {name} | {label} | {:.2} | {:.1} | {share} |", rmse(&rendered.image, &truth), best * 1e3);
+        }
+    }
+    Ok(())
+}
