@@ -57,12 +57,19 @@ pub const SAMPLES: &str = "QR_SAMPLES";
 /// Optional: what the output holds (0 or absent: colour; see [`Aov::code`]).
 pub const AOV: &str = "QR_AOV";
 /// Optional: the `f32` colour threshold of an adaptive shader
-/// (docs/semantics.md §3.1). With it the shader runs twice over a picture:
-/// where a pixel's qr_output alpha is 0 (a fresh buffer) it traces the
-/// centre and writes its colour and 1 + its 24-bit key; where the renderer
-/// then set alpha to −1 it traces QR_SAMPLES samples (alpha 1, or 0 if
-/// cut); where it set 1 it keeps the pixel.
+/// (docs/semantics.md §3.1), which binds [`REFINE_BINDING`] and runs twice.
+/// First with qr_refine[0] = 0: each pixel of the tile traces its centre
+/// and writes its colour with alpha 1 + its 24-bit key (0 if cut). Then
+/// with qr_refine[0] = n and qr_refine[1..=n] the image indices (y·width
+/// + x) of the pixels to refine: invocation j = y·REFINE_ROW + x of a
+/// REFINE_ROW-wide grid traces listed pixel j with QR_SAMPLES samples and
+/// writes it at its place in that grid (alpha 1, or 0 if cut).
 pub const ADAPTIVE: &str = "QR_ADAPTIVE";
+/// (group, binding) of an adaptive shader's refine list (`qr_refine`, a
+/// read-only storage `array<u32>`; see [`ADAPTIVE`]).
+pub const REFINE_BINDING: (u32, u32) = (0, 4);
+/// Width of the grid an adaptive shader's second pass runs over.
+pub const REFINE_ROW: u32 = 256;
 /// (group, binding) of the tile uniform: the tile's origin and size in
 /// pixels, as two `vec2u` (`qr_tile`).
 pub const TILE_BINDING: (u32, u32) = (0, 0);
@@ -243,7 +250,11 @@ fn read_table_from(module: &Module, given: Option<Vec<u32>>) -> Result<Abi, AbiE
         [one] => *one,
         many => return Err(AbiError::SeveralEntryPoints(many.len())),
     };
-    for (what, (group, binding)) in [("tile uniform", TILE_BINDING), ("output buffer", OUTPUT_BINDING)] {
+    let mut required = vec![("tile uniform", TILE_BINDING), ("output buffer", OUTPUT_BINDING)];
+    if adaptive.is_some() {
+        required.push(("refine list (QR_ADAPTIVE)", REFINE_BINDING));
+    }
+    for (what, (group, binding)) in required {
         let found = module
             .global_variables
             .iter()

@@ -237,23 +237,24 @@ pub fn render_counted(
         refuse_cut_trees(&pixels)?;
         return Ok(Rendered { image: image_io::FloatImage { width, height, pixels }, refined: None });
     };
-    let mut refined = 0;
+    let mut listed = Vec::new();
     let mut mark = |first: &[f32]| {
         let keys: Vec<u32> = first.chunks_exact(4).map(|p| (p[3] - 1.0).max(0.0) as u32).collect();
         let mask = crate::adaptive::refine_mask(width, height, first, &keys, f64::from(threshold));
-        refined = mask.iter().filter(|&&m| m).count();
-        let mut seed = first.to_vec();
-        for (pixel, &m) in seed.chunks_exact_mut(4).zip(&mask) {
-            // A cut first pass keeps its 0, reported below.
-            if pixel[3] != 0.0 {
-                pixel[3] = if m { -1.0 } else { 1.0 };
-            }
-        }
-        seed
+        listed = (0..mask.len() as u32).filter(|&i| mask[i as usize]).collect();
+        listed.clone()
     };
-    let (first, pixels) = gpu::render_twice(gpu, module, abi, settings, &mut mark)?;
-    refuse_cut_trees(&first)?;
+    let (mut pixels, values) = gpu::render_twice(gpu, module, abi, settings, &mut mark)?;
     refuse_cut_trees(&pixels)?;
+    refuse_cut_trees(&values)?;
+    for (&i, value) in listed.iter().zip(values.chunks_exact(4)) {
+        pixels[i as usize * 4..i as usize * 4 + 4].copy_from_slice(value);
+    }
+    // The first pass's alphas held its keys.
+    for pixel in pixels.chunks_exact_mut(4) {
+        pixel[3] = 1.0;
+    }
+    let refined = listed.len();
     Ok(Rendered { image: image_io::FloatImage { width, height, pixels }, refined: Some(refined) })
 }
 

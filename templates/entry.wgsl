@@ -76,25 +76,31 @@ fn qr_main(@builtin(global_invocation_id) gid: vec3u) {
     qr_output[gid.y * qr_tile.size.x + gid.x] = vec4f(value.xyz, {{ alpha }});
 }
 {% elif adaptive %}
-    // Adaptive (docs/semantics.md §3.1), by the pixel's alpha: 0, a fresh
-    // pixel, is traced at its centre and keeps 1 + its key; -1 is refined
-    // with {{ samples }} samples; 1 is kept. One trace call site for both.
-    let index = gid.y * qr_tile.size.x + gid.x;
-    let mark = qr_output[index].w;
-    if mark > 0.0 {
-        return;
+    // Adaptive (docs/semantics.md §3.1). The first pass traces each pixel's
+    // centre and keeps 1 + its key in alpha; the second, over a grid
+    // {{ refine_row }} wide, traces listed pixel j with {{ samples }} samples. One trace
+    // call site for both.
+    let listed = qr_refine[0];
+    let refine = listed > 0u;
+    var pixel = px;
+    if refine {
+        let j = px.y * {{ refine_row }}u + px.x;
+        if j >= listed {
+            return;
+        }
+        let index = qr_refine[1u + j];
+        pixel = vec2u(index % QR_WIDTH, index / QR_WIDTH);
     }
-    let refine = mark < 0.0;
-    let seed = sample_seed(px);
+    let seed = sample_seed(pixel);
     let count = select(1u, {{ samples }}u, refine);
     var sum = vec3f(0.0);
     for (var i = 0u; i < count; i++) {
         let s = select(vec2f(0.5), sample_offset(seed, i), refine);
-        sum += {{ trace }}({{ eye }}, primary_direction(px, s){% if cone %}, vec2f(0.0, select({{ cone_one }}, {{ cone }}, refine)){% endif %});
+        sum += {{ trace }}({{ eye }}, primary_direction(pixel, s){% if cone %}, vec2f(0.0, select({{ cone_one }}, {{ cone }}, refine)){% endif %});
     }
     let color = sum * select(1.0, {{ inv_samples }}, refine);
     let key = select(f32(qr_key & {{ key_mask }}u) + 1.0, 1.0, refine);
-    qr_output[index] = vec4f(color, {{ "select(key, 0.0, qr_cut)" if cuts else "key" }});
+    qr_output[gid.y * qr_tile.size.x + gid.x] = vec4f(color, {{ "select(key, 0.0, qr_cut)" if cuts else "key" }});
 }
 {% else %}
 {% if samples == 1 %}

@@ -81,12 +81,17 @@ fn every_catalogue_page_matches_render() {
 /// The page of `scene` in the browser against `quadray render` of it, at
 /// [`W`]×[`H`]: what differs, in words (nothing when all agrees).
 fn compare_page(browser: &mut Chromium, scene: &Path, dir: &Path) -> Vec<String> {
+    compare_page_with(browser, scene, dir, &[])
+}
+
+/// [`compare_page`] with flags of its own for compile and render.
+fn compare_page_with(browser: &mut Chromium, scene: &Path, dir: &Path, flags: &[&str]) -> Vec<String> {
     let mut failures = Vec::new();
     let stem = scene.file_stem().unwrap().to_string_lossy().into_owned();
     let (html, png, ids) =
         (dir.join(format!("{stem}.html")), dir.join(format!("{stem}.png")), dir.join(format!("{stem}_id.png")));
-    run_ok(quadray().arg("compile").arg(scene).args(size_args()).arg("-o").arg(&html));
-    run_ok(quadray().arg("render").arg(scene).args(size_args()).arg("-o").arg(&png));
+    run_ok(quadray().arg("compile").arg(scene).args(size_args()).args(flags).arg("-o").arg(&html));
+    run_ok(quadray().arg("render").arg(scene).args(size_args()).args(flags).arg("-o").arg(&png));
     run_ok(quadray().arg("render").arg(scene).args(size_args()).args(["--aov", "id", "-o"]).arg(&ids));
 
     let started = Instant::now();
@@ -116,6 +121,24 @@ fn compare_page(browser: &mut Chromium, scene: &Path, dir: &Path) -> Vec<String>
         failures.push(format!("{stem}: id view differs on {mismatched} pixels"));
     }
     failures
+}
+
+/// An adaptive showcase (docs/semantics.md §3.1): the page runs both
+/// passes, deciding which pixels to refine in its own script, and draws
+/// what `render` draws.
+#[test]
+fn an_adaptive_page_matches_render() {
+    if !chromium::available_or_skip() {
+        return;
+    }
+    let dir = scratch("adaptive");
+    let mut browser = Chromium::launch();
+    let scene = common::root().join("scenes/showcase.ron");
+    let failures = compare_page_with(&mut browser, &scene, &dir, &["--samples", "4", "--adaptive", "0.05"]);
+    let status = browser.eval("document.getElementById('frame-time').textContent").unwrap();
+    assert!(status.as_str().is_some_and(|s| s.contains("refined pixels")), "the page says {status}");
+    assert!(browser.exceptions().is_empty(), "{:?}", browser.exceptions());
+    assert!(failures.is_empty(), "{failures:#?}");
 }
 
 /// 1600 spheres: more table rows than a uniform buffer holds, so the page

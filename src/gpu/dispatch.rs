@@ -39,18 +39,18 @@ pub fn render(gpu: &Gpu, module: &naga::Module, abi: &Abi, settings: RenderSetti
     let pipeline = create_pipeline(gpu, module, abi)?;
     let table = table_resource(gpu, abi);
     let extra = table_entry(table.as_ref());
-    let frame = run_tiles(gpu, &pipeline, abi.workgroup, abi.width, abi.height, settings, &extra, None, None)?;
+    let frame = run_tiles(gpu, &pipeline, abi.workgroup, abi.width, abi.height, settings, &extra, None)?;
     Ok(frame.pixels)
 }
 
-/// What a second pass over a picture starts from: the first pass's pixels,
-/// as the caller marked them (an adaptive shader's alphas, see
-/// [`crate::abi::ADAPTIVE`]).
-pub type Refine<'a> = &'a mut dyn FnMut(&[f32]) -> Vec<f32>;
+/// The pixels a second pass traces: their image indices (y·width + x), as
+/// the caller picked them from the first pass's pixels.
+pub type Refine<'a> = &'a mut dyn FnMut(&[f32]) -> Vec<u32>;
 
-/// Renders a validated module twice with one pipeline: a first pass into
-/// fresh (zeroed) output, then a second into output holding what `refine`
-/// makes of the first pass's pixels. Returns both passes' pixels.
+/// Renders an adaptive shader ([`crate::abi::ADAPTIVE`]) in its two passes
+/// with one pipeline: the picture, then the listed pixels `refine` picks
+/// from it, traced in a grid [`crate::abi::REFINE_ROW`] wide. Returns the
+/// first pass's pixels and the listed pixels' values, in list order.
 pub fn render_twice(
     gpu: &Gpu,
     module: &naga::Module,
@@ -58,14 +58,54 @@ pub fn render_twice(
     settings: RenderSettings,
     refine: Refine<'_>,
 ) -> Result<(Vec<f32>, Vec<f32>), GpuError> {
+    use crate::abi::{REFINE_BINDING, REFINE_ROW};
+    use wgpu::util::DeviceExt;
     let pipeline = create_pipeline(gpu, module, abi)?;
     let table = table_resource(gpu, abi);
-    let extra = table_entry(table.as_ref());
-    let (w, h) = (abi.width, abi.height);
-    let first = run_tiles(gpu, &pipeline, abi.workgroup, w, h, settings, &extra, None, None)?.pixels;
-    let seed = refine(&first);
-    let second = run_tiles(gpu, &pipeline, abi.workgroup, w, h, settings, &extra, None, Some(&seed))?.pixels;
-    Ok((first, second))
+    let list = |words: &[u32]| {
+        gpu.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("qr_refine"),
+            contents: bytemuck::cast_slice(words),
+            usage: wgpu::BufferUsages::STORAGE,
+        })
+    };
+    fn with_list<'a>(table: Option<&'a TableResource>, buffer: &'a wgpu::Buffer) -> Vec<wgpu::BindGroupEntry<'a>> {
+        let mut entries = table_entry(table);
+        entries.push(wgpu::BindGroupEntry { binding: REFINE_BINDING.1, resource: buffer.as_entire_binding() });
+        entries
+    }
+    let none = list(&[0]);
+    let first = run_tiles(
+        gpu,
+        &pipeline,
+        abi.workgroup,
+        abi.width,
+        abi.height,
+        settings,
+        &with_list(table.as_ref(), &none),
+        None,
+    )?;
+    let listed = refine(&first.pixels);
+    if listed.is_empty() {
+        return Ok((first.pixels, Vec::new()));
+    }
+    let n = listed.len() as u32;
+    let words: Vec<u32> = std::iter::once(n).chain(listed).collect();
+    let buffer = list(&words);
+    let rows = n.div_ceil(REFINE_ROW);
+    let grid = run_tiles(
+        gpu,
+        &pipeline,
+        abi.workgroup,
+        REFINE_ROW.min(n),
+        rows,
+        settings,
+        &with_list(table.as_ref(), &buffer),
+        None,
+    )?;
+    let mut values = grid.pixels;
+    values.truncate(n as usize * 4);
+    Ok((first.pixels, values))
 }
 
 /// Where a shader's table was uploaded (see [`crate::abi::TableMemory`]).
@@ -155,7 +195,6 @@ pub(crate) fn run_tiles(
     settings: RenderSettings,
     extra: &[wgpu::BindGroupEntry],
     timer: Option<&TileTimer>,
-    seed: Option<&[f32]>,
 ) -> Result<Frame, GpuError> {
     let device = &gpu.device;
     let limits = device.limits();
@@ -217,22 +256,9 @@ pub(crate) fn run_tiles(
         let output = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("qr_output"),
             size: total,
-            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC | wgpu::BufferUsages::COPY_DST,
+            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
             mapped_at_creation: false,
         });
-        if let Some(seed) = seed {
-            // Each tile's rows of the full picture, at its offset.
-            let mut contents = vec![0.0f32; (total / 4) as usize];
-            for (t, offset) in batch.iter().zip(&offsets) {
-                let [x, y, w, h] = t.map(|v| v as usize);
-                let base = (*offset / 4) as usize;
-                for row in 0..h {
-                    let start = ((y + row) * w_px + x) * 4;
-                    contents[base + row * w * 4..base + (row + 1) * w * 4].copy_from_slice(&seed[start..start + w * 4]);
-                }
-            }
-            gpu.queue.write_buffer(&output, 0, bytemuck::cast_slice(&contents));
-        }
         let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
         let layout = pipeline.get_bind_group_layout(0);
         let bind_groups: Vec<wgpu::BindGroup> = batch
@@ -354,7 +380,7 @@ pub(crate) fn time_tiles(
     let mut pixels = Vec::new();
     for i in 0..warmup + runs.max(1) {
         let started = Instant::now();
-        let frame = run_tiles(gpu, pipeline, workgroup, width, height, settings, extra, timer.as_ref(), None)?;
+        let frame = run_tiles(gpu, pipeline, workgroup, width, height, settings, extra, timer.as_ref())?;
         let seconds = frame.device_ns.map_or_else(|| started.elapsed().as_secs_f64(), |ns| ns * 1e-9);
         if i >= warmup {
             frames.push(seconds);
@@ -386,7 +412,7 @@ pub fn time_render(
     let pipeline = create_pipeline(gpu, module, abi)?;
     let table = table_resource(gpu, abi);
     let extra = table_entry(table.as_ref());
-    run_tiles(gpu, &pipeline, abi.workgroup, 1, 1, settings, &extra, None, None)?;
+    run_tiles(gpu, &pipeline, abi.workgroup, 1, 1, settings, &extra, None)?;
     let pipeline_seconds = started.elapsed().as_secs_f64();
     time_tiles(
         gpu,

@@ -122,7 +122,6 @@ impl GenericPipeline {
             settings,
             &buffers.entries(),
             None,
-            None,
         )?;
         Ok(frame.pixels)
     }

@@ -152,10 +152,19 @@
   // Renders the pixels of rect with a program, one row of tiles per
   // submission; onRows(rows done, linear RGBA of the rect) after each.
   // Stops with Superseded when a newer shader arrives.
-  async function renderRect(kind, rect, onRows) {
+  // An adaptive shader's refine list (docs/semantics.md §3.1) is bound at
+  // 4: `list`, or none listed (its first pass).
+  async function renderRect(kind, rect, onRows, list) {
     const generation = state.generation;
     const prog = await program(kind);
     const device = await getDevice();
+    const adaptive = state.data[kind].adaptive !== null && state.data[kind].adaptive !== undefined;
+    let refine = null;
+    if (adaptive) {
+      const words = list || new Uint32Array([0]);
+      refine = device.createBuffer({ size: words.byteLength, usage: GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_DST });
+      device.queue.writeBuffer(refine, 0, words);
+    }
     const workgroup = state.data[kind].workgroup;
     const out = new Float32Array(rect.w * rect.h * 4);
     for (let ty = 0; ty < rect.h; ty += TILE) {
@@ -189,6 +198,7 @@
           entries.push({ binding: 2, resource });
         }
         if (prog.values) entries.push({ binding: 3, resource: { buffer: prog.values } });
+        if (refine) entries.push({ binding: 4, resource: { buffer: refine } });
         pass.setBindGroup(0, device.createBindGroup({ layout, entries }));
         pass.dispatchWorkgroups(Math.ceil(t[2] / workgroup[0]), Math.ceil(t[3] / workgroup[1]), 1);
       });
@@ -212,7 +222,46 @@
       for (const b of [uniform, output, readback]) b.destroy();
       onRows(ty + th, out);
     }
+    if (refine) refine.destroy();
     return out;
+  }
+
+  // The pixels an adaptive picture refines (docs/semantics.md §3.1, as
+  // src/adaptive.rs): those whose key (the first pass's alpha − 1) or 8-bit
+  // colour differs from a 4-neighbour's, by more than threshold·255 levels.
+  function refineList(values, width, height, threshold, thresholds) {
+    const n = width * height;
+    const keys = new Uint32Array(n);
+    const levels = new Int32Array(n * 3);
+    for (let i = 0; i < n; i++) {
+      keys[i] = Math.max(values[i * 4 + 3] - 1, 0);
+      for (let c = 0; c < 3; c++) levels[i * 3 + c] = srgb8(values[i * 4 + c], thresholds);
+    }
+    const limit = threshold * 255;
+    const differs = (a, b) => {
+      if (keys[a] !== keys[b]) return true;
+      for (let c = 0; c < 3; c++) if (Math.abs(levels[a * 3 + c] - levels[b * 3 + c]) > limit) return true;
+      return false;
+    };
+    const listed = [];
+    for (let i = 0; i < n; i++) {
+      const x = i % width;
+      const y = (i - x) / width;
+      if ((x > 0 && differs(i, i - 1)) || (x + 1 < width && differs(i, i + 1)) ||
+          (y > 0 && differs(i, i - width)) || (y + 1 < height && differs(i, i + width))) listed.push(i);
+    }
+    return listed;
+  }
+
+  // An adaptive shader's second pass over `listed`, in a grid
+  // data.refine_row wide: their values, in list order.
+  async function renderListed(kind, listed) {
+    const words = new Uint32Array(listed.length + 1);
+    words[0] = listed.length;
+    words.set(listed, 1);
+    const row = state.data.refine_row;
+    const w = Math.min(row, listed.length);
+    return renderRect(kind, { x: 0, y: 0, w, h: Math.ceil(listed.length / row) }, () => {}, words);
   }
 
   // Renders the colour picture of state.data onto the canvas, row by row,
@@ -233,7 +282,7 @@
     const started = performance.now();
     let drawn = 0;
     let cut = 0;
-    await renderRect(kind, { x: 0, y: 0, w: width, h: height }, (rows, values) => {
+    const first = await renderRect(kind, { x: 0, y: 0, w: width, h: height }, (rows, values) => {
       for (let i = drawn * width; i < rows * width; i++) {
         for (let c = 0; c < 3; c++) image.data[i * 4 + c] = srgb8(values[i * 4 + c], data.srgb);
         image.data[i * 4 + 3] = 255;
@@ -243,10 +292,24 @@
       context2d.putImageData(image, 0, 0);
       setStatus("rendering: " + rows + " of " + height + " rows");
     });
+    let samples = data.samples + (data.samples === 1 ? " sample" : " samples");
+    const threshold = data[kind].adaptive;
+    if (threshold !== null && threshold !== undefined) {
+      const listed = refineList(first, width, height, threshold, data.srgb);
+      if (listed.length > 0) {
+        const values = await renderListed(kind, listed);
+        listed.forEach((p, j) => {
+          for (let c = 0; c < 3; c++) image.data[p * 4 + c] = srgb8(values[j * 4 + c], data.srgb);
+          if (values[j * 4 + 3] === 0) cut++;
+        });
+        context2d.putImageData(image, 0, 0);
+      }
+      samples = "adaptive: 1 sample, " + samples + " at " + listed.length + " refined pixels";
+    }
     const ms = performance.now() - started;
     if (data !== state.data) throw new Superseded();
-    $("frame-time").textContent = ms.toFixed(0) + " ms (" + width + "×" + height + ", " + data.samples +
-      (data.samples === 1 ? " sample" : " samples") + ", read back included)";
+    $("frame-time").textContent = ms.toFixed(0) + " ms (" + width + "×" + height + ", " + samples +
+      ", read back included)";
     state.times = { pipeline_ms: prog.ms, frame_ms: ms };
     if (cut > 0) {
       throw new Error(cut + " pixel(s) needed more rays than this device runs in one invocation, so the picture " +

@@ -42,6 +42,9 @@ pub struct PageShader {
     /// The `qr_values` uniform's rows, the same way; None when the shader
     /// bakes every value.
     pub values: Option<String>,
+    /// An adaptive shader's threshold ([`crate::abi::ADAPTIVE`]): the page
+    /// runs its two passes and refines as `render` does.
+    pub adaptive: Option<f32>,
 }
 
 impl PageShader {
@@ -61,6 +64,7 @@ impl PageShader {
             table_memory: compiled.abi.table.as_ref().map(|rows| crate::abi::TableMemory::for_rows(rows.len() / 4)),
             table_width: crate::abi::TABLE_TEXTURE_WIDTH,
             values: (!values.is_empty()).then(|| encode(&mut values.iter().flatten().map(|x| x.to_bits()))),
+            adaptive: compiled.abi.adaptive,
         }
     }
 }
@@ -97,6 +101,9 @@ pub struct PageData {
     /// True when served by `quadray watch`: the page listens for new
     /// shaders at `/events`.
     pub watch: bool,
+    /// [`crate::abi::REFINE_ROW`]: the width of an adaptive shader's
+    /// second-pass grid.
+    pub refine_row: u32,
 }
 
 impl PageData {
@@ -114,6 +121,7 @@ impl PageData {
             srgb: crate::image_io::srgb8_thresholds().iter().map(|&t| f64::from(t)).collect(),
             version: 0,
             watch: false,
+            refine_row: crate::abi::REFINE_ROW,
         }
     }
 }

@@ -32,6 +32,7 @@ struct EntryCtx {
     adaptive: bool,
     cone_one: Option<String>,
     key_mask: String,
+    refine_row: u32,
     cuts: bool,
     workgroup: [u32; 2],
     aov: Option<&'static str>,
@@ -69,6 +70,7 @@ pub(super) fn entry(
         cone_one: (spec.features.filtered_textures && spec.kernel.adaptive.is_some())
             .then(|| live.scalar(module.image.cone_spread(cam, 1))),
         key_mask: format!("0x{:X}", (1u32 << ir::KEY_BITS) - 1),
+        refine_row: crate::abi::REFINE_ROW,
         cuts: spec.kernel.marks_cuts,
         workgroup: options.workgroup,
         aov: options.aov.map(|a| a.name()),
