@@ -17,6 +17,8 @@ pub struct CompileOptions {
     /// Replaces `image.adaptive` and `image.threshold`: Some(t) refines
     /// adaptively past threshold t, None keeps the scene's.
     pub adaptive: Option<f64>,
+    /// Replaces `image.texture_filter`.
+    pub texture_filter: Option<scene::TextureFilter>,
     /// Replaces `max_bounces`.
     pub bounces: Option<u32>,
     /// Replaces `min_weight`.
@@ -45,6 +47,7 @@ impl Default for CompileOptions {
             height: None,
             samples: None,
             adaptive: None,
+            texture_filter: None,
             bounces: None,
             min_weight: None,
             templates: Templates::builtin(),
@@ -66,6 +69,7 @@ impl CompileOptions {
                 Override::Width(v) => scene.image.width = v,
                 Override::Height(v) => scene.image.height = v,
                 Override::Samples(v) => scene.image.samples = v,
+                Override::TextureFilter(v) => scene.image.texture_filter = v,
                 Override::Threshold(v) => {
                     scene.image.adaptive = true;
                     scene.image.threshold = v;
@@ -99,6 +103,9 @@ impl CompileOptions {
         if let Some(v) = self.adaptive {
             out.push((&["image", "threshold"], Override::Threshold(v)));
         }
+        if let Some(v) = self.texture_filter {
+            out.push((&["image", "texture_filter"], Override::TextureFilter(v)));
+        }
         if let Some(v) = self.bounces {
             out.push((&["max_bounces"], Override::Bounces(v)));
         }
@@ -116,6 +123,7 @@ enum Override {
     Height(u32),
     Samples(u32),
     Threshold(f64),
+    TextureFilter(scene::TextureFilter),
     Bounces(u32),
     MinWeight(f64),
 }
@@ -239,23 +247,36 @@ pub fn render_counted(
     };
     let mut listed = Vec::new();
     let mut mark = |first: &[f32]| {
-        let keys: Vec<u32> = first.chunks_exact(4).map(|p| (p[3] - 1.0).max(0.0) as u32).collect();
-        let mask = crate::adaptive::refine_mask(width, height, first, &keys, f64::from(threshold));
-        listed = (0..mask.len() as u32).filter(|&i| mask[i as usize]).collect();
+        listed = refine_list(width, height, first, threshold);
         listed.clone()
     };
-    let (mut pixels, values) = gpu::render_twice(gpu, module, abi, settings, &mut mark)?;
-    refuse_cut_trees(&pixels)?;
-    refuse_cut_trees(&values)?;
-    for (&i, value) in listed.iter().zip(values.chunks_exact(4)) {
-        pixels[i as usize * 4..i as usize * 4 + 4].copy_from_slice(value);
-    }
-    // The first pass's alphas held its keys.
-    for pixel in pixels.chunks_exact_mut(4) {
-        pixel[3] = 1.0;
-    }
+    let (first, values) = gpu::render_twice(gpu, module, abi, settings, &mut mark)?;
+    let pixels = adaptive_picture(first, &listed, &values)?;
     let refined = listed.len();
     Ok(Rendered { image: image_io::FloatImage { width, height, pixels }, refined: Some(refined) })
+}
+
+/// The pixels an adaptive shader's first pass `first` (linear RGBA, alpha
+/// 1 + its key) refines past `threshold` (§3.1), as image indices.
+pub fn refine_list(width: u32, height: u32, first: &[f32], threshold: f32) -> Vec<u32> {
+    let keys: Vec<u32> = first.chunks_exact(4).map(|p| (p[3] - 1.0).max(0.0) as u32).collect();
+    let mask = crate::adaptive::refine_mask(width, height, first, &keys, f64::from(threshold));
+    (0..mask.len() as u32).filter(|&i| mask[i as usize]).collect()
+}
+
+/// An adaptive picture: the first pass with the `listed` pixels replaced by
+/// their refined `values`, alpha 1; an error if either pass was cut.
+pub fn adaptive_picture(mut first: Vec<f32>, listed: &[u32], values: &[f32]) -> Result<Vec<f32>, Error> {
+    refuse_cut_trees(&first)?;
+    refuse_cut_trees(values)?;
+    for (&i, value) in listed.iter().zip(values.chunks_exact(4)) {
+        first[i as usize * 4..i as usize * 4 + 4].copy_from_slice(value);
+    }
+    // The first pass's alphas held its keys.
+    for pixel in first.chunks_exact_mut(4) {
+        pixel[3] = 1.0;
+    }
+    Ok(first)
 }
 
 /// An error when some pixel says its rays were cut (alpha 0: a ray tree

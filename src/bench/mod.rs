@@ -44,6 +44,10 @@ pub struct Setting {
     pub bounces: Option<u32>,
     /// Replaces the scene's samples.
     pub samples: Option<u32>,
+    /// Refines adaptively past this threshold (§3.1).
+    pub adaptive: Option<f64>,
+    /// Point-sampled textures instead of the scene's filter (§5.1).
+    pub point_textures: bool,
     /// Root solving, offsets and frame.
     pub numerics: Numerics,
     /// The kernel form (the cost model's choice in the base setting).
@@ -61,6 +65,8 @@ impl Setting {
             renderer: Renderer::Compiled,
             bounces: None,
             samples: None,
+            adaptive: None,
+            point_textures: false,
             numerics: Numerics::default(),
             kernel: KernelChoice::Auto,
             min_weight: None,
@@ -84,6 +90,21 @@ pub fn sweep(quick: bool) -> Vec<Setting> {
     let samples: &[u32] = if quick { &[4] } else { &[4, 16, 64] };
     for &s in samples {
         out.push(Setting { samples: Some(s), ..Setting::base(&format!("samples={s}")) });
+    }
+    // The sampler: adaptive 16 samples at a colour threshold and on keys
+    // alone, and the textures point sampled (docs/semantics.md §3.1, §5.1).
+    let adaptive: &[(f64, u32)] = if quick { &[(0.1, 16)] } else { &[(0.05, 16), (0.1, 16), (1.0, 16), (0.1, 64)] };
+    for &(t, s) in adaptive {
+        let label = format!("adaptive={s} threshold={t}");
+        out.push(Setting { samples: Some(s), adaptive: Some(t), ..Setting::base(&label) });
+    }
+    out.push(Setting { point_textures: true, ..Setting::base("texture_filter=Point") });
+    if !quick {
+        out.push(Setting {
+            point_textures: true,
+            samples: Some(16),
+            ..Setting::base("texture_filter=Point samples=16")
+        });
     }
     for (label, kernel) in [("kernel=unrolled", KernelChoice::Unrolled), ("kernel=looped", KernelChoice::Looped)] {
         out.push(Setting { kernel, ..Setting::base(label) });
@@ -217,6 +238,8 @@ pub fn measure(
         width: Some(options.width),
         height: Some(options.height),
         samples: setting.samples,
+        adaptive: setting.adaptive,
+        texture_filter: setting.point_textures.then_some(crate::scene::TextureFilter::Point),
         bounces: setting.bounces,
         min_weight: setting.min_weight,
         scene_name: scene_name.to_string(),
@@ -251,14 +274,29 @@ pub fn measure(
     };
     let timed = match setting.renderer {
         Renderer::Generic => time_generic(gpu, &compiled.ir, settings, options)?,
-        _ => crate::gpu::time_render(
-            gpu,
-            &compiled.validated.module,
-            &compiled.abi,
-            settings,
-            options.warmup,
-            options.runs,
-        )?,
+        _ => match compiled.abi.adaptive {
+            Some(threshold) => {
+                let (module, abi) = (&compiled.validated.module, &compiled.abi);
+                let mut listed = Vec::new();
+                let mut mark = |first: &[f32]| {
+                    listed = crate::pipeline::refine_list(abi.width, abi.height, first, threshold);
+                    listed.clone()
+                };
+                let frames = (options.warmup, options.runs);
+                let (timing, first, values) =
+                    crate::gpu::time_render_twice(gpu, module, abi, settings, frames, &mut mark)?;
+                let pixels = crate::pipeline::adaptive_picture(first, &listed, &values)?;
+                crate::gpu::TimedRender { timing, pixels }
+            }
+            None => crate::gpu::time_render(
+                gpu,
+                &compiled.validated.module,
+                &compiled.abi,
+                settings,
+                options.warmup,
+                options.runs,
+            )?,
+        },
     };
     if setting.renderer != Renderer::Generic {
         crate::refuse_cut_trees(&timed.pixels)?;

@@ -58,10 +58,34 @@ pub fn render_twice(
     settings: RenderSettings,
     refine: Refine<'_>,
 ) -> Result<(Vec<f32>, Vec<f32>), GpuError> {
-    use crate::abi::{REFINE_BINDING, REFINE_ROW};
-    use wgpu::util::DeviceExt;
     let pipeline = create_pipeline(gpu, module, abi)?;
     let table = table_resource(gpu, abi);
+    let frame = two_passes(gpu, &pipeline, abi, table.as_ref(), settings, refine, None)?;
+    Ok((frame.first, frame.values))
+}
+
+/// An adaptive frame: both passes' outputs and the time they took.
+struct TwoPasses {
+    first: Vec<f32>,
+    values: Vec<f32>,
+    /// Device time of both passes (with a timer), and wall time of the
+    /// mark between them, in seconds.
+    device_s: Option<f64>,
+    mark_s: f64,
+}
+
+/// The two passes of [`render_twice`] on a pipeline made already.
+fn two_passes(
+    gpu: &Gpu,
+    pipeline: &wgpu::ComputePipeline,
+    abi: &Abi,
+    table: Option<&TableResource>,
+    settings: RenderSettings,
+    refine: Refine<'_>,
+    timer: Option<&TileTimer>,
+) -> Result<TwoPasses, GpuError> {
+    use crate::abi::{REFINE_BINDING, REFINE_ROW};
+    use wgpu::util::DeviceExt;
     let list = |words: &[u32]| {
         gpu.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("qr_refine"),
@@ -75,37 +99,59 @@ pub fn render_twice(
         entries
     }
     let none = list(&[0]);
-    let first = run_tiles(
-        gpu,
-        &pipeline,
-        abi.workgroup,
-        abi.width,
-        abi.height,
-        settings,
-        &with_list(table.as_ref(), &none),
-        None,
-    )?;
+    let entries = with_list(table, &none);
+    let first = run_tiles(gpu, pipeline, abi.workgroup, abi.width, abi.height, settings, &entries, timer)?;
+    let started = Instant::now();
     let listed = refine(&first.pixels);
+    let mark_s = started.elapsed().as_secs_f64();
+    let ns = |frame: &Frame| frame.device_ns.map(|ns| ns * 1e-9);
     if listed.is_empty() {
-        return Ok((first.pixels, Vec::new()));
+        let device_s = ns(&first);
+        return Ok(TwoPasses { first: first.pixels, values: Vec::new(), device_s, mark_s });
     }
     let n = listed.len() as u32;
     let words: Vec<u32> = std::iter::once(n).chain(listed).collect();
     let buffer = list(&words);
     let rows = n.div_ceil(REFINE_ROW);
-    let grid = run_tiles(
-        gpu,
-        &pipeline,
-        abi.workgroup,
-        REFINE_ROW.min(n),
-        rows,
-        settings,
-        &with_list(table.as_ref(), &buffer),
-        None,
-    )?;
+    let entries = with_list(table, &buffer);
+    let grid = run_tiles(gpu, pipeline, abi.workgroup, REFINE_ROW.min(n), rows, settings, &entries, timer)?;
+    let device_s = ns(&first).zip(ns(&grid)).map(|(a, b)| a + b);
     let mut values = grid.pixels;
     values.truncate(n as usize * 4);
-    Ok((first.pixels, values))
+    Ok(TwoPasses { first: first.pixels, values, device_s, mark_s })
+}
+
+/// Times an adaptive shader: pipeline creation (with a 1×1 two-pass
+/// dispatch), then `warmup` + `runs` frames, each both passes' device time
+/// (or submit to completion) plus the mark between them. Returns the last
+/// frame's first-pass pixels with its listed values through `finish`.
+pub fn time_render_twice(
+    gpu: &Gpu,
+    module: &naga::Module,
+    abi: &Abi,
+    settings: RenderSettings,
+    (warmup, runs): (usize, usize),
+    refine: Refine<'_>,
+) -> Result<(Timing, Vec<f32>, Vec<f32>), GpuError> {
+    let started = Instant::now();
+    let pipeline = create_pipeline(gpu, module, abi)?;
+    let table = table_resource(gpu, abi);
+    let pipeline_seconds = started.elapsed().as_secs_f64();
+    let timer = TileTimer::new(gpu);
+    let source = if timer.is_some() { TimeSource::Timestamps } else { TimeSource::SubmitToCompletion };
+    let mut frames = Vec::with_capacity(runs);
+    let mut last = None;
+    for i in 0..warmup + runs.max(1) {
+        let started = Instant::now();
+        let frame = two_passes(gpu, &pipeline, abi, table.as_ref(), settings, refine, timer.as_ref())?;
+        let seconds = frame.device_s.map_or_else(|| started.elapsed().as_secs_f64(), |s| s + frame.mark_s);
+        if i >= warmup {
+            frames.push(seconds);
+        }
+        last = Some(frame);
+    }
+    let last = last.expect("one frame at least");
+    Ok((Timing { frames, source, pipeline_seconds }, last.first, last.values))
 }
 
 /// Where a shader's table was uploaded (see [`crate::abi::TableMemory`]).

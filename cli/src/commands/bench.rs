@@ -9,7 +9,7 @@ use std::sync::{Arc, Mutex, PoisonError};
 pub struct BenchArgs {
     /// Scenes to measure (default: every scene in scenes/).
     pub scenes: Vec<PathBuf>,
-    /// Eight settings at 160×120: all of scenes/ in about a minute and a half on lavapipe (every pipeline cold).
+    /// Ten settings at 160×120: all of scenes/ in about a minute and a half on lavapipe (every pipeline cold).
     #[arg(long)]
     pub quick: bool,
     /// Where bench.csv, bench.md and bench.png go (default bench-out/).

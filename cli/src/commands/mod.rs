@@ -59,6 +59,10 @@ pub struct SceneOverrides {
     /// more than T (a share of 8-bit levels, 0..=1; docs/semantics.md §3.1).
     #[arg(long, value_name = "T")]
     pub adaptive: Option<f64>,
+    /// How textures are sampled: box-filtered over each sample's ray cone,
+    /// or at the hit point (docs/semantics.md §5.1).
+    #[arg(long, value_enum)]
+    pub texture_filter: Option<TextureFilterArg>,
     /// Deepest reflected or refracted ray (max_bounces).
     #[arg(long)]
     pub bounces: Option<u32>,
@@ -106,6 +110,21 @@ pub enum KernelArg {
     Looped,
 }
 
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum TextureFilterArg {
+    Box,
+    Point,
+}
+
+impl From<TextureFilterArg> for quadray::scene::TextureFilter {
+    fn from(t: TextureFilterArg) -> Self {
+        match t {
+            TextureFilterArg::Box => Self::Box,
+            TextureFilterArg::Point => Self::Point,
+        }
+    }
+}
+
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, clap::ValueEnum)]
 pub enum TableArg {
     #[default]
@@ -150,6 +169,7 @@ impl SceneOverrides {
             && self.height.is_none()
             && self.samples.is_none()
             && self.adaptive.is_none()
+            && self.texture_filter.is_none()
             && self.bounces.is_none()
             && !self.no_specialize
             && !self.naive_roots
@@ -372,6 +392,7 @@ fn compile_scene_with(
         height: overrides.height,
         samples: overrides.samples,
         adaptive: overrides.adaptive,
+        texture_filter: overrides.texture_filter.map(Into::into),
         bounces: overrides.bounces,
         min_weight: overrides.min_weight,
         templates,
