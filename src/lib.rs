@@ -44,6 +44,6 @@ pub mod validate;
 pub use abi::Aov;
 pub use error::Error;
 pub use pipeline::{
-    CompileOptions, Compiled, Rendered, compile, compile_source, load_shader, refuse_cut_trees, render, render_counted,
-    render_module,
+    CompileOptions, Compiled, Rendered, adaptive_picture, compile, compile_source, load_shader, refine_list,
+    refuse_cut_trees, render, render_counted, render_module,
 };

@@ -279,13 +279,13 @@ pub fn measure(
                 let (module, abi) = (&compiled.validated.module, &compiled.abi);
                 let mut listed = Vec::new();
                 let mut mark = |first: &[f32]| {
-                    listed = crate::pipeline::refine_list(abi.width, abi.height, first, threshold);
+                    listed = crate::refine_list(abi.width, abi.height, first, threshold);
                     listed.clone()
                 };
                 let frames = (options.warmup, options.runs);
                 let (timing, first, values) =
                     crate::gpu::time_render_twice(gpu, module, abi, settings, frames, &mut mark)?;
-                let pixels = crate::pipeline::adaptive_picture(first, &listed, &values)?;
+                let pixels = crate::adaptive_picture(first, &listed, &values)?;
                 crate::gpu::TimedRender { timing, pixels }
             }
             None => crate::gpu::time_render(
