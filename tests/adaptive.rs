@@ -12,23 +12,9 @@ use quadray::passes::{KernelChoice, PassOptions};
 const W: u32 = 9;
 const H: u32 = 7;
 
-/// A white wall at z = 0 seen face-on from z = 5 (fov_y 50°), cut away
-/// right of x = c: ambient-only white against a black sky.
+/// The cut wall at W×H with the given image fields.
 fn wall(c: f64, image: &str) -> String {
-    format!(
-        r#"Scene(
-    camera: (eye: (0.0, 0.0, 5.0), look_at: (0.0, 0.0, 0.0), fov_y: 50.0),
-    image: (width: {W}, height: {H}, {image}),
-    max_bounces: 0,
-    ambient: (1.0, 1.0, 1.0),
-    background: (0.0, 0.0, 0.0),
-    materials: {{ "white": (diffuse: 0.0) }},
-    objects: [(name: "wall", material: "white", shape: [
-        Plane(normal: (0.0, 0.0, 1.0), offset: 0.0),
-        Plane(normal: (1.0, 0.0, 0.0), offset: {c}),
-    ])],
-)"#
-    )
+    common::cut_wall(c, &format!("width: {W}, height: {H}, {image}"))
 }
 
 fn compile(source: &str) -> quadray::Compiled {

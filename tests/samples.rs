@@ -29,23 +29,9 @@ fn offsets(px: u32, py: u32, n: u32) -> Vec<(f64, f64)> {
 const W: u32 = 5;
 const H: u32 = 9;
 
-/// The wall z <= 0, cut to x <= 0, seen face-on from z = 5: ambient-only
-/// white (radiance 1) against a black sky.
+/// The wall z <= 0, cut to x <= 0, seen face-on from z = 5.
 fn scene(samples: u32) -> String {
-    format!(
-        r#"Scene(
-    camera: (eye: (0.0, 0.0, 5.0), look_at: (0.0, 0.0, 0.0), fov_y: 50.0),
-    image: (width: {W}, height: {H}, samples: {samples}),
-    max_bounces: 0,
-    ambient: (1.0, 1.0, 1.0),
-    background: (0.0, 0.0, 0.0),
-    materials: {{ "white": (diffuse: 0.0) }},
-    objects: [(name: "wall", material: "white", shape: [
-        Plane(normal: (0.0, 0.0, 1.0), offset: 0.0),
-        Plane(normal: (1.0, 0.0, 0.0), offset: 0.0),
-    ])],
-)"#
-    )
+    common::cut_wall(0.0, &format!("width: {W}, height: {H}, samples: {samples}"))
 }
 
 #[test]

@@ -123,6 +123,26 @@ impl Camera {
     }
 }
 
+/// A white wall at z = 0 seen face-on from z = 5 (fov_y 50°), cut away
+/// right of x = `cut`: ambient-only white (radiance 1) against a black sky.
+/// `image` is the image settings' fields.
+pub fn cut_wall(cut: f64, image: &str) -> String {
+    format!(
+        r#"Scene(
+    camera: (eye: (0.0, 0.0, 5.0), look_at: (0.0, 0.0, 0.0), fov_y: 50.0),
+    image: ({image}),
+    max_bounces: 0,
+    ambient: (1.0, 1.0, 1.0),
+    background: (0.0, 0.0, 0.0),
+    materials: {{ "white": (diffuse: 0.0) }},
+    objects: [(name: "wall", material: "white", shape: [
+        Plane(normal: (0.0, 0.0, 1.0), offset: 0.0),
+        Plane(normal: (1.0, 0.0, 0.0), offset: {cut}),
+    ])],
+)"#
+    )
+}
+
 /// The workspace's root (the folder of Cargo.lock): scenes/, tests/ and
 /// templates/ are there for the core crate's tests and the CLI's alike.
 pub fn root() -> &'static std::path::Path {
