@@ -1,15 +1,14 @@
 //! Adaptive anti-aliasing against fixed sample counts (docs/semantics.md
 //! §3.1), on the GPU: each picture's RMSE in 8-bit sRGB levels against a
 //! converged f64 reference (K×K jittered strata, point-sampled textures),
-//! its warm render time (the best of three whole `render_counted` calls
-//! after one, the pipeline from the driver's cache; an adaptive render is
-//! both passes and the mark between them) and the share of pixels refined.
+//! its frame time (median of 7 after one, device time by timestamps; an
+//! adaptive frame is both passes' device time and the mark between them on
+//! the CPU) and the share of pixels refined.
 //!
 //! `cargo run --release --example adaptive -- [WIDTH HEIGHT K] [SCENES...]`
 //! (default 320 240 16 showcase.ron glass.ron mirrors.ron textured.ron crowd.ron)
 
 use quadray::image_io::FloatImage;
-use std::time::Instant;
 
 fn rmse(a: &FloatImage, b: &FloatImage) -> f64 {
     quadray::metrics::compare_rgba8(&a.to_srgb8(), &b.to_srgb8()).unwrap().rmse * 255.0
@@ -28,7 +27,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     let gpu = quadray::gpu::Gpu::new(&Default::default())?;
     println!("{width}×{height} on {}; against {k}×{k} jittered strata\n", gpu.describe());
-    println!("| scene | picture | RMSE /255 | render ms (warm) | refined |");
+    println!("| scene | picture | RMSE /255 | frame ms | refined |");
     println!("|---|---|---|---|---|");
     for name in scenes {
         let source = std::fs::read_to_string(std::path::Path::new("scenes").join(&name))?;
@@ -46,17 +45,26 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let options = quadray::CompileOptions { samples: Some(samples), adaptive, ..base.clone() };
             let compiled = quadray::compile_source(&source, &name, &options).map_err(|e| e.report())?;
             let (module, abi) = (&compiled.validated.module, &compiled.abi);
-            let mut best = f64::INFINITY;
-            let mut last = None;
-            for round in 0..4 {
-                let started = Instant::now();
-                let rendered = quadray::render_counted(&gpu, module, abi, Default::default())?;
-                if round > 0 {
-                    best = best.min(started.elapsed().as_secs_f64());
+            let frames = (1, 7);
+            let (timing, image, refined) = match abi.adaptive {
+                Some(threshold) => {
+                    let mut listed = Vec::new();
+                    let mut mark = |first: &[f32]| {
+                        listed = quadray::refine_list(abi.width, abi.height, first, threshold);
+                        listed.clone()
+                    };
+                    let (timing, first, values) =
+                        quadray::gpu::time_render_twice(&gpu, module, abi, Default::default(), frames, &mut mark)?;
+                    let pixels = quadray::adaptive_picture(first, &listed, &values, abi.samples)?;
+                    (timing, FloatImage { width, height, pixels }, Some(listed.len()))
                 }
-                last = Some(rendered);
-            }
-            let rendered = last.unwrap();
+                None => {
+                    let timed = quadray::gpu::time_render(&gpu, module, abi, Default::default(), frames.0, frames.1)?;
+                    (timed.timing, FloatImage { width, height, pixels: timed.pixels }, None)
+                }
+            };
+            let best = timing.median();
+            let rendered = quadray::Rendered { image, refined };
             let share =
                 rendered.refined.map_or("".into(), |n| format!("{:.1}%", 100.0 * n as f64 / f64::from(width * height)));
             println!("| {name} | {label} | {:.2} | {:.1} | {share} |", rmse(&rendered.image, &truth), best * 1e3);

@@ -62,8 +62,10 @@ pub const AOV: &str = "QR_AOV";
 /// and writes its colour with alpha 1 + its 24-bit key (0 if cut). Then
 /// with qr_refine[0] = n and qr_refine[1..=n] the image indices (y·width
 /// + x) of the pixels to refine: invocation j = y·REFINE_ROW + x of a
-/// REFINE_ROW-wide grid traces listed pixel j with QR_SAMPLES samples and
-/// writes it at its place in that grid (alpha 1, or 0 if cut).
+/// REFINE_ROW-wide grid traces sample j mod QR_SAMPLES of listed pixel
+/// j / QR_SAMPLES and writes its radiance at its place in that grid (alpha
+/// 1, or 0 if cut); the renderer sums a pixel's samples in order in f32
+/// and multiplies by 1/QR_SAMPLES, as the fixed-sample shader does.
 pub const ADAPTIVE: &str = "QR_ADAPTIVE";
 /// (group, binding) of an adaptive shader's refine list (`qr_refine`, a
 /// read-only storage `array<u32>`; see [`ADAPTIVE`]).

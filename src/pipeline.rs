@@ -251,7 +251,7 @@ pub fn render_counted(
         listed.clone()
     };
     let (first, values) = gpu::render_twice(gpu, module, abi, settings, &mut mark)?;
-    let pixels = adaptive_picture(first, &listed, &values)?;
+    let pixels = adaptive_picture(first, &listed, &values, abi.samples)?;
     let refined = listed.len();
     Ok(Rendered { image: image_io::FloatImage { width, height, pixels }, refined: Some(refined) })
 }
@@ -265,12 +265,23 @@ pub fn refine_list(width: u32, height: u32, first: &[f32], threshold: f32) -> Ve
 }
 
 /// An adaptive picture: the first pass with the `listed` pixels replaced by
-/// their refined `values`, alpha 1; an error if either pass was cut.
-pub fn adaptive_picture(mut first: Vec<f32>, listed: &[u32], values: &[f32]) -> Result<Vec<f32>, Error> {
+/// the average of their `samples` refined samples (`values`, a pixel's
+/// samples together, in list order), summed in order in f32 and multiplied
+/// by 1/samples in f32 as the fixed-sample shader averages; alpha 1. An
+/// error if either pass was cut.
+pub fn adaptive_picture(mut first: Vec<f32>, listed: &[u32], values: &[f32], samples: u32) -> Result<Vec<f32>, Error> {
     refuse_cut_trees(&first)?;
     refuse_cut_trees(values)?;
-    for (&i, value) in listed.iter().zip(values.chunks_exact(4)) {
-        first[i as usize * 4..i as usize * 4 + 4].copy_from_slice(value);
+    let inv = (1.0 / f64::from(samples)) as f32;
+    for (&i, pixel) in listed.iter().zip(values.chunks_exact(4 * samples as usize)) {
+        let mut sum = [0.0f32; 3];
+        for sample in pixel.chunks_exact(4) {
+            for c in 0..3 {
+                sum[c] += sample[c];
+            }
+        }
+        let at = i as usize * 4;
+        first[at..at + 3].copy_from_slice(&sum.map(|v| v * inv));
     }
     // The first pass's alphas held its keys.
     for pixel in first.chunks_exact_mut(4) {

@@ -76,29 +76,25 @@ fn qr_main(@builtin(global_invocation_id) gid: vec3u) {
     qr_output[gid.y * qr_tile.size.x + gid.x] = vec4f(value.xyz, {{ alpha }});
 }
 {% elif adaptive %}
-    // Adaptive (docs/semantics.md §3.1). The first pass traces each pixel's
-    // centre and keeps 1 + its key in alpha; the second, over a grid
-    // {{ refine_row }} wide, traces listed pixel j with {{ samples }} samples. One trace
-    // call site for both.
+    // Adaptive (docs/semantics.md §3.1), one sample an invocation: the first
+    // pass traces each pixel's centre and keeps 1 + its key in alpha; the
+    // second, over a grid {{ refine_row }} wide, traces sample j mod {{ samples }} of listed
+    // pixel j / {{ samples }} (the renderer averages them). No loop around the trace:
+    // lavapipe runs a trace in a loop of run-time length at about half speed.
     let listed = qr_refine[0];
     let refine = listed > 0u;
     var pixel = px;
+    var s = vec2f(0.5);
     if refine {
         let j = px.y * {{ refine_row }}u + px.x;
-        if j >= listed {
+        if j >= listed * {{ samples }}u {
             return;
         }
-        let index = qr_refine[1u + j];
+        let index = qr_refine[1u + j / {{ samples }}u];
         pixel = vec2u(index % QR_WIDTH, index / QR_WIDTH);
+        s = sample_offset(sample_seed(pixel), j % {{ samples }}u);
     }
-    let seed = sample_seed(pixel);
-    let count = select(1u, {{ samples }}u, refine);
-    var sum = vec3f(0.0);
-    for (var i = 0u; i < count; i++) {
-        let s = select(vec2f(0.5), sample_offset(seed, i), refine);
-        sum += {{ trace }}({{ eye }}, primary_direction(pixel, s){% if cone %}, vec2f(0.0, select({{ cone_one }}, {{ cone }}, refine)){% endif %});
-    }
-    let color = sum * select(1.0, {{ inv_samples }}, refine);
+    let color = {{ trace }}({{ eye }}, primary_direction(pixel, s){% if cone %}, vec2f(0.0, select({{ cone_one }}, {{ cone }}, refine)){% endif %});
     let key = select(f32(qr_key & {{ key_mask }}u) + 1.0, 1.0, refine);
     qr_output[gid.y * qr_tile.size.x + gid.x] = vec4f(color, {{ "select(key, 0.0, qr_cut)" if cuts else "key" }});
 }

@@ -285,7 +285,7 @@ pub fn measure(
                 let frames = (options.warmup, options.runs);
                 let (timing, first, values) =
                     crate::gpu::time_render_twice(gpu, module, abi, settings, frames, &mut mark)?;
-                let pixels = crate::adaptive_picture(first, &listed, &values)?;
+                let pixels = crate::adaptive_picture(first, &listed, &values, abi.samples)?;
                 crate::gpu::TimedRender { timing, pixels }
             }
             None => crate::gpu::time_render(

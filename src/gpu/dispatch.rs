@@ -48,9 +48,10 @@ pub fn render(gpu: &Gpu, module: &naga::Module, abi: &Abi, settings: RenderSetti
 pub type Refine<'a> = &'a mut dyn FnMut(&[f32]) -> Vec<u32>;
 
 /// Renders an adaptive shader ([`crate::abi::ADAPTIVE`]) in its two passes
-/// with one pipeline: the picture, then the listed pixels `refine` picks
-/// from it, traced in a grid [`crate::abi::REFINE_ROW`] wide. Returns the
-/// first pass's pixels and the listed pixels' values, in list order.
+/// with one pipeline: the picture, then the samples of the listed pixels
+/// `refine` picks from it, one invocation each, in a grid
+/// [`crate::abi::REFINE_ROW`] wide. Returns the first pass's pixels and the
+/// listed pixels' samples, QR_SAMPLES a pixel in list order.
 pub fn render_twice(
     gpu: &Gpu,
     module: &naga::Module,
@@ -112,12 +113,14 @@ fn two_passes(
     let n = listed.len() as u32;
     let words: Vec<u32> = std::iter::once(n).chain(listed).collect();
     let buffer = list(&words);
-    let rows = n.div_ceil(REFINE_ROW);
+    // One invocation a sample.
+    let invocations = n * abi.samples;
+    let rows = invocations.div_ceil(REFINE_ROW);
     let entries = with_list(table, &buffer);
-    let grid = run_tiles(gpu, pipeline, abi.workgroup, REFINE_ROW.min(n), rows, settings, &entries, timer)?;
+    let grid = run_tiles(gpu, pipeline, abi.workgroup, REFINE_ROW.min(invocations), rows, settings, &entries, timer)?;
     let device_s = ns(&first).zip(ns(&grid)).map(|(a, b)| a + b);
     let mut values = grid.pixels;
-    values.truncate(n as usize * 4);
+    values.truncate(invocations as usize * 4);
     Ok(TwoPasses { first: first.pixels, values, device_s, mark_s })
 }
 

@@ -253,15 +253,31 @@
     return listed;
   }
 
-  // An adaptive shader's second pass over `listed`, in a grid
-  // data.refine_row wide: their values, in list order.
+  // An adaptive shader's second pass over `listed`, one invocation a
+  // sample in a grid data.refine_row wide: each listed pixel's value, the
+  // f32 sum of its samples in order times 1/samples, as render averages.
   async function renderListed(kind, listed) {
     const words = new Uint32Array(listed.length + 1);
     words[0] = listed.length;
     words.set(listed, 1);
     const row = state.data.refine_row;
-    const w = Math.min(row, listed.length);
-    return renderRect(kind, { x: 0, y: 0, w, h: Math.ceil(listed.length / row) }, () => {}, words);
+    const n = state.data.samples;
+    const invocations = listed.length * n;
+    const rect = { x: 0, y: 0, w: Math.min(row, invocations), h: Math.ceil(invocations / row) };
+    const samples = await renderRect(kind, rect, () => {}, words);
+    const inv = Math.fround(1 / n);
+    const values = new Float32Array(listed.length * 4);
+    for (let j = 0; j < listed.length; j++) {
+      let alpha = 1;
+      for (let c = 0; c < 3; c++) {
+        let sum = 0;
+        for (let i = 0; i < n; i++) sum = Math.fround(sum + samples[(j * n + i) * 4 + c]);
+        values[j * 4 + c] = Math.fround(sum * inv);
+      }
+      for (let i = 0; i < n; i++) if (samples[(j * n + i) * 4 + 3] === 0) alpha = 0;
+      values[j * 4 + 3] = alpha;
+    }
+    return values;
   }
 
   // Renders the colour picture of state.data onto the canvas, row by row,
