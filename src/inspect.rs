@@ -13,6 +13,10 @@ pub struct Report {
     pub scene: String,
     /// [width, height, samples per pixel].
     pub image: [u32; 3],
+    /// How pixels and textures are sampled (docs/semantics.md §3, §3.1,
+    /// §5.1), in words: the refined pixels' count is known only after a
+    /// render, whose summary line gives it.
+    pub sampler: String,
     /// The scene's `max_bounces`, after any override.
     pub max_bounces: u32,
     /// The objects, in scene order.
@@ -156,6 +160,7 @@ pub fn report(compiled: &Compiled, unspecialized: Option<&Compiled>, scene: &str
     Report {
         scene: scene.to_string(),
         image: [ir.image.width, ir.image.height, ir.image.samples],
+        sampler: sampler(&ir.image, ir.materials.iter().any(|m| !matches!(m.surface, crate::ir::Surface::Solid(_)))),
         max_bounces: ir.max_bounces,
         objects,
         materials,
@@ -189,10 +194,31 @@ fn feature_lists(ir: &ir::Module, f: &crate::passes::Features) -> (Vec<String>, 
     (used, left)
 }
 
+/// The sampler in words.
+fn sampler(image: &crate::ir::Image, textured: bool) -> String {
+    let n = image.samples;
+    let pixels = match (image.adaptive, n) {
+        (Some(t), _) => format!(
+            "adaptive: each pixel's centre, then {n} samples where its key (objects hit, lights blocked) or its 8-bit \
+             colour (by more than {:.1} levels) differs from a neighbour's",
+            t * 255.0
+        ),
+        (None, 1) => "the pixel centre".to_string(),
+        (None, _) => format!("{n} samples of the R2 sequence a pixel"),
+    };
+    let textures = match (textured, image.texture_filter) {
+        (false, _) => return pixels,
+        (true, crate::ir::TextureFilter::Box) => "textures box-filtered over each sample's ray cone",
+        (true, crate::ir::TextureFilter::Point) => "textures point sampled",
+    };
+    format!("{pixels}; {textures}")
+}
+
 impl std::fmt::Display for Report {
     fn fmt(&self, out: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         let [w, h, s] = self.image;
         writeln!(out, "{}: {w}×{h}, {s} sample(s), max_bounces {}", self.scene, self.max_bounces)?;
+        writeln!(out, "sampler: {}", self.sampler)?;
         writeln!(out, "\nobjects (coefficients in world space)")?;
         for o in &self.objects {
             let shadows = if o.casts_shadows { "" } else { ", casts no shadow" };
