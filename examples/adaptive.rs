@@ -48,15 +48,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let frames = (1, 7);
             let (timing, image, refined) = match abi.adaptive {
                 Some(threshold) => {
-                    let mut listed = Vec::new();
-                    let mut mark = |first: &[f32]| {
-                        listed = quadray::refine_list(abi.width, abi.height, first, threshold);
-                        listed.clone()
-                    };
-                    let (timing, first, values) =
+                    let mut mark = |first: &[f32]| quadray::refine_list(abi.width, abi.height, first, threshold);
+                    let (timing, passes) =
                         quadray::gpu::time_render_twice(&gpu, module, abi, Default::default(), frames, &mut mark)?;
-                    let pixels = quadray::adaptive_picture(first, &listed, &values, abi.samples)?;
-                    (timing, FloatImage { width, height, pixels }, Some(listed.len()))
+                    let refined = passes.listed.len();
+                    let pixels = quadray::adaptive_picture(passes, abi.samples)?;
+                    (timing, FloatImage { width, height, pixels }, Some(refined))
                 }
                 None => {
                     let timed = quadray::gpu::time_render(&gpu, module, abi, Default::default(), frames.0, frames.1)?;

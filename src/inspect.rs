@@ -160,7 +160,7 @@ pub fn report(compiled: &Compiled, unspecialized: Option<&Compiled>, scene: &str
     Report {
         scene: scene.to_string(),
         image: [ir.image.width, ir.image.height, ir.image.samples],
-        sampler: sampler(&ir.image, ir.materials.iter().any(|m| !matches!(m.surface, crate::ir::Surface::Solid(_)))),
+        sampler: sampler(&ir.image, ir.has_textures()),
         max_bounces: ir.max_bounces,
         objects,
         materials,

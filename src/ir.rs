@@ -425,11 +425,15 @@ impl Coeffs {
 }
 
 impl Module {
+    /// Whether some material has a procedural texture (§5).
+    pub fn has_textures(&self) -> bool {
+        self.materials.iter().any(|m| !matches!(m.surface, Surface::Solid(_)))
+    }
+
     /// Whether textures are box-filtered over ray cones (§5.1): some
     /// material has one, and the image's filter is Box.
     pub fn filters_textures(&self) -> bool {
-        self.image.texture_filter == TextureFilter::Box
-            && self.materials.iter().any(|m| !matches!(m.surface, Surface::Solid(_)))
+        self.image.texture_filter == TextureFilter::Box && self.has_textures()
     }
 
     /// Per object, the numbers of its quadrics across the scene (q0, q1, ...

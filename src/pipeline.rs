@@ -245,14 +245,10 @@ pub fn render_counted(
         refuse_cut_trees(&pixels)?;
         return Ok(Rendered { image: image_io::FloatImage { width, height, pixels }, refined: None });
     };
-    let mut listed = Vec::new();
-    let mut mark = |first: &[f32]| {
-        listed = refine_list(width, height, first, threshold);
-        listed.clone()
-    };
-    let (first, values) = gpu::render_twice(gpu, module, abi, settings, &mut mark)?;
-    let pixels = adaptive_picture(first, &listed, &values, abi.samples)?;
-    let refined = listed.len();
+    let passes =
+        gpu::render_twice(gpu, module, abi, settings, &mut |first| refine_list(width, height, first, threshold))?;
+    let refined = passes.listed.len();
+    let pixels = adaptive_picture(passes, abi.samples)?;
     Ok(Rendered { image: image_io::FloatImage { width, height, pixels }, refined: Some(refined) })
 }
 
@@ -264,14 +260,14 @@ pub fn refine_list(width: u32, height: u32, first: &[f32], threshold: f32) -> Ve
     (0..mask.len() as u32).filter(|&i| mask[i as usize]).collect()
 }
 
-/// An adaptive picture: the first pass with the `listed` pixels replaced by
-/// the average of their `samples` refined samples (`values`, a pixel's
-/// samples together, in list order), summed in order in f32 and multiplied
-/// by 1/samples in f32 as the fixed-sample shader averages; alpha 1. An
-/// error if either pass was cut.
-pub fn adaptive_picture(mut first: Vec<f32>, listed: &[u32], values: &[f32], samples: u32) -> Result<Vec<f32>, Error> {
+/// An adaptive picture: the first pass with the listed pixels replaced by
+/// the average of their `samples` refined samples, summed in order in f32
+/// and multiplied by 1/samples in f32 as the fixed-sample shader averages;
+/// alpha 1. An error if either pass was cut.
+pub fn adaptive_picture(passes: gpu::TwoPasses, samples: u32) -> Result<Vec<f32>, Error> {
+    let gpu::TwoPasses { mut first, listed, values } = passes;
     refuse_cut_trees(&first)?;
-    refuse_cut_trees(values)?;
+    refuse_cut_trees(&values)?;
     let inv = (1.0 / f64::from(samples)) as f32;
     for (&i, pixel) in listed.iter().zip(values.chunks_exact(4 * samples as usize)) {
         let mut sum = [0.0f32; 3];

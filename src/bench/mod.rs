@@ -277,15 +277,10 @@ pub fn measure(
         _ => match compiled.abi.adaptive {
             Some(threshold) => {
                 let (module, abi) = (&compiled.validated.module, &compiled.abi);
-                let mut listed = Vec::new();
-                let mut mark = |first: &[f32]| {
-                    listed = crate::refine_list(abi.width, abi.height, first, threshold);
-                    listed.clone()
-                };
+                let mut mark = |first: &[f32]| crate::refine_list(abi.width, abi.height, first, threshold);
                 let frames = (options.warmup, options.runs);
-                let (timing, first, values) =
-                    crate::gpu::time_render_twice(gpu, module, abi, settings, frames, &mut mark)?;
-                let pixels = crate::adaptive_picture(first, &listed, &values, abi.samples)?;
+                let (timing, passes) = crate::gpu::time_render_twice(gpu, module, abi, settings, frames, &mut mark)?;
+                let pixels = crate::adaptive_picture(passes, abi.samples)?;
                 crate::gpu::TimedRender { timing, pixels }
             }
             None => crate::gpu::time_render(

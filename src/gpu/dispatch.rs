@@ -48,29 +48,34 @@ pub fn render(gpu: &Gpu, module: &naga::Module, abi: &Abi, settings: RenderSetti
 pub type Refine<'a> = &'a mut dyn FnMut(&[f32]) -> Vec<u32>;
 
 /// Renders an adaptive shader ([`crate::abi::ADAPTIVE`]) in its two passes
-/// with one pipeline: the picture, then the samples of the listed pixels
-/// `refine` picks from it, one invocation each, in a grid
-/// [`crate::abi::REFINE_ROW`] wide. Returns the first pass's pixels and the
-/// listed pixels' samples, QR_SAMPLES a pixel in list order.
+/// with one pipeline: the picture, then the samples of the pixels `refine`
+/// lists from it, one invocation each, in a grid [`crate::abi::REFINE_ROW`]
+/// wide.
 pub fn render_twice(
     gpu: &Gpu,
     module: &naga::Module,
     abi: &Abi,
     settings: RenderSettings,
     refine: Refine<'_>,
-) -> Result<(Vec<f32>, Vec<f32>), GpuError> {
+) -> Result<TwoPasses, GpuError> {
     let pipeline = create_pipeline(gpu, module, abi)?;
     let table = table_resource(gpu, abi);
-    let frame = two_passes(gpu, &pipeline, abi, table.as_ref(), settings, refine, None)?;
-    Ok((frame.first, frame.values))
+    Ok(two_passes(gpu, &pipeline, abi, table.as_ref(), settings, refine, None)?.0)
 }
 
-/// An adaptive frame: both passes' outputs and the time they took.
-struct TwoPasses {
-    first: Vec<f32>,
-    values: Vec<f32>,
-    /// Device time of both passes (with a timer), and wall time of the
-    /// mark between them, in seconds.
+/// What an adaptive shader's two passes return.
+pub struct TwoPasses {
+    /// The first pass's pixels: linear RGBA, alpha 1 + the pixel's key.
+    pub first: Vec<f32>,
+    /// The pixels the second pass traced, as `refine` listed them.
+    pub listed: Vec<u32>,
+    /// Their samples, QR_SAMPLES a pixel in list order.
+    pub values: Vec<f32>,
+}
+
+/// Device time of both passes (with a timer), and wall time of the mark
+/// between them, in seconds.
+struct PassTimes {
     device_s: Option<f64>,
     mark_s: f64,
 }
@@ -84,7 +89,7 @@ fn two_passes(
     settings: RenderSettings,
     refine: Refine<'_>,
     timer: Option<&TileTimer>,
-) -> Result<TwoPasses, GpuError> {
+) -> Result<(TwoPasses, PassTimes), GpuError> {
     use crate::abi::{REFINE_BINDING, REFINE_ROW};
     use wgpu::util::DeviceExt;
     let list = |words: &[u32]| {
@@ -107,11 +112,11 @@ fn two_passes(
     let mark_s = started.elapsed().as_secs_f64();
     let ns = |frame: &Frame| frame.device_ns.map(|ns| ns * 1e-9);
     if listed.is_empty() {
-        let device_s = ns(&first);
-        return Ok(TwoPasses { first: first.pixels, values: Vec::new(), device_s, mark_s });
+        let times = PassTimes { device_s: ns(&first), mark_s };
+        return Ok((TwoPasses { first: first.pixels, listed, values: Vec::new() }, times));
     }
     let n = listed.len() as u32;
-    let words: Vec<u32> = std::iter::once(n).chain(listed).collect();
+    let words: Vec<u32> = std::iter::once(n).chain(listed.iter().copied()).collect();
     let buffer = list(&words);
     // One invocation a sample.
     let invocations = n * abi.samples;
@@ -121,13 +126,12 @@ fn two_passes(
     let device_s = ns(&first).zip(ns(&grid)).map(|(a, b)| a + b);
     let mut values = grid.pixels;
     values.truncate(invocations as usize * 4);
-    Ok(TwoPasses { first: first.pixels, values, device_s, mark_s })
+    Ok((TwoPasses { first: first.pixels, listed, values }, PassTimes { device_s, mark_s }))
 }
 
-/// Times an adaptive shader: pipeline creation (with a 1×1 two-pass
-/// dispatch), then `warmup` + `runs` frames, each both passes' device time
-/// (or submit to completion) plus the mark between them. Returns the last
-/// frame's first-pass pixels with its listed values through `finish`.
+/// Times an adaptive shader: pipeline creation, then `warmup` + `runs`
+/// frames, each both passes' device time (or submit to completion) plus
+/// the mark between them. Returns the timing and the last frame.
 pub fn time_render_twice(
     gpu: &Gpu,
     module: &naga::Module,
@@ -135,7 +139,7 @@ pub fn time_render_twice(
     settings: RenderSettings,
     (warmup, runs): (usize, usize),
     refine: Refine<'_>,
-) -> Result<(Timing, Vec<f32>, Vec<f32>), GpuError> {
+) -> Result<(Timing, TwoPasses), GpuError> {
     let started = Instant::now();
     let pipeline = create_pipeline(gpu, module, abi)?;
     let table = table_resource(gpu, abi);
@@ -146,15 +150,15 @@ pub fn time_render_twice(
     let mut last = None;
     for i in 0..warmup + runs.max(1) {
         let started = Instant::now();
-        let frame = two_passes(gpu, &pipeline, abi, table.as_ref(), settings, refine, timer.as_ref())?;
-        let seconds = frame.device_s.map_or_else(|| started.elapsed().as_secs_f64(), |s| s + frame.mark_s);
+        let (frame, times) = two_passes(gpu, &pipeline, abi, table.as_ref(), settings, refine, timer.as_ref())?;
+        let seconds = times.device_s.map_or_else(|| started.elapsed().as_secs_f64(), |s| s + times.mark_s);
         if i >= warmup {
             frames.push(seconds);
         }
         last = Some(frame);
     }
     let last = last.expect("one frame at least");
-    Ok((Timing { frames, source, pipeline_seconds }, last.first, last.values))
+    Ok((Timing { frames, source, pipeline_seconds }, last))
 }
 
 /// Where a shader's table was uploaded (see [`crate::abi::TableMemory`]).

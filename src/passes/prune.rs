@@ -123,14 +123,12 @@ pub fn used(module: &ir::Module) -> Features {
             Needs::Bounces => module.max_bounces > 0 && used(&|m| m.terms.uses(t)),
         })
         .collect();
-    let checker = used(&|m| matches!(m.surface, Surface::Checker { .. }));
-    let stripes = used(&|m| matches!(m.surface, Surface::Stripes { .. }));
     Features {
         shadows: lit,
         terms,
         nested_dielectrics: dielectric_objects > 1 && module.max_bounces > 0,
-        checker,
-        stripes,
+        checker: used(&|m| matches!(m.surface, Surface::Checker { .. })),
+        stripes: used(&|m| matches!(m.surface, Surface::Stripes { .. })),
         filtered_textures: module.filters_textures(),
         trace_levels: if bounces { module.max_bounces + 1 } else { 1 },
     }

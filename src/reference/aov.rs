@@ -3,7 +3,7 @@
 
 use super::intersect::intersect;
 use super::primary_ray;
-use super::shade::light_reaches;
+use super::shade::{LightAt, light_at};
 use crate::ir;
 use rayon::prelude::*;
 
@@ -64,7 +64,7 @@ fn pixel(module: &ir::Module, aov: Aov, px: u32, py: u32, out: &mut [f32]) {
             } else {
                 let p = ray.at(hit.t);
                 let n = if hit.normal.dot(ray.dir) < 0.0 { hit.normal } else { -hit.normal };
-                let lit = lights.iter().filter(|l| light_reaches(module, l, p, n).is_some()).count();
+                let lit = lights.iter().filter(|l| matches!(light_at(module, l, p, n), LightAt::Reaches(..))).count();
                 (lit as f64 / lights.len() as f64) as f32
             };
         }

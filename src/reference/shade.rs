@@ -161,14 +161,6 @@ pub fn light_at(module: &Module, light: &Light, p: DVec3, n: DVec3) -> LightAt {
     if occluded(module, &shadow, dist) { LightAt::Blocked } else { LightAt::Reaches(l, n_dot_l, color) }
 }
 
-/// [`light_at`] when it reaches p: (L, N·L, light colour).
-pub fn light_reaches(module: &Module, light: &Light, p: DVec3, n: DVec3) -> Option<(DVec3, f64, DVec3)> {
-    match light_at(module, light, p, n) {
-        LightAt::Reaches(l, n_dot_l, color) => Some((l, n_dot_l, color)),
-        _ => None,
-    }
-}
-
 /// Recursive Whitted tracer over one module.
 pub struct Tracer<'a> {
     /// The scene to trace; its `min_weight` prunes faint children (§7).
