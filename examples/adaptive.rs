@@ -48,7 +48,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let frames = (1, 7);
             let (timing, image, refined) = match abi.adaptive {
                 Some(threshold) => {
-                    let mut mark = |first: &[f32]| quadray::refine_list(abi.width, abi.height, first, threshold);
+                    let mut mark = |first: &[f32]| quadray::refine_list(abi, threshold, first);
                     let (timing, passes) =
                         quadray::gpu::time_render_twice(&gpu, module, abi, Default::default(), frames, &mut mark)?;
                     let refined = passes.listed.len();

@@ -25,7 +25,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 
     let gpu = quadray::gpu::Gpu::new(&Default::default())?;
     let image = quadray::render(&gpu, &compiled, Default::default())?;
-    quadray::image_io::write_png(out.as_ref(), &image)?;
+    quadray::image_io::write_png(out.as_ref(), &image, &compiled.ir.image.display)?;
     println!("wrote {out} on {}", gpu.describe());
     Ok(())
 }

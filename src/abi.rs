@@ -67,6 +67,12 @@ pub const AOV: &str = "QR_AOV";
 /// 1, or 0 if cut); the renderer sums a pixel's samples in order in f32
 /// and multiplies by 1/QR_SAMPLES, as the fixed-sample shader does.
 pub const ADAPTIVE: &str = "QR_ADAPTIVE";
+/// Optional: the `f32` exposure in stops the renderer shows the picture
+/// with (docs/semantics.md §9.1); absent means 0.
+pub const EXPOSURE: &str = "QR_EXPOSURE";
+/// Optional: the `u32` tone map the renderer shows the picture with
+/// ([`crate::ir::ToneMap::code`]); absent means none.
+pub const TONE_MAP: &str = "QR_TONE_MAP";
 /// (group, binding) of an adaptive shader's refine list (`qr_refine`, a
 /// read-only storage `array<u32>`; see [`ADAPTIVE`]).
 pub const REFINE_BINDING: (u32, u32) = (0, 4);
@@ -145,6 +151,8 @@ pub struct Abi {
     pub table: Option<Vec<u32>>,
     /// The threshold of an adaptive shader, from [`ADAPTIVE`].
     pub adaptive: Option<f32>,
+    /// How the picture is shown in 8 bits, from [`EXPOSURE`] and [`TONE_MAP`].
+    pub display: crate::ir::Display,
 }
 
 /// Why a module is not a shader the renderer can run.
@@ -153,8 +161,11 @@ pub enum AbiError {
     /// A required constant is absent.
     #[error("the shader lacks the constant `{0}: u32` that the renderer reads")]
     MissingConstant(&'static str),
-    /// A constant is not a `u32` literal in the accepted range.
-    #[error("the constant `{0}` has a value the renderer does not accept (sizes: 1..=16384; QR_AOV: 0..=4)")]
+    /// A constant is not a literal of its type in the accepted range.
+    #[error(
+        "the constant `{0}` has a value the renderer does not accept (sizes: u32 1..=16384; QR_AOV: u32 0..=4; \
+         QR_ADAPTIVE: f32 0..=1; QR_EXPOSURE: f32 within ±32; QR_TONE_MAP: u32 0..=2)"
+    )]
     BadConstant(&'static str),
     /// The module has no compute entry point.
     #[error("the shader has no compute entry point")]
@@ -237,6 +248,19 @@ fn read_table_from(module: &Module, given: Option<Vec<u32>>) -> Result<Abi, AbiE
         Some(Expression::Literal(Literal::F32(v))) if (0.0..=1.0).contains(v) => Some(*v),
         Some(_) => return Err(AbiError::BadConstant(ADAPTIVE)),
     };
+    let exposure = match find(EXPOSURE).map(|(_, c)| &module.global_expressions[c.init]) {
+        None => 0.0,
+        Some(Expression::Literal(Literal::F32(v))) if v.abs() <= crate::ir::Display::MAX_STOPS => *v,
+        Some(_) => return Err(AbiError::BadConstant(EXPOSURE)),
+    };
+    let tone_map = match find(TONE_MAP).map(|(_, c)| &module.global_expressions[c.init]) {
+        None => crate::ir::ToneMap::None,
+        Some(Expression::Literal(Literal::U32(code))) => {
+            crate::ir::ToneMap::from_code(*code).ok_or(AbiError::BadConstant(TONE_MAP))?
+        }
+        Some(_) => return Err(AbiError::BadConstant(TONE_MAP)),
+    };
+    let display = crate::ir::Display { exposure, tone_map };
     let width = constant(WIDTH)?;
     let height = constant(HEIGHT)?;
     let samples = constant(SAMPLES)?;
@@ -313,6 +337,7 @@ fn read_table_from(module: &Module, given: Option<Vec<u32>>) -> Result<Abi, AbiE
         aov,
         table,
         adaptive,
+        display,
     })
 }
 

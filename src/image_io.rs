@@ -27,9 +27,17 @@ impl FloatImage {
         self.pixels.iter().filter(|v| !v.is_finite()).count()
     }
 
-    /// Clamped to [0, 1] and sRGB-encoded to 8 bits per channel.
+    /// Clamped to [0, 1] and sRGB-encoded to 8 bits per channel, as it is
+    /// (no exposure, no tone map).
     pub fn to_srgb8(&self) -> image::RgbaImage {
-        let bytes = self.pixels.chunks_exact(4).flat_map(|p| [srgb8(p[0]), srgb8(p[1]), srgb8(p[2]), 255]).collect();
+        self.shown(&crate::ir::Display::default())
+    }
+
+    /// Shown as `display` says (§9.1): exposed, tone mapped, clamped to
+    /// [0, 1] and sRGB-encoded to 8 bits per channel.
+    pub fn shown(&self, display: &crate::ir::Display) -> image::RgbaImage {
+        let level = |v: f32| srgb8(display.map(v));
+        let bytes = self.pixels.chunks_exact(4).flat_map(|p| [level(p[0]), level(p[1]), level(p[2]), 255]).collect();
         image::RgbaImage::from_raw(self.width, self.height, bytes).unwrap_or_default()
     }
 }
@@ -238,11 +246,12 @@ pub fn write_exr(path: &Path, image: &FloatImage) -> std::io::Result<()> {
     write_atomic(path, &bytes)
 }
 
-/// Encodes the image as 8-bit sRGB PNG and writes it atomically.
-pub fn write_png(path: &Path, image: &FloatImage) -> std::io::Result<()> {
+/// Encodes the image as 8-bit sRGB PNG, shown as `display` says, and
+/// writes it atomically.
+pub fn write_png(path: &Path, image: &FloatImage, display: &crate::ir::Display) -> std::io::Result<()> {
     let mut bytes = Vec::new();
     image
-        .to_srgb8()
+        .shown(display)
         .write_to(&mut std::io::Cursor::new(&mut bytes), image::ImageFormat::Png)
         .map_err(std::io::Error::other)?;
     write_atomic(path, &bytes)

@@ -17,6 +17,9 @@ pub struct Report {
     /// §5.1), in words: the refined pixels' count is known only after a
     /// render, whose summary line gives it.
     pub sampler: String,
+    /// How the linear picture is shown in 8 bits (docs/semantics.md §9.1),
+    /// in words.
+    pub display: String,
     /// The scene's `max_bounces`, after any override.
     pub max_bounces: u32,
     /// The objects, in scene order.
@@ -161,6 +164,7 @@ pub fn report(compiled: &Compiled, unspecialized: Option<&Compiled>, scene: &str
         scene: scene.to_string(),
         image: [ir.image.width, ir.image.height, ir.image.samples],
         sampler: sampler(&ir.image, ir.has_textures()),
+        display: display(&ir.image.display),
         max_bounces: ir.max_bounces,
         objects,
         materials,
@@ -214,11 +218,27 @@ fn sampler(image: &crate::ir::Image, textured: bool) -> String {
     format!("{pixels}; {textures}")
 }
 
+/// The display in words.
+fn display(d: &crate::ir::Display) -> String {
+    let curve = match d.tone_map {
+        crate::ir::ToneMap::None => "clamped to [0, 1]",
+        crate::ir::ToneMap::Reinhard => "Reinhard tone map x/(1+x)",
+        crate::ir::ToneMap::Aces => "ACES-fitted tone map",
+    };
+    let exposure = if d.exposure == 0.0 {
+        String::new()
+    } else {
+        format!("exposure {:+} stops (×{}), then ", d.exposure, d.scale())
+    };
+    format!("linear radiance, {exposure}{curve}, sRGB 8-bit (OpenEXR stays linear)")
+}
+
 impl std::fmt::Display for Report {
     fn fmt(&self, out: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         let [w, h, s] = self.image;
         writeln!(out, "{}: {w}×{h}, {s} sample(s), max_bounces {}", self.scene, self.max_bounces)?;
         writeln!(out, "sampler: {}", self.sampler)?;
+        writeln!(out, "display: {}", self.display)?;
         writeln!(out, "\nobjects (coefficients in world space)")?;
         for o in &self.objects {
             let shadows = if o.casts_shadows { "" } else { ", casts no shadow" };

@@ -12,7 +12,7 @@
 //! let compiled = quadray::compile_source(&source, "showcase.ron", &options).unwrap();
 //! let gpu = quadray::gpu::Gpu::new(&Default::default()).unwrap();
 //! let image = quadray::render(&gpu, &compiled, Default::default()).unwrap();
-//! quadray::image_io::write_png("showcase.png".as_ref(), &image).unwrap();
+//! quadray::image_io::write_png("showcase.png".as_ref(), &image, &compiled.abi.display).unwrap();
 //! ```
 
 #![warn(missing_docs)]

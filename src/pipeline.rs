@@ -19,6 +19,10 @@ pub struct CompileOptions {
     pub adaptive: Option<f64>,
     /// Replaces `image.texture_filter`.
     pub texture_filter: Option<scene::TextureFilter>,
+    /// Replaces `image.exposure`.
+    pub exposure: Option<f64>,
+    /// Replaces `image.tone_map`.
+    pub tone_map: Option<scene::ToneMap>,
     /// Replaces `max_bounces`.
     pub bounces: Option<u32>,
     /// Replaces `min_weight`.
@@ -48,6 +52,8 @@ impl Default for CompileOptions {
             samples: None,
             adaptive: None,
             texture_filter: None,
+            exposure: None,
+            tone_map: None,
             bounces: None,
             min_weight: None,
             templates: Templates::builtin(),
@@ -70,6 +76,8 @@ impl CompileOptions {
                 Override::Height(v) => scene.image.height = v,
                 Override::Samples(v) => scene.image.samples = v,
                 Override::TextureFilter(v) => scene.image.texture_filter = v,
+                Override::Exposure(v) => scene.image.exposure = v,
+                Override::ToneMap(v) => scene.image.tone_map = v,
                 Override::Threshold(v) => {
                     scene.image.adaptive = true;
                     scene.image.threshold = v;
@@ -106,6 +114,12 @@ impl CompileOptions {
         if let Some(v) = self.texture_filter {
             out.push((&["image", "texture_filter"], Override::TextureFilter(v)));
         }
+        if let Some(v) = self.exposure {
+            out.push((&["image", "exposure"], Override::Exposure(v)));
+        }
+        if let Some(v) = self.tone_map {
+            out.push((&["image", "tone_map"], Override::ToneMap(v)));
+        }
         if let Some(v) = self.bounces {
             out.push((&["max_bounces"], Override::Bounces(v)));
         }
@@ -124,6 +138,8 @@ enum Override {
     Samples(u32),
     Threshold(f64),
     TextureFilter(scene::TextureFilter),
+    Exposure(f64),
+    ToneMap(scene::ToneMap),
     Bounces(u32),
     MinWeight(f64),
 }
@@ -245,18 +261,18 @@ pub fn render_counted(
         refuse_cut_trees(&pixels)?;
         return Ok(Rendered { image: image_io::FloatImage { width, height, pixels }, refined: None });
     };
-    let passes =
-        gpu::render_twice(gpu, module, abi, settings, &mut |first| refine_list(width, height, first, threshold))?;
+    let passes = gpu::render_twice(gpu, module, abi, settings, &mut |first| refine_list(abi, threshold, first))?;
     let refined = passes.listed.len();
     let pixels = adaptive_picture(passes, abi.samples)?;
     Ok(Rendered { image: image_io::FloatImage { width, height, pixels }, refined: Some(refined) })
 }
 
-/// The pixels an adaptive shader's first pass `first` (linear RGBA, alpha
-/// 1 + its key) refines past `threshold` (§3.1), as image indices.
-pub fn refine_list(width: u32, height: u32, first: &[f32], threshold: f32) -> Vec<u32> {
+/// The pixels the first pass `first` (linear RGBA, alpha 1 + its key) of
+/// the adaptive shader `abi` refines past `threshold` (§3.1), as image
+/// indices.
+pub fn refine_list(abi: &abi::Abi, threshold: f32, first: &[f32]) -> Vec<u32> {
     let keys: Vec<u32> = first.chunks_exact(4).map(|p| (p[3] - 1.0).max(0.0) as u32).collect();
-    let mask = crate::adaptive::refine_mask(width, height, first, &keys, f64::from(threshold));
+    let mask = crate::adaptive::refine_mask(abi.width, abi.height, first, &keys, f64::from(threshold), &abi.display);
     (0..mask.len() as u32).filter(|&i| mask[i as usize]).collect()
 }
 

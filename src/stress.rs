@@ -104,7 +104,8 @@ pub fn measure(
     let ids = first_channel(&render(Some(Aov::Id))?);
     let shadow_image = render(Some(Aov::Shadow))?;
     let shadow = first_channel(&shadow_image);
-    let comparison = crate::metrics::compare_rgba8(&color.to_srgb8(), &reference.image.to_srgb8())
+    let shown = &image.display;
+    let comparison = crate::metrics::compare_rgba8(&color.shown(shown), &reference.image.shown(shown))
         .map_err(|e| Error::Gpu(crate::gpu::GpuError::Pipeline(e)))?;
     let non_finite = color.non_finite() + ids.iter().chain(&shadow).filter(|v| !v.is_finite()).count();
     let marks = shadow_marks(&reference.ir, &reference.ids, &ids, &reference.shadow, &shadow);

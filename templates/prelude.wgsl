@@ -21,6 +21,12 @@ const QR_ADAPTIVE: f32 = {{ adaptive }};
 {% endif %}
 // What qr_output holds: 0 colour, 1 object id, 2 depth, 3 normal, 4 shadow.
 const QR_AOV: u32 = {{ aov_code }};
+{% if display %}
+// How the renderer shows the linear picture in 8 bits (docs/semantics.md
+// §9.1): exposure in stops, then tone map 0 none, 1 Reinhard, 2 ACES.
+const QR_EXPOSURE: f32 = {{ display[0] }};
+const QR_TONE_MAP: u32 = {{ display[1] }};
+{% endif %}
 
 struct QrTile {
     origin: vec2u,

@@ -82,6 +82,7 @@ fn the_offsets_cover_the_pixel_evenly_for_any_count() {
         samples: 0,
         texture_filter: quadray::ir::TextureFilter::Point,
         adaptive: None,
+        display: Default::default(),
     };
     for n in [2u32, 3, 5, 7, 12, 16, 33, 64, 100, 256] {
         let image = quadray::ir::Image { samples: n, ..image };

@@ -125,7 +125,7 @@ fn compare_page_with(browser: &mut Chromium, scene: &Path, dir: &Path, flags: &[
 
 /// An adaptive showcase (docs/semantics.md §3.1): the page runs both
 /// passes, deciding which pixels to refine in its own script, and draws
-/// what `render` draws.
+/// what `render` draws, exposed and tone mapped as `render` shows it.
 #[test]
 fn an_adaptive_page_matches_render() {
     if !chromium::available_or_skip() {
@@ -134,7 +134,10 @@ fn an_adaptive_page_matches_render() {
     let dir = scratch("adaptive");
     let mut browser = Chromium::launch();
     let scene = common::root().join("scenes/showcase.ron");
-    let failures = compare_page_with(&mut browser, &scene, &dir, &["--samples", "4", "--adaptive", "0.05"]);
+    // Shown exposed and tone mapped (docs/semantics.md §9.1): the page must
+    // show, and refine by, the same levels.
+    let args = ["--samples", "4", "--adaptive", "0.05", "--exposure", "0.5", "--tone-map", "aces"];
+    let failures = compare_page_with(&mut browser, &scene, &dir, &args);
     let status = browser.eval("document.getElementById('frame-time').textContent").unwrap();
     assert!(status.as_str().is_some_and(|s| s.contains("refined pixels")), "the page says {status}");
     assert!(browser.exceptions().is_empty(), "{:?}", browser.exceptions());

@@ -220,6 +220,51 @@ fn outputs_are_what_their_names_say() {
     assert_eq!(image::open(&ids).unwrap().into_rgb32f().get_pixel(20, 20).0, [1.0; 3], "object 0 has id 1");
 }
 
+/// `--exposure` and `--tone-map` change the PNG only: an ambient-lit wall
+/// of radiance (2, 4, 1) shows x/(1+x) of half that, sRGB-encoded, on the
+/// GPU and the CPU alike, while the OpenEXR keeps (2, 4, 1).
+#[test]
+fn exposure_and_tone_map_show_the_png_and_leave_the_exr_linear() {
+    let dir = temp_dir("display");
+    let scene = dir.join("wall.ron");
+    std::fs::write(
+        &scene,
+        r#"Scene(camera: (eye: (0.0, 0.0, 5.0), look_at: (0.0, 0.0, 0.0)), image: (width: 8, height: 6),
+        ambient: (4.0, 4.0, 4.0), materials: { "flat": (color: (0.5, 1.0, 0.25), diffuse: 0.0) },
+        objects: [(name: "wall", material: "flat", shape: [Plane(normal: (0.0, 0.0, 1.0), offset: 0.0)])])"#,
+    )
+    .unwrap();
+    let s = scene.to_str().unwrap();
+    // x/(1+x) of (1, 2, 0.5): 1/2, 2/3, 1/3, in sRGB.
+    let want = [188u8, 213, 156];
+    for device in ["cpu", "gpu"] {
+        let png = dir.join(format!("{device}.png"));
+        let exr = dir.join(format!("{device}.exr"));
+        for out in [&png, &exr] {
+            let output = quadray(&[
+                "render",
+                s,
+                "-o",
+                out.to_str().unwrap(),
+                "--device",
+                device,
+                "--exposure",
+                "-1",
+                "--tone-map",
+                "reinhard",
+            ]);
+            assert_eq!(code(&output), 0, "{}", stderr(&output));
+        }
+        let shown = image::open(&png).unwrap().to_rgb8();
+        assert!(shown.pixels().all(|p| p.0 == want), "{device}: {:?}", shown.get_pixel(3, 3));
+        let linear = image::open(&exr).unwrap().into_rgb32f();
+        assert!(linear.pixels().all(|p| p.0 == [2.0, 4.0, 1.0]), "{device}: {:?}", linear.get_pixel(3, 3));
+    }
+    let output = quadray(&["render", s, "-o", dir.join("bad.png").to_str().unwrap(), "--exposure", "100"]);
+    assert_eq!(code(&output), 2, "{}", stderr(&output));
+    assert!(stderr(&output).contains("--exposure") || stderr(&output).contains("exposure"), "{}", stderr(&output));
+}
+
 /// `diff` compares images at their own depth: two different 16-bit id
 /// images are not "0 % differ" without `--id`, and with it `-o` shows the
 /// differing pixels; `--id` on colour images, `--max-id-mismatch` without

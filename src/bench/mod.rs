@@ -277,7 +277,7 @@ pub fn measure(
         _ => match compiled.abi.adaptive {
             Some(threshold) => {
                 let (module, abi) = (&compiled.validated.module, &compiled.abi);
-                let mut mark = |first: &[f32]| crate::refine_list(abi.width, abi.height, first, threshold);
+                let mut mark = |first: &[f32]| crate::refine_list(abi, threshold, first);
                 let frames = (options.warmup, options.runs);
                 let (timing, passes) = crate::gpu::time_render_twice(gpu, module, abi, settings, frames, &mut mark)?;
                 let pixels = crate::adaptive_picture(passes, abi.samples)?;
@@ -298,7 +298,8 @@ pub fn measure(
     }
     let (timing, pixels) = (timed.timing, timed.pixels);
     let image = crate::image_io::FloatImage { width: options.width, height: options.height, pixels };
-    let (ours, theirs) = (image.to_srgb8(), reference.image.to_srgb8());
+    let display = compiled.ir.image.display;
+    let (ours, theirs) = (image.shown(&display), reference.image.shown(&display));
     let comparison =
         crate::metrics::compare_rgba8(&ours, &theirs).map_err(|e| Error::Gpu(crate::gpu::GpuError::Pipeline(e)))?;
     let flip = crate::metrics::mean_flip(&theirs, &ours).map_err(|e| Error::Gpu(crate::gpu::GpuError::Pipeline(e)))?;

@@ -101,6 +101,7 @@ impl GenericPipeline {
             aov: None,
             table: None,
             adaptive: None,
+            display: Default::default(),
         };
         let pipeline = create_pipeline(gpu, module, &abi)?;
         // The variant whose scene arrays are uniform buffers (binding 3 tells).

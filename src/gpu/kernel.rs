@@ -101,6 +101,7 @@ impl Prepared {
             aov: None,
             table: None,
             adaptive: None,
+            display: Default::default(),
         };
         let pipeline = create_pipeline(gpu, module, &abi)?;
         let device = &gpu.device;

@@ -64,7 +64,24 @@ pub(super) fn image(image: &scene::ImageSettings) -> Result<ir::Image, LowerErro
             .error("an adaptive image refines pixels with `samples`, which is 1 here: give samples > 1".to_string()));
     }
     let adaptive = image.adaptive.then_some(image.threshold);
-    Ok(ir::Image { width: image.width, height: image.height, samples: image.samples, texture_filter, adaptive })
+    let exposure = number(&at("exposure"), image.exposure)?;
+    if exposure.abs() > f64::from(ir::Display::MAX_STOPS) {
+        return Err(at("exposure").error(format!("{exposure} is outside ±{} stops", ir::Display::MAX_STOPS)));
+    }
+    let tone_map = match image.tone_map {
+        scene::ToneMap::None => ir::ToneMap::None,
+        scene::ToneMap::Reinhard => ir::ToneMap::Reinhard,
+        scene::ToneMap::Aces => ir::ToneMap::Aces,
+    };
+    let display = ir::Display { exposure: exposure as f32, tone_map };
+    Ok(ir::Image {
+        width: image.width,
+        height: image.height,
+        samples: image.samples,
+        texture_filter,
+        adaptive,
+        display,
+    })
 }
 
 pub(super) fn light(index: usize, light: &scene::Light) -> Result<ir::Light, LowerError> {

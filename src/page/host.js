@@ -53,6 +53,25 @@
     return lo;
   }
 
+  // A linear value as the shader's display shows it (docs/semantics.md
+  // §9.1, as ir::Display::map): exposed, tone mapped in f64, rounded to f32.
+  function shown(v, display) {
+    if (!display) return v;
+    const x = v * display.scale;
+    let y = x;
+    if (display.tone_map === "Reinhard") y = x / (1 + x);
+    else if (display.tone_map === "Aces") {
+      y = x * (2.51 * x + 0.03) / (x * (2.43 * x + 0.59) + 0.14);
+      y = y < 0 ? 0 : y > 1 ? 1 : y;
+    }
+    return Math.fround(y);
+  }
+
+  // The 8-bit level of a linear value as `display` shows it.
+  function level(v, display, thresholds) {
+    return srgb8(shown(v, display), thresholds);
+  }
+
   async function getDevice() {
     if (state.device) return state.device;
     if (!navigator.gpu) {
@@ -229,13 +248,13 @@
   // The pixels an adaptive picture refines (docs/semantics.md §3.1, as
   // src/adaptive.rs): those whose key (the first pass's alpha − 1) or 8-bit
   // colour differs from a 4-neighbour's, by more than threshold·255 levels.
-  function refineList(values, width, height, threshold, thresholds) {
+  function refineList(values, width, height, threshold, display, thresholds) {
     const n = width * height;
     const keys = new Uint32Array(n);
     const levels = new Int32Array(n * 3);
     for (let i = 0; i < n; i++) {
       keys[i] = Math.max(values[i * 4 + 3] - 1, 0);
-      for (let c = 0; c < 3; c++) levels[i * 3 + c] = srgb8(values[i * 4 + c], thresholds);
+      for (let c = 0; c < 3; c++) levels[i * 3 + c] = level(values[i * 4 + c], display, thresholds);
     }
     const limit = threshold * 255;
     const differs = (a, b) => {
@@ -293,6 +312,7 @@
       ? "none: the " + (kind === "draft" ? "draft's" : "shader's") + " pipeline was made before"
       : prog.ms.toFixed(0) + " ms (shader module and compute pipeline)";
     const { width, height } = data;
+    const display = data[kind].display;
     const image = context2d.createImageData(width, height);
     if (state.pixels) image.data.set(state.pixels); // the old picture stays until rows are replaced
     const started = performance.now();
@@ -300,7 +320,7 @@
     let cut = 0;
     const first = await renderRect(kind, { x: 0, y: 0, w: width, h: height }, (rows, values) => {
       for (let i = drawn * width; i < rows * width; i++) {
-        for (let c = 0; c < 3; c++) image.data[i * 4 + c] = srgb8(values[i * 4 + c], data.srgb);
+        for (let c = 0; c < 3; c++) image.data[i * 4 + c] = level(values[i * 4 + c], display, data.srgb);
         image.data[i * 4 + 3] = 255;
         if (values[i * 4 + 3] === 0) cut++;
       }
@@ -311,11 +331,11 @@
     let samples = data.samples + (data.samples === 1 ? " sample" : " samples");
     const threshold = data[kind].adaptive;
     if (threshold !== null && threshold !== undefined) {
-      const listed = refineList(first, width, height, threshold, data.srgb);
+      const listed = refineList(first, width, height, threshold, display, data.srgb);
       if (listed.length > 0) {
         const values = await renderListed(kind, listed);
         listed.forEach((p, j) => {
-          for (let c = 0; c < 3; c++) image.data[p * 4 + c] = srgb8(values[j * 4 + c], data.srgb);
+          for (let c = 0; c < 3; c++) image.data[p * 4 + c] = level(values[j * 4 + c], display, data.srgb);
           if (values[j * 4 + 3] === 0) cut++;
         });
         context2d.putImageData(image, 0, 0);

@@ -45,6 +45,19 @@ pub struct PageShader {
     /// An adaptive shader's threshold ([`crate::abi::ADAPTIVE`]): the page
     /// runs its two passes and refines as `render` does.
     pub adaptive: Option<f32>,
+    /// How the page shows the picture (docs/semantics.md §9.1); None: as
+    /// it is.
+    pub display: Option<PageDisplay>,
+}
+
+/// An exposure and tone map as the page applies them, in f64 as
+/// [`crate::ir::Display::map`] does.
+#[derive(Debug, Clone, Serialize)]
+pub struct PageDisplay {
+    /// 2^exposure, [`crate::ir::Display::scale`].
+    pub scale: f64,
+    /// The tone map.
+    pub tone_map: crate::ir::ToneMap,
 }
 
 impl PageShader {
@@ -65,6 +78,10 @@ impl PageShader {
             table_width: crate::abi::TABLE_TEXTURE_WIDTH,
             values: (!values.is_empty()).then(|| encode(&mut values.iter().flatten().map(|x| x.to_bits()))),
             adaptive: compiled.abi.adaptive,
+            display: {
+                let d = compiled.abi.display;
+                (!d.is_identity()).then(|| PageDisplay { scale: d.scale(), tone_map: d.tone_map })
+            },
         }
     }
 }

@@ -73,7 +73,7 @@ pub fn render_counted(module: &ir::Module, options: &ReferenceOptions) -> (Float
     let one = image.cone_spread(&module.camera, 1);
     let centre = |_, _, out: &mut Vec<(f64, f64)>| out.push((0.5, 0.5));
     let (mut first, keys) = render_keyed(module, options, one, &centre);
-    let mask = crate::adaptive::refine_mask(image.width, image.height, &first.pixels, &keys, threshold);
+    let mask = crate::adaptive::refine_mask(image.width, image.height, &first.pixels, &keys, threshold, &image.display);
     let refined = mask.iter().filter(|&&m| m).count();
     let width = image.width as usize;
     let again = |px: u32, py: u32, out: &mut Vec<(f64, f64)>| {

@@ -57,7 +57,14 @@ fn object(material: usize, quadrics: &[Coeffs]) -> Object {
 fn module(eye: DVec3, materials: Vec<Material>, objects: Vec<Object>) -> Module {
     Module {
         camera: Camera { eye, forward: -DVec3::Z, right: DVec3::X, up: DVec3::Y, tan_half_fov: 1.0 },
-        image: Image { width: 1, height: 1, samples: 1, texture_filter: TextureFilter::Point, adaptive: None },
+        image: Image {
+            width: 1,
+            height: 1,
+            samples: 1,
+            texture_filter: TextureFilter::Point,
+            adaptive: None,
+            display: Default::default(),
+        },
         max_bounces: 5,
         min_weight: 0.0,
         ambient: DVec3::ZERO,
@@ -179,12 +186,26 @@ fn planes_give_half_lines() {
 fn camera_rays_follow_the_pixel_grid() {
     // 2×2, 90°: pixel (0,0)'s centre is at u = (0.25·2 − 1)·1·1 = −0.5, v = 0.5.
     let cam = Camera { eye: v(1.0, 2.0, 3.0), forward: -DVec3::Z, right: DVec3::X, up: DVec3::Y, tan_half_fov: 1.0 };
-    let image = Image { width: 2, height: 2, samples: 1, texture_filter: TextureFilter::Point, adaptive: None };
+    let image = Image {
+        width: 2,
+        height: 2,
+        samples: 1,
+        texture_filter: TextureFilter::Point,
+        adaptive: None,
+        display: Default::default(),
+    };
     let r = primary_ray(&cam, &image, 0, 0, 0.5, 0.5);
     assert_eq!(r.origin, cam.eye);
     assert!((r.dir - v(-0.5, 0.5, -1.0) / 1.5f64.sqrt()).length() < 1e-15);
     // Bottom-right corner of a 4×2 image: u = 2·2 = ... (1·2 − 1)·1·2 = 2, v = −1.
-    let wide = Image { width: 4, height: 2, samples: 1, texture_filter: TextureFilter::Point, adaptive: None };
+    let wide = Image {
+        width: 4,
+        height: 2,
+        samples: 1,
+        texture_filter: TextureFilter::Point,
+        adaptive: None,
+        display: Default::default(),
+    };
     let r = primary_ray(&cam, &wide, 3, 1, 1.0, 1.0);
     assert!((r.dir - v(2.0, -1.0, -1.0) / 6f64.sqrt()).length() < 1e-15);
 }

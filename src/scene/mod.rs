@@ -202,6 +202,28 @@ pub struct ImageSettings {
     /// past which an adaptive pixel is refined. Default 0.05.
     #[serde(default = "default_threshold")]
     pub threshold: f64,
+    /// Stops the picture is brightened by (negative: darkened) before its
+    /// tone map and 8-bit encode, within ±32 (docs/semantics.md §9.1).
+    /// Default 0.
+    #[serde(default)]
+    pub exposure: f64,
+    /// The curve from exposed linear radiance to the 8-bit picture: `None`
+    /// (clamped), `Reinhard` or `Aces` (docs/semantics.md §9.1). An
+    /// OpenEXR output stays linear. Default None.
+    #[serde(default)]
+    pub tone_map: ToneMap,
+}
+
+/// How exposed linear radiance is shown in 8 bits (docs/semantics.md §9.1).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+pub enum ToneMap {
+    /// Clamped to [0, 1].
+    #[default]
+    None,
+    /// x / (1 + x).
+    Reinhard,
+    /// Narkowicz's fit of the ACES filmic curve.
+    Aces,
 }
 
 fn default_threshold() -> f64 {
@@ -227,6 +249,8 @@ impl Default for ImageSettings {
             texture_filter: TextureFilter::Box,
             adaptive: false,
             threshold: default_threshold(),
+            exposure: 0.0,
+            tone_map: ToneMap::None,
         }
     }
 }

@@ -63,6 +63,14 @@ pub struct SceneOverrides {
     /// or at the hit point (docs/semantics.md §5.1).
     #[arg(long, value_enum)]
     pub texture_filter: Option<TextureFilterArg>,
+    /// Brighten the 8-bit picture by this many stops (negative: darken),
+    /// before its tone map (docs/semantics.md §9.1).
+    #[arg(long, value_name = "STOPS", allow_negative_numbers = true)]
+    pub exposure: Option<f64>,
+    /// The curve from exposed linear radiance to the 8-bit picture; an
+    /// OpenEXR output stays linear (docs/semantics.md §9.1).
+    #[arg(long, value_enum)]
+    pub tone_map: Option<ToneMapArg>,
     /// Deepest reflected or refracted ray (max_bounces).
     #[arg(long)]
     pub bounces: Option<u32>,
@@ -125,6 +133,23 @@ impl From<TextureFilterArg> for quadray::scene::TextureFilter {
     }
 }
 
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ToneMapArg {
+    None,
+    Reinhard,
+    Aces,
+}
+
+impl From<ToneMapArg> for quadray::scene::ToneMap {
+    fn from(t: ToneMapArg) -> Self {
+        match t {
+            ToneMapArg::None => Self::None,
+            ToneMapArg::Reinhard => Self::Reinhard,
+            ToneMapArg::Aces => Self::Aces,
+        }
+    }
+}
+
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, clap::ValueEnum)]
 pub enum TableArg {
     #[default]
@@ -170,6 +195,8 @@ impl SceneOverrides {
             && self.samples.is_none()
             && self.adaptive.is_none()
             && self.texture_filter.is_none()
+            && self.exposure.is_none()
+            && self.tone_map.is_none()
             && self.bounces.is_none()
             && !self.no_specialize
             && !self.naive_roots
@@ -393,6 +420,8 @@ fn compile_scene_with(
         samples: overrides.samples,
         adaptive: overrides.adaptive,
         texture_filter: overrides.texture_filter.map(Into::into),
+        exposure: overrides.exposure,
+        tone_map: overrides.tone_map.map(Into::into),
         bounces: overrides.bounces,
         min_weight: overrides.min_weight,
         templates,

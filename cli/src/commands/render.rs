@@ -65,8 +65,15 @@ impl From<AovArg> for Aov {
 
 /// What a render produced, before it is written.
 enum Rendered {
-    Color(quadray::image_io::FloatImage),
-    Aov { aov: Aov, width: u32, height: u32, values: Vec<f32>, channels: usize },
+    /// The linear picture and how it is shown in 8 bits.
+    Color(quadray::image_io::FloatImage, quadray::ir::Display),
+    Aov {
+        aov: Aov,
+        width: u32,
+        height: u32,
+        values: Vec<f32>,
+        channels: usize,
+    },
 }
 
 pub fn run(args: RenderArgs) -> Result<(), Failure> {
@@ -116,7 +123,7 @@ pub fn run(args: RenderArgs) -> Result<(), Failure> {
                     compiled_in,
                     started.elapsed() - compiled_in,
                 );
-                (gpu_output(image, None), summary)
+                (gpu_output(image, None, &compiled.abi), summary)
             }
             Some(gpu) => {
                 let (module, abi) = (&compiled.validated.module, &compiled.abi);
@@ -124,7 +131,7 @@ pub fn run(args: RenderArgs) -> Result<(), Failure> {
                 let device = gpu.describe();
                 let summary =
                     report(&args.output, abi, rendered.refined, &device, compiled_in, started.elapsed() - compiled_in);
-                (gpu_output(rendered.image, aov), summary)
+                (gpu_output(rendered.image, aov, abi), summary)
             }
             None => render_on_cpu(&args, &compiled, aov),
         }
@@ -184,7 +191,7 @@ fn render_shader_file(args: &RenderArgs) -> Result<(Rendered, String), Failure> 
     let rendered = quadray::render_counted(&gpu, &validated.module, &abi, RenderSettings { tile: args.tile })?;
     let summary =
         report(&args.output, &abi, rendered.refined, &gpu.describe(), compiled_in, started.elapsed() - compiled_in);
-    Ok((gpu_output(rendered.image, abi.aov), summary))
+    Ok((gpu_output(rendered.image, abi.aov, &abi), summary))
 }
 
 /// The f64 reference renders the lowered IR, the same whatever shader was compiled.
@@ -197,7 +204,7 @@ fn render_on_cpu(args: &RenderArgs, compiled: &quadray::Compiled, aov: Option<Ao
             let options = quadray::reference::ReferenceOptions { progress: true, ..Default::default() };
             let (image, count) = quadray::reference::render_counted(ir, &options);
             refined = count;
-            Rendered::Color(image)
+            Rendered::Color(image, ir.image.display)
         }
         Some(aov) => {
             let image = quadray::reference::render_aov(ir, aov);
@@ -216,9 +223,9 @@ fn render_on_cpu(args: &RenderArgs, compiled: &quadray::Compiled, aov: Option<Ao
     (rendered, summary)
 }
 
-fn gpu_output(image: quadray::image_io::FloatImage, aov: Option<Aov>) -> Rendered {
+fn gpu_output(image: quadray::image_io::FloatImage, aov: Option<Aov>, abi: &quadray::abi::Abi) -> Rendered {
     match aov {
-        None => Rendered::Color(image),
+        None => Rendered::Color(image, abi.display),
         Some(aov) => {
             let channels = if aov == Aov::Normal { 3 } else { 1 };
             let values = image.pixels.chunks_exact(4).flat_map(|p| p[..channels].to_vec()).collect();
@@ -263,13 +270,13 @@ fn write(path: &Path, rendered: Rendered) -> Result<(), Failure> {
     use quadray::image_io::{Format, format_for};
     let format = |aov| format_for(path, aov).map_err(Failure::bad_input);
     let result = match rendered {
-        Rendered::Color(image) => {
+        Rendered::Color(image, display) => {
             let bad = image.non_finite();
             if bad > 0 {
                 eprintln!("warning: {bad} non-finite channel values in the rendered image (written as 0)");
             }
             match format(None)? {
-                Format::Png => quadray::image_io::write_png(path, &image),
+                Format::Png => quadray::image_io::write_png(path, &image, &display),
                 Format::Exr => quadray::image_io::write_exr(path, &image),
             }
         }

@@ -33,6 +33,8 @@ struct PreludeCtx {
     /// The adaptive threshold, when the shader refines.
     adaptive: Option<String>,
     key_prime: u32,
+    /// The exposure and tone-map code, unless the picture is shown as it is.
+    display: Option<(String, String)>,
 }
 
 pub(super) fn prelude(
@@ -62,6 +64,11 @@ pub(super) fn prelude(
         values,
         adaptive: spec.kernel.adaptive.map(super::super::literal::f32_literal),
         key_prime: ir::KEY_PRIME,
+        display: {
+            let d = module.image.display;
+            (!d.is_identity())
+                .then(|| (super::super::literal::f32_literal(f64::from(d.exposure)), u32_literal(d.tone_map.code())))
+        },
     };
     ("prelude.wgsl", None, Value::from_serialize(&ctx))
 }
