@@ -60,8 +60,8 @@ pub const AOV: &str = "QR_AOV";
 /// (docs/semantics.md §3.1), which binds [`REFINE_BINDING`] and runs twice.
 /// First with qr_refine[0] = 0: each pixel of the tile traces its centre
 /// and writes its colour with alpha 1 + its 24-bit key (0 if cut). Then
-/// with qr_refine[0] = n and qr_refine[1..=n] the image indices (y·width
-/// + x) of the pixels to refine: invocation j = y·REFINE_ROW + x of a
+/// with qr_refine[0] = n and qr_refine[1..=n] the image indices
+/// (y·width + x) of the pixels to refine: invocation j = y·REFINE_ROW + x of a
 /// REFINE_ROW-wide grid traces sample j mod QR_SAMPLES of listed pixel
 /// j / QR_SAMPLES and writes its radiance at its place in that grid (alpha
 /// 1, or 0 if cut); the renderer sums a pixel's samples in order in f32
