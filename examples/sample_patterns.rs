@@ -13,7 +13,7 @@
 use quadray::Aov;
 use quadray::image_io::FloatImage;
 use quadray::ir::TextureFilter;
-use quadray::reference::{render, render_aov, render_converged, render_offsets};
+use quadray::reference::{Cone, Sample, render, render_aov, render_converged, render_offsets};
 
 enum Pattern {
     /// k × k regular points, textures point sampled.
@@ -26,10 +26,13 @@ fn picture(module: &quadray::ir::Module, pattern: &Pattern) -> FloatImage {
     match *pattern {
         Pattern::Grid(k) => {
             let kf = f64::from(k);
-            let grid = |_, _, out: &mut Vec<(f64, f64)>| {
-                out.extend((0..k * k).map(|s| ((f64::from(s % k) + 0.5) / kf, (f64::from(s / k) + 0.5) / kf)))
+            let grid = |_, _, out: &mut Vec<Sample>| {
+                out.extend((0..k * k).map(|s| Sample {
+                    offset: ((f64::from(s % k) + 0.5) / kf, (f64::from(s / k) + 0.5) / kf),
+                    ..Sample::CENTRE
+                }))
             };
-            render_offsets(module, &Default::default(), 0.0, &grid)
+            render_offsets(module, &Default::default(), Cone::POINT, &grid)
         }
         Pattern::R2(n, texture_filter) => {
             let image = quadray::ir::Image { samples: n, texture_filter, ..module.image };

@@ -71,7 +71,7 @@ pub const ADAPTIVE: &str = "QR_ADAPTIVE";
 /// with (docs/semantics.md §9.1); absent means 0.
 pub const EXPOSURE: &str = "QR_EXPOSURE";
 /// Optional: the `u32` tone map the renderer shows the picture with
-/// ([`crate::ir::ToneMap::code`]); absent means none.
+/// ([`crate::display::ToneMap::code`]); absent means none.
 pub const TONE_MAP: &str = "QR_TONE_MAP";
 /// (group, binding) of an adaptive shader's refine list (`qr_refine`, a
 /// read-only storage `array<u32>`; see [`ADAPTIVE`]).
@@ -152,7 +152,7 @@ pub struct Abi {
     /// The threshold of an adaptive shader, from [`ADAPTIVE`].
     pub adaptive: Option<f32>,
     /// How the picture is shown in 8 bits, from [`EXPOSURE`] and [`TONE_MAP`].
-    pub display: crate::ir::Display,
+    pub display: crate::display::Display,
 }
 
 /// Why a module is not a shader the renderer can run.
@@ -250,17 +250,17 @@ fn read_table_from(module: &Module, given: Option<Vec<u32>>) -> Result<Abi, AbiE
     };
     let exposure = match find(EXPOSURE).map(|(_, c)| &module.global_expressions[c.init]) {
         None => 0.0,
-        Some(Expression::Literal(Literal::F32(v))) if v.abs() <= crate::ir::Display::MAX_STOPS => *v,
+        Some(Expression::Literal(Literal::F32(v))) if v.abs() <= crate::display::Display::MAX_STOPS => *v,
         Some(_) => return Err(AbiError::BadConstant(EXPOSURE)),
     };
     let tone_map = match find(TONE_MAP).map(|(_, c)| &module.global_expressions[c.init]) {
-        None => crate::ir::ToneMap::None,
+        None => crate::display::ToneMap::None,
         Some(Expression::Literal(Literal::U32(code))) => {
-            crate::ir::ToneMap::from_code(*code).ok_or(AbiError::BadConstant(TONE_MAP))?
+            crate::display::ToneMap::from_code(*code).ok_or(AbiError::BadConstant(TONE_MAP))?
         }
         Some(_) => return Err(AbiError::BadConstant(TONE_MAP)),
     };
-    let display = crate::ir::Display { exposure, tone_map };
+    let display = crate::display::Display { exposure, tone_map };
     let width = constant(WIDTH)?;
     let height = constant(HEIGHT)?;
     let samples = constant(SAMPLES)?;

@@ -20,6 +20,8 @@ pub struct Report {
     /// How the linear picture is shown in 8 bits (docs/semantics.md §9.1),
     /// in words.
     pub display: String,
+    /// The camera's projection and lens (docs/semantics.md §3.2), in words.
+    pub camera: String,
     /// The scene's `max_bounces`, after any override.
     pub max_bounces: u32,
     /// The objects, in scene order.
@@ -165,6 +167,7 @@ pub fn report(compiled: &Compiled, unspecialized: Option<&Compiled>, scene: &str
         image: [ir.image.width, ir.image.height, ir.image.samples],
         sampler: sampler(&ir.image, ir.has_textures()),
         display: display(&ir.image.display),
+        camera: camera(&ir.camera, &ir.image),
         max_bounces: ir.max_bounces,
         objects,
         materials,
@@ -218,6 +221,32 @@ fn sampler(image: &crate::ir::Image, textured: bool) -> String {
     format!("{pixels}; {textures}")
 }
 
+/// The camera in words.
+fn camera(c: &crate::ir::Camera, image: &crate::ir::Image) -> String {
+    let aspect = f64::from(image.width) / f64::from(image.height);
+    let view = match c.projection {
+        crate::ir::Projection::Perspective => {
+            format!("perspective, {:.1}° vertical field of view", 2.0 * c.half_height.atan().to_degrees())
+        }
+        crate::ir::Projection::Orthographic => format!(
+            "orthographic, parallel rays over a view {:.4} × {:.4} world units",
+            2.0 * c.half_height * aspect,
+            2.0 * c.half_height
+        ),
+    };
+    match c.lens {
+        None => view,
+        Some(lens) if image.samples > 1 => format!(
+            "{view}; thin lens of radius {} in focus at {} along the view, one lens point per sample",
+            lens.radius, lens.focal_distance
+        ),
+        Some(lens) => format!(
+            "{view}; thin lens of radius {} in focus at {}, unseen at one sample a pixel (the lens's centre)",
+            lens.radius, lens.focal_distance
+        ),
+    }
+}
+
 /// The display in words.
 fn display(d: &crate::ir::Display) -> String {
     let curve = match d.tone_map {
@@ -238,6 +267,7 @@ impl std::fmt::Display for Report {
         let [w, h, s] = self.image;
         writeln!(out, "{}: {w}×{h}, {s} sample(s), max_bounces {}", self.scene, self.max_bounces)?;
         writeln!(out, "sampler: {}", self.sampler)?;
+        writeln!(out, "camera: {}", self.camera)?;
         writeln!(out, "display: {}", self.display)?;
         writeln!(out, "\nobjects (coefficients in world space)")?;
         for o in &self.objects {

@@ -8,6 +8,8 @@
 use crate::terms::Terms;
 use glam::{DMat4, DVec3, DVec4};
 
+pub use crate::display::{Display, ToneMap};
+
 /// A lowered scene.
 ///
 /// ```
@@ -50,10 +52,11 @@ pub struct Module {
     pub origin: DVec3,
 }
 
-/// The pinhole camera as an orthonormal frame.
+/// The camera as an orthonormal frame, its view and its lens (§3, §3.2).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Camera {
-    /// World-space position of the pinhole, where every primary ray starts.
+    /// World-space position of the eye: the pinhole, the lens's centre, or
+    /// the centre of an orthographic view.
     pub eye: DVec3,
     /// Unit vector toward `look_at`.
     pub forward: DVec3,
@@ -61,8 +64,69 @@ pub struct Camera {
     pub right: DVec3,
     /// Unit vector, right × forward.
     pub up: DVec3,
-    /// tan(fov_y / 2).
-    pub tan_half_fov: f64,
+    /// Half the view's height: at unit distance along `forward` for a
+    /// perspective camera (tan(fov_y / 2)), in world units for an
+    /// orthographic one.
+    pub half_height: f64,
+    /// How the view maps to rays.
+    pub projection: Projection,
+    /// A thin lens (depth of field); None: a pinhole.
+    pub lens: Option<Lens>,
+}
+
+/// How pixels map to primary rays (§3, §3.2).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Projection {
+    /// Every ray through the eye (or the lens), spreading with the view.
+    Perspective,
+    /// Parallel rays along `forward`, starting on the plane through the eye.
+    Orthographic,
+}
+
+/// A thin lens: the perspective camera's rays start on a disk about the eye
+/// and meet again on the plane in focus (§3.2).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Lens {
+    /// The disk's radius, half the scene's `aperture`.
+    pub radius: f64,
+    /// Distance along `forward` from the eye to the plane in focus.
+    pub focal_distance: f64,
+}
+
+impl Camera {
+    /// Whether every primary ray starts at the eye (a pinhole).
+    pub fn is_pinhole(&self) -> bool {
+        self.projection == Projection::Perspective && self.lens.is_none()
+    }
+
+    /// The primary ray of the view point (u, v), in units of the view's half
+    /// height across and up from its centre, and of the lens point (lx, ly)
+    /// on the unit disk (§3.2): its origin and unit direction, in f64.
+    pub fn ray(&self, (u, v): (f64, f64), (lx, ly): (f64, f64)) -> (DVec3, DVec3) {
+        let offset = self.right * (u * self.half_height) + self.up * (v * self.half_height);
+        match (self.projection, self.lens) {
+            (Projection::Orthographic, _) => (self.eye + offset, self.forward),
+            (Projection::Perspective, None) => (self.eye, (self.forward + offset).normalize()),
+            (Projection::Perspective, Some(lens)) => {
+                let start = (self.right * lx + self.up * ly) * lens.radius;
+                let d = (self.forward + offset) * lens.focal_distance - start;
+                (self.eye + start, d.normalize())
+            }
+        }
+    }
+}
+
+/// Shirley and Chiu's concentric map of the unit square onto the unit disk
+/// (§3.2): rings of the square to rings of the disk, so that stratified
+/// points stay stratified.
+pub fn concentric_disk((x, y): (f64, f64)) -> (f64, f64) {
+    let (a, b) = (2.0 * x - 1.0, 2.0 * y - 1.0);
+    if a == 0.0 && b == 0.0 {
+        return (0.0, 0.0);
+    }
+    let quarter = std::f64::consts::FRAC_PI_4;
+    let (r, phi) = if a.abs() > b.abs() { (a, quarter * (b / a)) } else { (b, 2.0 * quarter - quarter * (a / b)) };
+    (r * phi.cos(), r * phi.sin())
 }
 
 /// Output size and the samples per pixel (§3).
@@ -82,84 +146,6 @@ pub struct Image {
     pub adaptive: Option<f64>,
     /// How the linear picture is shown in 8 bits (§9).
     pub display: Display,
-}
-
-/// What is done to the linear picture before its 8-bit sRGB encode (§9):
-/// the exposure, then the tone map, channel by channel. The picture itself
-/// (and its OpenEXR file) stays linear and unclamped.
-#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
-pub struct Display {
-    /// Stops: every value is multiplied by 2^exposure. Kept as f32, the
-    /// shader's `QR_EXPOSURE`, so every renderer scales alike.
-    pub exposure: f32,
-    /// The curve applied after the exposure.
-    pub tone_map: ToneMap,
-}
-
-/// A tone map: a curve from scaled linear radiance to displayed linear
-/// values in [0, 1] (§9).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
-pub enum ToneMap {
-    /// The value itself (the encode clamps it to [0, 1]).
-    #[default]
-    None,
-    /// x / (1 + x).
-    Reinhard,
-    /// Narkowicz's fit of the ACES filmic curve,
-    /// x(2.51x + 0.03) / (x(2.43x + 0.59) + 0.14), clamped to [0, 1].
-    Aces,
-}
-
-impl ToneMap {
-    /// Its code in the shader's `QR_TONE_MAP` and its name in the CLI.
-    pub const ALL: [(ToneMap, u32, &'static str); 3] =
-        [(ToneMap::None, 0, "none"), (ToneMap::Reinhard, 1, "reinhard"), (ToneMap::Aces, 2, "aces")];
-
-    /// Its code in `QR_TONE_MAP`.
-    pub fn code(self) -> u32 {
-        Self::ALL.iter().find(|(t, ..)| *t == self).map_or(0, |&(_, code, _)| code)
-    }
-
-    /// The tone map of a `QR_TONE_MAP` code.
-    pub fn from_code(code: u32) -> Option<ToneMap> {
-        Self::ALL.iter().find(|&&(_, c, _)| c == code).map(|&(t, ..)| t)
-    }
-
-    /// Its name, as the CLI and `inspect` spell it.
-    pub fn name(self) -> &'static str {
-        Self::ALL.iter().find(|(t, ..)| *t == self).map_or("none", |&(.., name)| name)
-    }
-}
-
-impl Display {
-    /// The most stops either way an exposure may take.
-    pub const MAX_STOPS: f32 = 32.0;
-
-    /// Whether the picture is shown as it is (no exposure, no tone map).
-    pub fn is_identity(&self) -> bool {
-        self.exposure == 0.0 && self.tone_map == ToneMap::None
-    }
-
-    /// The factor the exposure multiplies by, 2^exposure in f64.
-    pub fn scale(&self) -> f64 {
-        f64::from(self.exposure).exp2()
-    }
-
-    /// The displayed value of linear channel value `v`, in f64 from the f32
-    /// value and rounded to f32 at the end: the page computes the same
-    /// operations in JavaScript's f64, so both give the same bits.
-    pub fn map(&self, v: f32) -> f32 {
-        if self.is_identity() {
-            return v;
-        }
-        let x = f64::from(v) * self.scale();
-        let y = match self.tone_map {
-            ToneMap::None => x,
-            ToneMap::Reinhard => x / (1.0 + x),
-            ToneMap::Aces => (x * (2.51 * x + 0.03) / (x * (2.43 * x + 0.59) + 0.14)).clamp(0.0, 1.0),
-        };
-        y as f32
-    }
 }
 
 /// The discontinuity key of a primary ray (§3.1): an FNV-1a style hash
@@ -193,6 +179,12 @@ pub enum TextureFilter {
 /// round(2³² / φ²) for the plastic number φ ≈ 1.3247179572 (§3).
 pub const R2_STEP: [u32; 2] = [3_242_174_889, 2_447_445_414];
 
+/// The step of the lens's sequence in 32-bit fixed point (§3.2):
+/// round(2³² / ψ³) and round(2³² / ψ⁴) for ψ ≈ 1.1673039783, the root of
+/// x⁵ = x + 1 (the last two axes of Roberts' R4 sequence, independent of
+/// R2's over the rationals, so pixel and lens points do not correlate).
+pub const LENS_STEP: [u32; 2] = [2_700_274_806, 2_313_257_605];
+
 /// The 32-bit PCG hash (PCG-RXS-M-XS) that shifts each pixel's samples (§3).
 pub fn pcg(v: u32) -> u32 {
     let state = v.wrapping_mul(747_796_405).wrapping_add(2_891_336_453);
@@ -207,10 +199,52 @@ impl Image {
     /// each of n samples covers 1/√n of it. 0 when textures are point
     /// sampled.
     pub fn cone_spread(&self, camera: &Camera, samples: u32) -> f64 {
+        match camera.projection {
+            Projection::Perspective => self.cone_size(camera, samples),
+            Projection::Orthographic => 0.0,
+        }
+    }
+
+    /// The width of each sample's ray cone where its primary ray starts
+    /// (§5): 0 for a perspective camera, whose cone starts at the eye (a
+    /// lens's blur is in its samples, not its cones); an orthographic
+    /// camera's cones keep a sample's share of a pixel, 2·half_height/H/√n.
+    pub fn cone_start(&self, camera: &Camera, samples: u32) -> f64 {
+        match camera.projection {
+            Projection::Perspective => 0.0,
+            Projection::Orthographic => self.cone_size(camera, samples),
+        }
+    }
+
+    /// A sample's share of a pixel's side, 2·half_height/H/√n, at unit
+    /// distance or in world units; 0 when textures are point sampled.
+    fn cone_size(&self, camera: &Camera, samples: u32) -> f64 {
         match self.texture_filter {
             TextureFilter::Point => 0.0,
-            TextureFilter::Box => 2.0 * camera.tan_half_fov / f64::from(self.height) / f64::from(samples.max(1)).sqrt(),
+            TextureFilter::Box => 2.0 * camera.half_height / f64::from(self.height) / f64::from(samples.max(1)).sqrt(),
         }
+    }
+
+    /// Where the sample at offset (sx, sy) of pixel (px, py) lies on the
+    /// view, in units of its half height from the centre (§3): u across,
+    /// v up.
+    pub fn view_point(&self, px: u32, py: u32, (sx, sy): (f64, f64)) -> (f64, f64) {
+        let (w, h) = (f64::from(self.width), f64::from(self.height));
+        (((f64::from(px) + sx) / w * 2.0 - 1.0) * (w / h), 1.0 - (f64::from(py) + sy) / h * 2.0)
+    }
+
+    /// The lens point of sample `i` of pixel (px, py) on the unit square
+    /// (§3.2): its centre for one sample, else a second additive sequence,
+    /// steps [`LENS_STEP`], shifted by the next two hashes of the pixel's
+    /// seed chain.
+    pub fn lens_offset(&self, px: u32, py: u32, i: u32) -> (f64, f64) {
+        if self.samples <= 1 {
+            return (0.5, 0.5);
+        }
+        let h2 = pcg(pcg(pcg(px ^ pcg(py))));
+        let seed = [h2, pcg(h2)];
+        let [x, y] = [0, 1].map(|k| f64::from(seed[k].wrapping_add(i.wrapping_mul(LENS_STEP[k])) >> 8) / 16_777_216.0);
+        (x, y)
     }
 
     /// The offset in [0, 1)² of sample `i` of pixel (px, py) (§3): the pixel

@@ -22,6 +22,7 @@ pub mod adaptive;
 pub mod bench;
 pub mod codegen;
 pub mod diagnostic;
+pub mod display;
 mod error;
 pub mod generic;
 pub mod gpu;

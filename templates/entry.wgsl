@@ -1,3 +1,6 @@
+{# The primary ray's origin and direction for pixel px at offset s (a pinhole's or an orthographic camera's). #}
+{% macro ray(px, s) %}{% if camera == "orthographic" %}primary_origin({{ px }}, {{ s }}), {{ forward }}{% else %}{{ eye }}, primary_direction({{ px }}, {{ s }}){% endif %}{% endmacro %}
+{% if camera == "pinhole" %}
 
 // The primary ray through sample offset s of pixel px (docs/semantics.md).
 {% if components %}
@@ -17,14 +20,45 @@ fn primary_direction(px: vec2u, s: vec2f) -> vec3f {
     return normalize({{ forward }} + x * {{ right }} + y * {{ up }});
 }
 {% endif %}
+{% elif camera == "orthographic" %}
+
+// An orthographic camera (docs/semantics.md §3.2): every primary ray runs
+// along {{ forward }}, from the view's plane through the eye.
+fn primary_origin(px: vec2u, s: vec2f) -> vec3f {
+    let x = (f32(px.x) + s.x) * {{ x_scale }} - 1.0;
+    let y = 1.0 - (f32(px.y) + s.y) * {{ y_scale }};
+    return {{ eye_plus }}x * {{ right }} + y * {{ up }};
+}
+{% else %}
+
+// A thin lens (docs/semantics.md §3.2): a sample's ray starts at its point l
+// of the lens's disk (radius {{ lens_radius }}) and passes through the pinhole ray's point
+// on the plane in focus, {{ focal_distance }} along the view.
+fn lens_origin(l: vec2f) -> vec3f {
+    return {{ eye_plus }}l.x * {{ lens_right }} + l.y * {{ lens_up }};
+}
+
+fn lens_direction(px: vec2u, s: vec2f, o: vec3f) -> vec3f {
+    let x = (f32(px.x) + s.x) * {{ x_scale }} - 1.0;
+    let y = 1.0 - (f32(px.y) + s.y) * {{ y_scale }};
+    return normalize({{ focal_forward }} + x * {{ focal_right }} + y * {{ focal_up }} - {% if eye_plus %}(o - {{ eye }}){% else %}o{% endif %});
+}
+{% endif %}
 
 {% if (samples > 1 or adaptive) and not aov %}
-
 {{ library.pcg }}
 
 {{ library.sample_seed }}
 
 {{ library.sample_offset }}
+{% if camera == "lens" %}
+
+{{ library.lens_seed }}
+
+{{ library.lens_offset }}
+
+{{ library.concentric_disk }}
+{% endif %}
 {% endif %}
 {% if aov %}
 
@@ -72,7 +106,7 @@ fn qr_main(@builtin(global_invocation_id) gid: vec3u) {
     }
     let px = qr_tile.origin + gid.xy;
 {% if aov %}
-    let value = primary_aov({{ eye }}, primary_direction(px, vec2f(0.5)));
+    let value = primary_aov({{ ray("px", "vec2f(0.5)") }});
     qr_output[gid.y * qr_tile.size.x + gid.x] = vec4f(value.xyz, {{ alpha }});
 }
 {% elif adaptive %}
@@ -94,19 +128,29 @@ fn qr_main(@builtin(global_invocation_id) gid: vec3u) {
         pixel = vec2u(index % QR_WIDTH, index / QR_WIDTH);
         s = sample_offset(sample_seed(pixel), j % {{ samples }}u);
     }
-    let color = {{ trace }}({{ eye }}, primary_direction(pixel, s){% if cone %}, vec2f(0.0, select({{ cone_one }}, {{ cone }}, refine)){% endif %});
+    let color = {{ trace }}({{ ray("pixel", "s") }}{% if cone %}, vec2f({{ cone_start_adaptive }}, select({{ cone_one }}, {{ cone }}, refine)){% endif %});
     let key = select(f32(qr_key & {{ key_mask }}u) + 1.0, 1.0, refine);
     qr_output[gid.y * qr_tile.size.x + gid.x] = vec4f(color, {{ "select(key, 0.0, qr_cut)" if cuts else "key" }});
 }
 {% else %}
 {% if samples == 1 %}
-    let color = {{ trace }}({{ eye }}, primary_direction(px, vec2f(0.5)){% if cone %}, vec2f(0.0, {{ cone }}){% endif %});
+    let color = {{ trace }}({{ ray("px", "vec2f(0.5)") }}{% if cone %}, vec2f({{ cone_start }}, {{ cone }}){% endif %});
 {% else %}
-    // {{ samples }} samples, the R2 sequence shifted per pixel (docs/semantics.md §3).
+    // {{ samples }} samples, the R2 sequence shifted per pixel (docs/semantics.md §3){% if camera == "lens" %},
+    // each through its own point of the lens (§3.2){% endif %}.
     let seed = sample_seed(px);
+{% if camera == "lens" %}
+    let lens = lens_seed(seed);
+{% endif %}
     var sum = vec3f(0.0);
     for (var i = 0u; i < {{ samples }}u; i++) {
-        sum += {{ trace }}({{ eye }}, primary_direction(px, sample_offset(seed, i)){% if cone %}, vec2f(0.0, {{ cone }}){% endif %});
+{% if camera == "lens" %}
+        let s = sample_offset(seed, i);
+        let o = lens_origin(concentric_disk(lens_offset(lens, i)));
+        sum += {{ trace }}(o, lens_direction(px, s, o){% if cone %}, vec2f({{ cone_start }}, {{ cone }}){% endif %});
+{% else %}
+        sum += {{ trace }}({{ ray("px", "sample_offset(seed, i)") }}{% if cone %}, vec2f({{ cone_start }}, {{ cone }}){% endif %});
+{% endif %}
     }
     let color = sum * {{ inv_samples }};
 {% endif %}

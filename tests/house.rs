@@ -15,6 +15,7 @@ mod common;
 const LAYERS: &[&str] = &[
     "limits",
     "diagnostic",
+    "display",
     "abi",
     "terms",
     "scene",

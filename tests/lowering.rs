@@ -198,10 +198,10 @@ fn fov_x_sets_the_horizontal_field_of_view() {
         quadray::lower::lower(&quadray::scene::parse(&source, "fov.ron").unwrap()).unwrap().camera
     };
     let wide = lower("fov_x: 90.0");
-    assert!((wide.tan_half_fov - 0.5).abs() < 1e-15, "{}", wide.tan_half_fov);
-    // The edge ray: forward + tan_half_fov·(w/h)·right, at 45°.
-    let edge = wide.forward + wide.right * (wide.tan_half_fov * 2.0);
+    assert!((wide.half_height - 0.5).abs() < 1e-15, "{}", wide.half_height);
+    // The edge ray: forward + half_height·(w/h)·right, at 45°.
+    let edge = wide.forward + wide.right * (wide.half_height * 2.0);
     assert!((edge.angle_between(wide.forward).to_degrees() - 45.0).abs() < 1e-12);
     let tall = lower(&format!("fov_y: {:?}", 2.0 * 0.5f64.atan().to_degrees()));
-    assert!((tall.tan_half_fov - wide.tan_half_fov).abs() < 1e-15);
+    assert!((tall.half_height - wide.half_height).abs() < 1e-15);
 }

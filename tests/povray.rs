@@ -116,6 +116,48 @@ fn quadray_agrees_with_povray_on_every_scene() {
     assert!(failures.is_empty(), "quadray and POV-Ray disagree:\n{}", failures.join("\n"));
 }
 
+/// An orthographic camera (docs/semantics.md §3.2) against POV-Ray's
+/// `orthographic`: the showcase and the transformed shapes seen with
+/// parallel rays, from the front and from above at a slant.
+#[test]
+fn an_orthographic_view_agrees_with_povray() {
+    let Some(gpu) = common::gpu() else { return };
+    if !povray::available() {
+        return;
+    }
+    let mut failures = Vec::new();
+    for (file, camera) in [
+        ("showcase", "eye: (0.0, 1.5, 6.0), look_at: (0.0, 0.8, 0.0), projection: Orthographic(height: 4.0)"),
+        ("transformed", "eye: (3.0, 7.0, 5.0), look_at: (0.0, 0.0, 0.0), projection: Orthographic(height: 7.5)"),
+    ] {
+        let path = common::root().join(format!("scenes/{file}.ron"));
+        let mut scene = quadray::scene::parse(&std::fs::read_to_string(&path).unwrap(), file).unwrap();
+        scene.camera = quadray::scene::from_str(&format!("({camera})")).unwrap();
+        scene.image.width = 320;
+        scene.image.height = 240;
+        let name = format!("{file}_orthographic");
+        let dir = work_dir(&name);
+        let theirs = povray::render_ids(&dir, &name, &scene);
+        let options = CompileOptions { aov: Some(Aov::Id), ..Default::default() };
+        let compiled = quadray::compile(&scene, &options).unwrap_or_else(|e| panic!("{}", e.report()));
+        let image = quadray::render(gpu, &compiled, Default::default()).unwrap();
+        let ours: Vec<u32> = image.pixels.chunks(4).map(|p| p[0] as u32).collect();
+        let differing = ours.iter().zip(&theirs).filter(|(a, b)| a != b).count();
+        let agreement = 1.0 - differing as f64 / ours.len() as f64;
+        let seen = (1..=scene.objects.len() as u32).filter(|id| theirs.contains(id)).count();
+        eprintln!("{name}: {differing} pixels differ ({:.4} % agree), {seen} objects seen", agreement * 100.0);
+        if agreement < MIN_AGREEMENT || seen < 2 {
+            write_ids(&dir.join("povray_ids.png"), &theirs, 320, 240, None);
+            write_ids(&dir.join("quadray_ids.png"), &ours, 320, 240, Some(&theirs));
+            failures.push(format!("{name}: {differing} pixels differ; pictures in {}", dir.display()));
+        } else {
+            let _ = std::fs::remove_dir_all(&dir);
+        }
+    }
+    tidy();
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
 /// The pixel-sampling assumption of tests/common/povray.rs, kept true: a
 /// box's right and top edges put where a sample at the pixel centre, and
 /// only there, gives a known count of covered columns and rows. With

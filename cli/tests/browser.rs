@@ -144,6 +144,25 @@ fn an_adaptive_page_matches_render() {
     assert!(failures.is_empty(), "{failures:#?}");
 }
 
+/// An orthographic showcase (docs/semantics.md §3.2): its rays start across
+/// the view's plane, in the browser's WGSL compiler as in `render`.
+#[test]
+fn an_orthographic_page_matches_render() {
+    if !chromium::available_or_skip() {
+        return;
+    }
+    let dir = scratch("orthographic");
+    let source = std::fs::read_to_string(common::root().join("scenes/showcase.ron")).unwrap();
+    let orthographic = source.replace(" fov_y: 40.0)", " projection: Orthographic(height: 4.0))");
+    assert_ne!(orthographic, source, "showcase.ron's camera changed");
+    let scene = dir.join("orthographic.ron");
+    std::fs::write(&scene, orthographic).unwrap();
+    let mut browser = Chromium::launch();
+    let failures = compare_page_with(&mut browser, &scene, &dir, &["--samples", "4"]);
+    assert!(browser.exceptions().is_empty(), "{:?}", browser.exceptions());
+    assert!(failures.is_empty(), "{failures:#?}");
+}
+
 /// 1600 spheres: more table rows than a uniform buffer holds, so the page
 /// uploads the table as a texture (the catalogue's crowd.ron has a uniform
 /// one); the browser must draw what `render` draws.

@@ -202,3 +202,33 @@ fn sample_offset(seed: vec2u, i: u32) -> vec2f {
     let u = (seed + i * vec2u(3242174889u, 2447445414u)) >> vec2u(8u);
     return vec2f(u) * (1.0 / 16777216.0);
 }
+
+// The shift of pixel px's lens points: the next two hashes of the chain its
+// sample seed started (docs/semantics.md §3.2).
+fn lens_seed(seed: vec2u) -> vec2u {
+    let h = pcg(seed.y);
+    return vec2u(h, pcg(h));
+}
+
+// Sample i's point on the lens's unit square: a second additive sequence
+// (steps 2³²/ψ³ and 2³²/ψ⁴, ψ the root of x⁵ = x + 1) from the lens seed.
+fn lens_offset(seed: vec2u, i: u32) -> vec2f {
+    let u = (seed + i * vec2u(2700274806u, 2313257605u)) >> vec2u(8u);
+    return vec2f(u) * (1.0 / 16777216.0);
+}
+
+// Shirley and Chiu's concentric map of the unit square onto the unit disk:
+// rings to rings, so that evenly spread points stay evenly spread.
+fn concentric_disk(u: vec2f) -> vec2f {
+    let a = 2.0 * u - 1.0;
+    if a.x == 0.0 && a.y == 0.0 {
+        return vec2f(0.0);
+    }
+    let quarter = 0.7853981633974483;
+    if abs(a.x) > abs(a.y) {
+        let phi = quarter * (a.y / a.x);
+        return a.x * vec2f(cos(phi), sin(phi));
+    }
+    let phi = 2.0 * quarter - quarter * (a.x / a.y);
+    return a.y * vec2f(cos(phi), sin(phi));
+}

@@ -56,6 +56,20 @@ struct Header {
     // (X₀ whole, X₀ fraction, Y₀ whole, Y₀ fraction).
     slope: array<vec4f, 3>,
     zero: array<vec4f, 3>,
+    // A camera whose rays do not all start at the eye (docs/semantics.md
+    // §3.2): its unit axes and the view's half sizes (at unit distance, or
+    // in world units when orthographic is 1), the lens's radius (0: none)
+    // and the distance in focus, and each primary cone's width at its start.
+    right: vec3f,
+    half_width: f32,
+    up: vec3f,
+    half_height: f32,
+    forward: vec3f,
+    orthographic: u32,
+    lens_radius: f32,
+    focal_distance: f32,
+    cone_start: f32,
+    x_scale: f32,
 }
 
 // A quadric as its symmetric 4×4 matrix A = [[Q, l], [lᵀ, c]], by rows:
@@ -415,7 +429,7 @@ fn trace_once(o: vec3f, d: vec3f) -> vec3f {
         return header.background;
     }
     let h = surface_hit(o, d, hit);
-    let fp = footprint(d, h.n_out, header.spread * hit.t);
+    let fp = footprint(d, h.n_out, header.cone_start + header.spread * hit.t);
     let s = surface_at(hit.object - 1u, h.p, h.n_out, fp, false);
     var color = header.ambient * s.color;
     if header.light_count > 0u {
@@ -431,7 +445,7 @@ fn trace(eye: vec3f, dir: vec3f) -> vec3f {
     }
     var stack: array<Ray, STACK_SIZE>;
     var top = 0u;
-    var ray = Ray(eye, 1.0, dir, 0u, 0.0);
+    var ray = Ray(eye, 1.0, dir, 0u, header.cone_start);
     var total = vec3f(0.0);
     loop {
         let hit = intersect_scene(ray.o, ray.d);
@@ -509,6 +523,12 @@ fn trace(eye: vec3f, dir: vec3f) -> vec3f {
 
 // library: sample_offset
 
+// library: lens_seed
+
+// library: lens_offset
+
+// library: concentric_disk
+
 // The primary ray through sample offset s of pixel px (docs/semantics.md),
 // each component α·(X − X₀) + β·(Y − Y₀) + value about a pixel where it
 // vanishes, so that the differences are exact and a small component (a
@@ -525,6 +545,29 @@ fn primary_direction(px: vec2u, s: vec2f) -> vec3f {
     return normalize(d);
 }
 
+// A primary ray: where it starts and its unit direction.
+struct Primary {
+    o: vec3f,
+    d: vec3f,
+}
+
+// The primary ray through sample offset s of pixel px, through point l of
+// the lens's unit square (docs/semantics.md §3, §3.2).
+fn primary(px: vec2u, s: vec2f, l: vec2f) -> Primary {
+    if header.orthographic == 0u && header.lens_radius == 0.0 {
+        return Primary(header.eye, primary_direction(px, s));
+    }
+    let x = ((f32(px.x) + s.x) * header.x_scale - 1.0) * header.half_width;
+    let y = (1.0 - (f32(px.y) + s.y) * (2.0 / f32(header.height))) * header.half_height;
+    let view = x * header.right + y * header.up;
+    if header.orthographic != 0u {
+        return Primary(header.eye + view, header.forward);
+    }
+    let disk = concentric_disk(l) * header.lens_radius;
+    let start = disk.x * header.right + disk.y * header.up;
+    return Primary(header.eye + start, normalize((header.forward + view) * header.focal_distance - start));
+}
+
 @compute @workgroup_size(8, 8, 1)
 fn qr_main(@builtin(global_invocation_id) gid: vec3u) {
     if gid.x >= qr_tile.size.x || gid.y >= qr_tile.size.y {
@@ -536,11 +579,14 @@ fn qr_main(@builtin(global_invocation_id) gid: vec3u) {
     var sum = vec3f(0.0);
     if SAMPLES {
         let seed = sample_seed(px);
+        let lens = lens_seed(seed);
         for (var i = 0u; i < header.samples; i++) {
-            sum += trace(header.eye, primary_direction(px, sample_offset(seed, i)));
+            let ray = primary(px, sample_offset(seed, i), lens_offset(lens, i));
+            sum += trace(ray.o, ray.d);
         }
     } else {
-        sum = trace(header.eye, primary_direction(px, vec2f(0.5)));
+        let ray = primary(px, vec2f(0.5), vec2f(0.5));
+        sum = trace(ray.o, ray.d);
     }
     qr_output[gid.y * qr_tile.size.x + gid.x] = vec4f(sum * header.inv_samples, 1.0);
 }

@@ -64,7 +64,7 @@ pub static GENERIC_WGSL: LazyLock<String> = LazyLock::new(|| {
 /// child of a dielectric hit would be dropped.
 pub const STACK_SIZE: u32 = 32;
 
-/// The uniform header (WGSL `Header`, group 0 binding 2). 192 bytes.
+/// The uniform header (WGSL `Header`, group 0 binding 2). 256 bytes.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
 pub struct Header {
@@ -105,6 +105,28 @@ pub struct Header {
     pub slope: [[f32; 4]; 3],
     /// offset 144: per component (X₀ whole, X₀ fraction, Y₀ whole, Y₀ fraction).
     pub zero: [[f32; 4]; 3],
+    /// offset 192: the camera's unit right axis (§3.2).
+    pub right: [f32; 3],
+    /// offset 204: half the view's width (at unit distance, or in world
+    /// units when orthographic).
+    pub half_width: f32,
+    /// offset 208: the camera's unit up axis.
+    pub up: [f32; 3],
+    /// offset 220: half the view's height.
+    pub half_height: f32,
+    /// offset 224: the camera's unit forward axis.
+    pub forward: [f32; 3],
+    /// offset 236: 1 for an orthographic camera.
+    pub orthographic: u32,
+    /// offset 240: the lens's radius; 0 for a pinhole, or one sample a
+    /// pixel (the lens's centre).
+    pub lens_radius: f32,
+    /// offset 244: distance along forward to the plane in focus.
+    pub focal_distance: f32,
+    /// offset 248: each primary ray cone's width at its start (§5).
+    pub cone_start: f32,
+    /// offset 252: 2 / width.
+    pub x_scale: f32,
 }
 
 /// A quadric as the rows of its symmetric matrix A = [[Q, l], [lᵀ, c]]
@@ -226,7 +248,7 @@ pub struct GpuLight {
 
 const _: () = {
     assert!(STACK_SIZE >= crate::lower::MAX_BOUNCES);
-    assert!(size_of::<Header>() == 192);
+    assert!(size_of::<Header>() == 256);
     assert!(size_of::<GpuQuadric>() == 64);
     assert!(size_of::<GpuObject>() == 16);
     assert!(size_of::<GpuMaterial>() == term_offsets().1);
@@ -319,6 +341,16 @@ pub fn pack_in_frame(world: &ir::Module, frame: Frame) -> Packed {
         _pad: [0.0; 2],
         slope: primary.components.map(|c| [c.alpha as f32, c.beta as f32, c.value as f32, 0.0]),
         zero: primary.components.map(|c| [c.x0.0 as f32, c.x0.1 as f32, c.y0.0 as f32, c.y0.1 as f32]),
+        right: v3(cam.right),
+        half_width: (cam.half_height * f64::from(module.image.width) / f64::from(module.image.height)) as f32,
+        up: v3(cam.up),
+        half_height: cam.half_height as f32,
+        forward: v3(cam.forward),
+        orthographic: u32::from(cam.projection == ir::Projection::Orthographic),
+        lens_radius: cam.lens.filter(|_| samples > 1).map_or(0.0, |l| l.radius as f32),
+        focal_distance: cam.lens.map_or(1.0, |l| l.focal_distance as f32),
+        cone_start: module.image.cone_start(cam, samples) as f32,
+        x_scale: (2.0 / f64::from(module.image.width)) as f32,
     };
 
     let mut quadrics = Vec::new();
@@ -519,7 +551,7 @@ mod tests {
     /// Fresnel, the filtered checker, the light sample, the hit, the
     /// samples) as well; the point-sampled textures, which the generic
     /// shader takes as a footprint of width 0, in the showcase with
-    /// `texture_filter: Point`.
+    /// `texture_filter: Point`; the lens's points only with a lens.
     #[test]
     fn the_library_is_shared_word_for_word() {
         assert!(!GENERIC_WGSL.contains("// library:"));
@@ -528,11 +560,21 @@ mod tests {
         let showcase = crate::compile_source(source, "showcase.ron", &options).unwrap().shader.wgsl;
         let point = source.replace("image: (", "image: (texture_filter: Point, ");
         let point = crate::compile_source(&point, "showcase.ron", &options).unwrap().shader.wgsl;
+        let lens = source.replace("fov_y: 40.0)", "fov_y: 40.0, aperture: 0.2)");
+        let lens = crate::compile_source(&lens, "showcase.ron", &options).unwrap().shader.wgsl;
         for (name, text) in crate::codegen::library_definitions() {
             let point_only = ["checker", "stripes"].contains(name);
+            let lens_only = ["lens_seed", "lens_offset", "concentric_disk"].contains(name);
             let in_generic = if point_only { 0 } else { 1 };
             assert_eq!(GENERIC_WGSL.matches(text.as_str()).count(), in_generic, "{name} in the generic shader");
-            let compiled = if point_only { &point } else { &showcase };
+            let compiled = if point_only {
+                &point
+            } else if lens_only {
+                assert_eq!(showcase.matches(text.as_str()).count(), 0, "{name} without a lens");
+                &lens
+            } else {
+                &showcase
+            };
             if !name.starts_with("stripes") {
                 assert_eq!(compiled.matches(text.as_str()).count(), 1, "{name} in the compiled showcase");
             }
@@ -594,6 +636,16 @@ mod tests {
                 ("min_weight", offset_of!(Header, min_weight)),
                 ("slope", offset_of!(Header, slope)),
                 ("zero", offset_of!(Header, zero)),
+                ("right", offset_of!(Header, right)),
+                ("half_width", offset_of!(Header, half_width)),
+                ("up", offset_of!(Header, up)),
+                ("half_height", offset_of!(Header, half_height)),
+                ("forward", offset_of!(Header, forward)),
+                ("orthographic", offset_of!(Header, orthographic)),
+                ("lens_radius", offset_of!(Header, lens_radius)),
+                ("focal_distance", offset_of!(Header, focal_distance)),
+                ("cone_start", offset_of!(Header, cone_start)),
+                ("x_scale", offset_of!(Header, x_scale)),
             ],
         );
         check(

@@ -124,6 +124,12 @@ pub fn warnings(scene: &Scene) -> Vec<Warning> {
     }
     if let Ok(module) = lower(scene) {
         out.extend(module.objects.iter().enumerate().flat_map(|(i, o)| object_warnings(i, o)));
+        if module.camera.lens.is_some() && module.image.samples == 1 {
+            out.push(Place::root().field("camera").field("aperture").warning(
+                "one sample a pixel traces the lens's centre only: the picture is sharp; give image.samples > 1 \
+                 to see the depth of field",
+            ));
+        }
     }
     out
 }

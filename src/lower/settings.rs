@@ -32,14 +32,68 @@ pub(super) fn camera(camera: &scene::Camera, image: &ir::Image) -> Result<ir::Ca
         }
     };
     let (w, h) = (f64::from(image.width), f64::from(image.height));
-    let tan_half_fov = match (camera.fov_y, camera.fov_x) {
-        (Some(_), Some(_)) => {
-            return Err(at("fov_x").error("give fov_x or fov_y, not both").also(&at("fov_y"), "fov_y given here"));
+    let (projection, half_height) = match camera.projection {
+        scene::Projection::Orthographic { height } => {
+            let height_at = at("projection").field("height");
+            let height = number(&height_at, height)?;
+            if height <= 0.0 {
+                return Err(height_at.error(format!("{height} is not a positive view height")));
+            }
+            if let Some((field, _)) =
+                [("fov_y", camera.fov_y), ("fov_x", camera.fov_x)].iter().find(|(_, v)| v.is_some())
+            {
+                return Err(at(field)
+                    .error(format!(
+                        "an orthographic camera has no field of view: its view is `height` tall, not {field}"
+                    ))
+                    .also(&height_at, "the orthographic view's height"));
+            }
+            (ir::Projection::Orthographic, height / 2.0)
         }
-        (None, Some(x)) => (checked("fov_x", x)?.to_radians() / 2.0).tan() * h / w,
-        (y, None) => (checked("fov_y", y.unwrap_or(scene::DEFAULT_FOV_Y))?.to_radians() / 2.0).tan(),
+        scene::Projection::Perspective => {
+            let half = match (camera.fov_y, camera.fov_x) {
+                (Some(_), Some(_)) => {
+                    return Err(at("fov_x")
+                        .error("give fov_x or fov_y, not both")
+                        .also(&at("fov_y"), "fov_y given here"));
+                }
+                (None, Some(x)) => (checked("fov_x", x)?.to_radians() / 2.0).tan() * h / w,
+                (y, None) => (checked("fov_y", y.unwrap_or(scene::DEFAULT_FOV_Y))?.to_radians() / 2.0).tan(),
+            };
+            (ir::Projection::Perspective, half)
+        }
     };
-    Ok(ir::Camera { eye, forward, right, up: right.cross(forward), tan_half_fov })
+    let aperture = number(&at("aperture"), camera.aperture)?;
+    if aperture < 0.0 {
+        return Err(at("aperture").error(format!("{aperture} is not a lens diameter (>= 0; 0 is a pinhole)")));
+    }
+    let focal_distance = match camera.focal_distance {
+        Some(f) => {
+            let f = number(&at("focal_distance"), f)?;
+            if f <= 0.0 {
+                return Err(at("focal_distance").error(format!("{f} is not a positive distance along the view")));
+            }
+            f
+        }
+        None => (look_at - eye).length(),
+    };
+    let lens = (aperture > 0.0).then_some(ir::Lens { radius: aperture / 2.0, focal_distance });
+    if lens.is_some() {
+        if projection == ir::Projection::Orthographic {
+            return Err(at("aperture")
+                .error("depth of field needs a perspective camera: give aperture 0 or drop Orthographic")
+                .also(&at("projection"), "orthographic here"));
+        }
+        if image.adaptive.is_some() {
+            return Err(at("aperture")
+                .error(
+                    "adaptive sampling decides from one sharp sample per pixel, which cannot see a lens's blur: \
+                     give image.adaptive false (a fixed `samples`) for depth of field",
+                )
+                .also(&Place::root().field("image").field("adaptive"), "adaptive here"));
+        }
+    }
+    Ok(ir::Camera { eye, forward, right, up: right.cross(forward), half_height, projection, lens })
 }
 
 pub(super) fn image(image: &scene::ImageSettings) -> Result<ir::Image, LowerError> {

@@ -58,8 +58,8 @@ pub(super) fn log(ray: &PrimaryRay, log: &mut Vec<super::PassEntry>) {
 pub fn primary_ray(module: &ir::Module) -> PrimaryRay {
     let cam = &module.camera;
     let (w, h) = (f64::from(module.image.width.max(1)), f64::from(module.image.height.max(1)));
-    let right = cam.right * (cam.tan_half_fov * w / h);
-    let up = cam.up * cam.tan_half_fov;
+    let right = cam.right * (cam.half_height * w / h);
+    let up = cam.up * cam.half_height;
     // x = 2X/W − 1 and y = 1 − 2Y/H.
     let alpha = right * (2.0 / w);
     let beta = up * (-2.0 / h);
@@ -104,10 +104,8 @@ mod tests {
         let ray = primary_ray(&m);
         for (x, y) in [(0.0, 0.0), (640.0, 0.0), (0.0, 480.0), (640.0, 480.0), (320.5, 240.5)] {
             let cam = &m.camera;
-            let (u, v) = (
-                (x / 640.0 * 2.0 - 1.0) * cam.tan_half_fov * 640.0 / 480.0,
-                (1.0 - y / 480.0 * 2.0) * cam.tan_half_fov,
-            );
+            let (u, v) =
+                ((x / 640.0 * 2.0 - 1.0) * cam.half_height * 640.0 / 480.0, (1.0 - y / 480.0 * 2.0) * cam.half_height);
             let d = cam.forward + u * cam.right + v * cam.up;
             for (k, c) in ray.components.iter().enumerate() {
                 let got = c.value + c.alpha * ((x - c.x0.0) - c.x0.1) + c.beta * ((y - c.y0.0) - c.y0.1);

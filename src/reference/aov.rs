@@ -47,7 +47,7 @@ pub fn render_aov(module: &ir::Module, aov: Aov) -> AovImage {
 }
 
 fn pixel(module: &ir::Module, aov: Aov, px: u32, py: u32, out: &mut [f32]) {
-    let ray = primary_ray(&module.camera, &module.image, px, py, 0.5, 0.5);
+    let ray = primary_ray(&module.camera, &module.image, px, py, &super::Sample::CENTRE);
     let Some(hit) = intersect(module, &ray, 0.0) else {
         return; // zeros
     };

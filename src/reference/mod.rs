@@ -63,25 +63,29 @@ pub fn render(module: &ir::Module, options: &ReferenceOptions) -> FloatImage {
 /// refined: a first pass traces each pixel's centre with its key, then the
 /// pixels [`crate::adaptive::refine_mask`] picks take the image's samples.
 pub fn render_counted(module: &ir::Module, options: &ReferenceOptions) -> (FloatImage, Option<usize>) {
-    let image = module.image;
+    let (image, camera) = (module.image, &module.camera);
     let samples = image.samples.max(1);
-    let spread = image.cone_spread(&module.camera, samples);
-    let pattern = |px, py, out: &mut Vec<(f64, f64)>| out.extend((0..samples).map(|i| image.sample_offset(px, py, i)));
-    let Some(threshold) = image.adaptive else {
-        return (render_offsets(module, options, spread, &pattern), None);
+    let cone = Cone { start: image.cone_start(camera, samples), spread: image.cone_spread(camera, samples) };
+    let pattern = |px, py, out: &mut Vec<Sample>| {
+        out.extend(
+            (0..samples).map(|i| Sample { offset: image.sample_offset(px, py, i), lens: image.lens_offset(px, py, i) }),
+        )
     };
-    let one = image.cone_spread(&module.camera, 1);
-    let centre = |_, _, out: &mut Vec<(f64, f64)>| out.push((0.5, 0.5));
+    let Some(threshold) = image.adaptive else {
+        return (render_offsets(module, options, cone, &pattern), None);
+    };
+    let one = Cone { start: image.cone_start(camera, 1), spread: image.cone_spread(camera, 1) };
+    let centre = |_, _, out: &mut Vec<Sample>| out.push(Sample::CENTRE);
     let (mut first, keys) = render_keyed(module, options, one, &centre);
     let mask = crate::adaptive::refine_mask(image.width, image.height, &first.pixels, &keys, threshold, &image.display);
     let refined = mask.iter().filter(|&&m| m).count();
     let width = image.width as usize;
-    let again = |px: u32, py: u32, out: &mut Vec<(f64, f64)>| {
+    let again = |px: u32, py: u32, out: &mut Vec<Sample>| {
         if mask[py as usize * width + px as usize] {
             pattern(px, py, out);
         }
     };
-    let (second, _) = render_keyed(module, options, spread, &again);
+    let (second, _) = render_keyed(module, options, cone, &again);
     for (i, pixel) in first.pixels.chunks_exact_mut(4).enumerate() {
         if mask[i] {
             pixel.copy_from_slice(&second.pixels[i * 4..i * 4 + 4]);
@@ -96,17 +100,61 @@ pub fn render_counted(module: &ir::Module, options: &ReferenceOptions) -> (Float
 /// renderers' own (§3), so that the picture it converges to can judge
 /// theirs (the bench's converged reference). Textures are point sampled
 /// whatever the scene's filter: the average of many point samples is the
-/// pixel's true colour, which the filter approximates (§5).
+/// pixel's true colour, which the filter approximates (§5). A lens's
+/// points are jittered in k × k strata of their own, the strata shuffled
+/// per pixel so that pixel and lens strata pair at random.
 pub fn render_converged(module: &ir::Module, strata: u32, options: &ReferenceOptions) -> FloatImage {
     let k = strata.max(1);
-    render_offsets(module, options, 0.0, &|px, py, out| {
+    let lens = module.camera.lens.is_some();
+    render_offsets(module, options, Cone::POINT, &|px, py, out| {
         let mut state = (u64::from(py) << 32 | u64::from(px)) ^ 0x5EED;
         let kf = f64::from(k);
+        let start = out.len();
         out.extend((0..k * k).map(|s| {
             let x = (f64::from(s % k) + splitmix(&mut state)) / kf;
-            (x, (f64::from(s / k) + splitmix(&mut state)) / kf)
-        }))
+            Sample { offset: (x, (f64::from(s / k) + splitmix(&mut state)) / kf), lens: (0.5, 0.5) }
+        }));
+        if lens {
+            let mut order: Vec<u32> = (0..k * k).collect();
+            for i in (1..order.len()).rev() {
+                order.swap(i, (splitmix(&mut state) * (i + 1) as f64) as usize);
+            }
+            for (sample, s) in out[start..].iter_mut().zip(order) {
+                let x = (f64::from(s % k) + splitmix(&mut state)) / kf;
+                sample.lens = (x, (f64::from(s / k) + splitmix(&mut state)) / kf);
+            }
+        }
     })
+}
+
+/// One sample of a pixel: its offset in the pixel and its point on the
+/// lens, both in [0, 1)² (§3, §3.2).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample {
+    /// Where in the pixel, (0, 0) its top-left corner.
+    pub offset: (f64, f64),
+    /// Where on the lens's square, mapped to its disk by
+    /// [`ir::concentric_disk`]; a pinhole or orthographic camera ignores it.
+    pub lens: (f64, f64),
+}
+
+impl Sample {
+    /// The pixel's centre through the lens's centre.
+    pub const CENTRE: Sample = Sample { offset: (0.5, 0.5), lens: (0.5, 0.5) };
+}
+
+/// A primary ray's cone (§5): its width where it starts and its spread.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Cone {
+    /// Width at the ray's origin ([`ir::Image::cone_start`]).
+    pub start: f64,
+    /// Growth per unit of path length ([`ir::Image::cone_spread`]).
+    pub spread: f64,
+}
+
+impl Cone {
+    /// No cone: textures point sampled.
+    pub const POINT: Cone = Cone { start: 0.0, spread: 0.0 };
 }
 
 /// A uniform number in [0, 1) from a SplitMix64 stream.
@@ -118,18 +166,18 @@ fn splitmix(state: &mut u64) -> f64 {
     ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
 }
 
-/// The colour image with each pixel the average of the rays through the
-/// offsets in [0, 1)² that `offsets(px, py, out)` appends for it: the loop
-/// [`render`] and [`render_converged`] share, open to patterns of one's own
+/// The colour image with each pixel the average of the rays of the
+/// samples that `offsets(px, py, out)` appends for it: the loop [`render`]
+/// and [`render_converged`] share, open to patterns of one's own
 /// (`examples/sample_patterns.rs` traces the old regular grid with it).
-/// `spread` is each sample's cone spread ([`ir::Image::cone_spread`]).
+/// `cone` is each sample's ray cone.
 pub fn render_offsets(
     module: &ir::Module,
     options: &ReferenceOptions,
-    spread: f64,
-    offsets: &(dyn Fn(u32, u32, &mut Vec<(f64, f64)>) + Sync),
+    cone: Cone,
+    offsets: &(dyn Fn(u32, u32, &mut Vec<Sample>) + Sync),
 ) -> FloatImage {
-    render_keyed(module, options, spread, offsets).0
+    render_keyed(module, options, cone, offsets).0
 }
 
 /// [`render_offsets`], and each pixel's discontinuity key (§3.1) over all
@@ -137,8 +185,8 @@ pub fn render_offsets(
 fn render_keyed(
     module: &ir::Module,
     options: &ReferenceOptions,
-    spread: f64,
-    offsets: &(dyn Fn(u32, u32, &mut Vec<(f64, f64)>) + Sync),
+    cone: Cone,
+    offsets: &(dyn Fn(u32, u32, &mut Vec<Sample>) + Sync),
 ) -> (FloatImage, Vec<u32>) {
     let ir::Image { width, height, .. } = module.image;
     let mut pixels = vec![0.0f32; width as usize * height as usize * 4];
@@ -147,7 +195,7 @@ fn render_keyed(
         return (FloatImage { width, height, pixels }, keys);
     }
     let module = &module.centred_on_eye();
-    let tracer = Tracer { module, origin: module.origin, spread };
+    let tracer = Tracer { module, origin: module.origin, spread: cone.spread };
     let progress = Progress::new(options.progress, height);
     let rows = pixels.par_chunks_mut(width as usize * 4).zip(keys.par_chunks_mut(width as usize));
     rows.enumerate().for_each(|(py, (row, row_keys))| {
@@ -156,9 +204,9 @@ fn render_keyed(
             points.clear();
             offsets(px as u32, py as u32, &mut points);
             let mut sum = DVec3::ZERO;
-            for &(sx, sy) in &points {
-                let ray = primary_ray(&module.camera, &module.image, px as u32, py as u32, sx, sy);
-                sum += tracer.trace(&ray, 0, 1.0, 0.0, key);
+            for sample in &points {
+                let ray = primary_ray(&module.camera, &module.image, px as u32, py as u32, sample);
+                sum += tracer.trace(&ray, 0, 1.0, cone.start, key);
             }
             *key &= (1 << ir::KEY_BITS) - 1;
             let c = sum / points.len().max(1) as f64;
@@ -170,14 +218,12 @@ fn render_keyed(
     (FloatImage { width, height, pixels }, keys)
 }
 
-/// The primary ray of sample offset (sx, sy) ∈ [0,1)² in pixel (px, py),
-/// py = 0 the top row (§3).
-pub fn primary_ray(camera: &ir::Camera, image: &ir::Image, px: u32, py: u32, sx: f64, sy: f64) -> Ray {
-    let (w, h) = (f64::from(image.width), f64::from(image.height));
-    let u = ((f64::from(px) + sx) / w * 2.0 - 1.0) * camera.tan_half_fov * (w / h);
-    let v = (1.0 - (f64::from(py) + sy) / h * 2.0) * camera.tan_half_fov;
-    let dir = (camera.forward + u * camera.right + v * camera.up).normalize_or(camera.forward);
-    Ray { origin: camera.eye, dir }
+/// The primary ray of `sample` in pixel (px, py), py = 0 the top row (§3,
+/// §3.2).
+pub fn primary_ray(camera: &ir::Camera, image: &ir::Image, px: u32, py: u32, sample: &Sample) -> Ray {
+    let view = image.view_point(px, py, sample.offset);
+    let (origin, dir) = camera.ray(view, ir::concentric_disk(sample.lens));
+    Ray { origin, dir }
 }
 
 /// A row counter that only draws once the render has run for a while, so

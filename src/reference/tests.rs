@@ -1,7 +1,7 @@
 //! The reference renderer against values worked out by hand (in comments).
 
 use super::*;
-use crate::ir::{Camera, Coeffs, Image, Light, Material, Module, Object, Quadric, Surface, TextureFilter};
+use crate::ir::{Camera, Coeffs, Image, Light, Material, Module, Object, Projection, Quadric, Surface, TextureFilter};
 use crate::terms::Terms;
 use glam::DVec3;
 
@@ -56,7 +56,15 @@ fn object(material: usize, quadrics: &[Coeffs]) -> Object {
 /// 1×1 image, camera at `eye` looking down −z, 90° field of view.
 fn module(eye: DVec3, materials: Vec<Material>, objects: Vec<Object>) -> Module {
     Module {
-        camera: Camera { eye, forward: -DVec3::Z, right: DVec3::X, up: DVec3::Y, tan_half_fov: 1.0 },
+        camera: Camera {
+            eye,
+            forward: -DVec3::Z,
+            right: DVec3::X,
+            up: DVec3::Y,
+            half_height: 1.0,
+            projection: Projection::Perspective,
+            lens: None,
+        },
         image: Image {
             width: 1,
             height: 1,
@@ -185,7 +193,15 @@ fn planes_give_half_lines() {
 #[test]
 fn camera_rays_follow_the_pixel_grid() {
     // 2×2, 90°: pixel (0,0)'s centre is at u = (0.25·2 − 1)·1·1 = −0.5, v = 0.5.
-    let cam = Camera { eye: v(1.0, 2.0, 3.0), forward: -DVec3::Z, right: DVec3::X, up: DVec3::Y, tan_half_fov: 1.0 };
+    let cam = Camera {
+        eye: v(1.0, 2.0, 3.0),
+        forward: -DVec3::Z,
+        right: DVec3::X,
+        up: DVec3::Y,
+        half_height: 1.0,
+        projection: Projection::Perspective,
+        lens: None,
+    };
     let image = Image {
         width: 2,
         height: 2,
@@ -194,7 +210,7 @@ fn camera_rays_follow_the_pixel_grid() {
         adaptive: None,
         display: Default::default(),
     };
-    let r = primary_ray(&cam, &image, 0, 0, 0.5, 0.5);
+    let r = primary_ray(&cam, &image, 0, 0, &Sample::CENTRE);
     assert_eq!(r.origin, cam.eye);
     assert!((r.dir - v(-0.5, 0.5, -1.0) / 1.5f64.sqrt()).length() < 1e-15);
     // Bottom-right corner of a 4×2 image: u = 2·2 = ... (1·2 − 1)·1·2 = 2, v = −1.
@@ -206,7 +222,7 @@ fn camera_rays_follow_the_pixel_grid() {
         adaptive: None,
         display: Default::default(),
     };
-    let r = primary_ray(&cam, &wide, 3, 1, 1.0, 1.0);
+    let r = primary_ray(&cam, &wide, 3, 1, &Sample { offset: (1.0, 1.0), lens: (0.5, 0.5) });
     assert!((r.dir - v(2.0, -1.0, -1.0) / 6f64.sqrt()).length() < 1e-15);
 }
 

@@ -135,6 +135,34 @@ pub struct Camera {
     /// Horizontal field of view in degrees, in (0, 180), instead of `fov_y`.
     #[serde(default)]
     pub fov_x: Option<f64>,
+    /// `Perspective` (default) or `Orthographic(height: h)`: parallel rays
+    /// along the view, over a view h world units tall (docs/semantics.md
+    /// §3.2).
+    #[serde(default)]
+    pub projection: Projection,
+    /// The lens's diameter, for depth of field; 0 (default) is a pinhole.
+    /// Sampled with the pixel's samples (docs/semantics.md §3.2).
+    #[serde(default)]
+    pub aperture: f64,
+    /// Distance along the view from the eye to the plane in focus. Default:
+    /// the distance from eye to look_at.
+    #[serde(default)]
+    pub focal_distance: Option<f64>,
+}
+
+/// How the camera's view maps to rays (docs/semantics.md §3.2).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum Projection {
+    /// Rays from the eye through the view, `fov_y` (or `fov_x`) wide.
+    #[default]
+    Perspective,
+    /// Parallel rays along the view from the plane through the eye.
+    Orthographic {
+        /// The view's height in world units; its width follows the image's
+        /// aspect.
+        height: f64,
+    },
 }
 
 impl Camera {
@@ -159,7 +187,16 @@ pub const DEFAULT_FOV_Y: f64 = 40.0;
 impl Default for Camera {
     /// At (0, 0, 5) looking at the origin.
     fn default() -> Self {
-        Self { eye: (0.0, 0.0, 5.0), look_at: (0.0, 0.0, 0.0), up: default_up(), fov_y: None, fov_x: None }
+        Self {
+            eye: (0.0, 0.0, 5.0),
+            look_at: (0.0, 0.0, 0.0),
+            up: default_up(),
+            fov_y: None,
+            fov_x: None,
+            projection: Projection::Perspective,
+            aperture: 0.0,
+            focal_distance: None,
+        }
     }
 }
 

@@ -115,15 +115,21 @@ pub fn decode([r, g, b]: [u8; 3]) -> u32 {
 /// §3's camera: ray direction forward + x0·(2h·W/H)·right + y0·(2h)·up′
 /// with x0, y0 ∈ [−½, ½] at the pixel centre, which is POV-Ray's
 /// `direction + x0·right + y0·up`.
+/// An orthographic camera (§3.2) is POV-Ray's `orthographic`, whose view
+/// is `right` × `up` in world units about `location`.
 fn camera(scene: &Scene) -> String {
     let c = &scene.camera;
     let (w, h) = (scene.image.width, scene.image.height);
     let cam = Camera::new(c.eye.into(), c.look_at.into(), c.up.into(), c.vertical_fov(w, h), w, h);
     let scale = |v: [f64; 3], k: f64| (v[0] * k, v[1] * k, v[2] * k);
-    let right = scale(cam.right, 2.0 * cam.tan * cam.width / cam.height);
-    let up = scale(cam.up, 2.0 * cam.tan);
+    let (kind, half) = match c.projection {
+        quadray::scene::Projection::Perspective => ("perspective", cam.tan),
+        quadray::scene::Projection::Orthographic { height } => ("orthographic", height / 2.0),
+    };
+    let right = scale(cam.right, 2.0 * half * cam.width / cam.height);
+    let up = scale(cam.up, 2.0 * half);
     format!(
-        "camera {{\n  perspective\n  location {}\n  direction {}\n  right {}\n  up {}\n}}\n",
+        "camera {{\n  {kind}\n  location {}\n  direction {}\n  right {}\n  up {}\n}}\n",
         vector(c.eye),
         vector(scale(cam.forward, 1.0)),
         vector(right),

@@ -161,8 +161,11 @@ pub fn valid_scene() -> impl Strategy<Value = Scene> {
         objects,
         0..6u32,
         color(),
+        // One scene in four orthographic (docs/semantics.md §3.2), as tall as
+        // the perspective view is at the look_at point.
+        prop::bool::weighted(0.25),
     )
-        .prop_map(|(look_at, fov_y, materials, lights, objects, max_bounces, ambient)| {
+        .prop_map(|(look_at, fov_y, materials, lights, objects, max_bounces, ambient, orthographic)| {
             let names: Vec<String> = (0..materials.len()).map(|i| format!("m{i}")).collect();
             Scene {
                 // The view runs along −z, never along the up axis y.
@@ -170,8 +173,14 @@ pub fn valid_scene() -> impl Strategy<Value = Scene> {
                     eye: (look_at.0, look_at.1, 8.0),
                     look_at,
                     up: (0.0, 1.0, 0.0),
-                    fov_y: Some(fov_y),
+                    fov_y: (!orthographic).then_some(fov_y),
                     fov_x: None,
+                    projection: if orthographic {
+                        scene::Projection::Orthographic { height: 16.0 * (fov_y.to_radians() / 2.0).tan() }
+                    } else {
+                        scene::Projection::Perspective
+                    },
+                    ..Default::default()
                 },
                 image: scene::ImageSettings { width: 64, height: 48, samples: 4, ..Default::default() },
                 max_bounces,

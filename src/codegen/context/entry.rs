@@ -21,13 +21,29 @@ struct EntryCtx {
     right: String,
     up: String,
     eye: String,
+    /// "pinhole", "orthographic" or "lens" (§3.2).
+    camera: &'static str,
+    /// `eye + ` for the rays that start off the eye; empty in the eye's frame.
+    eye_plus: String,
+    /// A lens's disk axes (right and up times its radius), and the plane in
+    /// focus's forward, right and up (the view's, times its distance).
+    lens_radius: String,
+    focal_distance: String,
+    lens_right: String,
+    lens_up: String,
+    focal_forward: String,
+    focal_right: String,
+    focal_up: String,
     /// The trace function of the kernel form.
     trace: &'static str,
     alpha: &'static str,
     samples: u32,
     inv_samples: String,
-    /// The spread of each sample's ray cone, when textures are filtered.
+    /// The spread of each sample's ray cone, when textures are filtered,
+    /// and its width where it starts (an orthographic camera's; "0.0").
     cone: Option<String>,
+    cone_start: String,
+    cone_start_adaptive: String,
     /// Adaptive (§3.1): the first pass's one-sample cone spread, the key's mask.
     adaptive: bool,
     cone_one: Option<String>,
@@ -51,21 +67,48 @@ pub(super) fn entry(
     let (w, h) = (module.image.width as f64, module.image.height as f64);
     let samples = module.image.samples;
     let looped = spec.kernel.form == KernelForm::Looped;
+    let (right, up) = (cam.right * (cam.half_height * w / h), cam.up * cam.half_height);
+    // A lens shows only with more than one sample: one sample is the lens's centre.
+    let lens = cam.lens.filter(|_| samples > 1 && options.aov.is_none());
+    let (radius, focus) = lens.map_or((0.0, 1.0), |l| (l.radius, l.focal_distance));
+    // Baked, not live: a draft's orthographic height keeps its old cones.
+    let start = |n: u32| match module.image.cone_start(cam, n) {
+        0.0 => "0.0".to_string(),
+        v => f32_literal(v),
+    };
     let ctx = EntryCtx {
         x_scale: f32_literal(2.0 / w),
         y_scale: f32_literal(2.0 / h),
         // A draft's camera is live: it keeps the form of forward, right and up.
         components: (!live.on).then(|| spec.primary.components.map(|c| component_expr(&c))),
         forward: live.vec3(cam.forward),
-        right: live.vec3(cam.right * (cam.tan_half_fov * w / h)),
-        up: live.vec3(cam.up * cam.tan_half_fov),
+        right: live.vec3(right),
+        up: live.vec3(up),
         eye: vec3_literal(cam.eye),
+        eye_plus: if cam.eye == glam::DVec3::ZERO { String::new() } else { format!("{} + ", vec3_literal(cam.eye)) },
+        camera: match (cam.projection, lens) {
+            (ir::Projection::Orthographic, _) => "orthographic",
+            (ir::Projection::Perspective, Some(_)) => "lens",
+            (ir::Projection::Perspective, None) => "pinhole",
+        },
+        lens_radius: f32_literal(radius),
+        focal_distance: f32_literal(focus),
+        lens_right: vec3_literal(cam.right * radius),
+        lens_up: vec3_literal(cam.up * radius),
+        focal_forward: vec3_literal(cam.forward * focus),
+        focal_right: vec3_literal(right * focus),
+        focal_up: vec3_literal(up * focus),
         trace: if looped { "trace" } else { "trace_0" },
         alpha: if spec.kernel.marks_cuts { "select(1.0, 0.0, qr_cut)" } else { "1.0" },
         samples,
         inv_samples: f32_literal(1.0 / f64::from(samples)),
         cone: (spec.features.filtered_textures && options.aov.is_none())
             .then(|| live.scalar(module.image.cone_spread(cam, samples))),
+        cone_start: start(samples),
+        cone_start_adaptive: match module.image.cone_start(cam, 1) {
+            0.0 => "0.0".to_string(),
+            _ => format!("select({}, {}, refine)", start(1), start(samples)),
+        },
         adaptive: spec.kernel.adaptive.is_some(),
         cone_one: (spec.features.filtered_textures && spec.kernel.adaptive.is_some())
             .then(|| live.scalar(module.image.cone_spread(cam, 1))),
