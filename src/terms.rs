@@ -16,7 +16,7 @@
 //! draw every field from the list.
 
 /// The list. Per term: the feature as prune's notes and `inspect` name it;
-/// what it needs to show at all (`Always`, `Lights`, `Bounces`); when a
+/// what it needs to show at all (`Always`, `Use`, `Lights`, `Bounces`); when a
 /// material uses it; how `inspect` describes it; the reason a shader
 /// without it gives when no material uses it; a material that uses it, as
 /// RON fields (tests/terms.rs); and its fields: name, kind, default, check,
@@ -74,6 +74,36 @@ macro_rules! material_terms {
                 fields: {
                     /// Index of refraction, > 0; present means the material is a dielectric. Default None.
                     ior: Optional = None, Positive, Literal, "0 for opaque materials.", 1.0..2.5;
+                },
+            },
+            Metal {
+                feature: "metal reflection",
+                needs: Bounces,
+                used: |t| t.metal != glam::DVec3::ZERO,
+                shown: |t| format!(
+                    "metal, reflectance ({}, {}, {}) at normal incidence (Schlick)",
+                    t.metal.x, t.metal.y, t.metal.z
+                ),
+                absent: "no material has a metal colour",
+                example: "metal: (0.95, 0.64, 0.54)",
+                fields: {
+                    /// A conductor's reflectance at normal incidence per channel, 0..1: it reflects F0 + (1 − F0)(1 − cos θ)⁵ of each (Schlick), tinting what it mirrors; not with mirror or ior. Default (0, 0, 0).
+                    metal: Colour = (0.0, 0.0, 0.0), Unit, Literal, "", 0.0..1.0;
+                },
+            },
+            Absorption {
+                feature: "absorption (Beer-Lambert)",
+                needs: Use,
+                used: |t| t.absorption != glam::DVec3::ZERO && t.ior.is_some(),
+                shown: |t| format!(
+                    "absorbs ({}, {}, {}) per unit length inside (Beer-Lambert)",
+                    t.absorption.x, t.absorption.y, t.absorption.z
+                ),
+                absent: "no dielectric absorbs",
+                example: "diffuse: 0.0, ior: Some(1.5), absorption: (0.2, 1.5, 2.5)",
+                fields: {
+                    /// A dielectric's absorption per unit length per channel, >= 0: light crossing a length L inside it keeps exp(−absorption·L). Needs ior. Default (0, 0, 0).
+                    absorption: Colour = (0.0, 0.0, 0.0), NonNegative, Literal, "", 0.0..2.0;
                 },
             },
         }
@@ -228,6 +258,8 @@ material_terms!(define_terms);
 pub enum Needs {
     /// Nothing: every shader has it.
     Always,
+    /// Nothing beyond a material that uses it.
+    Use,
     /// Some light: it is a term of the light a surface reflects.
     Lights,
     /// max_bounces > 0: it spawns secondary rays.

@@ -139,7 +139,15 @@ fn direct_light(p: vec3f, o: vec3f, n: vec3f, d: vec3f, s: Surface) -> vec3f {
 
 {{ library.fresnel }}
 {% endif %}
-{% if nested %}
+{% if metal %}
+
+{{ library.schlick }}
+{% endif %}
+{% if metal or absorbing %}
+
+{{ library.largest }}
+{% endif %}
+{% if nested_ior %}
 
 // Index of refraction just outside dielectric object `object` (1-based)
 // at p: that of the last other dielectric, in scene order, containing p,
@@ -151,5 +159,20 @@ fn outside_ior(object: u32, p: vec3f) -> f32 {
     if !found && object != {{ other.id + 1 }}u && o{{ other.id }}_inside(p) { ior = {{ other.ior }}; found = true; } // "{{ other.name }}"
 {% endfor %}
     return ior;
+}
+{% endif %}
+{% if absorbing %}
+
+// Absorption per unit length of the medium just outside object `object`
+// (1-based) at p (docs/semantics.md §4.3): that of the last other
+// dielectric, in scene order, containing p, else none (air). Each
+// dielectric is tested once, last first.
+fn outside_absorption(object: u32, p: vec3f) -> vec3f {
+    var absorption = vec3f(0.0);
+    var found = false;
+{% for other in nested %}
+    if !found && object != {{ other.id + 1 }}u && o{{ other.id }}_inside(p) { absorption = {{ other.absorption }}; found = true; } // "{{ other.name }}"
+{% endfor %}
+    return absorption;
 }
 {% endif %}

@@ -11,11 +11,11 @@ const MIN_WEIGHT: f32 = {{ min_weight }};
 // Primary rays{% if last %}, the only depth traced{% endif %}{% if filtered %}; cone is the ray cone's width at o and its spread{% endif %}.
 fn trace_0(o: vec3f, d: vec3f{% if filtered %}, cone: vec2f{% endif %}) -> vec3f {
 {% if not last %}
-    let w = 1.0;
+    let w = {{ "vec3f(1.0)" if tinted else "1.0" }};
 {% endif %}
 {% else %}
-// Rays of depth {{ level }}{% if last %}, the deepest traced{% endif %}; w is the path weight{% if filtered %}, cone the ray cone's width at o and its spread{% endif %}.
-fn trace_{{ level }}(o: vec3f, d: vec3f, w: f32{% if filtered %}, cone: vec2f{% endif %}) -> vec3f {
+// Rays of depth {{ level }}{% if last %}, the deepest traced{% endif %}; w is the path weight{% if tinted %}, per channel{% endif %}{% if filtered %}, cone the ray cone's width at o and its spread{% endif %}.
+fn trace_{{ level }}(o: vec3f, d: vec3f, w: {{ "vec3f" if tinted else "f32" }}{% if filtered %}, cone: vec2f{% endif %}) -> vec3f {
 {% endif %}
 {% if objects %}
     let hit = intersect_scene(o, d);
@@ -37,7 +37,52 @@ fn trace_{{ level }}(o: vec3f, d: vec3f, w: f32{% if filtered %}, cone: vec2f{% 
     let s = surface_at(hit.surface, p, h.n_out);
 {% endif %}
     var color = {{ local() }};
-{% if not last and dielectric %}
+{% if absorbing %}
+    // What the medium this ray crossed lets through (§4.3): the object it
+    // leaves, or the dielectric around the one it enters.
+    var kept = exp(-s.absorption * hit.t);
+    if entering {
+        kept = exp(-outside_absorption(hit.object, p) * hit.t);
+    }
+{% if not last %}
+    let wk = w * kept;
+{% endif %}
+{% endif %}
+{% if not last and dielectric and tinted %}
+    // The two branches of the ray tree, reflected and refracted, through
+    // one call site so the inlined code stays linear in depth; their
+    // weights per channel.
+    var weight = array<vec3f, 2>(vec3f({{ "s.mirror" if mirror else "0.0" }}), vec3f(0.0));
+{% if metal %}
+    if any(s.metal > vec3f(0.0)) {
+        weight[0] += schlick(s.metal, -dot(d, n));
+    }
+{% endif %}
+    var refracted = vec3f(0.0);
+    if s.ior > 0.0 {
+{% if nested %}
+        let outside = outside_ior(hit.object, p);
+{% else %}
+        let outside = 1.0;
+{% endif %}
+        let n1 = select(s.ior, outside, entering);
+        let n2 = select(outside, s.ior, entering);
+        let f = fresnel(d, n, n1, n2);
+        weight[0] += vec3f(f.x);
+        weight[1] = vec3f(1.0 - f.x);
+        refracted = f.yzw;
+    }
+    let branches = select(1u, 2u, largest(weight[1]) > 0.0);
+    for (var i = 0u; i < branches; i++) {
+        let wi = weight[i];
+        let wc = {{ "wk" if absorbing else "w" }} * wi;
+        if largest(wi) > 0.0 && largest(wc) >= MIN_WEIGHT {
+            let child_o = offset_origin(p, o, select(n, -n, i == 1u));
+            let child_d = select(reflect(d, n), refracted, i == 1u);
+            color += wi * trace_{{ level + 1 }}(child_o, child_d, wc{% if filtered %}, vec2f(width, cone.y){% endif %});
+        }
+    }
+{% elif not last and dielectric %}
     // The two branches of the ray tree, reflected and refracted, through
     // one call site so the inlined code stays linear in depth.
     var weight = vec2f({{ "s.mirror" if mirror else "0.0" }}, 0.0);
@@ -63,12 +108,21 @@ fn trace_{{ level }}(o: vec3f, d: vec3f, w: f32{% if filtered %}, cone: vec2f{% 
             color += wi * trace_{{ level + 1 }}(child_o, child_d, w * wi{% if filtered %}, vec2f(width, cone.y){% endif %});
         }
     }
+{% elif not last and metal %}
+    // The reflection, tinted per channel (§4.2).
+    var tint = vec3f({{ "s.mirror" if mirror else "0.0" }});
+    if any(s.metal > vec3f(0.0)) {
+        tint += schlick(s.metal, -dot(d, n));
+    }
+    if largest(tint) > 0.0 && largest(w * tint) >= MIN_WEIGHT {
+        color += tint * trace_{{ level + 1 }}(offset_origin(p, o, n), reflect(d, n), w * tint{% if filtered %}, vec2f(width, cone.y){% endif %});
+    }
 {% elif not last and mirror %}
     if s.mirror > 0.0 && w * s.mirror >= MIN_WEIGHT {
         color += s.mirror * trace_{{ level + 1 }}(offset_origin(p, o, n), reflect(d, n), w * s.mirror{% if filtered %}, vec2f(width, cone.y){% endif %});
     }
 {% endif %}
-    return color;
+    return color{{ " * kept" if absorbing }};
 {% else %}
     return {{ background }};
 {% endif %}

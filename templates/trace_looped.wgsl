@@ -1,5 +1,7 @@
 {# The light a hit sends back before its children: ambient, and every light. #}
 {% macro local() %}{% if ambient and direct %}{{ ambient }} * s.color + direct_light(p, o, n, d, s){% elif ambient %}{{ ambient }} * s.color{% elif direct %}direct_light(p, o, n, d, s){% else %}vec3f(0.0){% endif %}{% endmacro %}
+{# Whether path weight w is traced on (§7). #}
+{% macro kept_on(w) %}{% if tinted %}largest({{ w }}) > 0.0 && largest({{ w }}) >= MIN_WEIGHT{% else %}{{ w }} > 0.0 && {{ w }} >= MIN_WEIGHT{% endif %}{% endmacro %}
 {% macro surface() %}
 {% if adaptive %}
             key_step(hit.object);
@@ -15,11 +17,29 @@
 {% else %}
             let s = surface_at(hit.surface, p, h.n_out);
 {% endif %}
+{% if absorbing %}
+            // What the medium this ray crossed lets through (§4.3): the
+            // object it leaves, or the dielectric around the one it enters.
+            var kept = exp(-s.absorption * hit.t);
+            if entering {
+                kept = exp(-outside_absorption(hit.object, p) * hit.t);
+            }
+            ray.w *= kept;
+{% endif %}
 {% endmacro %}
 {% macro children(object) %}
             if ray.depth < {{ max_depth }} {
 {% if dielectric %}
+{% if tinted %}
+                var reflected = vec3f({{ "s.mirror" if mirror else "0.0" }});
+{% if metal %}
+                if any(s.metal > vec3f(0.0)) {
+                    reflected += schlick(s.metal, -dot(d, n));
+                }
+{% endif %}
+{% else %}
                 var reflected = {{ "s.mirror" if mirror else "0.0" }};
+{% endif %}
                 if s.ior > 0.0 {
 {% if nested %}
                     let outside = outside_ior({{ object }}, p);
@@ -29,24 +49,30 @@
                     let n1 = select(s.ior, outside, entering);
                     let n2 = select(outside, s.ior, entering);
                     let f = fresnel(d, n, n1, n2);
-                    reflected += f.x;
+                    reflected += {{ "vec3f(f.x)" if tinted else "f.x" }};
                     let w = ray.w * (1.0 - f.x);
-                    if w > 0.0 && w >= MIN_WEIGHT {
+                    if {{ kept_on("w") }} {
                         pending[count] = Ray(offset_origin(p, o, -n), f.yzw, w, ray.depth + 1u{{ ", width" if filtered }});
                         count++;
                     }
                 }
                 let w = ray.w * reflected;
+{% elif metal %}
+                var tint = vec3f({{ "s.mirror" if mirror else "0.0" }});
+                if any(s.metal > vec3f(0.0)) {
+                    tint += schlick(s.metal, -dot(d, n));
+                }
+                let w = ray.w * tint;
 {% else %}
                 let w = ray.w * s.mirror;
 {% endif %}
-                if w > 0.0 && w >= MIN_WEIGHT {
+                if {{ kept_on("w") }} {
                     ray = Ray(offset_origin(p, o, n), reflect(d, n), w, ray.depth + 1u{{ ", width" if filtered }});
                     continue;
                 }
             }
 {% endmacro %}
-{% if dielectric or mirror %}
+{% if dielectric or mirror or metal %}
 
 // A reflected or refracted ray is traced while its path weight is positive
 // and at least this (docs/semantics.md §7).
@@ -63,13 +89,12 @@ const RAY_BUDGET: u32 = {{ ray_budget }};
 // Rays traced by this invocation.
 var<private> qr_traced: u32 = 0u;
 
-// A ray of the tree: origin, direction, the product of the mirror and
-// Fresnel weights on its path from the primary ray, and its depth{% if filtered %}; the
+// A ray of the tree: origin, direction, the product of the {{ "reflection, Fresnel and absorption weights" if tinted else "mirror and\n// Fresnel weights" }} on its path from the primary ray{{ " (per channel)" if tinted }}, and its depth{% if filtered %}; the
 // width of its cone at o (§5){% endif %}.
 struct Ray {
     o: vec3f,
     d: vec3f,
-    w: f32,
+    w: {{ "vec3f" if tinted else "f32" }},
     depth: u32,
 {% if filtered %}
     width: f32,
@@ -115,10 +140,10 @@ struct Shading {
 // cone: the primary ray's cone, its width at o0 and its spread.
 fn trace(o0: vec3f, d0: vec3f, cone: vec2f) -> vec3f {
     let spread = cone.y;
-    var ray = Ray(o0, d0, 1.0, 0u, cone.x);
+    var ray = Ray(o0, d0, {{ "vec3f(1.0)" if tinted else "1.0" }}, 0u, cone.x);
 {% else %}
 fn trace(o0: vec3f, d0: vec3f) -> vec3f {
-    var ray = Ray(o0, d0, 1.0, 0u);
+    var ray = Ray(o0, d0, {{ "vec3f(1.0)" if tinted else "1.0" }}, 0u);
 {% endif %}
     var color = vec3f(0.0);
 {% if stack > 0 %}
@@ -168,7 +193,7 @@ fn trace(o0: vec3f, d0: vec3f) -> vec3f {
             if light < {{ lights }}u {
                 continue;
             }
-{% if dielectric or mirror %}
+{% if dielectric or mirror or metal %}
             // Every light done: the hit's children.
             let p = shade.p;
             let o = shade.o;
@@ -201,7 +226,7 @@ fn trace(o0: vec3f, d0: vec3f) -> vec3f {
             color += ray.w * {{ background }};
         } else {
 {{ surface() }}            color += ray.w * ({{ local() }});
-{% if dielectric or mirror %}
+{% if dielectric or mirror or metal %}
 {{ children("hit.object") }}{% endif %}
         }
 {% else %}

@@ -76,7 +76,8 @@ fn every_term_changes_every_renderers_picture_alike() {
 }
 
 /// The list's examples parse as a material and give it exactly their term
-/// (beside the diffuse term every material has by default).
+/// (beside the diffuse term every material has by default, and the
+/// dielectric absorption is inside).
 #[test]
 fn each_example_uses_its_own_term() {
     for &term in Term::ALL {
@@ -84,7 +85,8 @@ fn each_example_uses_its_own_term() {
         let module = quadray::lower::lower(&quadray::scene::parse(&ron, "terms.ron").unwrap()).unwrap();
         let m = &module.materials[0];
         assert!(m.terms.uses(term), "{term:?}: {}", term.example());
-        for &other in Term::ALL.iter().filter(|&&t| t != term && t != Term::Diffuse) {
+        let needed = |t: Term| t == Term::Diffuse || (term == Term::Absorption && t == Term::Dielectric);
+        for &other in Term::ALL.iter().filter(|&&t| t != term && !needed(t)) {
             assert!(!m.terms.uses(other), "{term:?}'s example {} also uses {other:?}", term.example());
         }
     }

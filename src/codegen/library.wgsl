@@ -232,3 +232,17 @@ fn concentric_disk(u: vec2f) -> vec2f {
     let phi = 2.0 * quarter - quarter * (a.x / a.y);
     return a.y * vec2f(cos(phi), sin(phi));
 }
+
+// A conductor's reflectance at incidence cos_i: Schlick's approximation
+// F0 + (1 − F0)(1 − cos θ)⁵, per channel (docs/semantics.md §4.2).
+fn schlick(f0: vec3f, cos_i: f32) -> vec3f {
+    let m = 1.0 - clamp(cos_i, 0.0, 1.0);
+    let m2 = m * m;
+    return f0 + (vec3f(1.0) - f0) * (m2 * m2 * m);
+}
+
+// The largest channel of a path weight: what the weight cut-off compares
+// (docs/semantics.md §7).
+fn largest(v: vec3f) -> f32 {
+    return max(v.x, max(v.y, v.z));
+}

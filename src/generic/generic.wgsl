@@ -153,6 +153,10 @@ const BOUNCES: bool = true;
 // this true for such scenes, whose light term has no loop: 270 → 240 ms.
 const ONE_LIGHT: bool = false;
 
+// Whether some dielectric absorbs (docs/semantics.md §4.3). The host loads a
+// module with this false otherwise, which looks up no medium at a hit.
+const ABSORBS: bool = true;
+
 // library: Span
 
 // library: Candidate
@@ -318,6 +322,37 @@ fn outside_ior(k: u32, p: vec3f) -> f32 {
     return 1.0;
 }
 
+// Absorption per unit length of the medium just outside object k at p: the
+// last other dielectric (scene order) containing p, else none.
+fn outside_absorption(k: u32, p: vec3f) -> vec3f {
+    for (var j = header.object_count; j > 0u; j--) {
+        let other = j - 1u;
+        if other == k {
+            continue;
+        }
+        let obj = objects[other];
+        let m = materials[obj.material];
+        if m.ior > 0.0 && object_inside(obj, p) {
+            return m.absorption;
+        }
+    }
+    return vec3f(0.0);
+}
+
+// What the medium a ray crossed for t before hitting object k at p lets
+// through (§4.3): the object it leaves, or the dielectric around the one it
+// enters.
+fn kept(k: u32, p: vec3f, t: f32, entering: bool, s: Surface) -> vec3f {
+    if !ABSORBS {
+        return vec3f(1.0);
+    }
+    var absorption = s.absorption;
+    if entering {
+        absorption = outside_absorption(k, p);
+    }
+    return exp(-absorption * t);
+}
+
 // Secondary rays start just off the surface, by an amount proportional to
 // the magnitudes that p = o + t·d was computed from (as the compiled shader).
 fn offset_origin(p: vec3f, o: vec3f, n: vec3f) -> vec3f {
@@ -334,6 +369,10 @@ fn offset_origin(p: vec3f, o: vec3f, n: vec3f) -> vec3f {
 // library: checker_box
 
 // library: stripes_box
+
+// library: schlick
+
+// library: largest
 
 // What a hit sees of its material.
 struct Surface {
@@ -412,14 +451,14 @@ fn direct_light(p: vec3f, o: vec3f, n: vec3f, d: vec3f, s: Surface) -> vec3f {
 // library: fresnel
 
 // A ray of the tree with the product of the weights on its path from the
-// primary ray; it contributes weight · (its local shading). width: its
-// cone's width at o (§5).
+// primary ray, per channel (reflection, Fresnel, absorption); it
+// contributes weight · (its local shading). width: its cone's width at o (§5).
 struct Ray {
     o: vec3f,
-    weight: f32,
-    d: vec3f,
     depth: u32,
+    d: vec3f,
     width: f32,
+    weight: vec3f,
 }
 
 // The radiance of a primary ray that has no children: its hit's local light.
@@ -435,7 +474,7 @@ fn trace_once(o: vec3f, d: vec3f) -> vec3f {
     if header.light_count > 0u {
         color += direct_light(h.p, o, h.n, d, s);
     }
-    return color;
+    return color * kept(hit.object - 1u, h.p, hit.t, h.entering, s);
 }
 
 // The radiance of a primary ray: the ray tree walked depth-first.
@@ -445,7 +484,7 @@ fn trace(eye: vec3f, dir: vec3f) -> vec3f {
     }
     var stack: array<Ray, STACK_SIZE>;
     var top = 0u;
-    var ray = Ray(eye, 1.0, dir, 0u, header.cone_start);
+    var ray = Ray(eye, 0u, dir, header.cone_start, vec3f(1.0));
     var total = vec3f(0.0);
     loop {
         let hit = intersect_scene(ray.o, ray.d);
@@ -462,33 +501,41 @@ fn trace(eye: vec3f, dir: vec3f) -> vec3f {
             // The cone's width at the hit: its textures' footprint (§5).
             let width = ray.width + header.spread * hit.t;
             let s = surface_at(hit.object - 1u, p, n_out, footprint(ray.d, n_out, width), bounce);
+            ray.weight *= kept(hit.object - 1u, p, hit.t, entering, s);
             var color = header.ambient * s.color;
             if header.light_count > 0u {
                 color += direct_light(p, ray.o, n, ray.d, s);
             }
             total += ray.weight * color;
             if bounce {
-                // Weights of the reflected and refracted children.
-                var w = vec2f(s.mirror, 0.0);
+                // Weights of the reflected (per channel) and refracted children.
+                var reflected = vec3f(s.mirror);
+                if any(s.metal > vec3f(0.0)) {
+                    reflected += schlick(s.metal, -dot(ray.d, n));
+                }
+                var transmitted = 0.0;
                 var refracted = vec3f(0.0);
                 if s.ior > 0.0 {
                     let n1 = select(s.ior, s.ior_outside, entering);
                     let n2 = select(s.ior_outside, s.ior, entering);
                     let f = fresnel(ray.d, n, n1, n2);
-                    w += vec2f(f.x, 1.0 - f.x);
+                    reflected += vec3f(f.x);
+                    transmitted = 1.0 - f.x;
                     refracted = f.yzw;
                 }
                 let depth = ray.depth + 1u;
                 // Children too faint to matter are not traced (semantics §7).
-                let path = ray.weight * w;
-                w = select(vec2f(0.0), w, path > vec2f(0.0) & path >= vec2f(header.min_weight));
-                let reflect_ray = Ray(offset_origin(p, ray.o, n), ray.weight * w.x, reflect(ray.d, n), depth, width);
-                let refract_ray = Ray(offset_origin(p, ray.o, -n), ray.weight * w.y, refracted, depth, width);
-                if w.x > 0.0 && w.y > 0.0 {
+                let path_r = ray.weight * reflected;
+                let path_t = ray.weight * transmitted;
+                let go_r = largest(path_r) > 0.0 && largest(path_r) >= header.min_weight;
+                let go_t = largest(path_t) > 0.0 && largest(path_t) >= header.min_weight;
+                let reflect_ray = Ray(offset_origin(p, ray.o, n), depth, reflect(ray.d, n), width, path_r);
+                let refract_ray = Ray(offset_origin(p, ray.o, -n), depth, refracted, width, path_t);
+                if go_r && go_t {
                     // Continue with the heavier child, keep the other for later.
                     var lighter = refract_ray;
                     ray = reflect_ray;
-                    if w.y > w.x {
+                    if largest(path_t) > largest(path_r) {
                         lighter = reflect_ray;
                         ray = refract_ray;
                     }
@@ -497,10 +544,10 @@ fn trace(eye: vec3f, dir: vec3f) -> vec3f {
                         top++;
                     }
                     more = true;
-                } else if w.x > 0.0 {
+                } else if go_r {
                     ray = reflect_ray;
                     more = true;
-                } else if w.y > 0.0 {
+                } else if go_t {
                     ray = refract_ray;
                     more = true;
                 }

@@ -429,8 +429,9 @@ pub fn validate_generic() -> Result<Validated, ValidateError> {
 }
 
 /// The validated generic module for `module`, parsed once per process for
-/// each of 32 variants, each a constant of the source that lavapipe
+/// each of 64 variants, each a constant of the source that lavapipe
 /// folds away:
+/// - scenes without an absorbing dielectric look up no medium at a hit;
 /// - scenes without a dielectric never have two children for a ray and get
 ///   a one-entry stack (a function-local array costs lavapipe even when
 ///   unused: on the lens scene the 32-entry stack took the frame from 570
@@ -443,13 +444,15 @@ pub fn validate_generic() -> Result<Validated, ValidateError> {
 ///   there instead of in storage buffers: lavapipe reads storage one lane
 ///   and one component at a time (the lens scene: 1,361 → 497 ms).
 pub fn generic_module(module: &ir::Module) -> Result<&'static naga::Module, ValidateError> {
-    static MODULES: [OnceLock<Result<naga::Module, ValidateError>>; 32] = [const { OnceLock::new() }; 32];
+    static MODULES: [OnceLock<Result<naga::Module, ValidateError>>; 64] = [const { OnceLock::new() }; 64];
     let tree = module.max_bounces > 0 && module.materials.iter().any(|m| m.terms.ior.is_some());
     let many = module.image.samples > 1;
     let bounces = module.max_bounces > 0 && module.materials.iter().any(ir::Material::reflects);
     let one_light = module.lights.len() == 1;
     let uniform = fits_uniform(module);
+    let absorbs = module.materials.iter().any(|m| m.terms.uses(crate::terms::Term::Absorption));
     let key = usize::from(tree)
+        | usize::from(absorbs) << 5
         | usize::from(many) << 1
         | usize::from(bounces) << 2
         | usize::from(one_light) << 3
@@ -459,7 +462,7 @@ pub fn generic_module(module: &ir::Module) -> Result<&'static naga::Module, Vali
         if !tree {
             source = source.replace(&stack_line(STACK_SIZE), &stack_line(1));
         }
-        for (name, on) in FLAGS.iter().zip([many, bounces, one_light]) {
+        for (name, on) in FLAGS.iter().zip([many, bounces, one_light, absorbs]) {
             source = source.replace(&flag_line(name, !on), &flag_line(name, on));
         }
         if uniform {
@@ -501,7 +504,7 @@ fn uniform_line(name: &str, ty: &str, size: usize) -> String {
 
 /// The boolean constants of [`GENERIC_WGSL`] a variant sets: the sample
 /// grid, rays with children, exactly one light.
-const FLAGS: [&str; 3] = ["SAMPLES", "BOUNCES", "ONE_LIGHT"];
+const FLAGS: [&str; 4] = ["SAMPLES", "BOUNCES", "ONE_LIGHT", "ABSORBS"];
 
 /// The line of [`GENERIC_WGSL`] that declares flag `name` with `value`.
 fn flag_line(name: &str, value: bool) -> String {
@@ -551,7 +554,8 @@ mod tests {
     /// Fresnel, the filtered checker, the light sample, the hit, the
     /// samples) as well; the point-sampled textures, which the generic
     /// shader takes as a footprint of width 0, in the showcase with
-    /// `texture_filter: Point`; the lens's points only with a lens.
+    /// `texture_filter: Point`; the lens's points only with a lens, and
+    /// the conductor's Fresnel and the channel maximum only with a metal.
     #[test]
     fn the_library_is_shared_word_for_word() {
         assert!(!GENERIC_WGSL.contains("// library:"));
@@ -562,9 +566,12 @@ mod tests {
         let point = crate::compile_source(&point, "showcase.ron", &options).unwrap().shader.wgsl;
         let lens = source.replace("fov_y: 40.0)", "fov_y: 40.0, aperture: 0.2)");
         let lens = crate::compile_source(&lens, "showcase.ron", &options).unwrap().shader.wgsl;
+        let tinted = source.replace("mirror: 0.9", "metal: (0.95, 0.64, 0.54)");
+        let tinted = crate::compile_source(&tinted, "showcase.ron", &options).unwrap().shader.wgsl;
         for (name, text) in crate::codegen::library_definitions() {
             let point_only = ["checker", "stripes"].contains(name);
             let lens_only = ["lens_seed", "lens_offset", "concentric_disk"].contains(name);
+            let metal_only = ["schlick", "largest"].contains(name);
             let in_generic = if point_only { 0 } else { 1 };
             assert_eq!(GENERIC_WGSL.matches(text.as_str()).count(), in_generic, "{name} in the generic shader");
             let compiled = if point_only {
@@ -572,6 +579,9 @@ mod tests {
             } else if lens_only {
                 assert_eq!(showcase.matches(text.as_str()).count(), 0, "{name} without a lens");
                 &lens
+            } else if metal_only {
+                assert_eq!(showcase.matches(text.as_str()).count(), 0, "{name} without a metal");
+                &tinted
             } else {
                 &showcase
             };
@@ -589,7 +599,7 @@ mod tests {
     #[test]
     fn the_stack_size_matches_the_shader_and_the_bounce_limit() {
         assert!(GENERIC_WGSL.contains(&stack_line(STACK_SIZE)));
-        for (name, default) in FLAGS.iter().zip([true, true, false]) {
+        for (name, default) in FLAGS.iter().zip([true, true, false, true]) {
             assert!(GENERIC_WGSL.contains(&flag_line(name, default)), "{name}");
         }
     }

@@ -174,7 +174,23 @@ pub(super) fn material(index: usize, name: &str, m: &scene::Material) -> Result<
             axis: axis.index(),
         },
     };
-    Ok(ir::Material { name: name.to_string(), surface, terms: terms(m, &at)? })
+    let terms = terms(m, &at)?;
+    if terms.metal != DVec3::ZERO {
+        if terms.mirror > 0.0 {
+            return Err(at("metal")
+                .error("a metal is a tinted mirror: give metal or mirror, not both")
+                .also(&at("mirror"), "mirror given here"));
+        }
+        if terms.ior.is_some() {
+            return Err(at("metal")
+                .error("a metal is a conductor, not a dielectric: give metal or ior, not both")
+                .also(&at("ior"), "ior given here"));
+        }
+    }
+    if terms.absorption != DVec3::ZERO && terms.ior.is_none() {
+        return Err(at("absorption").error("absorption is of light inside a dielectric: give ior too"));
+    }
+    Ok(ir::Material { name: name.to_string(), surface, terms })
 }
 
 // The terms' checks, expanded from the one list (`crate::terms`).

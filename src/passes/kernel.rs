@@ -227,14 +227,17 @@ pub fn table_steps() -> u32 {
 /// An upper bound on the rays one primary ray traces: level d holds at most
 /// 2^d rays, and at most (growth^d) / min_weight of them, with growth the
 /// largest total child weight one hit can give (mirror, plus 1 for the
-/// Fresnel pair of a dielectric), since every traced child weighs at least
-/// min_weight.
+/// Fresnel pair of a dielectric, or 1 for a metal, whose Schlick weight is
+/// at most 1 in each channel), since every traced child weighs at least
+/// min_weight in its largest channel (absorption only lowers weights).
 pub fn ray_bound(module: &ir::Module, features: &super::Features) -> f64 {
     let growth = module
         .materials
         .iter()
         .map(|m| {
-            m.terms.mirror.max(0.0) + if m.terms.ior.is_some() && features.has(Term::Dielectric) { 1.0 } else { 0.0 }
+            let fresnel = m.terms.ior.is_some() && features.has(Term::Dielectric);
+            let metal = m.terms.uses(Term::Metal) && features.has(Term::Metal);
+            m.terms.mirror.max(0.0) + if fresnel || metal { 1.0 } else { 0.0 }
         })
         .fold(0.0f64, f64::max);
     let depth = features.trace_levels.saturating_sub(1);

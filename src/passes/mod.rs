@@ -133,6 +133,12 @@ pub struct SpanHelpers {
 }
 
 impl Specialization {
+    /// Whether the index outside a dielectric depends on where it is hit
+    /// (§6): nested dielectrics, with their interiors tested.
+    pub fn nested_ior(&self) -> bool {
+        self.features.nested_dielectrics && !self.shading.nested.is_empty()
+    }
+
     /// The span helpers the routines of this shader call.
     pub fn span_helpers(&self) -> SpanHelpers {
         let forms = || self.forms.iter().flatten();

@@ -43,6 +43,7 @@ pub fn notes(module: &ir::Module, f: &Features) -> Vec<FeatureNote> {
     for &term in Term::ALL {
         let unmet = match term.needs() {
             Needs::Always => continue,
+            Needs::Use => None,
             Needs::Lights => (!f.shadows).then_some("no lights"),
             Needs::Bounces => (module.max_bounces == 0).then_some(no_bounce),
         };
@@ -119,6 +120,7 @@ pub fn used(module: &ir::Module) -> Features {
     let terms = (Term::ALL.iter().copied())
         .filter(|&t| match t.needs() {
             Needs::Always => true,
+            Needs::Use => used(&|m| m.terms.uses(t)),
             Needs::Lights => lit && used(&|m| m.terms.uses(t)),
             Needs::Bounces => module.max_bounces > 0 && used(&|m| m.terms.uses(t)),
         })

@@ -62,7 +62,10 @@ pub(super) fn decide(
     let inside_tests = module
         .objects
         .iter()
-        .map(|o| features.nested_dielectrics && module.materials[o.material].terms.ior.is_some())
+        .map(|o| {
+            let media = features.nested_dielectrics || features.has(crate::terms::Term::Absorption);
+            media && module.materials[o.material].terms.ior.is_some()
+        })
         .collect();
     Routines { principal, inside_tests, refined }
 }

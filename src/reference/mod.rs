@@ -11,7 +11,8 @@ mod tests;
 pub use aov::{Aov, AovImage, render_aov};
 pub use intersect::{Hit, Inside, Ray, contains_point, inside_along_ray, intersect, object_hit, occluded};
 pub use shade::{
-    Footprint, LightAt, ORIGIN_OFFSET, Tracer, fresnel, light_at, offset_origin, outside_ior, square_box, surface_color,
+    Footprint, LightAt, ORIGIN_OFFSET, Tracer, fresnel, light_at, offset_origin, outside_ior, outside_medium,
+    square_box, surface_color,
 };
 
 use crate::image_io::FloatImage;
@@ -206,7 +207,7 @@ fn render_keyed(
             let mut sum = DVec3::ZERO;
             for sample in &points {
                 let ray = primary_ray(&module.camera, &module.image, px as u32, py as u32, sample);
-                sum += tracer.trace(&ray, 0, 1.0, cone.start, key);
+                sum += tracer.trace(&ray, 0, DVec3::ONE, cone.start, key);
             }
             *key &= (1 << ir::KEY_BITS) - 1;
             let c = sum / points.len().max(1) as f64;

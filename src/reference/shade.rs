@@ -116,15 +116,21 @@ impl Footprint {
 /// The ior just outside dielectric object `k` at p (§6): that of the last
 /// other dielectric object, in scene order, whose interior contains p, else 1.
 pub fn outside_ior(module: &Module, k: usize, p: DVec3) -> f64 {
-    let mut ior = 1.0;
+    outside_medium(module, k, p).and_then(|m| m.terms.ior).unwrap_or(1.0)
+}
+
+/// The material of the medium just outside object `k` at p (§6): the last
+/// other dielectric object, in scene order, whose interior contains p; None
+/// for the air around everything.
+pub fn outside_medium(module: &Module, k: usize, p: DVec3) -> Option<&Material> {
+    let mut medium = None;
     for (j, object) in module.objects.iter().enumerate() {
-        let other = module.materials.get(object.material).and_then(|m| m.terms.ior);
-        match other {
-            Some(eta) if j != k && contains_point(object, p) => ior = eta,
-            _ => {}
+        let material = module.materials.get(object.material).filter(|m| m.terms.ior.is_some());
+        if let Some(m) = material.filter(|_| j != k && contains_point(object, p)) {
+            medium = Some(m);
         }
     }
-    ior
+    medium
 }
 
 /// (L, distance, light colour): L the unit direction from p toward the
@@ -174,12 +180,13 @@ pub struct Tracer<'a> {
 }
 
 impl Tracer<'_> {
-    /// trace(ray, depth) of §4; `weight` is the product of the mirror and
-    /// Fresnel factors on the path from the primary ray (1 there), `width`
+    /// trace(ray, depth) of §4; `weight` is the product of the reflection,
+    /// Fresnel and absorption factors on the path from the primary ray (1
+    /// there), channel by channel; its largest channel prunes (§7). `width`
     /// its cone's width at the ray's origin (0 at the eye, §5); `key` the
     /// primary ray's discontinuity key so far (§3.1), stepped by each hit
     /// and each light found blocked there.
-    pub fn trace(&self, ray: &Ray, depth: u32, weight: f64, width: f64, key: &mut u32) -> DVec3 {
+    pub fn trace(&self, ray: &Ray, depth: u32, weight: DVec3, width: f64, key: &mut u32) -> DVec3 {
         let module = self.module;
         let Some(hit) = intersect(module, ray, 0.0) else {
             return module.background;
@@ -197,39 +204,54 @@ impl Tracer<'_> {
         let width = width + self.spread * hit.t;
         let color = surface_color(&material.surface, p + self.origin, n_out, &Footprint::of(d, n_out, width));
         let mut radiance = module.ambient * color + self.direct(material, color, p, n, d, key);
+        // What the medium this ray crossed lets through (§4.3): the object it
+        // leaves, or the dielectric around the one it enters.
+        let absorption = if entering {
+            outside_medium(module, hit.object, p).map_or(DVec3::ZERO, |m| m.terms.absorption)
+        } else {
+            material.terms.absorption
+        };
+        let kept = if absorption == DVec3::ZERO { DVec3::ONE } else { (-absorption * hit.t).exp() };
+        let weight = weight * kept;
 
         if depth >= module.max_bounces {
-            return radiance; // children would have depth > max_bounces
+            return kept * radiance; // children would have depth > max_bounces
         }
-        let mut reflect_weight = material.terms.mirror;
+        let cos_i = (-d.dot(n)).clamp(0.0, 1.0);
+        let metal = material.terms.metal;
+        let mut reflect_weight = DVec3::splat(material.terms.mirror);
+        if metal != DVec3::ZERO {
+            reflect_weight += metal + (DVec3::ONE - metal) * (1.0 - cos_i).powi(5);
+        }
         let mut refracted = None;
         if let Some(eta) = material.terms.ior {
             let outside = outside_ior(module, hit.object, p);
             let (n1, n2) = if entering { (outside, eta) } else { (eta, outside) };
-            let cos_i = -d.dot(n);
-            let (f, cos_t) = fresnel(cos_i, n1, n2);
-            reflect_weight += f;
+            let (f, cos_t) = fresnel(-d.dot(n), n1, n2);
+            reflect_weight += DVec3::splat(f);
             if let Some(cos_t) = cos_t {
                 let ratio = n1 / n2;
-                let dir = (ratio * d + (ratio * cos_i.clamp(0.0, 1.0) - cos_t) * n).normalize_or_zero();
+                let dir = (ratio * d + (ratio * cos_i - cos_t) * n).normalize_or_zero();
                 refracted = Some((1.0 - f, Ray { origin: offset_origin(p, -n), dir }));
             }
         }
         // Mirror and Fresnel reflection follow the same ray: traced once.
-        if reflect_weight > 0.0 {
+        if reflect_weight.max_element() > 0.0 {
             let dir = (d - 2.0 * d.dot(n) * n).normalize_or_zero();
             let child = Ray { origin: offset_origin(p, n), dir };
             radiance += reflect_weight * self.child(&child, depth, weight * reflect_weight, width, key);
         }
         match refracted {
-            Some((w, child)) if w > 0.0 => radiance += w * self.child(&child, depth, weight * w, width, key),
+            Some((w, child)) if w > 0.0 => {
+                radiance += w * self.child(&child, depth, weight * w, width, key);
+            }
             _ => {}
         }
-        radiance
+        kept * radiance
     }
 
-    fn child(&self, ray: &Ray, depth: u32, weight: f64, width: f64, key: &mut u32) -> DVec3 {
-        if weight < self.module.min_weight {
+    fn child(&self, ray: &Ray, depth: u32, weight: DVec3, width: f64, key: &mut u32) -> DVec3 {
+        if weight.max_element() < self.module.min_weight {
             return DVec3::ZERO;
         }
         self.trace(ray, depth + 1, weight, width, key)

@@ -134,12 +134,22 @@ fn material() -> impl Strategy<Value = Material> {
                     Kind::Scalar => format!("{}: {}", field.name, at(0)),
                     Kind::Optional if present[k] => format!("{}: Some({})", field.name, at(0)),
                     Kind::Optional => continue,
-                    Kind::Colour => format!("{}: ({}, {}, {})", field.name, at(0), at(1), at(2)),
+                    Kind::Colour if present[k] => format!("{}: ({}, {}, {})", field.name, at(0), at(1), at(2)),
+                    Kind::Colour => continue,
                 });
             }
             let terms: Material =
                 scene::from_str(&format!("({})", ron.join(", "))).expect("the list's ranges are valid");
-            Material { color, texture, ..terms }
+            let mut material = Material { color, texture, ..terms };
+            // What the lowering refuses (src/lower/settings.rs): a metal has
+            // no mirror and no ior; absorption is inside a dielectric only.
+            if material.metal != (0.0, 0.0, 0.0) {
+                (material.mirror, material.ior) = (0.0, None);
+            }
+            if material.ior.is_none() {
+                material.absorption = (0.0, 0.0, 0.0);
+            }
+            material
         },
     )
 }

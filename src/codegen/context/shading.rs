@@ -28,6 +28,7 @@ struct NestedCtx {
     id: usize,
     name: String,
     ior: String,
+    absorption: String,
 }
 
 #[derive(Serialize, Clone)]
@@ -67,6 +68,11 @@ struct ShadingCtx {
     empty_surface: String,
     /// The dielectrics the index outside another tests, last first.
     nested: Vec<NestedCtx>,
+    /// Whether the index outside depends on position (§6), and whether
+    /// some dielectric absorbs (§4.3): which searches of `nested` exist.
+    nested_ior: bool,
+    absorbing: bool,
+    metal: bool,
     cast: bool,
 }
 
@@ -84,6 +90,7 @@ pub(super) fn shading(
             id,
             name: names.objects[id].clone(),
             ior: f32_literal(module.materials[module.objects[id].material].terms.ior.unwrap_or(1.0)),
+            absorption: vec3_literal(module.materials[module.objects[id].material].terms.absorption),
         })
         .collect();
     let lights: Vec<LightCtx> = module.lights.iter().enumerate().map(|(i, l)| light_ctx(i, l, live)).collect();
@@ -107,6 +114,9 @@ pub(super) fn shading(
         surface_fields: surface_fields(features),
         empty_surface: empty_surface(features),
         nested,
+        nested_ior: spec.nested_ior(),
+        absorbing: features.has(Term::Absorption),
+        metal: features.has(Term::Metal),
         cast: spec.kernel.casts,
     };
     ("shading.wgsl", None, Value::from_serialize(&ctx))

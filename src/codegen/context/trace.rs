@@ -24,6 +24,11 @@ struct TraceCommon {
     background: String,
     mirror: bool,
     dielectric: bool,
+    /// Tinted reflection (§4.2) and absorbing media (§4.3); `tinted` when
+    /// either: path weights are then vec3f.
+    metal: bool,
+    absorbing: bool,
+    tinted: bool,
     nested: bool,
     /// Rays carry their cone for the textures' footprint (§5).
     filtered: bool,
@@ -68,7 +73,10 @@ pub(super) fn trace(module: &ir::Module, spec: &Specialization, options: &Codege
         background: live.vec3(module.background),
         mirror: features.has(Term::Mirror),
         dielectric: features.has(Term::Dielectric),
-        nested: !spec.shading.nested.is_empty(),
+        metal: features.has(Term::Metal),
+        absorbing: features.has(Term::Absorption),
+        tinted: features.has(Term::Metal) || features.has(Term::Absorption),
+        nested: spec.nested_ior(),
         filtered: features.filtered_textures,
         adaptive: spec.kernel.adaptive.is_some(),
     };
