@@ -159,6 +159,17 @@ pub fn report(compiled: &Compiled, unspecialized: Option<&Compiled>, scene: &str
             Light::Directional { to_light, .. } => {
                 format!("directional from ({:.3}, {:.3}, {:.3})", to_light.x, to_light.y, to_light.z)
             }
+            Light::Spot { position, axis, cos_cone, cos_hotspot, .. } => format!(
+                "spot at ({}, {}, {}) toward ({:.3}, {:.3}, {:.3}), cone {:.2}°, hotspot {:.2}°",
+                position.x,
+                position.y,
+                position.z,
+                axis.x,
+                axis.y,
+                axis.z,
+                cos_cone.acos().to_degrees(),
+                cos_hotspot.acos().to_degrees()
+            ),
         })
         .collect();
     let (used, left_out) = feature_lists(ir, &features);

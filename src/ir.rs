@@ -279,6 +279,35 @@ pub enum Light {
         /// Linear RGB intensity.
         color: DVec3,
     },
+    /// A point light shining in a cone (§4.1).
+    Spot {
+        /// World-space position.
+        position: DVec3,
+        /// Unit vector along the cone's axis, the way the light points.
+        axis: DVec3,
+        /// cos of the cone's half-angle: no light where cos α is below it.
+        cos_cone: f64,
+        /// cos of the hotspot's half-angle, >= cos_cone: full light above it.
+        cos_hotspot: f64,
+        /// Linear RGB intensity.
+        color: DVec3,
+    },
+}
+
+impl Light {
+    /// The share of a spot light's colour that reaches a point c = cos α
+    /// off its axis (§4.1): 1 in the hotspot, 0 outside the cone, a
+    /// smoothstep in c between.
+    pub fn spot_factor(cos_cone: f64, cos_hotspot: f64, c: f64) -> f64 {
+        if c >= cos_hotspot {
+            1.0
+        } else if c <= cos_cone {
+            0.0
+        } else {
+            let t = (c - cos_cone) / (cos_hotspot - cos_cone);
+            t * t * (3.0 - 2.0 * t)
+        }
+    }
 }
 
 /// A material with its defaults filled in and its ranges checked (§4).
@@ -584,7 +613,7 @@ impl Module {
             }
         }
         for light in &mut moved.lights {
-            if let Light::Point { position, .. } = light {
+            if let Light::Point { position, .. } | Light::Spot { position, .. } = light {
                 *position -= eye;
             }
         }

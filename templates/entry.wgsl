@@ -86,7 +86,7 @@ fn primary_aov(o: vec3f, d: vec3f) -> vec4f {
     var reached = 0.0;
     for (var i = 0u; i < {{ lights }}u; i++) {
         let light = light_sample(i, h.p);
-        if dot(h.n, light.l) > 0.0 && !occluded(origin, light.l, light.dist) {
+        if dot(h.n, light.l) > 0.0{% if spots %} && light.dist >= 0.0{% endif %} && !occluded(origin, light.l, light.dist) {
             reached += 1.0;
         }
     }

@@ -72,18 +72,32 @@ fn surface_at(surface: u32, p: vec3f, n_out: vec3f{% if filtered %}, fp: Footpri
 {% if shadows %}
 
 {{ library.LightSample }}
+{% if spots %}
 
+{{ library.spot_factor }}
+{% endif %}
+
+{% if spots %}
+// A spot light that does not shine at p (outside its cone) gives a
+// negative distance: it is not cast for.
+{% endif %}
 fn light_sample(i: u32, p: vec3f) -> LightSample {
     var light = LightSample(vec3f(0.0, 1.0, 0.0), T_FAR, vec3f(0.0));
 {% for chunk in lights %}
     if i >= {{ chunk[0].index }}u && i <= {{ (chunk | last).index }}u {
         switch i {
 {% for light in chunk %}
-            {{ "default" if loop.last else "case " ~ light.index ~ "u" }}: { // light {{ light.number }}: {{ "point" if light.point else "directional" }}
-{% if light.point %}
+            {{ "default" if loop.last else "case " ~ light.index ~ "u" }}: { // light {{ light.number }}: {{ light.kind }}
+{% if light.kind == "point" %}
                 let to_light = {{ light.position }} - p;
                 let dist = length(to_light);
                 light = LightSample(to_light / dist, dist, {{ light.color }});
+{% elif light.kind == "spot" %}
+                let to_light = {{ light.position }} - p;
+                let dist = length(to_light);
+                let l = to_light / dist;
+                let factor = spot_factor(dot(-l, {{ light.axis }}), {{ light.cos_cone }}, {{ light.cos_hotspot }});
+                light = LightSample(l, select(-1.0, dist, factor > 0.0), {{ light.color }} * factor);
 {% else %}
                 light = LightSample({{ light.to_light }}, T_FAR, {{ light.color }});
 {% endif %}
@@ -118,7 +132,7 @@ fn direct_light(p: vec3f, o: vec3f, n: vec3f, d: vec3f, s: Surface) -> vec3f {
     for (var i = 0u; i < {{ light_count }}u; i++) {
         let light = light_sample(i, p);
 {% if adaptive %}
-        if dot(n, light.l) > 0.0 {
+        if dot(n, light.l) > 0.0{% if spots %} && light.dist >= 0.0{% endif %} {
             if occluded(origin, light.l, light.dist) {
                 key_step(i | 0x80000000u);
             } else {
@@ -126,7 +140,7 @@ fn direct_light(p: vec3f, o: vec3f, n: vec3f, d: vec3f, s: Surface) -> vec3f {
             }
         }
 {% else %}
-        if dot(n, light.l) > 0.0 && !occluded(origin, light.l, light.dist) {
+        if dot(n, light.l) > 0.0{% if spots %} && light.dist >= 0.0{% endif %} && !occluded(origin, light.l, light.dist) {
             sum += light_term(light, n, d, s);
         }
 {% endif %}

@@ -178,14 +178,14 @@ fn trace(o0: vec3f, d0: vec3f) -> vec3f {
         }
         // A light behind the surface is not cast for: it counts as blocked.
         var hit = Hit(0.0, 1u, 0u, 0u);
-        if !shadow || dot(shade.n, sample.l) > 0.0 {
+        if !shadow || (dot(shade.n, sample.l) > 0.0{% if spots %} && sample.dist >= 0.0{% endif %}) {
             hit = cast_ray(o, d, t_max, shadow);
         }
         if shadow {
             if hit.object == 0u {
                 color += ray.w * light_term(sample, shade.n, shade.d, shade.s);
 {% if adaptive %}
-            } else if dot(shade.n, sample.l) > 0.0 {
+            } else if dot(shade.n, sample.l) > 0.0{% if spots %} && sample.dist >= 0.0{% endif %} {
                 key_step(light | 0x80000000u);
 {% endif %}
             }

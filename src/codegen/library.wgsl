@@ -246,3 +246,17 @@ fn schlick(f0: vec3f, cos_i: f32) -> vec3f {
 fn largest(v: vec3f) -> f32 {
     return max(v.x, max(v.y, v.z));
 }
+
+// The share of a spot light that reaches a point cos_a off its axis
+// (docs/semantics.md §4.1): 1 within the hotspot, 0 outside the cone, a
+// smoothstep in the cosine between.
+fn spot_factor(cos_a: f32, cos_cone: f32, cos_hotspot: f32) -> f32 {
+    if cos_a >= cos_hotspot {
+        return 1.0;
+    }
+    if cos_a <= cos_cone {
+        return 0.0;
+    }
+    let t = (cos_a - cos_cone) / (cos_hotspot - cos_cone);
+    return t * t * (3.0 - 2.0 * t);
+}

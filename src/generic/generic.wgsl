@@ -112,12 +112,17 @@ struct Material {
 
 const LIGHT_POINT: u32 = 0u;
 const LIGHT_DIRECTIONAL: u32 = 1u;
+const LIGHT_SPOT: u32 = 2u;
 
 struct Light {
-    // Point: the position. Directional: the unit vector toward the light.
+    // Point and spot: the position. Directional: the unit vector toward the light.
     position: vec3f,
     kind: u32,
     color: vec3f,
+    // A spot's cone and hotspot half-angles' cosines, and its unit axis.
+    cos_cone: f32,
+    axis: vec3f,
+    cos_hotspot: f32,
 }
 
 @group(0) @binding(2) var<uniform> header: Header;
@@ -409,12 +414,22 @@ fn surface_at(k: u32, p: vec3f, n_out: vec3f, fp: Footprint, bounce: bool) -> Su
 
 // library: LightSample
 
+// library: spot_factor
+
 fn light_sample(i: u32, p: vec3f) -> LightSample {
     let light = lights[i];
     if light.kind == LIGHT_POINT {
         let to_light = light.position - p;
         let dist = length(to_light);
         return LightSample(to_light / dist, dist, light.color);
+    }
+    if light.kind == LIGHT_SPOT {
+        // Outside its cone a spot does not shine: a negative distance.
+        let to_light = light.position - p;
+        let dist = length(to_light);
+        let l = to_light / dist;
+        let factor = spot_factor(dot(-l, light.axis), light.cos_cone, light.cos_hotspot);
+        return LightSample(l, select(-1.0, dist, factor > 0.0), light.color * factor);
     }
     return LightSample(light.position, T_FAR, light.color);
 }
@@ -424,7 +439,7 @@ fn light_term(i: u32, p: vec3f, origin: vec3f, n: vec3f, d: vec3f, s: Surface) -
     let light = light_sample(i, p);
     let n_dot_l = dot(n, light.l);
     var term = vec3f(0.0);
-    if n_dot_l > 0.0 && !occluded(origin, light.l, light.dist) {
+    if n_dot_l > 0.0 && light.dist >= 0.0 && !occluded(origin, light.l, light.dist) {
         var highlight = 0.0;
         if s.specular > 0.0 {
             let n_dot_h = dot(n, normalize(light.l - d));

@@ -231,6 +231,8 @@ fn term_lines(mark: &str, indent: &str) -> Option<String> {
 pub const LIGHT_POINT: u32 = 0;
 /// `GpuLight::kind`: a directional light.
 pub const LIGHT_DIRECTIONAL: u32 = 1;
+/// `GpuLight::kind`: a spot light.
+pub const LIGHT_SPOT: u32 = 2;
 
 /// A light (WGSL `Light`, storage binding 6). 32 bytes.
 #[repr(C)]
@@ -242,8 +244,12 @@ pub struct GpuLight {
     pub kind: u32,
     /// offset 16
     pub color: [f32; 3],
-    /// offset 28..32: the WGSL struct's size rounds up to its 16-byte alignment.
-    pub _pad: u32,
+    /// offset 28: a spot's cos of its cone's half-angle (§4.1).
+    pub cos_cone: f32,
+    /// offset 32: a spot's unit axis.
+    pub axis: [f32; 3],
+    /// offset 44: a spot's cos of its hotspot's half-angle.
+    pub cos_hotspot: f32,
 }
 
 const _: () = {
@@ -252,7 +258,7 @@ const _: () = {
     assert!(size_of::<GpuQuadric>() == 64);
     assert!(size_of::<GpuObject>() == 16);
     assert!(size_of::<GpuMaterial>() == term_offsets().1);
-    assert!(size_of::<GpuLight>() == 32);
+    assert!(size_of::<GpuLight>() == 48);
 };
 
 /// A scene packed for the generic shader. The arrays are never empty: an
@@ -370,11 +376,19 @@ pub fn pack_in_frame(world: &ir::Module, frame: Frame) -> Packed {
         .iter()
         .map(|light| match *light {
             Light::Point { position, color } => {
-                GpuLight { position: v3(position), kind: LIGHT_POINT, color: v3(color), _pad: 0 }
+                GpuLight { position: v3(position), kind: LIGHT_POINT, color: v3(color), ..GpuLight::zeroed() }
             }
             Light::Directional { to_light, color } => {
-                GpuLight { position: v3(to_light), kind: LIGHT_DIRECTIONAL, color: v3(color), _pad: 0 }
+                GpuLight { position: v3(to_light), kind: LIGHT_DIRECTIONAL, color: v3(color), ..GpuLight::zeroed() }
             }
+            Light::Spot { position, axis, cos_cone, cos_hotspot, color } => GpuLight {
+                position: v3(position),
+                kind: LIGHT_SPOT,
+                color: v3(color),
+                cos_cone: cos_cone as f32,
+                axis: v3(axis),
+                cos_hotspot: cos_hotspot as f32,
+            },
         })
         .collect();
     Packed {
@@ -555,7 +569,8 @@ mod tests {
     /// samples) as well; the point-sampled textures, which the generic
     /// shader takes as a footprint of width 0, in the showcase with
     /// `texture_filter: Point`; the lens's points only with a lens, and
-    /// the conductor's Fresnel and the channel maximum only with a metal.
+    /// the conductor's Fresnel, the channel maximum and the spot's cone only
+    /// with a metal and a spot light.
     #[test]
     fn the_library_is_shared_word_for_word() {
         assert!(!GENERIC_WGSL.contains("// library:"));
@@ -566,12 +581,15 @@ mod tests {
         let point = crate::compile_source(&point, "showcase.ron", &options).unwrap().shader.wgsl;
         let lens = source.replace("fov_y: 40.0)", "fov_y: 40.0, aperture: 0.2)");
         let lens = crate::compile_source(&lens, "showcase.ron", &options).unwrap().shader.wgsl;
-        let tinted = source.replace("mirror: 0.9", "metal: (0.95, 0.64, 0.54)");
+        let tinted = source.replace("mirror: 0.9", "metal: (0.95, 0.64, 0.54)").replace(
+            "lights: [",
+            "lights: [Spot(position: (0.0, 5.0, 2.0), direction: (0.0, -1.0, -0.3), cone: 30.0, hotspot: 20.0),",
+        );
         let tinted = crate::compile_source(&tinted, "showcase.ron", &options).unwrap().shader.wgsl;
         for (name, text) in crate::codegen::library_definitions() {
             let point_only = ["checker", "stripes"].contains(name);
             let lens_only = ["lens_seed", "lens_offset", "concentric_disk"].contains(name);
-            let metal_only = ["schlick", "largest"].contains(name);
+            let metal_only = ["schlick", "largest", "spot_factor"].contains(name);
             let in_generic = if point_only { 0 } else { 1 };
             assert_eq!(GENERIC_WGSL.matches(text.as_str()).count(), in_generic, "{name} in the generic shader");
             let compiled = if point_only {
@@ -698,6 +716,9 @@ mod tests {
                 ("position", offset_of!(GpuLight, position)),
                 ("kind", offset_of!(GpuLight, kind)),
                 ("color", offset_of!(GpuLight, color)),
+                ("cos_cone", offset_of!(GpuLight, cos_cone)),
+                ("axis", offset_of!(GpuLight, axis)),
+                ("cos_hotspot", offset_of!(GpuLight, cos_hotspot)),
             ],
         );
     }
@@ -710,6 +731,7 @@ mod tests {
             ("PATTERN_STRIPES", PATTERN_STRIPES),
             ("LIGHT_POINT", LIGHT_POINT),
             ("LIGHT_DIRECTIONAL", LIGHT_DIRECTIONAL),
+            ("LIGHT_SPOT", LIGHT_SPOT),
         ] {
             assert!(GENERIC_WGSL.contains(&format!("const {name}: u32 = {value}u;")), "{name}");
         }

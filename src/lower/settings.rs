@@ -149,6 +149,33 @@ pub(super) fn light(index: usize, light: &scene::Light) -> Result<ir::Light, Low
             to_light: -direction(&place.field("direction"), *d)?,
             color: color(&place.field("color"), *c)?,
         },
+        scene::Light::Spot { position, direction: d, cone, hotspot, color: c } => {
+            let cone_at = place.field("cone");
+            let cone = number(&cone_at, *cone)?;
+            if !(cone > 0.0 && cone <= 90.0) {
+                return Err(cone_at.error(format!("{cone} is outside (0, 90] degrees (the cone's half-angle)")));
+            }
+            let hotspot = match hotspot {
+                Some(h) => {
+                    let at = place.field("hotspot");
+                    let h = number(&at, *h)?;
+                    if !(0.0..=cone).contains(&h) {
+                        return Err(at
+                            .error(format!("{h} is outside [0, {cone}] degrees: the hotspot lies within the cone"))
+                            .also(&cone_at, "the cone"));
+                    }
+                    h
+                }
+                None => cone,
+            };
+            ir::Light::Spot {
+                position: vector(&place.field("position"), *position)?,
+                axis: direction(&place.field("direction"), *d)?,
+                cos_cone: cone.to_radians().cos(),
+                cos_hotspot: hotspot.to_radians().cos(),
+                color: color(&place.field("color"), *c)?,
+            }
+        }
     })
 }
 

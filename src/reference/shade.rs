@@ -133,15 +133,22 @@ pub fn outside_medium(module: &Module, k: usize, p: DVec3) -> Option<&Material> 
     medium
 }
 
-/// (L, distance, light colour): L the unit direction from p toward the
-/// light, and the length of its shadow ray (infinite for a directional light).
-pub fn toward_light(light: &Light, p: DVec3) -> (DVec3, f64, DVec3) {
+/// (L, distance, light colour at p): L the unit direction from p toward
+/// the light, and the length of its shadow ray (infinite for a directional
+/// light); None where a spot light does not shine (outside its cone).
+pub fn toward_light(light: &Light, p: DVec3) -> Option<(DVec3, f64, DVec3)> {
     match *light {
         Light::Point { position, color } => {
             let to = position - p;
-            (to.normalize_or_zero(), to.length(), color)
+            Some((to.normalize_or_zero(), to.length(), color))
         }
-        Light::Directional { to_light, color } => (to_light, f64::INFINITY, color),
+        Light::Directional { to_light, color } => Some((to_light, f64::INFINITY, color)),
+        Light::Spot { position, axis, cos_cone, cos_hotspot, color } => {
+            let to = position - p;
+            let l = to.normalize_or_zero();
+            let factor = Light::spot_factor(cos_cone, cos_hotspot, -l.dot(axis));
+            (factor > 0.0).then(|| (l, to.length(), color * factor))
+        }
     }
 }
 
@@ -158,7 +165,9 @@ pub enum LightAt {
 /// Whether the light reaches p with shading normal N: N·L > 0 and the shadow
 /// ray (from p offset along N) is not blocked.
 pub fn light_at(module: &Module, light: &Light, p: DVec3, n: DVec3) -> LightAt {
-    let (l, dist, color) = toward_light(light, p);
+    let Some((l, dist, color)) = toward_light(light, p) else {
+        return LightAt::Behind; // a spot light's cone does not reach p
+    };
     let n_dot_l = n.dot(l);
     if n_dot_l <= 0.0 {
         return LightAt::Behind;

@@ -330,6 +330,24 @@ pub enum Light {
         #[serde(default = "white")]
         color: Vec3,
     },
+    /// A point light shining in a cone about `direction`
+    /// (docs/semantics.md §4.1).
+    Spot {
+        /// Where the light is.
+        position: Vec3,
+        /// The cone's axis, the way the light points; must not be zero.
+        direction: Vec3,
+        /// Half-angle of the cone in degrees, in (0, 90]: no light beyond it.
+        cone: f64,
+        /// Half-angle in degrees of the full-intensity core, in [0, cone];
+        /// the light fades by a smoothstep from it to the cone's edge.
+        /// Default: the cone (a hard edge).
+        #[serde(default)]
+        hotspot: Option<f64>,
+        /// Default (1, 1, 1).
+        #[serde(default = "white")]
+        color: Vec3,
+    },
 }
 
 fn white() -> Vec3 {

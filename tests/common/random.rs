@@ -158,6 +158,15 @@ fn light() -> impl Strategy<Value = Light> {
     prop_oneof![
         (vec3(-5.0, 5.0), color()).prop_map(|(position, color)| Light::Point { position, color }),
         (direction(), color()).prop_map(|(direction, color)| Light::Directional { direction, color }),
+        (vec3(-5.0, 5.0), direction(), number(5.0, 90.0), number(0.0, 1.0), color()).prop_map(
+            |(position, direction, cone, share, color)| Light::Spot {
+                position,
+                direction,
+                cone,
+                hotspot: Some(cone * share),
+                color
+            }
+        ),
     ]
 }
 

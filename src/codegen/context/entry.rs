@@ -55,6 +55,8 @@ struct EntryCtx {
     objects: bool,
     lights: usize,
     lights_f32: String,
+    /// Some light is a spot, which may not shine at a point (§4.1).
+    spots: bool,
 }
 
 pub(super) fn entry(
@@ -120,6 +122,7 @@ pub(super) fn entry(
         objects: !module.objects.is_empty(),
         lights: module.lights.len(),
         lights_f32: f32_literal(module.lights.len() as f64),
+        spots: module.lights.iter().any(|l| matches!(l, ir::Light::Spot { .. })),
     };
     ("entry.wgsl", None, Value::from_serialize(&ctx))
 }

@@ -16,10 +16,15 @@ struct LightCtx {
     /// Its `light_sample` case, 0-based, and its number in words, 1-based.
     index: usize,
     number: usize,
-    point: bool,
+    /// "point", "directional" or "spot".
+    kind: &'static str,
     position: String,
     to_light: String,
     color: String,
+    /// A spot's axis and the cosines of its cone and hotspot.
+    axis: String,
+    cos_cone: String,
+    cos_hotspot: String,
 }
 
 /// A dielectric the index outside another is tested against.
@@ -57,7 +62,9 @@ struct ShadingCtx {
     dielectric: bool,
     mirror: bool,
     shadows: bool,
-    /// The lights, in switches of at most `max_cases`.
+    /// The lights, in switches of at most `max_cases`; whether one is a
+    /// spot (which may not shine at a point).
+    spots: bool,
     light_count: usize,
     lights: Vec<Vec<LightCtx>>,
     /// The `surface_at` cases, in switches of at most `max_cases`.
@@ -107,6 +114,7 @@ pub(super) fn shading(
         dielectric: features.has(Term::Dielectric),
         mirror: features.has(Term::Mirror),
         shadows: features.shadows,
+        spots: module.lights.iter().any(|l| matches!(l, ir::Light::Spot { .. })),
         light_count: lights.len(),
         lights: lights.chunks(MAX_SWITCH_CASES).map(<[LightCtx]>::to_vec).collect(),
         cases: cases.chunks(MAX_SWITCH_CASES).map(<[CaseCtx]>::to_vec).collect(),
@@ -123,11 +131,31 @@ pub(super) fn shading(
 }
 
 fn light_ctx(index: usize, light: &ir::Light, live: &mut Live) -> LightCtx {
-    let (point, position, to_light, color) = match *light {
-        ir::Light::Point { position, color } => (true, live.vec3(position), String::new(), live.vec3(color)),
-        ir::Light::Directional { to_light, color } => (false, String::new(), live.vec3(to_light), live.vec3(color)),
+    let mut ctx = LightCtx {
+        index,
+        number: index + 1,
+        kind: "point",
+        position: String::new(),
+        to_light: String::new(),
+        color: String::new(),
+        axis: String::new(),
+        cos_cone: String::new(),
+        cos_hotspot: String::new(),
     };
-    LightCtx { index, number: index + 1, point, position, to_light, color }
+    match *light {
+        ir::Light::Point { position, color } => {
+            (ctx.position, ctx.color) = (live.vec3(position), live.vec3(color));
+        }
+        ir::Light::Directional { to_light, color } => {
+            (ctx.kind, ctx.to_light, ctx.color) = ("directional", live.vec3(to_light), live.vec3(color));
+        }
+        ir::Light::Spot { position, axis, cos_cone, cos_hotspot, color } => {
+            (ctx.kind, ctx.position, ctx.color) = ("spot", live.vec3(position), live.vec3(color));
+            (ctx.axis, ctx.cos_cone, ctx.cos_hotspot) =
+                (vec3_literal(axis), f32_literal(cos_cone), f32_literal(cos_hotspot));
+        }
+    }
+    ctx
 }
 
 /// A field of the WGSL `Surface` struct beside its colour.

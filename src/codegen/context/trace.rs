@@ -34,6 +34,8 @@ struct TraceCommon {
     filtered: bool,
     /// Each hit steps the pixel's discontinuity key (§3.1).
     adaptive: bool,
+    /// Some light is a spot, which may not shine at a point (§4.1).
+    spots: bool,
 }
 
 /// One level of the unrolled form.
@@ -79,6 +81,7 @@ pub(super) fn trace(module: &ir::Module, spec: &Specialization, options: &Codege
         nested: spec.nested_ior(),
         filtered: features.filtered_textures,
         adaptive: spec.kernel.adaptive.is_some(),
+        spots: module.lights.iter().any(|l| matches!(l, ir::Light::Spot { .. })),
     };
     match spec.kernel.form {
         KernelForm::Looped => {
