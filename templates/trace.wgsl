@@ -48,8 +48,9 @@ fn trace_{{ level }}(o: vec3f, d: vec3f, w: {{ "vec3f" if tinted else "f32" }}{%
     let wk = w * kept;
 {% endif %}
 {% endif %}
-{% if not last and dielectric and tinted %}
+{% if not last and dielectric %}
     // The two branches of the ray tree, reflected and refracted, through
+{% if tinted %}
     // one call site so the inlined code stays linear in depth; their
     // weights per channel.
     var weight = array<vec3f, 2>(vec3f({{ "s.mirror" if mirror else "0.0" }}), vec3f(0.0));
@@ -58,34 +59,10 @@ fn trace_{{ level }}(o: vec3f, d: vec3f, w: {{ "vec3f" if tinted else "f32" }}{%
         weight[0] += schlick(s.metal, -dot(d, n));
     }
 {% endif %}
-    var refracted = vec3f(0.0);
-    if s.ior > 0.0 {
-{% if nested %}
-        let outside = outside_ior(hit.object, p);
 {% else %}
-        let outside = 1.0;
-{% endif %}
-        let n1 = select(s.ior, outside, entering);
-        let n2 = select(outside, s.ior, entering);
-        let f = fresnel(d, n, n1, n2);
-        weight[0] += vec3f(f.x);
-        weight[1] = vec3f(1.0 - f.x);
-        refracted = f.yzw;
-    }
-    let branches = select(1u, 2u, largest(weight[1]) > 0.0);
-    for (var i = 0u; i < branches; i++) {
-        let wi = weight[i];
-        let wc = {{ "wk" if absorbing else "w" }} * wi;
-        if largest(wi) > 0.0 && largest(wc) >= MIN_WEIGHT {
-            let child_o = offset_origin(p, o, select(n, -n, i == 1u));
-            let child_d = select(reflect(d, n), refracted, i == 1u);
-            color += wi * trace_{{ level + 1 }}(child_o, child_d, wc{% if filtered %}, vec2f(width, cone.y){% endif %});
-        }
-    }
-{% elif not last and dielectric %}
-    // The two branches of the ray tree, reflected and refracted, through
     // one call site so the inlined code stays linear in depth.
     var weight = vec2f({{ "s.mirror" if mirror else "0.0" }}, 0.0);
+{% endif %}
     var refracted = vec3f(0.0);
     if s.ior > 0.0 {
 {% if nested %}
@@ -96,16 +73,26 @@ fn trace_{{ level }}(o: vec3f, d: vec3f, w: {{ "vec3f" if tinted else "f32" }}{%
         let n1 = select(s.ior, outside, entering);
         let n2 = select(outside, s.ior, entering);
         let f = fresnel(d, n, n1, n2);
+{% if tinted %}
+        weight[0] += vec3f(f.x);
+        weight[1] = vec3f(1.0 - f.x);
+{% else %}
         weight += vec2f(f.x, 1.0 - f.x);
+{% endif %}
         refracted = f.yzw;
     }
-    let branches = select(1u, 2u, weight.y > 0.0);
+    let branches = select(1u, 2u, {{ "largest(weight[1])" if tinted else "weight.y" }} > 0.0);
     for (var i = 0u; i < branches; i++) {
         let wi = weight[i];
+{% if tinted %}
+        let wc = {{ "wk" if absorbing else "w" }} * wi;
+        if largest(wi) > 0.0 && largest(wc) >= MIN_WEIGHT {
+{% else %}
         if wi > 0.0 && w * wi >= MIN_WEIGHT {
+{% endif %}
             let child_o = offset_origin(p, o, select(n, -n, i == 1u));
             let child_d = select(reflect(d, n), refracted, i == 1u);
-            color += wi * trace_{{ level + 1 }}(child_o, child_d, w * wi{% if filtered %}, vec2f(width, cone.y){% endif %});
+            color += wi * trace_{{ level + 1 }}(child_o, child_d, {{ "wc" if tinted else "w * wi" }}{% if filtered %}, vec2f(width, cone.y){% endif %});
         }
     }
 {% elif not last and metal %}
