@@ -118,8 +118,8 @@ pub struct Header {
     pub forward: [f32; 3],
     /// offset 236: 1 for an orthographic camera.
     pub orthographic: u32,
-    /// offset 240: the lens's radius; 0 for a pinhole, or one sample a
-    /// pixel (the lens's centre).
+    /// offset 240: the lens's radius; 0 unless the rays start on the lens
+    /// ([`crate::passes::Rays::Lens`]).
     pub lens_radius: f32,
     /// offset 244: distance along forward to the plane in focus.
     pub focal_distance: f32,
@@ -353,7 +353,10 @@ pub fn pack_in_frame(world: &ir::Module, frame: Frame) -> Packed {
         half_height: cam.half_height as f32,
         forward: v3(cam.forward),
         orthographic: u32::from(cam.projection == ir::Projection::Orthographic),
-        lens_radius: cam.lens.filter(|_| samples > 1).map_or(0.0, |l| l.radius as f32),
+        lens_radius: match crate::passes::rays(module, None) {
+            crate::passes::Rays::Lens => cam.lens.map_or(0.0, |l| l.radius as f32),
+            _ => 0.0,
+        },
         focal_distance: cam.lens.map_or(1.0, |l| l.focal_distance as f32),
         cone_start: module.image.cone_start(cam, samples) as f32,
         x_scale: (2.0 / f64::from(module.image.width)) as f32,

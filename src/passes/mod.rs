@@ -27,7 +27,7 @@ pub use kernel::{
     ray_bound, ray_budget, table_steps,
 };
 pub use numerics::{FIXED_OFFSET, Frame, Numerics, Offset, Roots, SCALED_OFFSET};
-pub use primary::{Component, PrimaryRay, primary_ray};
+pub use primary::{Component, PrimaryRay, Rays, primary_ray, rays};
 pub use principal::Principal;
 pub use prune::{FeatureNote, Features, notes as feature_notes, used as features_used};
 pub use shading::{CaseColour, Shading, SurfaceCase};
@@ -111,6 +111,8 @@ pub struct Specialization {
     pub table: Option<Table>,
     /// The primary ray's direction, each component about its zero line.
     pub primary: PrimaryRay,
+    /// Where the primary rays start: the eye, the view's plane or the lens.
+    pub rays: Rays,
 }
 
 /// The span helpers a shader's routines call, by the forms the passes
@@ -199,7 +201,11 @@ pub fn run(module: &ir::Module, options: PassOptions, numerics: Numerics) -> Spe
         &mut log,
     );
     let primary = primary::primary_ray(module);
-    primary::log(&primary, &mut log);
+    let rays = primary::rays(module, options.aov);
+    primary::log_rays(rays, module, &mut log);
+    if rays == Rays::Pinhole {
+        primary::log(&primary, &mut log);
+    }
     Specialization {
         forms,
         bounds,
@@ -212,5 +218,6 @@ pub fn run(module: &ir::Module, options: PassOptions, numerics: Numerics) -> Spe
         refined: routines.refined,
         table,
         primary,
+        rays,
     }
 }

@@ -37,6 +37,39 @@ pub struct PrimaryRay {
     pub components: [Component; 3],
 }
 
+/// Where the primary rays start (§3.2): what the entry point computes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+pub enum Rays {
+    /// All at the eye: a pinhole, or a lens seen through one sample a pixel
+    /// (its centre) or in an AOV (the pixel centre).
+    Pinhole,
+    /// Across the view's plane, all along forward.
+    Orthographic,
+    /// Each sample from its own point of the lens.
+    Lens,
+}
+
+/// The primary rays of `module`'s camera, for a shader writing `aov`.
+pub fn rays(module: &ir::Module, aov: Option<crate::abi::Aov>) -> Rays {
+    let cam = &module.camera;
+    match (cam.projection, cam.lens) {
+        (ir::Projection::Orthographic, _) => Rays::Orthographic,
+        (ir::Projection::Perspective, Some(_)) if module.image.samples > 1 && aov.is_none() => Rays::Lens,
+        (ir::Projection::Perspective, _) => Rays::Pinhole,
+    }
+}
+
+/// What [`rays`] decided, for `inspect`.
+pub(super) fn log_rays(rays: Rays, module: &ir::Module, log: &mut Vec<super::PassEntry>) {
+    let decision = match (rays, module.camera.lens) {
+        (Rays::Orthographic, _) => "orthographic: each from its point of the view's plane".to_string(),
+        (Rays::Lens, _) => format!("thin lens: each of the {} samples from its own lens point", module.image.samples),
+        (Rays::Pinhole, Some(_)) => "from the eye: the lens's centre (one sample a pixel, or an AOV)".to_string(),
+        (Rays::Pinhole, None) => "from the eye (a pinhole)".to_string(),
+    };
+    log.push(super::PassEntry { pass: "primary", subject: "rays".into(), decision });
+}
+
 /// What [`primary_ray`] decided, one line per component, for `inspect`.
 pub(super) fn log(ray: &PrimaryRay, log: &mut Vec<super::PassEntry>) {
     for (axis, c) in ["x", "y", "z"].into_iter().zip(&ray.components) {

@@ -4,7 +4,7 @@ use super::super::CodegenOptions;
 use super::super::literal::{f32_literal, vec3_literal};
 use super::Live;
 use crate::ir;
-use crate::passes::{KernelForm, Specialization};
+use crate::passes::{KernelForm, Rays, Specialization};
 use minijinja::Value;
 use serde::Serialize;
 
@@ -70,8 +70,8 @@ pub(super) fn entry(
     let samples = module.image.samples;
     let looped = spec.kernel.form == KernelForm::Looped;
     let (right, up) = (cam.right * (cam.half_height * w / h), cam.up * cam.half_height);
-    // A lens shows only with more than one sample: one sample is the lens's centre.
-    let lens = cam.lens.filter(|_| samples > 1 && options.aov.is_none());
+    let rays = spec.rays;
+    let lens = cam.lens.filter(|_| rays == Rays::Lens);
     let (radius, focus) = lens.map_or((0.0, 1.0), |l| (l.radius, l.focal_distance));
     // Baked, not live: a draft's orthographic height keeps its old cones.
     let start = |n: u32| match module.image.cone_start(cam, n) {
@@ -88,10 +88,10 @@ pub(super) fn entry(
         up: live.vec3(up),
         eye: vec3_literal(cam.eye),
         eye_plus: if cam.eye == glam::DVec3::ZERO { String::new() } else { format!("{} + ", vec3_literal(cam.eye)) },
-        camera: match (cam.projection, lens) {
-            (ir::Projection::Orthographic, _) => "orthographic",
-            (ir::Projection::Perspective, Some(_)) => "lens",
-            (ir::Projection::Perspective, None) => "pinhole",
+        camera: match rays {
+            Rays::Orthographic => "orthographic",
+            Rays::Lens => "lens",
+            Rays::Pinhole => "pinhole",
         },
         lens_radius: f32_literal(radius),
         focal_distance: f32_literal(focus),
