@@ -631,6 +631,27 @@ fn inspect_measures_the_cold_pipeline() {
 
 /// `bench --quick` on a tiny scene writes one CSV row per setting of the
 /// sweep, under the machine header, and a plot that is a valid PNG.
+/// A setting a scene refuses (adaptive sampling with a lens) is named and
+/// skipped; the bench goes on with the rest.
+#[test]
+fn bench_skips_a_setting_the_scene_refuses() {
+    if common::gpu().is_none() {
+        return;
+    }
+    let dir = temp_dir("bench-lens");
+    let tiny = std::fs::read_to_string(common::root().join("tests/scenes/tiny.ron")).unwrap();
+    let lens = tiny.replace("look_at: (0.0, 0.5, 0.0))", "look_at: (0.0, 0.5, 0.0), aperture: 0.1)");
+    assert_ne!(lens, tiny, "tiny.ron's camera changed");
+    let scene = dir.join("lens.ron");
+    std::fs::write(&scene, lens).unwrap();
+    let out = dir.join("out");
+    let output = quadray(&["bench", scene.to_str().unwrap(), "--quick", "-o", out.to_str().unwrap()]);
+    assert_eq!(code(&output), 0, "{}", stderr(&output));
+    assert!(stderr(&output).contains("adaptive=16 threshold=0.1: not measured"), "{}", stderr(&output));
+    let csv = std::fs::read_to_string(out.join("bench.csv")).unwrap();
+    assert_eq!(csv.lines().count() - 1, quadray::bench::sweep(true).len() - 1, "{csv}");
+}
+
 #[test]
 fn bench_writes_rows_and_a_plot() {
     if common::gpu().is_none() {

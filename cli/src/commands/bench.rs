@@ -77,9 +77,14 @@ pub fn run(args: BenchArgs) -> Result<(), Failure> {
             bar.set_message(format!("{name}: {}", setting.label));
             let row = match measure(&gpu, &name, source, setting, options, &reference, &mut ids, &mut built) {
                 Ok(row) => row,
-                // A setting the scene cannot be rendered right with: said, not measured.
-                Err(e @ (quadray::Error::Kernel(_) | quadray::Error::RaysCut { .. })) => {
-                    bar.println(format!("{name}, {}: not measured: {e}", setting.label));
+                // A setting the scene cannot be rendered right with, or one
+                // it refuses (the scene itself compiled for its reference:
+                // adaptive with a lens): said, not measured.
+                Err(
+                    e @ (quadray::Error::Kernel(_) | quadray::Error::RaysCut { .. } | quadray::Error::Lower { .. }),
+                ) => {
+                    // Through stderr, not the bar: a hidden bar (no terminal) drops its lines.
+                    bar.suspend(|| eprintln!("{name}, {}: not measured: {e}", setting.label));
                     bar.inc(1);
                     continue;
                 }
