@@ -30,6 +30,15 @@ fn pictures(source: &str) -> Vec<(&'static str, quadray::image_io::FloatImage)> 
     out
 }
 
+/// Pixel `at` of a renderer's picture is `want` within 2e-4 in every channel.
+fn expect(renderer: &str, image: &quadray::image_io::FloatImage, at: (u32, u32), want: [f64; 3], law: &str) {
+    let got = image.rgb(at.0, at.1);
+    for c in 0..3 {
+        let close = (f64::from(got[c]) - want[c]).abs() < 2e-4;
+        assert!(close, "{renderer}: pixel {at:?} channel {c}: {}, {law} gives {}", got[c], want[c]);
+    }
+}
+
 /// The pixel centre's unit direction of a camera at `eye` looking at
 /// `look_at` (up +y, fov_y 40°), as §3 defines it.
 fn ray(eye: [f64; 3], look_at: [f64; 3], px: u32, py: u32) -> [f64; 3] {
@@ -67,15 +76,7 @@ fn a_metal_floor_reflects_schlicks_tint_of_the_sky() {
                     continue; // the horizon
                 };
                 floor += usize::from(d[1] < 0.0);
-                let got = image.rgb(px, py);
-                for c in 0..3 {
-                    assert!(
-                        (f64::from(got[c]) - want[c]).abs() < 2e-4,
-                        "{renderer}: pixel ({px}, {py}) channel {c}: {}, Schlick gives {}",
-                        got[c],
-                        want[c]
-                    );
-                }
+                expect(renderer, &image, (px, py), want, "Schlick");
             }
         }
     }
@@ -106,15 +107,7 @@ fn a_glass_slab_lets_through_its_beer_lambert_share() {
                 let d = ray([0.0, 0.0, 3.0], [0.0, 0.0, 0.0], px, py);
                 let length = 0.8 / d[2].abs();
                 let want = sigma.map(|s| (-s * length).exp());
-                let got = image.rgb(px, py);
-                for c in 0..3 {
-                    assert!(
-                        (f64::from(got[c]) - want[c]).abs() < 2e-4,
-                        "{renderer}: pixel ({px}, {py}) channel {c}: {}, Beer-Lambert gives {}",
-                        got[c],
-                        want[c]
-                    );
-                }
+                expect(renderer, &image, (px, py), want, "Beer-Lambert");
             }
         }
         let (middle, corner) = (image.rgb(W / 2, H / 2)[2], image.rgb(0, 0)[2]);
@@ -164,15 +157,7 @@ fn an_object_inside_glass_is_seen_through_the_glass_around_it() {
                 };
                 ball += usize::from(disc > 0.0);
                 let want = sigma.map(|s| (-s * length).exp());
-                let got = image.rgb(px, py);
-                for c in 0..3 {
-                    assert!(
-                        (f64::from(got[c]) - want[c]).abs() < 2e-4,
-                        "{renderer}: pixel ({px}, {py}) channel {c}: {}, Beer-Lambert gives {}",
-                        got[c],
-                        want[c]
-                    );
-                }
+                expect(renderer, &image, (px, py), want, "Beer-Lambert");
             }
         }
     }
