@@ -20,32 +20,26 @@ pub struct Display {
 pub enum ToneMap {
     /// The value itself (the encode clamps it to [0, 1]).
     #[default]
-    None,
+    None = 0,
     /// x / (1 + x).
-    Reinhard,
+    Reinhard = 1,
     /// Narkowicz's fit of the ACES filmic curve,
     /// x(2.51x + 0.03) / (x(2.43x + 0.59) + 0.14), clamped to [0, 1].
-    Aces,
+    Aces = 2,
 }
 
 impl ToneMap {
-    /// Its code in the shader's `QR_TONE_MAP` and its name in the CLI.
-    pub const ALL: [(ToneMap, u32, &'static str); 3] =
-        [(ToneMap::None, 0, "none"), (ToneMap::Reinhard, 1, "reinhard"), (ToneMap::Aces, 2, "aces")];
+    /// Every tone map, in the order of their `QR_TONE_MAP` codes.
+    const ALL: [ToneMap; 3] = [ToneMap::None, ToneMap::Reinhard, ToneMap::Aces];
 
     /// Its code in `QR_TONE_MAP`.
     pub fn code(self) -> u32 {
-        Self::ALL.iter().find(|(t, ..)| *t == self).map_or(0, |&(_, code, _)| code)
+        self as u32
     }
 
     /// The tone map of a `QR_TONE_MAP` code.
     pub fn from_code(code: u32) -> Option<ToneMap> {
-        Self::ALL.iter().find(|&&(_, c, _)| c == code).map(|&(t, ..)| t)
-    }
-
-    /// Its name, as the CLI and `inspect` spell it.
-    pub fn name(self) -> &'static str {
-        Self::ALL.iter().find(|(t, ..)| *t == self).map_or("none", |&(.., name)| name)
+        Self::ALL.get(code as usize).copied()
     }
 }
 

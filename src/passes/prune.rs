@@ -67,6 +67,12 @@ pub fn notes(module: &ir::Module, f: &Features) -> Vec<FeatureNote> {
     entries.into_iter().map(|(feature, kept, why)| FeatureNote { feature, left_out: (!kept).then_some(why) }).collect()
 }
 
+/// Whether some light is a spot: the light kinds are the scene's with or
+/// without the passes.
+fn has_spots(module: &ir::Module) -> bool {
+    module.lights.iter().any(|l| matches!(l, ir::Light::Spot { .. }))
+}
+
 /// Every feature, as a generic shader would carry it.
 fn everything(module: &ir::Module) -> Features {
     let bounces = module.max_bounces > 0;
@@ -78,6 +84,7 @@ fn everything(module: &ir::Module) -> Features {
         checker: true,
         stripes: true,
         filtered_textures: module.image.texture_filter == ir::TextureFilter::Box,
+        spots: has_spots(module),
         trace_levels: module.max_bounces + 1,
     }
 }
@@ -100,6 +107,9 @@ pub struct Features {
     /// Textures are box-filtered over each ray's cone (§5): rays carry
     /// their cone's width. Only with a texture and the Box filter.
     pub filtered_textures: bool,
+    /// Some light is a spot, which may not shine at a point (§4.1): a light
+    /// sample can say it is not cast for.
+    pub spots: bool,
     /// Number of trace levels emitted: 1 + max_bounces when rays bounce, else 1.
     pub trace_levels: u32,
 }
@@ -132,6 +142,7 @@ pub fn used(module: &ir::Module) -> Features {
         checker: used(&|m| matches!(m.surface, Surface::Checker { .. })),
         stripes: used(&|m| matches!(m.surface, Surface::Stripes { .. })),
         filtered_textures: module.filters_textures(),
+        spots: has_spots(module),
         trace_levels: if bounces { module.max_bounces + 1 } else { 1 },
     }
 }

@@ -74,7 +74,11 @@ impl Inside {
 }
 
 /// The inside of quadric `q` along `ray`, with the cancellation-free root
-/// formulas: q = −(b′ + sign(b′)·√disc), roots q/a and c/q.
+/// formulas: q = −(b′ + sign(b′)·√disc), roots q/a and c/q. Inlined into
+/// `object_hit`, the reference's hot loop: left to LLVM it stopped being
+/// inlined once the tracer grew (the 400-object scene's CPU render went
+/// from 6.5 to 9.7 s).
+#[inline(always)]
 pub fn inside_along_ray(q: &Coeffs, ray: &Ray) -> Inside {
     let (a, half_b, c) = q.along_ray(ray.origin, ray.dir);
     if a == 0.0 {

@@ -215,10 +215,15 @@ impl Tracer<'_> {
         let mut radiance = module.ambient * color + self.direct(material, color, p, n, d, key);
         // What the medium this ray crossed lets through (§4.3): the object it
         // leaves, or the dielectric around the one it enters.
-        let absorption = if entering {
+        // The search for the medium around an entered object looks at every
+        // object: only where some material absorbs (O(materials) to know).
+        let absorbs = |m: &Material| m.terms.absorption != DVec3::ZERO;
+        let absorption = if !entering {
+            material.terms.absorption
+        } else if module.materials.iter().any(absorbs) {
             outside_medium(module, hit.object, p).map_or(DVec3::ZERO, |m| m.terms.absorption)
         } else {
-            material.terms.absorption
+            DVec3::ZERO
         };
         let kept = if absorption == DVec3::ZERO { DVec3::ONE } else { (-absorption * hit.t).exp() };
         let weight = weight * kept;

@@ -122,7 +122,7 @@ pub(super) fn entry(
         objects: !module.objects.is_empty(),
         lights: module.lights.len(),
         lights_f32: f32_literal(module.lights.len() as f64),
-        spots: module.lights.iter().any(|l| matches!(l, ir::Light::Spot { .. })),
+        spots: spec.features.spots,
     };
     ("entry.wgsl", None, Value::from_serialize(&ctx))
 }

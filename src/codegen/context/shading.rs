@@ -114,7 +114,7 @@ pub(super) fn shading(
         dielectric: features.has(Term::Dielectric),
         mirror: features.has(Term::Mirror),
         shadows: features.shadows,
-        spots: module.lights.iter().any(|l| matches!(l, ir::Light::Spot { .. })),
+        spots: spec.features.spots,
         light_count: lights.len(),
         lights: lights.chunks(MAX_SWITCH_CASES).map(<[LightCtx]>::to_vec).collect(),
         cases: cases.chunks(MAX_SWITCH_CASES).map(<[CaseCtx]>::to_vec).collect(),

@@ -81,7 +81,7 @@ pub(super) fn trace(module: &ir::Module, spec: &Specialization, options: &Codege
         nested: spec.nested_ior(),
         filtered: features.filtered_textures,
         adaptive: spec.kernel.adaptive.is_some(),
-        spots: module.lights.iter().any(|l| matches!(l, ir::Light::Spot { .. })),
+        spots: spec.features.spots,
     };
     match spec.kernel.form {
         KernelForm::Looped => {
