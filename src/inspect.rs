@@ -151,10 +151,25 @@ pub fn report(compiled: &Compiled, unspecialized: Option<&Compiled>, scene: &str
         .collect();
     let materials =
         ir.materials.iter().map(|m| MaterialReport { name: m.name.clone(), features: material_features(m) }).collect();
-    let lights = ir
-        .lights
-        .iter()
-        .map(|l| match l {
+    // An area light's cells are consecutive: one line for the light.
+    let mut firsts = Vec::new();
+    let mut i = 0;
+    while let Some(light) = ir.lights.get(i) {
+        firsts.push((i, light));
+        i += if let Light::Cell { cells, .. } = light { (*cells as usize).max(1) } else { 1 };
+    }
+    let lights = firsts
+        .into_iter()
+        .map(|(i, l)| match l {
+            Light::Cell { corner, edges, cells, .. } => {
+                let last = ir.lights.get(i + *cells as usize - 1);
+                let far = last.and_then(|l| l.position((1.0, 1.0))).unwrap_or(*corner);
+                let (u, v) = (edges[0].length(), edges[1].length());
+                format!(
+                    "area from ({}, {}, {}) to ({}, {}, {}), {cells} cell(s) of {u:.3} × {v:.3}",
+                    corner.x, corner.y, corner.z, far.x, far.y, far.z
+                )
+            }
             Light::Point { position, .. } => format!("point at ({}, {}, {})", position.x, position.y, position.z),
             Light::Directional { to_light, .. } => {
                 format!("directional from ({:.3}, {:.3}, {:.3})", to_light.x, to_light.y, to_light.z)

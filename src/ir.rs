@@ -185,6 +185,11 @@ pub const R2_STEP: [u32; 2] = [3_242_174_889, 2_447_445_414];
 /// R2's over the rationals, so pixel and lens points do not correlate).
 pub const LENS_STEP: [u32; 2] = [2_700_274_806, 2_313_257_605];
 
+/// The steps of the sequence of light jitters (§4.5): round(2³²/ψ) and
+/// round(2³²/ψ²), the first two axes of R4, independent over the rationals
+/// of R2's and the lens's.
+pub const LIGHT_STEP: [u32; 2] = [3_679_390_609, 3_152_041_523];
+
 /// The 32-bit PCG hash (PCG-RXS-M-XS) that shifts each pixel's samples (§3).
 pub fn pcg(v: u32) -> u32 {
     let state = v.wrapping_mul(747_796_405).wrapping_add(2_891_336_453);
@@ -247,6 +252,20 @@ impl Image {
         (x, y)
     }
 
+    /// Sample `i` of pixel (px, py)'s point in each area light's cells
+    /// (§4.5): the cells' centres at one sample a pixel, else an additive
+    /// sequence of steps [`LIGHT_STEP`] shifted by the two hashes after the
+    /// lens's in the pixel's seed chain.
+    pub fn light_jitter(&self, px: u32, py: u32, i: u32) -> (f64, f64) {
+        if self.samples <= 1 {
+            return (0.5, 0.5);
+        }
+        let h3 = pcg(pcg(pcg(pcg(pcg(px ^ pcg(py))))));
+        let seed = [h3, pcg(h3)];
+        let [x, y] = [0, 1].map(|k| f64::from(seed[k].wrapping_add(i.wrapping_mul(LIGHT_STEP[k])) >> 8) / 16_777_216.0);
+        (x, y)
+    }
+
     /// The offset in [0, 1)² of sample `i` of pixel (px, py) (§3): the pixel
     /// centre when the pixel has one sample, else the R2 sequence shifted
     /// by a hash of the pixel, in wrapping 32-bit integers, so that every
@@ -292,9 +311,43 @@ pub enum Light {
         /// Linear RGB intensity.
         color: DVec3,
     },
+    /// One cell of an area light (§4.5): a point light at corner + ξ.x·edges[0]
+    /// + ξ.y·edges[1], ξ the sample's light jitter ([`Image::light_jitter`]).
+    /// An area light's cells are consecutive in [`Module::lights`], row by
+    /// row.
+    Cell {
+        /// The cell's corner, world space.
+        corner: DVec3,
+        /// Its two sides.
+        edges: [DVec3; 2],
+        /// The area light's colour over its cells' count.
+        color: DVec3,
+        /// How many cells its area light has (1/cells of a light, in the
+        /// shadow AOV's share).
+        cells: u32,
+    },
 }
 
 impl Light {
+    /// The share of one scene light this light is: 1/cells for a cell of an
+    /// area light, else 1.
+    pub fn share(&self) -> f64 {
+        match *self {
+            Light::Cell { cells, .. } => 1.0 / f64::from(cells.max(1)),
+            _ => 1.0,
+        }
+    }
+
+    /// Where a point, spot or cell light shines from for light jitter ξ;
+    /// None for a directional light.
+    pub fn position(&self, jitter: (f64, f64)) -> Option<DVec3> {
+        match *self {
+            Light::Point { position, .. } | Light::Spot { position, .. } => Some(position),
+            Light::Cell { corner, edges, .. } => Some(corner + jitter.0 * edges[0] + jitter.1 * edges[1]),
+            Light::Directional { .. } => None,
+        }
+    }
+
     /// The share of a spot light's colour that reaches a point c = cos α
     /// off its axis (§4.1): 1 in the hotspot, 0 outside the cone, a
     /// smoothstep in c between.
@@ -579,6 +632,26 @@ impl Module {
         self.image.texture_filter == TextureFilter::Box && self.has_textures()
     }
 
+    /// The shadow casters whose material is a dielectric, which dim a shadow
+    /// ray instead of blocking it (§4.4).
+    pub fn glass_casters(&self) -> impl Iterator<Item = usize> + '_ {
+        (self.objects.iter().enumerate())
+            .filter(|(_, o)| o.shadows && self.materials.get(o.material).is_some_and(|m| m.terms.ior.is_some()))
+            .map(|(i, _)| i)
+    }
+
+    /// Whether some shadow caster is a dielectric ([`Self::glass_casters`]).
+    pub fn casts_through_glass(&self) -> bool {
+        self.glass_casters().next().is_some()
+    }
+
+    /// The most crossings a straight line can make with the boundaries of
+    /// the [`Self::glass_casters`]: each crossing is a root of one of their
+    /// quadrics, and a quadric has at most two along a line.
+    pub fn glass_crossings(&self) -> u32 {
+        self.glass_casters().map(|i| 2 * self.objects[i].quadrics.len() as u32).sum()
+    }
+
     /// Per object, the numbers of its quadrics across the scene (q0, q1, ...
     /// in scene order): the one numbering the passes, the shader's
     /// functions, `hit.quadric` and `inspect` share.
@@ -613,7 +686,9 @@ impl Module {
             }
         }
         for light in &mut moved.lights {
-            if let Light::Point { position, .. } | Light::Spot { position, .. } = light {
+            if let Light::Point { position, .. } | Light::Spot { position, .. } | Light::Cell { corner: position, .. } =
+                light
+            {
                 *position -= eye;
             }
         }

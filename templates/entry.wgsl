@@ -51,13 +51,21 @@ fn lens_direction(px: vec2u, s: vec2f, o: vec3f) -> vec3f {
 {{ library.sample_seed }}
 
 {{ library.sample_offset }}
-{% if camera == "lens" %}
+{% if camera == "lens" or cells %}
 
 {{ library.lens_seed }}
+{% endif %}
+{% if camera == "lens" %}
 
 {{ library.lens_offset }}
 
 {{ library.concentric_disk }}
+{% endif %}
+{% if cells %}
+
+{{ library.light_seed }}
+
+{{ library.light_jitter }}
 {% endif %}
 {% endif %}
 {% if aov %}
@@ -80,17 +88,26 @@ fn primary_aov(o: vec3f, d: vec3f) -> vec4f {
 {% else %}
 {% if lights %}
     // The share of lights that reach the hit: in front of the facing
-    // normal and not blocked.
+    // normal and not blocked{{ " (through glass counts, §4.4)" if glass }}.
     let h = surface_hit(o, d, hit);
     let origin = offset_origin(h.p, o, h.n);
+{% if light_shares %}
+    // Each cell of an area light is a share of its light (§4.5), aimed at
+    // from the cells' centres.
+    let shares = array<f32, {{ lights }}>({{ light_shares }});
+{% endif %}
     var reached = 0.0;
     for (var i = 0u; i < {{ lights }}u; i++) {
         let light = light_sample(i, h.p);
+{% if glass %}
+        if dot(h.n, light.l) > 0.0{% if spots %} && light.dist >= 0.0{% endif %} && shadow_through(origin, light.l, light.dist).w >= 0.0 {
+{% else %}
         if dot(h.n, light.l) > 0.0{% if spots %} && light.dist >= 0.0{% endif %} && !occluded(origin, light.l, light.dist) {
-            reached += 1.0;
+{% endif %}
+            reached += {{ "shares[i]" if light_shares else "1.0" }};
         }
     }
-    return vec4f(reached / {{ lights_f32 }}, 0.0, 0.0, 1.0);
+    return vec4f(reached / {{ scene_lights if light_shares else lights_f32 }}, 0.0, 0.0, 1.0);
 {% else %}
     return vec4f(1.0, 0.0, 0.0, 1.0);
 {% endif %}
@@ -127,6 +144,9 @@ fn qr_main(@builtin(global_invocation_id) gid: vec3u) {
         let index = qr_refine[1u + j / {{ samples }}u];
         pixel = vec2u(index % QR_WIDTH, index / QR_WIDTH);
         s = sample_offset(sample_seed(pixel), j % {{ samples }}u);
+{% if cells %}
+        qr_jitter = light_jitter(light_seed(lens_seed(sample_seed(pixel))), j % {{ samples }}u);
+{% endif %}
     }
     let color = {{ trace }}({{ ray("pixel", "s") }}{% if cone %}, vec2f({{ cone_start_adaptive }}, select({{ cone_one }}, {{ cone }}, refine)){% endif %});
     let key = select(f32(qr_key & {{ key_mask }}u) + 1.0, 1.0, refine);
@@ -139,11 +159,17 @@ fn qr_main(@builtin(global_invocation_id) gid: vec3u) {
     // {{ samples }} samples, the R2 sequence shifted per pixel (docs/semantics.md §3){% if camera == "lens" %},
     // each through its own point of the lens (§3.2){% endif %}.
     let seed = sample_seed(px);
-{% if camera == "lens" %}
+{% if camera == "lens" or cells %}
     let lens = lens_seed(seed);
+{% endif %}
+{% if cells %}
+    let cells = light_seed(lens);
 {% endif %}
     var sum = vec3f(0.0);
     for (var i = 0u; i < {{ samples }}u; i++) {
+{% if cells %}
+        qr_jitter = light_jitter(cells, i);
+{% endif %}
 {% if camera == "lens" %}
         let s = sample_offset(seed, i);
         let o = lens_origin(concentric_disk(lens_offset(lens, i)));

@@ -108,7 +108,21 @@ fn cast_ray(o: vec3f, d: vec3f, t_max: f32, shadow: bool) -> Hit {
     return hit;
 }
 {% endif %}
-{% if shadows and not cast %}
+{% if shadows and not cast and glass %}
+
+// The nearest shadow caster on the ray before t_max, object 0 for none: a
+// shadow ray crosses glass casters nearest first (docs/semantics.md §4.4).
+fn shadow_search(o: vec3f, d: vec3f, t_max: f32) -> Hit {
+    var hit = Hit(t_max, 0u, 0u, 0u);
+{% for object in casters %}
+    let c{{ object.id }} = o{{ object.id }}_hit(o, d); // "{{ object.name }}"
+{{ nearer(object) }}{% endfor %}
+{% if table %}
+    hit = table_search(o, d, hit, true);
+{% endif %}
+    return hit;
+}
+{% elif shadows and not cast %}
 
 // Whether any shadow-casting object lies on the ray before t_max; once one
 // does, the rest are skipped. A flag, not early returns: Tint and

@@ -77,6 +77,12 @@ fn surface_at(surface: u32, p: vec3f, n_out: vec3f{% if filtered %}, fp: Footpri
 {{ library.spot_factor }}
 {% endif %}
 
+{% if cells %}
+// The sample's point in each area light's cells (docs/semantics.md §4.5),
+// set before its primary ray is traced: their centres until then.
+var<private> qr_jitter: vec2f = vec2f(0.5);
+
+{% endif %}
 {% if spots %}
 // A spot light that does not shine at p (outside its cone) gives a
 // negative distance: it is not cast for.
@@ -98,6 +104,10 @@ fn light_sample(i: u32, p: vec3f) -> LightSample {
                 let l = to_light / dist;
                 let factor = spot_factor(dot(-l, {{ light.axis }}), {{ light.cos_cone }}, {{ light.cos_hotspot }});
                 light = LightSample(l, select(-1.0, dist, factor > 0.0), {{ light.color }} * factor);
+{% elif light.kind == "cell" %}
+                let to_light = {{ light.position }} + qr_jitter.x * {{ light.axis }} + qr_jitter.y * {{ light.edge }} - p;
+                let dist = length(to_light);
+                light = LightSample(to_light / dist, dist, {{ light.color }});
 {% else %}
                 light = LightSample({{ light.to_light }}, T_FAR, {{ light.color }});
 {% endif %}
@@ -121,6 +131,79 @@ fn light_term(light: LightSample, n: vec3f, d: vec3f, s: Surface) -> vec3f {
     return light.color * (s.diffuse * s.color * n_dot_l);
 {% endif %}
 }
+{% if glass %}
+
+// What a shadow ray crossing a hit of this surface case needs (§4.4): the
+// index of refraction of its material{{ ", and its absorption per unit length" if absorbing }}.
+// 0 for an opaque material, which blocks the light.
+fn surface_medium(surface: u32) -> {{ "vec4f" if absorbing else "f32" }} {
+    var m = {{ "vec4f(0.0)" if absorbing else "0.0" }};
+{% for chunk in media %}
+    if surface >= {{ chunk[0].label }}u && surface <= {{ (chunk | last).label }}u {
+        switch surface {
+{% for case in chunk %}
+            case {{ case.label }}u: { m = {{ case.medium }}; } // {{ case.comment }}
+{% endfor %}
+            default: {}
+        }
+    }
+{% endfor %}
+    return m;
+}
+{% if not cast %}
+
+// What of a light reaches o along d from t_max away (docs/semantics.md
+// §4.4): the shadow casters' crossings, nearest first, each letting through
+// 1 − F, and the medium before each exp(−σ·length). w is −1 where an
+// opaque caster blocks it (the rest 0), 1 where it crossed glass, 0 where
+// nothing was in the way.
+fn shadow_through(o: vec3f, d: vec3f, t_max: f32) -> vec4f {
+    var kept = vec3f(1.0);
+    var crossed = 0.0;
+    var start = o;
+    var left = t_max;
+    for (var k = 0u; k <= {{ crossings }}; k++) {
+        let hit = shadow_search(start, d, left);
+        if hit.object == 0u {
+            break;
+        }
+        let medium = surface_medium(hit.surface);
+        let ior = medium{{ ".x" if absorbing }};
+        if ior == 0.0 {
+            return vec4f(0.0, 0.0, 0.0, -1.0);
+        }
+{% if counted %}
+        // A crossing counts one iteration against the loop budget.
+        qr_traced++;
+        if qr_traced > RAY_BUDGET {
+            qr_cut = true;
+            break;
+        }
+{% endif %}
+        let h = surface_hit(start, d, hit);
+{% if nested_ior %}
+        let outside = outside_ior(hit.object, h.p);
+{% else %}
+        let outside = 1.0;
+{% endif %}
+        // Fresnel from the lower index into the higher at the straight
+        // ray's angle: a pane's exact share, whatever the side.
+        kept *= 1.0 - fresnel(d, h.n, min(ior, outside), max(ior, outside)).x;
+{% if absorbing %}
+        var absorption = medium.yzw;
+        if h.entering {
+            absorption = outside_absorption(hit.object, h.p);
+        }
+        kept *= exp(-absorption * hit.t);
+{% endif %}
+        crossed = 1.0;
+        start = offset_origin(h.p, start, -h.n);
+        left -= hit.t;
+    }
+    return vec4f(kept, crossed);
+}
+{% endif %}
+{% endif %}
 {% if not cast %}
 
 // Ambient-free direct light from every light not blocked, Phong-Blinn.
@@ -131,7 +214,25 @@ fn direct_light(p: vec3f, o: vec3f, n: vec3f, d: vec3f, s: Surface) -> vec3f {
     var sum = vec3f(0.0);
     for (var i = 0u; i < {{ light_count }}u; i++) {
         let light = light_sample(i, p);
+{% if glass %}
+        if dot(n, light.l) > 0.0{% if spots %} && light.dist >= 0.0{% endif %} {
+            let shadow = shadow_through(origin, light.l, light.dist);
 {% if adaptive %}
+            if shadow.w < 0.0 {
+                key_step(i | 0x80000000u);
+            } else {
+                if shadow.w > 0.0 {
+                    key_step(i | 0xC0000000u); // through glass
+                }
+                sum += shadow.xyz * light_term(light, n, d, s);
+            }
+{% else %}
+            if shadow.w >= 0.0 {
+                sum += shadow.xyz * light_term(light, n, d, s);
+            }
+{% endif %}
+        }
+{% elif adaptive %}
         if dot(n, light.l) > 0.0{% if spots %} && light.dist >= 0.0{% endif %} {
             if occluded(origin, light.l, light.dist) {
                 key_step(i | 0x80000000u);
@@ -149,7 +250,7 @@ fn direct_light(p: vec3f, o: vec3f, n: vec3f, d: vec3f, s: Surface) -> vec3f {
 }
 {% endif %}
 {% endif %}
-{% if dielectric %}
+{% if dielectric or glass %}
 
 {{ library.fresnel }}
 {% endif %}

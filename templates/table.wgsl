@@ -121,7 +121,7 @@ fn table_step_over() -> bool {
 {% endif %}// `nearest` improved by the tabulated objects: the walk skips every subtree
 // whose box the ray enters no nearer than the best hit so far, and tests a
 // leaf's objects nearest the eye first. A shadow ray looks only at shadow
-// casters and stops at the first blocker. The walk alternates two loops,
+// casters and {{ "finds the nearest, which may be glass it crosses" if glass else "stops at the first blocker" }}. The walk alternates two loops,
 // down the hierarchy to the next leaf the ray enters, then through that
 // leaf's objects ("while-while", Aila and Laine 2009): the lanes of a SIMD
 // group then step through nodes together and objects together, where one
@@ -185,9 +185,11 @@ fn table_search(o: vec3f, d: vec3f, nearest: Hit, shadow: bool) -> Hit {
 {% endif %}
             if c.t < hit.t {
                 hit = Hit(c.t, u32(abs(head.y)), c.quadric, u32(head.z));
+{% if not glass %}
                 if shadow {
                     return hit;
                 }
+{% endif %}
             }
         }
     }

@@ -84,9 +84,13 @@ const MIN_WEIGHT: f32 = {{ min_weight }};
 // between them, silently; stopping here first lets the pixel say its tree
 // was cut (alpha 0), so the renderer reports it instead of writing a wrong
 // picture. {{ "A pass of the loop casts one ray, a path ray or a shadow ray." if cast else "A ray costs one iteration here and one per light." }}
+{% if ray_cost %}
+// Counted in loop iterations: a ray {{ ray_cost }} (here, its lights' and their
+// shadow tests' last searches, and its texture's taps), a crossing of glass one.
+{% endif %}
 const RAY_BUDGET: u32 = {{ ray_budget }};
 
-// Rays traced by this invocation.
+// {{ "Loop iterations run" if ray_cost else "Rays traced" }} by this invocation.
 var<private> qr_traced: u32 = 0u;
 
 // A ray of the tree: origin, direction, the product of the {{ "reflection, Fresnel and absorption weights" if tinted else "mirror and\n// Fresnel weights" }} on its path from the primary ray{{ " (per channel)" if tinted }}, and its depth{% if filtered %}; the
@@ -155,9 +159,21 @@ fn trace(o0: vec3f, d0: vec3f) -> vec3f {
     // ({{ lights }}: none).
     var shade: Shading;
     var light = {{ lights }}u;
+{% if glass %}
+    // A shadow ray past crossings of glass (§4.4): where it goes on from,
+    // how far it has left to the light (−1: none crossed yet), and what it
+    // has let through.
+    var beyond = vec3f(0.0);
+    var past = -1.0;
+    var through = vec3f(1.0);
+{% endif %}
 {% endif %}
     loop {
+{% if ray_cost %}
+        qr_traced += {{ ray_cost }};
+{% else %}
         qr_traced++;
+{% endif %}
         if qr_traced > RAY_BUDGET {
             qr_cut = true;
             break;
@@ -175,6 +191,12 @@ fn trace(o0: vec3f, d0: vec3f) -> vec3f {
             o = shade.start;
             d = sample.l;
             t_max = sample.dist;
+{% if glass %}
+            if past >= 0.0 {
+                o = beyond;
+                t_max = past;
+            }
+{% endif %}
         }
         // A light behind the surface is not cast for: it counts as blocked.
         var hit = Hit(0.0, 1u, 0u, 0u);
@@ -182,13 +204,47 @@ fn trace(o0: vec3f, d0: vec3f) -> vec3f {
             hit = cast_ray(o, d, t_max, shadow);
         }
         if shadow {
+{% if glass %}
+            let medium = surface_medium(hit.surface);
+            let ior = medium{{ ".x" if absorbing }};
+            if ior > 0.0 {
+                // Glass: the light goes on past the crossing, dimmed, the
+                // next pass casting the rest of its shadow ray.
+                let h = surface_hit(o, d, hit);
+{% if nested %}
+                let outside = outside_ior(hit.object, h.p);
+{% else %}
+                let outside = 1.0;
+{% endif %}
+                through *= 1.0 - fresnel(d, h.n, min(ior, outside), max(ior, outside)).x;
+{% if absorbing %}
+                var absorption = medium.yzw;
+                if h.entering {
+                    absorption = outside_absorption(hit.object, h.p);
+                }
+                through *= exp(-absorption * hit.t);
+{% endif %}
+                beyond = offset_origin(h.p, o, -h.n);
+                past = t_max - hit.t;
+                continue;
+            }
+{% endif %}
             if hit.object == 0u {
-                color += ray.w * light_term(sample, shade.n, shade.d, shade.s);
+                color += ray.w * {{ "through * " if glass }}light_term(sample, shade.n, shade.d, shade.s);
+{% if adaptive and glass %}
+                if past >= 0.0 {
+                    key_step(light | 0xC0000000u); // through glass
+                }
+{% endif %}
 {% if adaptive %}
             } else if dot(shade.n, sample.l) > 0.0{% if spots %} && sample.dist >= 0.0{% endif %} {
                 key_step(light | 0x80000000u);
 {% endif %}
             }
+{% if glass %}
+            past = -1.0;
+            through = vec3f(1.0);
+{% endif %}
             light++;
             if light < {{ lights }}u {
                 continue;

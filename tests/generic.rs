@@ -21,10 +21,29 @@ fn generic_agrees_with_the_compiled_shader_on_every_scene() {
     let mut failures = Vec::new();
     for (name, source) in common::scenes() {
         let options = CompileOptions { width: Some(160), height: Some(120), ..Default::default() };
-        let compiled = quadray::compile_source(&source, &name, &options).unwrap_or_else(|e| panic!("{}", e.report()));
-
+        let mut compiled =
+            quadray::compile_source(&source, &name, &options).unwrap_or_else(|e| panic!("{}", e.report()));
+        // The generic shader counts its shadow rays' crossings of glass and
+        // says where a pixel would pass lavapipe's loop limit: allowed only
+        // where the cost model's bound is past it too (so it is never chosen
+        // there); the scene is then compared at 4 samples.
+        let generic = match quadray::generic::render_generic(gpu, &compiled.ir, Default::default()) {
+            Err(quadray::Error::RaysCut { pixels }) => {
+                let bound = compiled.spec.kernel.first_picture.generic_iterations;
+                assert!(
+                    bound > f64::from(quadray::passes::LOOP_ITERATIONS),
+                    "{name}: {pixels} pixels cut, bound {bound}"
+                );
+                eprintln!(
+                    "{name}: the generic shader cuts {pixels} pixels (bound {bound:.0} iterations); at 4 samples"
+                );
+                let options = CompileOptions { samples: Some(4), ..options };
+                compiled = quadray::compile_source(&source, &name, &options).unwrap();
+                quadray::generic::render_generic(gpu, &compiled.ir, Default::default()).unwrap()
+            }
+            other => other.unwrap(),
+        };
         let ours = quadray::render(gpu, &compiled, Default::default()).unwrap();
-        let generic = quadray::generic::render_generic(gpu, &compiled.ir, Default::default()).unwrap();
 
         assert_eq!((generic.width, generic.height), (160, 120), "{name}");
         assert_eq!(generic.non_finite(), 0, "{name}: non-finite values from the generic shader");

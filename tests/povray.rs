@@ -7,6 +7,9 @@
 //! polynomial again from docs/semantics.md and leaves the transforms to
 //! POV-Ray; it calls nothing of quadray's lowering.
 //!
+//! An area light's penumbra is compared as the share of the light each floor
+//! pixel sees.
+//!
 //! `cargo test --test povray -- --nocapture` prints the agreement per
 //! scene as the table of docs/accuracy.md. A failing scene leaves POV-Ray's
 //! source and both id pictures in the temporary folder (it says where);
@@ -193,6 +196,94 @@ fn povray_samples_pixel_centres() {
         );
         // Row 0 is the top of the picture (+up), column 0 its left (−right).
         assert!(lit(0, 9) && !lit(19, 0));
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+    tidy();
+}
+
+/// An area light's penumbra: a floating box over a white floor, lit from
+/// above by a 2 × 1 rectangle, seen from straight above. POV-Ray's
+/// `area_light` of 33 × 33 points (its diffuse term taken from the light's
+/// centre, `area_illumination` off) gives each floor pixel's share of the
+/// light the box leaves visible: its picture over the same picture without
+/// the box. quadray's shadow AOV gives the share of its 16 × 16 cells whose
+/// centres the point sees (§4.5). Both converge to the share of the
+/// rectangle visible as their grids refine, and agree within their grids'
+/// resolution.
+#[test]
+fn an_area_lights_penumbra_agrees_with_povray() {
+    if !povray::available() {
+        return;
+    }
+    let (w, h) = (160u32, 120u32);
+    let tan = 20f64.to_radians().tan();
+    let (right, up) = (2.0 * tan * f64::from(w) / f64::from(h), 2.0 * tan);
+    let pov = |with_box: bool| {
+        format!(
+            "#version 3.7;\nglobal_settings {{ assumed_gamma 1.0 }}\nbackground {{ rgb 0 }}\n\
+             camera {{ perspective location <0, 10, 0> direction <0, -1, 0> right <{right}, 0, 0> up <0, 0, {}> }}\n\
+             light_source {{ <0, 4, 0> color rgb 1 area_light <2, 0, 0>, <0, 0, 1>, 33, 33 }}\n\
+             plane {{ y, 0 pigment {{ rgb 0.9 }} finish {{ ambient 0 diffuse 1 }} }}\n{}",
+            -up,
+            if with_box {
+                "box { <-0.5, 1, -0.3>, <0.5, 2, 0.7> pigment { rgb 1 } finish { ambient 0 diffuse 0 } }\n"
+            } else {
+                ""
+            }
+        )
+    };
+    let dir = work_dir("area_light");
+    let lit = povray::render_source(&dir, "with_box", &pov(true), w, h);
+    let bare = povray::render_source(&dir, "bare", &pov(false), w, h);
+    let source = format!(
+        r#"Scene(
+            camera: (eye: (0.0, 10.0, 0.0), look_at: (0.0, 0.0, 0.0), up: (0.0, 0.0, -1.0), fov_y: 40.0),
+            image: (width: {w}, height: {h}),
+            lights: [Area(corner: (-1.0, 4.0, -0.5), edges: ((2.0, 0.0, 0.0), (0.0, 0.0, 1.0)), grid: (16, 16))],
+            materials: {{ "white": (color: (0.9, 0.9, 0.9)), "box": () }},
+            objects: [
+                (name: "floor", material: "white", shape: [Plane(normal: (0.0, 1.0, 0.0), offset: 0.0)]),
+                (name: "box", material: "box", shape: [
+                    Slab(normal: (1.0, 0.0, 0.0), min: -0.5, max: 0.5),
+                    Slab(normal: (0.0, 1.0, 0.0), min: 1.0, max: 2.0),
+                    Slab(normal: (0.0, 0.0, 1.0), min: -0.3, max: 0.7),
+                ]),
+            ],
+        )"#
+    );
+    let module = quadray::compile_source(&source, "area.ron", &Default::default()).unwrap().ir;
+    let shares = quadray::reference::render_aov(&module, quadray::reference::Aov::Shadow);
+    let ids = quadray::reference::render_aov(&module, quadray::reference::Aov::Id);
+    let (mut sum, mut worst, mut floor, mut penumbra) = (0.0, 0.0f64, 0, 0);
+    for y in 0..h {
+        for x in 0..w {
+            let i = (y * w + x) as usize;
+            let base = f64::from(bare.get_pixel(x, y).0[0]);
+            if ids.data[i] != 1.0 || base < 100.0 {
+                continue; // the box, or a floor pixel too dark to divide by
+            }
+            let theirs = (f64::from(lit.get_pixel(x, y).0[0]) / base).min(1.0);
+            let ours = f64::from(shares.data[i]);
+            floor += 1;
+            penumbra += usize::from(ours > 0.02 && ours < 0.98);
+            sum += (ours - theirs).abs();
+            worst = worst.max((ours - theirs).abs());
+        }
+    }
+    let mean = sum / f64::from(floor);
+    eprintln!(
+        "area light: {floor} floor pixels, {penumbra} in the penumbra; share differs by {mean:.4} on average, {worst:.4} at most"
+    );
+    assert!(penumbra > 1000, "the penumbra covers {penumbra} pixels");
+    // Measured: 0.0017 on average, 0.026 at most.
+    assert!(mean < 0.005 && worst < 0.05, "mean {mean:.4}, worst {worst:.4}: pictures in {}", dir.display());
+    if let Some(gpu) = common::gpu() {
+        let options = CompileOptions { aov: Some(Aov::Shadow), ..Default::default() };
+        let compiled = quadray::compile_source(&source, "area.ron", &options).unwrap();
+        let image = quadray::render(gpu, &compiled, Default::default()).unwrap();
+        let differing = (image.pixels.chunks(4).zip(&shares.data)).filter(|(p, s)| (p[0] - **s).abs() > 1e-4).count();
+        // A cell's centre seen past an edge of the box may flip in f32.
+        assert!(differing * 1000 < (w * h) as usize, "{differing} pixels of the GPU's shadow AOV differ");
     }
     let _ = std::fs::remove_dir_all(&dir);
     tidy();

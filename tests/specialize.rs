@@ -228,9 +228,12 @@ fn the_cost_model_counts_the_shading_cases_the_shader_has() {
         let outside =
             module.functions.iter().filter(|(_, f)| f.name.as_deref().is_some_and(|n| n.contains("outside_ior")));
         let dielectrics = compiled.ir.objects.iter().filter(|o| compiled.ir.materials[o.material].terms.ior.is_some());
-        let nested = quadray::passes::features_used(&compiled.ir).nested_dielectrics;
+        let features = quadray::passes::features_used(&compiled.ir);
+        let nested = features.nested_dielectrics;
         assert_eq!(outside.count(), usize::from(nested), "{name}");
-        assert_eq!(compiled.spec.shading.nested.len(), if nested { dielectrics.count() } else { 0 }, "{name}");
+        // Absorption's medium search tests the same interiors (§4.3).
+        let tested = nested || features.has(quadray::terms::Term::Absorption);
+        assert_eq!(compiled.spec.shading.nested.len(), if tested { dielectrics.count() } else { 0 }, "{name}");
     }
 }
 

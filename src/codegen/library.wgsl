@@ -217,6 +217,20 @@ fn lens_offset(seed: vec2u, i: u32) -> vec2f {
     return vec2f(u) * (1.0 / 16777216.0);
 }
 
+// The pixel's seed for its light jitters: the two hashes after the lens
+// seed in the pixel's seed chain (docs/semantics.md §4.5).
+fn light_seed(lens: vec2u) -> vec2u {
+    let h = pcg(lens.y);
+    return vec2u(h, pcg(h));
+}
+
+// Sample i's point in each area light's cells: a third additive sequence
+// (steps 2³²/ψ and 2³²/ψ²) from the light seed.
+fn light_jitter(seed: vec2u, i: u32) -> vec2f {
+    let u = (seed + i * vec2u(3679390609u, 3152041523u)) >> vec2u(8u);
+    return vec2f(u) * (1.0 / 16777216.0);
+}
+
 // Shirley and Chiu's concentric map of the unit square onto the unit disk:
 // rings to rings, so that evenly spread points stay evenly spread.
 fn concentric_disk(u: vec2f) -> vec2f {

@@ -51,6 +51,10 @@ struct Header {
     offset_scale: f32,
     // A child ray is traced while its path weight is positive and at least this.
     min_weight: f32,
+    // The crossings of glass casters (docs/semantics.md §4.4) this
+    // invocation's shadow rays may make, all together, within lavapipe's
+    // loop limit; 0 where no dielectric casts shadows.
+    crossings: u32,
     // The primary direction's components about their zero lines, as the
     // compiled shader writes them: per component (α, β, value, 0) and
     // (X₀ whole, X₀ fraction, Y₀ whole, Y₀ fraction).
@@ -113,6 +117,7 @@ struct Material {
 const LIGHT_POINT: u32 = 0u;
 const LIGHT_DIRECTIONAL: u32 = 1u;
 const LIGHT_SPOT: u32 = 2u;
+const LIGHT_CELL: u32 = 3u;
 
 struct Light {
     // Point and spot: the position. Directional: the unit vector toward the light.
@@ -120,9 +125,12 @@ struct Light {
     kind: u32,
     color: vec3f,
     // A spot's cone and hotspot half-angles' cosines, and its unit axis.
+    // A cell of an area light: its corner is the position, axis and edge
+    // its two sides.
     cos_cone: f32,
     axis: vec3f,
     cos_hotspot: f32,
+    edge: vec3f,
 }
 
 @group(0) @binding(2) var<uniform> header: Header;
@@ -301,6 +309,21 @@ fn occluded(o: vec3f, d: vec3f, t_max: f32) -> bool {
     return false;
 }
 
+// The nearest shadow caster on the ray before t_max, object 0 for none.
+fn shadow_search(o: vec3f, d: vec3f, t_max: f32) -> Hit {
+    var hit = Hit(t_max, 0u, 0u);
+    for (var k = 0u; k < header.object_count; k++) {
+        let obj = objects[k];
+        if obj.shadows != 0u {
+            let c = object_hit(obj, o, d, hit.t);
+            if c.t < hit.t {
+                hit = Hit(c.t, k + 1u, c.quadric);
+            }
+        }
+    }
+    return hit;
+}
+
 fn object_inside(obj: Object, p: vec3f) -> bool {
     for (var j = 0u; j < obj.count; j++) {
         if quadric_value(quadrics[obj.first + j], p) > 0.0 {
@@ -416,10 +439,18 @@ fn surface_at(k: u32, p: vec3f, n_out: vec3f, fp: Footprint, bounce: bool) -> Su
 
 // library: spot_factor
 
+// The sample's point in each area light's cells (docs/semantics.md §4.5),
+// set before its primary ray is traced.
+var<private> qr_jitter: vec2f = vec2f(0.5);
+
 fn light_sample(i: u32, p: vec3f) -> LightSample {
     let light = lights[i];
-    if light.kind == LIGHT_POINT {
-        let to_light = light.position - p;
+    if light.kind == LIGHT_POINT || light.kind == LIGHT_CELL {
+        var at = light.position;
+        if light.kind == LIGHT_CELL {
+            at += qr_jitter.x * light.axis + qr_jitter.y * light.edge;
+        }
+        let to_light = at - p;
         let dist = length(to_light);
         return LightSample(to_light / dist, dist, light.color);
     }
@@ -434,18 +465,69 @@ fn light_sample(i: u32, p: vec3f) -> LightSample {
     return LightSample(light.position, T_FAR, light.color);
 }
 
-// Light i's Phong-Blinn term at p, 0 when it is behind the surface or blocked.
+// What of a light reaches o along d from t_max away (docs/semantics.md
+// §4.4): without glass casters 1 or 0 (blocked); with them the casters'
+// crossings, nearest first, each letting through 1 − F and the medium
+// before each exp(−σ·length), 0 at an opaque one.
+// Crossings made so far, and whether the pixel went past header.crossings
+// (its value would be wrong: alpha 0, which the host refuses).
+var<private> qr_crossed: u32 = 0u;
+var<private> qr_cut: bool = false;
+
+fn shadow_kept(o: vec3f, d: vec3f, t_max: f32) -> vec3f {
+    if header.crossings == 0u {
+        return select(vec3f(1.0), vec3f(0.0), occluded(o, d, t_max));
+    }
+    var kept = vec3f(1.0);
+    var start = o;
+    var left = t_max;
+    loop {
+        let hit = shadow_search(start, d, left);
+        if hit.object == 0u {
+            break;
+        }
+        let m = materials[objects[hit.object - 1u].material];
+        if m.ior == 0.0 {
+            return vec3f(0.0);
+        }
+        qr_crossed++;
+        if qr_crossed > header.crossings {
+            qr_cut = true;
+            return vec3f(0.0);
+        }
+        let h = surface_hit(start, d, hit);
+        let outside = outside_ior(hit.object - 1u, h.p);
+        // Fresnel from the lower index into the higher at the straight ray's angle.
+        kept *= 1.0 - fresnel(d, h.n, min(m.ior, outside), max(m.ior, outside)).x;
+        if ABSORBS {
+            var absorption = m.absorption;
+            if h.entering {
+                absorption = outside_absorption(hit.object - 1u, h.p);
+            }
+            kept *= exp(-absorption * hit.t);
+        }
+        start = offset_origin(h.p, start, -h.n);
+        left -= hit.t;
+    }
+    return kept;
+}
+
+// Light i's Phong-Blinn term at p, 0 when it is behind the surface or
+// blocked, dimmed by the glass its shadow ray crosses.
 fn light_term(i: u32, p: vec3f, origin: vec3f, n: vec3f, d: vec3f, s: Surface) -> vec3f {
     let light = light_sample(i, p);
     let n_dot_l = dot(n, light.l);
     var term = vec3f(0.0);
-    if n_dot_l > 0.0 && light.dist >= 0.0 && !occluded(origin, light.l, light.dist) {
-        var highlight = 0.0;
-        if s.specular > 0.0 {
-            let n_dot_h = dot(n, normalize(light.l - d));
-            highlight = select(0.0, s.specular * pow(max(n_dot_h, 0.0), s.shininess), n_dot_h > 0.0);
+    if n_dot_l > 0.0 && light.dist >= 0.0 {
+        let kept = shadow_kept(origin, light.l, light.dist);
+        if any(kept > vec3f(0.0)) {
+            var highlight = 0.0;
+            if s.specular > 0.0 {
+                let n_dot_h = dot(n, normalize(light.l - d));
+                highlight = select(0.0, s.specular * pow(max(n_dot_h, 0.0), s.shininess), n_dot_h > 0.0);
+            }
+            term = kept * light.color * (s.diffuse * s.color * n_dot_l + vec3f(highlight));
         }
-        term = light.color * (s.diffuse * s.color * n_dot_l + vec3f(highlight));
     }
     return term;
 }
@@ -591,6 +673,10 @@ fn trace(eye: vec3f, dir: vec3f) -> vec3f {
 
 // library: concentric_disk
 
+// library: light_seed
+
+// library: light_jitter
+
 // The primary ray through sample offset s of pixel px (docs/semantics.md),
 // each component α·(X − X₀) + β·(Y − Y₀) + value about a pixel where it
 // vanishes, so that the differences are exact and a small component (a
@@ -642,7 +728,9 @@ fn qr_main(@builtin(global_invocation_id) gid: vec3u) {
     if SAMPLES {
         let seed = sample_seed(px);
         let lens = lens_seed(seed);
+        let cells = light_seed(lens);
         for (var i = 0u; i < header.samples; i++) {
+            qr_jitter = light_jitter(cells, i);
             let ray = primary(px, sample_offset(seed, i), lens_offset(lens, i));
             sum += trace(ray.o, ray.d);
         }
@@ -650,5 +738,5 @@ fn qr_main(@builtin(global_invocation_id) gid: vec3u) {
         let ray = primary(px, vec2f(0.5), vec2f(0.5));
         sum = trace(ray.o, ray.d);
     }
-    qr_output[gid.y * qr_tile.size.x + gid.x] = vec4f(sum * header.inv_samples, 1.0);
+    qr_output[gid.y * qr_tile.size.x + gid.x] = vec4f(sum * header.inv_samples, select(1.0, 0.0, qr_cut));
 }

@@ -98,8 +98,14 @@ pub struct Header {
     pub offset_scale: f32,
     /// offset 84: the scene's min_weight.
     pub min_weight: f32,
-    /// offset 88: padding to the arrays' 16-byte alignment.
-    pub _pad: [f32; 2],
+    /// offset 88: the crossings of glass casters (§4.4) one invocation's
+    /// shadow rays may make, all together, within lavapipe's loop limit
+    /// ([`crate::passes::generic_crossing_budget`], at least 1); past them
+    /// the pixel is marked cut. 0 where no dielectric casts shadows, whose
+    /// shadow rays stop at any caster.
+    pub crossings: u32,
+    /// offset 92: padding to the arrays' 16-byte alignment.
+    pub _pad: f32,
     /// offset 96: the primary direction's components about their zero
     /// lines ([`crate::passes::PrimaryRay`]), per component (α, β, value, 0).
     pub slope: [[f32; 4]; 3],
@@ -233,8 +239,10 @@ pub const LIGHT_POINT: u32 = 0;
 pub const LIGHT_DIRECTIONAL: u32 = 1;
 /// `GpuLight::kind`: a spot light.
 pub const LIGHT_SPOT: u32 = 2;
+/// `GpuLight::kind`: a cell of an area light (§4.5).
+pub const LIGHT_CELL: u32 = 3;
 
-/// A light (WGSL `Light`, storage binding 6). 32 bytes.
+/// A light (WGSL `Light`, storage binding 6). 64 bytes.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
 pub struct GpuLight {
@@ -250,6 +258,11 @@ pub struct GpuLight {
     pub axis: [f32; 3],
     /// offset 44: a spot's cos of its hotspot's half-angle.
     pub cos_hotspot: f32,
+    /// offset 48: a cell's second side (its first is `axis`, its corner
+    /// `position`).
+    pub edge: [f32; 3],
+    /// offset 60: padding to the struct's 16-byte alignment.
+    pub _pad: f32,
 }
 
 const _: () = {
@@ -258,7 +271,7 @@ const _: () = {
     assert!(size_of::<GpuQuadric>() == 64);
     assert!(size_of::<GpuObject>() == 16);
     assert!(size_of::<GpuMaterial>() == term_offsets().1);
-    assert!(size_of::<GpuLight>() == 48);
+    assert!(size_of::<GpuLight>() == 64);
 };
 
 /// A scene packed for the generic shader. The arrays are never empty: an
@@ -344,7 +357,14 @@ pub fn pack_in_frame(world: &ir::Module, frame: Frame) -> Packed {
         inv_samples: (1.0 / f64::from(samples)) as f32,
         offset_scale: crate::passes::SCALED_OFFSET as f32,
         min_weight: module.min_weight as f32,
-        _pad: [0.0; 2],
+        crossings: if module.lights.is_empty() || !module.casts_through_glass() {
+            0
+        } else {
+            let features = crate::passes::features_used(module);
+            let rays = crate::passes::ray_bound(module, &features) * f64::from(samples);
+            crate::passes::generic_crossing_budget(module, rays).max(1)
+        },
+        _pad: 0.0,
         slope: primary.components.map(|c| [c.alpha as f32, c.beta as f32, c.value as f32, 0.0]),
         zero: primary.components.map(|c| [c.x0.0 as f32, c.x0.1 as f32, c.y0.0 as f32, c.y0.1 as f32]),
         right: v3(cam.right),
@@ -391,6 +411,15 @@ pub fn pack_in_frame(world: &ir::Module, frame: Frame) -> Packed {
                 cos_cone: cos_cone as f32,
                 axis: v3(axis),
                 cos_hotspot: cos_hotspot as f32,
+                ..GpuLight::zeroed()
+            },
+            Light::Cell { corner, edges, color, .. } => GpuLight {
+                position: v3(corner),
+                kind: LIGHT_CELL,
+                color: v3(color),
+                axis: v3(edges[0]),
+                edge: v3(edges[1]),
+                ..GpuLight::zeroed()
             },
         })
         .collect();
@@ -546,6 +575,7 @@ pub fn render_generic(
     let pipeline = GenericPipeline::new(gpu, naga_module)?;
     let packed = pack(module);
     let pixels = pipeline.render(gpu, &packed.scene(), settings)?;
+    crate::pipeline::refuse_cut_trees(&pixels)?;
     Ok(FloatImage { width: module.image.width, height: module.image.height, pixels })
 }
 
@@ -586,13 +616,14 @@ mod tests {
         let lens = crate::compile_source(&lens, "showcase.ron", &options).unwrap().shader.wgsl;
         let tinted = source.replace("mirror: 0.9", "metal: (0.95, 0.64, 0.54)").replace(
             "lights: [",
-            "lights: [Spot(position: (0.0, 5.0, 2.0), direction: (0.0, -1.0, -0.3), cone: 30.0, hotspot: 20.0),",
+            "lights: [Spot(position: (0.0, 5.0, 2.0), direction: (0.0, -1.0, -0.3), cone: 30.0, hotspot: 20.0), \
+             Area(corner: (-1.0, 6.0, 0.0), edges: ((1.0, 0.0, 0.0), (0.0, 0.0, 1.0))),",
         );
         let tinted = crate::compile_source(&tinted, "showcase.ron", &options).unwrap().shader.wgsl;
         for (name, text) in crate::codegen::library_definitions() {
             let point_only = ["checker", "stripes"].contains(name);
             let lens_only = ["lens_seed", "lens_offset", "concentric_disk"].contains(name);
-            let metal_only = ["schlick", "largest", "spot_factor"].contains(name);
+            let metal_only = ["schlick", "largest", "spot_factor", "light_seed", "light_jitter"].contains(name);
             let in_generic = if point_only { 0 } else { 1 };
             assert_eq!(GENERIC_WGSL.matches(text.as_str()).count(), in_generic, "{name} in the generic shader");
             let compiled = if point_only {
@@ -665,6 +696,7 @@ mod tests {
                 ("inv_samples", offset_of!(Header, inv_samples)),
                 ("offset_scale", offset_of!(Header, offset_scale)),
                 ("min_weight", offset_of!(Header, min_weight)),
+                ("crossings", offset_of!(Header, crossings)),
                 ("slope", offset_of!(Header, slope)),
                 ("zero", offset_of!(Header, zero)),
                 ("right", offset_of!(Header, right)),
@@ -722,6 +754,7 @@ mod tests {
                 ("cos_cone", offset_of!(GpuLight, cos_cone)),
                 ("axis", offset_of!(GpuLight, axis)),
                 ("cos_hotspot", offset_of!(GpuLight, cos_hotspot)),
+                ("edge", offset_of!(GpuLight, edge)),
             ],
         );
     }
@@ -735,6 +768,7 @@ mod tests {
             ("LIGHT_POINT", LIGHT_POINT),
             ("LIGHT_DIRECTIONAL", LIGHT_DIRECTIONAL),
             ("LIGHT_SPOT", LIGHT_SPOT),
+            ("LIGHT_CELL", LIGHT_CELL),
         ] {
             assert!(GENERIC_WGSL.contains(&format!("const {name}: u32 = {value}u;")), "{name}");
         }

@@ -78,7 +78,10 @@ pub fn lower(scene: &Scene) -> Result<ir::Module, LowerError> {
     }
     let ambient = check::color(&Place::root().field("ambient"), scene.ambient)?;
     let background = check::color(&Place::root().field("background"), scene.background)?;
-    let lights = scene.lights.iter().enumerate().map(|(i, l)| settings::light(i, l)).collect::<Result<Vec<_>, _>>()?;
+    let mut lights = Vec::new();
+    for (i, light) in scene.lights.iter().enumerate() {
+        lights.extend(settings::light(i, light)?);
+    }
 
     // Every material is checked; only those some object uses reach the IR, in file order.
     let mut materials = Vec::new();
@@ -129,6 +132,17 @@ pub fn warnings(scene: &Scene) -> Vec<Warning> {
                 "one sample a pixel traces the lens's centre only: the picture is sharp; give image.samples > 1 \
                  to see the depth of field",
             ));
+        }
+        if module.image.samples == 1 {
+            for (i, light) in scene.lights.iter().enumerate() {
+                if let crate::scene::Light::Area { grid, .. } = light {
+                    let place = Place::root().item("lights", i, format!("light {}", i + 1));
+                    out.push(place.warning(format!(
+                        "one sample a pixel aims at the centres of the light's {} cell(s) only: its shadow has                          hard edges; give image.samples > 1 to soften it",
+                        grid.0 * grid.1
+                    )));
+                }
+            }
         }
     }
     out

@@ -138,9 +138,14 @@ pub(super) fn image(image: &scene::ImageSettings) -> Result<ir::Image, LowerErro
     })
 }
 
-pub(super) fn light(index: usize, light: &scene::Light) -> Result<ir::Light, LowerError> {
+/// The most cells along one side of an area light.
+pub const MAX_LIGHT_GRID: u32 = 16;
+
+/// A scene light as IR lights: itself, or an area light's cells row by row
+/// (§4.5).
+pub(super) fn light(index: usize, light: &scene::Light) -> Result<Vec<ir::Light>, LowerError> {
     let place = Place::root().item("lights", index, format!("light {}", index + 1));
-    Ok(match light {
+    Ok(vec![match light {
         scene::Light::Point { position, color: c } => ir::Light::Point {
             position: vector(&place.field("position"), *position)?,
             color: color(&place.field("color"), *c)?,
@@ -176,7 +181,42 @@ pub(super) fn light(index: usize, light: &scene::Light) -> Result<ir::Light, Low
                 color: color(&place.field("color"), *c)?,
             }
         }
-    })
+        scene::Light::Area { corner, edges, grid, color: c } => return area_light(&place, *corner, *edges, *grid, *c),
+    }])
+}
+
+/// An area light's cells (§4.5), row by row.
+fn area_light(
+    place: &Place,
+    corner: scene::Vec3,
+    edges: (scene::Vec3, scene::Vec3),
+    grid: (u32, u32),
+    c: scene::Vec3,
+) -> Result<Vec<ir::Light>, LowerError> {
+    let corner = vector(&place.field("corner"), corner)?;
+    let at = place.field("edges");
+    let edges = [vector(&at, edges.0)?, vector(&at, edges.1)?];
+    let area = edges[0].cross(edges[1]).length();
+    if !(area > 1e-12 * edges[0].length_squared().max(edges[1].length_squared())) {
+        return Err(at.error("the two edges must be non-zero and not parallel: the light would have no area"));
+    }
+    let (nu, nv) = grid;
+    if !(1..=MAX_LIGHT_GRID).contains(&nu) || !(1..=MAX_LIGHT_GRID).contains(&nv) {
+        return Err(place
+            .field("grid")
+            .error(format!("({nu}, {nv}): each side takes 1 to {MAX_LIGHT_GRID} cells (one shadow ray each)")));
+    }
+    let color = color(&place.field("color"), c)?;
+    let cells = nu * nv;
+    let step = [edges[0] / f64::from(nu), edges[1] / f64::from(nv)];
+    Ok((0..cells)
+        .map(|k| ir::Light::Cell {
+            corner: corner + f64::from(k % nu) * step[0] + f64::from(k / nu) * step[1],
+            edges: step,
+            color: color / f64::from(cells),
+            cells,
+        })
+        .collect())
 }
 
 pub(super) fn material(index: usize, name: &str, m: &scene::Material) -> Result<ir::Material, LowerError> {

@@ -50,6 +50,10 @@ pub(super) const SHADE_BASE: usize = 114;
 pub(super) const SHADE_PER_LIGHT: usize = 38;
 pub(super) const SHADE_PER_CASE: usize = 23;
 pub(super) const DIELECTRIC: usize = 114;
+/// A shadow ray's crossing of glass (§4.4): the hit's normal, Fresnel, the
+/// medium's switch. Counted as a dielectric's refraction, which is the same
+/// code less the child ray; not fitted on its own.
+pub(super) const GLASS_CROSSING: usize = DIELECTRIC;
 /// The index outside a dielectric: per dielectric it tests, the test of
 /// its interior (a quadric's value per quadric) and the choice of index.
 pub(super) const OUTSIDE_PER_OBJECT: usize = 8;
@@ -140,13 +144,23 @@ pub fn generic_picture_seconds(pixel_samples: u64, lights: usize, quadrics: usiz
 /// at most `rays` rays per pixel: per ray a pass over every object, its
 /// quadrics and each candidate's inside tests against the others, the same
 /// per light for the shadow ray, the lights and a filtered texture's `taps`;
-/// per pixel the sample loop.
+/// per pixel the sample loop. Through glass (§4.4) each shadow ray crossing
+/// `crossings` times adds per crossing a pass, an outside-index search as
+/// long and its loop's own iteration.
 /// Lavapipe ends an invocation's loops past 65,535 iterations without a
 /// word ([`super::LOOP_ITERATIONS`]), so past that the generic shader's
 /// picture would be wrong and it is not chosen.
-pub fn generic_iterations(quadric_counts: &[usize], lights: usize, taps: u32, rays: f64, samples: u32) -> f64 {
+pub fn generic_iterations(
+    quadric_counts: &[usize],
+    lights: usize,
+    crossings: u32,
+    taps: u32,
+    rays: f64,
+    samples: u32,
+) -> f64 {
     let per_pass: usize = quadric_counts.iter().map(|&q| 1 + q + 2 * q * q).sum();
-    let per_ray = (per_pass * (1 + lights) + lights) as f64 + f64::from(taps);
+    let per_shadow = per_pass + 1 + (2 * per_pass + 1) * crossings as usize;
+    let per_ray = (per_pass + per_shadow * lights) as f64 + f64::from(taps);
     rays * per_ray + f64::from(sample_loop_iterations(samples))
 }
 

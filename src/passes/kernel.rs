@@ -17,9 +17,9 @@
 //! trees are sure to stay within [`ray_budget`].
 
 use super::cost::{
-    COMPILED_FIXED_S, DIELECTRIC, GENERIC_PIPELINE_S, LOOP_OVERHEAD, SHADE_BASE, SHADE_PER_CASE, SHADE_PER_LIGHT,
-    Shape, TABLE_RECORD, TABLE_WALK, generic_iterations, generic_picture_seconds, object_size, outside_ior_size,
-    pipeline_seconds,
+    COMPILED_FIXED_S, DIELECTRIC, GENERIC_PIPELINE_S, GLASS_CROSSING, LOOP_OVERHEAD, SHADE_BASE, SHADE_PER_CASE,
+    SHADE_PER_LIGHT, Shape, TABLE_RECORD, TABLE_WALK, generic_iterations, generic_picture_seconds, object_size,
+    outside_ior_size, pipeline_seconds,
 };
 use super::shading::Shading;
 use super::table::Table;
@@ -91,8 +91,16 @@ pub struct Kernel {
     pub looped: Estimate,
     /// [`ray_bound`] times the samples: at most this many rays per pixel.
     pub rays: f64,
-    /// [`ray_budget`]: the looped form stops a pixel past this many rays.
+    /// [`ray_budget`]: the looped form stops a pixel past this many rays
+    /// (a shadow ray's crossing of glass counting as one).
     pub ray_budget: u32,
+    /// [`ray_budget`] with the unrolled form's crossing loops counted: the
+    /// most rays its trees may need, since it cannot report a cut.
+    pub unrolled_ray_budget: u32,
+    /// With shadows through glass (§4.4), the most crossings one shadow ray
+    /// can make ([`ir::Module::glass_crossings`]), the bound of its loop;
+    /// 0 without.
+    pub crossings: u32,
     /// Why this form, in words.
     pub reason: String,
     /// Looped form: shadow rays are passes of the trace loop, through the
@@ -120,8 +128,13 @@ pub struct Kernel {
     /// normal; id, depth and normal read the hit alone.
     pub shades_hits: bool,
     /// The looped colour kernel's RAY_BUDGET: [`Kernel::ray_budget`], in
-    /// passes of the loop when it casts (a ray and one pass per light).
+    /// passes of the loop when it casts (a ray and one pass per light), in
+    /// loop iterations where it counts them ([`Kernel::ray_cost`]).
     pub loop_budget: u32,
+    /// Where the looped colour kernel counts loop iterations instead of
+    /// rays (shadow rays crossing glass in a test of their own, each
+    /// crossing one iteration): what a ray costs.
+    pub ray_cost: Option<u32>,
     /// The colour shader refines adaptively (§3.1) past this threshold:
     /// one entry for both passes, keying each primary ray's tree.
     pub adaptive: Option<f64>,
@@ -167,12 +180,12 @@ impl Kernel {
         if self.form != KernelForm::Unrolled || self.levels == 1 {
             return None;
         }
-        if self.rays > f64::from(self.ray_budget) {
+        if self.rays > f64::from(self.unrolled_ray_budget) {
             return Some(format!(
                 "a pixel of this scene may need more than {} rays (min_weight too small for max_bounces), more \
                  than lavapipe runs in one invocation's loops; the unrolled kernel cannot report such a cut: raise \
                  min_weight or use --kernel looped",
-                self.ray_budget
+                self.unrolled_ray_budget
             ));
         }
         None
@@ -203,10 +216,26 @@ pub const SHADOW_PASS_SAVING_S: f64 = 0.15;
 /// MAX_TEXTURE_TAPS of a texture's tap loop; the sample loop runs once per
 /// sample. Without a table the rays have every iteration; with one, a
 /// quarter, the walks of the hierarchy the rest ([`table_steps`]).
-pub fn ray_budget(module: &ir::Module, table: bool) -> u32 {
-    let per_ray = 1 + module.lights.len() as u32 + tap_iterations(module);
+/// Through glass (§4.4) a shadow test runs `crossing_iterations` more per
+/// light: its crossing loop's, the crossings and the search that ends it
+/// (the unrolled form's bound), or only that last search where each
+/// crossing counts as a ray at run time (the looped form); 0 without.
+pub fn ray_budget(module: &ir::Module, table: bool, crossing_iterations: u32) -> u32 {
+    (loop_share(module, table) / ray_iterations(module, crossing_iterations)).max(1)
+}
+
+/// The loop iterations one ray runs at most, its crossings of glass apart:
+/// see [`ray_budget`].
+fn ray_iterations(module: &ir::Module, crossing_iterations: u32) -> u32 {
+    let per_light = 1 + crossing_iterations;
+    1 + module.lights.len() as u32 * per_light + tap_iterations(module)
+}
+
+/// The loop iterations an invocation's rays share: [`LOOP_ITERATIONS`]
+/// (a quarter with a table) less the sample loop's.
+fn loop_share(module: &ir::Module, table: bool) -> u32 {
     let share = if table { LOOP_ITERATIONS / 4 } else { LOOP_ITERATIONS };
-    (share.saturating_sub(super::cost::sample_loop_iterations(module.image.samples)) / per_ray).max(1)
+    share.saturating_sub(super::cost::sample_loop_iterations(module.image.samples))
 }
 
 /// The most iterations a hit's texture runs in its tap loop (§5.1).
@@ -286,8 +315,12 @@ pub(super) fn decide(
     };
     let cases = shading.cases.len().max(1);
     let mut level = search + shadow + SHADE_BASE + SHADE_PER_LIGHT * module.lights.len() + SHADE_PER_CASE * cases;
+    let outside = || outside_ior_size(shading.nested.iter().map(|&oi| module.objects[oi].quadrics.len()));
     if features.has(Term::Dielectric) {
-        level += DIELECTRIC + outside_ior_size(shading.nested.iter().map(|&oi| module.objects[oi].quadrics.len()));
+        level += DIELECTRIC + outside();
+    }
+    if features.glass_shadows {
+        level += GLASS_CROSSING + outside();
     }
     let levels = features.trace_levels.max(1);
     let stack = if features.has(Term::Dielectric) { module.max_bounces } else { 0 };
@@ -312,8 +345,11 @@ pub(super) fn decide(
     let looped_size = if shadow_passes { level - shadow } else { level } + LOOP_OVERHEAD;
     let looped = Estimate { size: looped_size, nesting: 6 + walk_nesting, pipeline_s: looped_seconds(looped_size) };
     let rays = ray_bound(module, features) * f64::from(module.image.samples);
-    let budget = ray_budget(module, table.is_some());
-    let over_budget = rays > f64::from(budget);
+    let crossings = if features.glass_shadows { module.glass_crossings() } else { 0 };
+    let glass = u32::from(features.glass_shadows);
+    let budget = ray_budget(module, table.is_some(), glass);
+    let unrolled_budget = ray_budget(module, table.is_some(), glass * (crossings + 1));
+    let over_budget = rays > f64::from(unrolled_budget);
 
     let (form, reason) = match choice {
         KernelChoice::Unrolled => (KernelForm::Unrolled, "asked for (--kernel unrolled)".to_string()),
@@ -330,7 +366,7 @@ pub(super) fn decide(
         ),
         KernelChoice::Auto if over_budget => (
             KernelForm::Looped,
-            format!("a pixel may need more than {budget} rays, a cut only the looped form can report"),
+            format!("a pixel may need more than {unrolled_budget} rays, a cut only the looped form can report"),
         ),
         KernelChoice::Auto if unrolled.pipeline_s <= UNROLLED_BUDGET_S => (
             KernelForm::Unrolled,
@@ -374,7 +410,17 @@ pub(super) fn decide(
     let first_picture = first_picture(module, features, rays, emitted_s, choice, log);
     let looped_colour = form == KernelForm::Looped && aov.is_none();
     let casts = looped_colour && shadow_passes;
-    let loop_budget = if casts { budget.saturating_mul(1 + module.lights.len() as u32) } else { budget };
+    // Through glass the looped form's shadow tests count iterations, not
+    // rays: a ray its [`ray_iterations`], a crossing one.
+    let counts_iterations = looped_colour && !casts && features.glass_shadows;
+    let ray_cost = counts_iterations.then(|| ray_iterations(module, 1));
+    let loop_budget = if casts {
+        budget.saturating_mul(1 + module.lights.len() as u32)
+    } else if counts_iterations {
+        loop_share(module, table.is_some())
+    } else {
+        budget
+    };
     Kernel {
         form,
         choice,
@@ -384,6 +430,8 @@ pub(super) fn decide(
         looped,
         rays,
         ray_budget: budget,
+        unrolled_ray_budget: unrolled_budget,
+        crossings,
         reason,
         shadow_passes,
         table_steps,
@@ -392,8 +440,26 @@ pub(super) fn decide(
         marks_cuts: looped_colour || table_steps > 0,
         shades_hits: !module.objects.is_empty() && aov.is_none_or(|a| a == crate::abi::Aov::Shadow),
         loop_budget,
+        ray_cost,
         adaptive: module.image.adaptive.filter(|_| aov.is_none()),
     }
+}
+
+/// The crossings of glass casters (§4.4) the generic shader's shadow rays
+/// may make in one invocation, all together: what lavapipe's loop limit
+/// leaves once the rest of a pixel's iterations are counted at their most
+/// ([`generic_iterations`] without crossings), and at least half the limit
+/// (that count is a bound far above what trees run, and a scene past it
+/// is the generic shader's only when asked for), over a crossing's own
+/// iterations (a search of every object, an outside-index search as long,
+/// one of its loop's). Past it the generic shader marks the pixel cut.
+/// `rays` is [`ray_bound`] times the samples.
+pub fn generic_crossing_budget(module: &ir::Module, rays: f64) -> u32 {
+    let counts: Vec<usize> = module.objects.iter().map(|o| o.quadrics.len()).collect();
+    let per_pass: usize = counts.iter().map(|&q| 1 + q + 2 * q * q).sum();
+    let rest = generic_iterations(&counts, module.lights.len(), 0, tap_iterations(module), rays, module.image.samples);
+    let left = (f64::from(LOOP_ITERATIONS) - rest).max(f64::from(LOOP_ITERATIONS / 2));
+    (left / (2 * per_pass + 1) as f64) as u32
 }
 
 /// The generic shader is taken only for scenes within this distance of the
@@ -418,7 +484,12 @@ fn first_picture(
     let samples = f64::from(module.image.samples);
     let generic_s = generic_picture_seconds(pixel_samples, lights, counts.iter().sum(), rays / samples);
     let compiled_s = COMPILED_FIXED_S + pipeline_s;
-    let generic_iterations = generic_iterations(&counts, lights, tap_iterations(module), rays, module.image.samples);
+    // Through glass the generic shader counts its crossings and marks a
+    // pixel past its budget cut: it is taken where two crossings (one glass
+    // object) per shadow ray stay within lavapipe's limit.
+    let taps = tap_iterations(module);
+    let crossings = if features.glass_shadows { 2 } else { 0 };
+    let generic_iterations = generic_iterations(&counts, lights, crossings, taps, rays, module.image.samples);
     let within = generic_iterations <= f64::from(LOOP_ITERATIONS);
     let inside = |b: Aabb| b.min.iter().chain(&b.max).all(|x| x.abs() <= GENERIC_NEAR);
     let near = module.origin.length() <= GENERIC_NEAR
@@ -578,14 +649,14 @@ mod budget_tests {
         let scene = |lights: &str, samples: u32| textured(lights, samples, "");
         let light = "Point(position: (0.0, 5.0, 0.0), color: (1.0, 1.0, 1.0))";
         // One sample: no sample loop; no light: one iteration per ray.
-        assert_eq!(super::ray_budget(&scene("", 1), false), 65_000);
+        assert_eq!(super::ray_budget(&scene("", 1), false, 0), 65_000);
         // Two lights: three iterations per ray. 16 samples: 16 for the loop.
-        assert_eq!(super::ray_budget(&scene(&format!("{light}, {light}"), 16), false), (65_000 - 16) / 3);
+        assert_eq!(super::ray_budget(&scene(&format!("{light}, {light}"), 16), false, 0), (65_000 - 16) / 3);
         // Any count: 7 samples, 7 iterations.
-        assert_eq!(super::ray_budget(&scene("", 7), false), 65_000 - 7);
+        assert_eq!(super::ray_budget(&scene("", 7), false, 0), 65_000 - 7);
         // A filtered texture: up to 8 tap iterations a hit, besides its ray
         // and its light.
         let checker = "texture: Checker(a: (1.0, 1.0, 1.0), b: (0.0, 0.0, 0.0), size: 1.0)";
-        assert_eq!(super::ray_budget(&textured(light, 1, checker), false), 65_000 / 10);
+        assert_eq!(super::ray_budget(&textured(light, 1, checker), false, 0), 65_000 / 10);
     }
 }

@@ -24,7 +24,7 @@ pub use bounds::{Aabb, object_box, world_box};
 pub use classify::Form;
 pub use kernel::{
     Estimate, FirstPicture, GENERIC_NEAR, Kernel, KernelChoice, KernelForm, SHADOW_PASS_SAVING_S, UNROLLED_BUDGET_S,
-    ray_bound, ray_budget, table_steps,
+    generic_crossing_budget, ray_bound, ray_budget, table_steps,
 };
 pub use numerics::{FIXED_OFFSET, Frame, Numerics, Offset, Roots, SCALED_OFFSET};
 pub use primary::{Component, PrimaryRay, Rays, primary_ray, rays};
@@ -141,6 +141,13 @@ impl Specialization {
         self.features.nested_dielectrics && !self.shading.nested.is_empty()
     }
 
+    /// Whether shadow rays cross glass (§4.4) in this shader: some
+    /// dielectric casts shadows, and the shader shades hits (an id, depth
+    /// or normal AOV casts no shadow ray).
+    pub fn glass_shadows(&self) -> bool {
+        self.features.glass_shadows && self.kernel.shades_hits
+    }
+
     /// The span helpers the routines of this shader call.
     pub fn span_helpers(&self) -> SpanHelpers {
         let forms = || self.forms.iter().flatten();
@@ -178,7 +185,7 @@ pub fn run(module: &ir::Module, options: PassOptions, numerics: Numerics) -> Spe
     let bounds = bounds::bound(module, options.bounds, &mut log);
     let features = prune::prune(module, options.prune, &mut log);
     let routines = routines::decide(module, &forms, &features, options.classify, &numerics, &mut log);
-    let shading = shading::decide(module, &routines.inside_tests, &mut log);
+    let shading = shading::decide(module, &routines.inside_tests, features.glass_shadows, &mut log);
     let table = table::decide(
         module,
         &forms,

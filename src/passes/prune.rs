@@ -40,6 +40,11 @@ pub fn notes(module: &ir::Module, f: &Features) -> Vec<FeatureNote> {
     let no_bounce = if reflective { "max_bounces is 0" } else { "no material is a mirror or dielectric" };
     let mut entries: Vec<(&'static str, bool, String)> =
         vec![("shadow rays", f.shadows, "the scene has no lights".into())];
+    entries.push((
+        "shadows through dielectrics",
+        f.glass_shadows,
+        if f.shadows { "no dielectric casts shadows" } else { "no lights" }.into(),
+    ));
     for &term in Term::ALL {
         let unmet = match term.needs() {
             Needs::Always => continue,
@@ -73,18 +78,26 @@ fn has_spots(module: &ir::Module) -> bool {
     module.lights.iter().any(|l| matches!(l, ir::Light::Spot { .. }))
 }
 
+/// Whether some light is a cell of an area light, aimed at by each
+/// sample's jitter (§4.5).
+fn has_cells(module: &ir::Module) -> bool {
+    module.lights.iter().any(|l| matches!(l, ir::Light::Cell { .. }))
+}
+
 /// Every feature, as a generic shader would carry it.
 fn everything(module: &ir::Module) -> Features {
     let bounces = module.max_bounces > 0;
     let terms = (Term::ALL.iter()).filter(|t| t.needs() != Needs::Bounces || bounces).copied().collect();
     Features {
         shadows: true,
+        glass_shadows: true,
         terms,
-        nested_dielectrics: bounces,
+        nested_dielectrics: true,
         checker: true,
         stripes: true,
         filtered_textures: module.image.texture_filter == ir::TextureFilter::Box,
         spots: has_spots(module),
+        area_lights: has_cells(module),
         trace_levels: module.max_bounces + 1,
     }
 }
@@ -94,11 +107,15 @@ fn everything(module: &ir::Module) -> Features {
 pub struct Features {
     /// Some light exists, so shadow rays are traced.
     pub shadows: bool,
+    /// Some shadow caster is a dielectric: shadow rays find their crossings
+    /// nearest first and dim the light through glass (§4.4), instead of
+    /// stopping at any caster.
+    pub glass_shadows: bool,
     /// The material terms the shader has: those some material uses whose
     /// needs the scene meets (a light, bounces), and those always there.
     pub terms: BTreeSet<Term>,
-    /// More than one dielectric object (and max_bounces > 0): the ior
-    /// outside a surface depends on position (§6).
+    /// More than one dielectric object (and max_bounces > 0, or shadows
+    /// through glass): the ior outside a surface depends on position (§6).
     pub nested_dielectrics: bool,
     /// Some material has a checker texture.
     pub checker: bool,
@@ -110,6 +127,9 @@ pub struct Features {
     /// Some light is a spot, which may not shine at a point (§4.1): a light
     /// sample can say it is not cast for.
     pub spots: bool,
+    /// Some light is a cell of an area light (§4.5): light samples read
+    /// the sample's jitter.
+    pub area_lights: bool,
     /// Number of trace levels emitted: 1 + max_bounces when rays bounce, else 1.
     pub trace_levels: u32,
 }
@@ -127,6 +147,7 @@ pub fn used(module: &ir::Module) -> Features {
     let lit = !module.lights.is_empty();
     let dielectric_objects = module.objects.iter().filter(|o| module.materials[o.material].terms.ior.is_some()).count();
     let bounces = used(&|m| m.reflects()) && module.max_bounces > 0;
+    let glass_shadows = lit && module.casts_through_glass();
     let terms = (Term::ALL.iter().copied())
         .filter(|&t| match t.needs() {
             Needs::Always => true,
@@ -137,12 +158,14 @@ pub fn used(module: &ir::Module) -> Features {
         .collect();
     Features {
         shadows: lit,
+        glass_shadows,
         terms,
-        nested_dielectrics: dielectric_objects > 1 && module.max_bounces > 0,
+        nested_dielectrics: dielectric_objects > 1 && (module.max_bounces > 0 || glass_shadows),
         checker: used(&|m| matches!(m.surface, Surface::Checker { .. })),
         stripes: used(&|m| matches!(m.surface, Surface::Stripes { .. })),
         filtered_textures: module.filters_textures(),
         spots: has_spots(module),
+        area_lights: has_cells(module),
         trace_levels: if bounces { module.max_bounces + 1 } else { 1 },
     }
 }

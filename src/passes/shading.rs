@@ -25,6 +25,10 @@ pub struct Shading {
     /// dielectric, in scene order; empty without nested dielectrics (the
     /// index outside is then 1).
     pub nested: Vec<usize>,
+    /// The cases whose material is a dielectric, which a shadow ray
+    /// crosses instead of stopping at (§4.4), by index; empty unless some
+    /// dielectric casts shadows (every other case blocks).
+    pub media: Vec<usize>,
 }
 
 /// One `surface_at` case: a material and the objects it shades.
@@ -105,7 +109,12 @@ impl CaseColour {
     }
 }
 
-pub(super) fn decide(module: &ir::Module, inside_tests: &[bool], log: &mut Vec<PassEntry>) -> Shading {
+pub(super) fn decide(
+    module: &ir::Module,
+    inside_tests: &[bool],
+    glass_shadows: bool,
+    log: &mut Vec<PassEntry>,
+) -> Shading {
     let mut cases: Vec<SurfaceCase> = Vec::new();
     let mut labels = Vec::with_capacity(module.objects.len());
     for (oi, object) in module.objects.iter().enumerate() {
@@ -123,6 +132,9 @@ pub(super) fn decide(module: &ir::Module, inside_tests: &[bool], log: &mut Vec<P
     let nested: Vec<usize> = (0..module.objects.len())
         .filter(|&oi| inside_tests[oi] && module.materials[module.objects[oi].material].terms.ior.is_some())
         .collect();
+    let media: Vec<usize> = (0..cases.len())
+        .filter(|&k| glass_shadows && module.materials[cases[k].material].terms.ior.is_some())
+        .collect();
     log.push(PassEntry {
         pass: "shading",
         subject: format!("{} material{}", cases.len(), if cases.len() == 1 { "" } else { "s" }),
@@ -131,5 +143,16 @@ pub(super) fn decide(module: &ir::Module, inside_tests: &[bool], log: &mut Vec<P
             n => format!("; the index outside a dielectric tests the {n} dielectrics' interiors once per refraction"),
         }),
     });
-    Shading { cases, labels, nested }
+    if !media.is_empty() {
+        log.push(PassEntry {
+            pass: "shading",
+            subject: "shadow rays".into(),
+            decision: format!(
+                "cross the {} dielectric material{}, nearest first, dimmed by Fresnel and absorption (§4.4)",
+                media.len(),
+                if media.len() == 1 { "" } else { "s" }
+            ),
+        });
+    }
+    Shading { cases, labels, nested, media }
 }

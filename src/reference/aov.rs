@@ -64,8 +64,9 @@ fn pixel(module: &ir::Module, aov: Aov, px: u32, py: u32, out: &mut [f32]) {
             } else {
                 let p = ray.at(hit.t);
                 let n = if hit.normal.dot(ray.dir) < 0.0 { hit.normal } else { -hit.normal };
-                let lit = lights.iter().filter(|l| matches!(light_at(module, l, p, n), LightAt::Reaches(..))).count();
-                (lit as f64 / lights.len() as f64) as f32
+                let reaches = |l: &&ir::Light| matches!(light_at(module, l, p, n, (0.5, 0.5)), LightAt::Reaches(..));
+                let lit: f64 = lights.iter().filter(reaches).map(ir::Light::share).sum();
+                (lit / lights.iter().map(ir::Light::share).sum::<f64>()) as f32
             };
         }
     }

@@ -135,9 +135,19 @@ pub fn object_hit(object: &Object, ray: &Ray, t_min: f64, t_max: f64) -> Option<
 
 /// The ray's nearest hit in the scene with t > t_min, or None for a miss.
 pub fn intersect(module: &Module, ray: &Ray, t_min: f64) -> Option<Hit> {
+    nearest(module, ray, t_min, f64::INFINITY, false)
+}
+
+/// The nearest hit with t_min < t < t_max on the objects a ray of its
+/// kind meets: every object, or for a shadow ray (`shadow`) the shadow
+/// casters alone.
+pub fn nearest(module: &Module, ray: &Ray, t_min: f64, t_max: f64, shadow: bool) -> Option<Hit> {
     let mut best: Option<(f64, usize, usize)> = None;
     for (index, object) in module.objects.iter().enumerate() {
-        let limit = best.map_or(f64::INFINITY, |(t, _, _)| t);
+        if shadow && !object.shadows {
+            continue;
+        }
+        let limit = best.map_or(t_max, |(t, _, _)| t);
         if let Some((t, quadric)) = object_hit(object, ray, t_min, limit) {
             best = Some((t, index, quadric));
         }
@@ -148,11 +158,6 @@ pub fn intersect(module: &Module, ray: &Ray, t_min: f64) -> Option<Hit> {
     // of measure zero; there the normal is taken to face the ray.
     let normal = coeffs.half_gradient(ray.at(t)).normalize_or(-ray.dir);
     Some(Hit { t, object, quadric, normal })
-}
-
-/// Whether a shadow-casting object has a hit on the ray with 0 < t < t_max.
-pub fn occluded(module: &Module, ray: &Ray, t_max: f64) -> bool {
-    module.objects.iter().any(|o| o.shadows && object_hit(o, ray, 0.0, t_max).is_some())
 }
 
 /// Whether p is in the object's interior: every fᵢ(p) <= 0.

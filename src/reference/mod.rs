@@ -9,10 +9,10 @@ mod shade;
 mod tests;
 
 pub use aov::{Aov, AovImage, render_aov};
-pub use intersect::{Hit, Inside, Ray, contains_point, inside_along_ray, intersect, object_hit, occluded};
+pub use intersect::{Hit, Inside, Ray, contains_point, inside_along_ray, intersect, nearest, object_hit};
 pub use shade::{
-    Footprint, LightAt, ORIGIN_OFFSET, Tracer, fresnel, light_at, offset_origin, outside_ior, outside_medium,
-    square_box, surface_color,
+    Footprint, LightAt, ORIGIN_OFFSET, Shadow, Tracer, fresnel, light_at, offset_origin, outside_ior, outside_medium,
+    square_box, surface_color, through,
 };
 
 use crate::image_io::FloatImage;
@@ -68,9 +68,11 @@ pub fn render_counted(module: &ir::Module, options: &ReferenceOptions) -> (Float
     let samples = image.samples.max(1);
     let cone = Cone { start: image.cone_start(camera, samples), spread: image.cone_spread(camera, samples) };
     let pattern = |px, py, out: &mut Vec<Sample>| {
-        out.extend(
-            (0..samples).map(|i| Sample { offset: image.sample_offset(px, py, i), lens: image.lens_offset(px, py, i) }),
-        )
+        out.extend((0..samples).map(|i| Sample {
+            offset: image.sample_offset(px, py, i),
+            lens: image.lens_offset(px, py, i),
+            light: image.light_jitter(px, py, i),
+        }))
     };
     let Some(threshold) = image.adaptive else {
         return (render_offsets(module, options, cone, &pattern), None);
@@ -103,26 +105,39 @@ pub fn render_counted(module: &ir::Module, options: &ReferenceOptions) -> (Float
 /// whatever the scene's filter: the average of many point samples is the
 /// pixel's true colour, which the filter approximates (§5). A lens's
 /// points are jittered in k × k strata of their own, the strata shuffled
-/// per pixel so that pixel and lens strata pair at random.
+/// per pixel so that pixel and lens strata pair at random; an area light's
+/// jitter likewise.
 pub fn render_converged(module: &ir::Module, strata: u32, options: &ReferenceOptions) -> FloatImage {
     let k = strata.max(1);
     let lens = module.camera.lens.is_some();
+    let cells = module.lights.iter().any(|l| matches!(l, ir::Light::Cell { .. }));
     render_offsets(module, options, Cone::POINT, &|px, py, out| {
         let mut state = (u64::from(py) << 32 | u64::from(px)) ^ 0x5EED;
         let kf = f64::from(k);
         let start = out.len();
         out.extend((0..k * k).map(|s| {
             let x = (f64::from(s % k) + splitmix(&mut state)) / kf;
-            Sample { offset: (x, (f64::from(s / k) + splitmix(&mut state)) / kf), lens: (0.5, 0.5) }
+            Sample { offset: (x, (f64::from(s / k) + splitmix(&mut state)) / kf), lens: (0.5, 0.5), light: (0.5, 0.5) }
         }));
-        if lens {
+        // Shuffled jittered strata of their own for the lens and the cells.
+        let strata = |state: &mut u64| -> Vec<(f64, f64)> {
             let mut order: Vec<u32> = (0..k * k).collect();
             for i in (1..order.len()).rev() {
-                order.swap(i, (splitmix(&mut state) * (i + 1) as f64) as usize);
+                order.swap(i, (splitmix(state) * (i + 1) as f64) as usize);
             }
-            for (sample, s) in out[start..].iter_mut().zip(order) {
-                let x = (f64::from(s % k) + splitmix(&mut state)) / kf;
-                sample.lens = (x, (f64::from(s / k) + splitmix(&mut state)) / kf);
+            order
+                .iter()
+                .map(|&s| ((f64::from(s % k) + splitmix(state)) / kf, (f64::from(s / k) + splitmix(state)) / kf))
+                .collect()
+        };
+        if lens {
+            for (sample, point) in out[start..].iter_mut().zip(strata(&mut state)) {
+                sample.lens = point;
+            }
+        }
+        if cells {
+            for (sample, point) in out[start..].iter_mut().zip(strata(&mut state)) {
+                sample.light = point;
             }
         }
     })
@@ -137,11 +152,13 @@ pub struct Sample {
     /// Where on the lens's square, mapped to its disk by
     /// [`ir::concentric_disk`]; a pinhole or orthographic camera ignores it.
     pub lens: (f64, f64),
+    /// Where in each area light's cells its shadow rays aim (§4.5).
+    pub light: (f64, f64),
 }
 
 impl Sample {
-    /// The pixel's centre through the lens's centre.
-    pub const CENTRE: Sample = Sample { offset: (0.5, 0.5), lens: (0.5, 0.5) };
+    /// The pixel's centre through the lens's centre, toward the cells' centres.
+    pub const CENTRE: Sample = Sample { offset: (0.5, 0.5), lens: (0.5, 0.5), light: (0.5, 0.5) };
 }
 
 /// A primary ray's cone (§5): its width where it starts and its spread.
@@ -196,7 +213,7 @@ fn render_keyed(
         return (FloatImage { width, height, pixels }, keys);
     }
     let module = &module.centred_on_eye();
-    let tracer = Tracer { module, origin: module.origin, spread: cone.spread };
+    let tracer = Tracer { module, origin: module.origin, spread: cone.spread, jitter: (0.5, 0.5) };
     let progress = Progress::new(options.progress, height);
     let rows = pixels.par_chunks_mut(width as usize * 4).zip(keys.par_chunks_mut(width as usize));
     rows.enumerate().for_each(|(py, (row, row_keys))| {
@@ -207,6 +224,7 @@ fn render_keyed(
             let mut sum = DVec3::ZERO;
             for sample in &points {
                 let ray = primary_ray(&module.camera, &module.image, px as u32, py as u32, sample);
+                let tracer = Tracer { jitter: sample.light, ..tracer };
                 sum += tracer.trace(&ray, 0, DVec3::ONE, cone.start, key);
             }
             *key &= (1 << ir::KEY_BITS) - 1;

@@ -1,6 +1,6 @@
 //! Whitted shading (docs/semantics.md §4–§7), in f64.
 
-use super::intersect::{Ray, contains_point, intersect, occluded};
+use super::intersect::{Ray, contains_point, intersect, nearest};
 use crate::ir::{Light, Material, Module, Surface};
 use glam::DVec3;
 
@@ -135,11 +135,13 @@ pub fn outside_medium(module: &Module, k: usize, p: DVec3) -> Option<&Material> 
 
 /// (L, distance, light colour at p): L the unit direction from p toward
 /// the light, and the length of its shadow ray (infinite for a directional
-/// light); None where a spot light does not shine (outside its cone).
-pub fn toward_light(light: &Light, p: DVec3) -> Option<(DVec3, f64, DVec3)> {
+/// light); None where a spot light does not shine (outside its cone). A
+/// cell of an area light shines from its point for light jitter `jitter`
+/// (§4.5).
+pub fn toward_light(light: &Light, p: DVec3, jitter: (f64, f64)) -> Option<(DVec3, f64, DVec3)> {
     match *light {
-        Light::Point { position, color } => {
-            let to = position - p;
+        Light::Point { color, .. } | Light::Cell { color, .. } => {
+            let to = light.position(jitter).unwrap_or(p) - p;
             Some((to.normalize_or_zero(), to.length(), color))
         }
         Light::Directional { to_light, color } => Some((to_light, f64::INFINITY, color)),
@@ -154,18 +156,19 @@ pub fn toward_light(light: &Light, p: DVec3) -> Option<(DVec3, f64, DVec3)> {
 
 /// What a light does at p with shading normal N.
 pub enum LightAt {
-    /// N·L <= 0: the surface faces away.
+    /// N·L <= 0, or a spot light that does not shine at p.
     Behind,
-    /// The shadow ray (from p offset along N) is blocked.
+    /// The shadow ray (from p offset along N) is blocked (§4.4).
     Blocked,
-    /// It reaches p: (L, N·L, light colour).
-    Reaches(DVec3, f64, DVec3),
+    /// It reaches p: (L, N·L, light colour ⊙ what the shadow ray let
+    /// through, whether it crossed a dielectric on the way).
+    Reaches(DVec3, f64, DVec3, bool),
 }
 
 /// Whether the light reaches p with shading normal N: N·L > 0 and the shadow
-/// ray (from p offset along N) is not blocked.
-pub fn light_at(module: &Module, light: &Light, p: DVec3, n: DVec3) -> LightAt {
-    let Some((l, dist, color)) = toward_light(light, p) else {
+/// ray (from p offset along N) is not blocked; what it lets through.
+pub fn light_at(module: &Module, light: &Light, p: DVec3, n: DVec3, jitter: (f64, f64)) -> LightAt {
+    let Some((l, dist, color)) = toward_light(light, p, jitter) else {
         return LightAt::Behind; // a spot light's cone does not reach p
     };
     let n_dot_l = n.dot(l);
@@ -173,10 +176,63 @@ pub fn light_at(module: &Module, light: &Light, p: DVec3, n: DVec3) -> LightAt {
         return LightAt::Behind;
     }
     let shadow = Ray { origin: offset_origin(p, n), dir: l };
-    if occluded(module, &shadow, dist) { LightAt::Blocked } else { LightAt::Reaches(l, n_dot_l, color) }
+    match through(module, &shadow, dist) {
+        Shadow::Clear => LightAt::Reaches(l, n_dot_l, color, false),
+        Shadow::Through(kept) => LightAt::Reaches(l, n_dot_l, color * kept, true),
+        Shadow::Blocked => LightAt::Blocked,
+    }
+}
+
+/// What a shadow ray meets on its way to the light (§4.4).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Shadow {
+    /// No shadow caster.
+    Clear,
+    /// Dielectrics only: the share of each channel they let through.
+    Through(DVec3),
+    /// An opaque caster.
+    Blocked,
+}
+
+/// The shadow ray's crossings of the shadow casters before `t_max`,
+/// nearest first (§4.4): an opaque caster blocks it; a dielectric lets
+/// through 1 − F at each crossing, F the Fresnel reflectance at the
+/// straight ray's angle from the lower of §6's two indices into the
+/// higher, and the medium before each crossing keeps exp(−σ·length) as
+/// §4.3 has it for a path ray.
+pub fn through(module: &Module, ray: &Ray, t_max: f64) -> Shadow {
+    let mut kept = DVec3::ONE;
+    let mut crossed = false;
+    let mut last = 0.0;
+    let absorbs = module.materials.iter().any(|m| m.terms.absorption != DVec3::ZERO);
+    while let Some(hit) = nearest(module, ray, last, t_max, true) {
+        let Some(material) = module.objects.get(hit.object).and_then(|o| module.materials.get(o.material)) else {
+            return Shadow::Blocked;
+        };
+        let Some(eta) = material.terms.ior else {
+            return Shadow::Blocked;
+        };
+        let p = ray.at(hit.t);
+        let entering = hit.normal.dot(ray.dir) < 0.0;
+        // From the lower index into the higher, at the straight ray's angle.
+        let outside = outside_ior(module, hit.object, p);
+        let (f, _) = fresnel(hit.normal.dot(ray.dir).abs(), outside.min(eta), outside.max(eta));
+        let absorption = if !entering {
+            material.terms.absorption
+        } else if absorbs {
+            outside_medium(module, hit.object, p).map_or(DVec3::ZERO, |m| m.terms.absorption)
+        } else {
+            DVec3::ZERO
+        };
+        kept *= (1.0 - f) * (-absorption * (hit.t - last)).exp();
+        crossed = true;
+        last = hit.t;
+    }
+    if crossed { Shadow::Through(kept) } else { Shadow::Clear }
 }
 
 /// Recursive Whitted tracer over one module.
+#[derive(Debug, Clone, Copy)]
 pub struct Tracer<'a> {
     /// The scene to trace; its `min_weight` prunes faint children (§7).
     pub module: &'a Module,
@@ -186,6 +242,9 @@ pub struct Tracer<'a> {
     /// How fast a ray's cone widens per unit of path length
     /// ([`crate::ir::Image::cone_spread`]; 0: textures point sampled).
     pub spread: f64,
+    /// The sample's point in each area light's cells (§4.5; (0.5, 0.5)
+    /// their centres).
+    pub jitter: (f64, f64),
 }
 
 impl Tracer<'_> {
@@ -275,8 +334,13 @@ impl Tracer<'_> {
     fn direct(&self, material: &Material, color: DVec3, p: DVec3, n: DVec3, d: DVec3, key: &mut u32) -> DVec3 {
         let mut sum = DVec3::ZERO;
         for (i, light) in self.module.lights.iter().enumerate() {
-            let (l, n_dot_l, light_color) = match light_at(self.module, light, p, n) {
-                LightAt::Reaches(l, n_dot_l, color) => (l, n_dot_l, color),
+            let (l, n_dot_l, light_color) = match light_at(self.module, light, p, n, self.jitter) {
+                LightAt::Reaches(l, n_dot_l, color, crossed) => {
+                    if crossed {
+                        *key = crate::ir::key_step(*key, i as u32 | 3 << 30);
+                    }
+                    (l, n_dot_l, color)
+                }
                 LightAt::Blocked => {
                     *key = crate::ir::key_step(*key, i as u32 | 1 << 31);
                     continue;

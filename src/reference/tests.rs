@@ -222,7 +222,7 @@ fn camera_rays_follow_the_pixel_grid() {
         adaptive: None,
         display: Default::default(),
     };
-    let r = primary_ray(&cam, &wide, 3, 1, &Sample { offset: (1.0, 1.0), lens: (0.5, 0.5) });
+    let r = primary_ray(&cam, &wide, 3, 1, &Sample { offset: (1.0, 1.0), lens: (0.5, 0.5), light: (0.5, 0.5) });
     assert!((r.dir - v(2.0, -1.0, -1.0) / 6f64.sqrt()).length() < 1e-15);
 }
 

@@ -348,6 +348,27 @@ pub enum Light {
         #[serde(default = "white")]
         color: Vec3,
     },
+    /// A rectangle of light, corner + u·edges.0 + v·edges.1 for u, v in
+    /// [0, 1], cut into a grid of cells that each cast a shadow ray per hit,
+    /// at a point each sample of the pixel moves (docs/semantics.md §4.5):
+    /// soft shadows.
+    Area {
+        /// One corner of the rectangle.
+        corner: Vec3,
+        /// Its two sides from the corner; neither zero, not parallel.
+        edges: (Vec3, Vec3),
+        /// Cells along each side, each 1..=16. Default (1, 1): the pixel's
+        /// samples alone spread the light's points.
+        #[serde(default = "one_cell")]
+        grid: (u32, u32),
+        /// The whole light's colour, shared among its cells. Default (1, 1, 1).
+        #[serde(default = "white")]
+        color: Vec3,
+    },
+}
+
+fn one_cell() -> (u32, u32) {
+    (1, 1)
 }
 
 fn white() -> Vec3 {

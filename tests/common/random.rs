@@ -167,6 +167,15 @@ fn light() -> impl Strategy<Value = Light> {
                 color
             }
         ),
+        // Edges along x and z of their own lengths: never parallel.
+        (vec3(-5.0, 5.0), number(0.1, 3.0), number(0.1, 3.0), 1..4u32, 1..4u32, color()).prop_map(
+            |(corner, a, b, m, n, color)| Light::Area {
+                corner,
+                edges: ((a, 0.0, 0.0), (0.0, 0.0, b)),
+                grid: (m, n),
+                color
+            }
+        ),
     ]
 }
 

@@ -57,6 +57,14 @@ struct EntryCtx {
     lights_f32: String,
     /// Some light is a spot, which may not shine at a point (§4.1).
     spots: bool,
+    /// Shadow rays cross glass (§4.4): the shadow AOV asks `shadow_through`.
+    glass: bool,
+    /// Each sample sets its jitter in the area lights' cells (§4.5).
+    cells: bool,
+    /// The shadow AOV's share of each light (a cell a share of its area
+    /// light), where some light is a cell, and the scene's lights.
+    light_shares: Option<String>,
+    scene_lights: String,
 }
 
 pub(super) fn entry(
@@ -123,6 +131,11 @@ pub(super) fn entry(
         lights: module.lights.len(),
         lights_f32: f32_literal(module.lights.len() as f64),
         spots: spec.features.spots,
+        glass: spec.glass_shadows(),
+        cells: spec.features.area_lights && samples > 1 && options.aov.is_none(),
+        light_shares: (spec.features.area_lights && options.aov.is_some())
+            .then(|| module.lights.iter().map(|l| f32_literal(l.share())).collect::<Vec<_>>().join(", ")),
+        scene_lights: f32_literal(module.lights.iter().map(ir::Light::share).sum::<f64>().round()),
     };
     ("entry.wgsl", None, Value::from_serialize(&ctx))
 }

@@ -29,6 +29,8 @@ struct SceneCtx {
     /// The bit of a tabulated hit.quadric.
     tabulated: String,
     shadows: bool,
+    /// Shadow rays cross glass nearest first (§4.4).
+    glass: bool,
     /// Quadrics whose hits take a Newton step, in switches.
     refine: bool,
     refined: Vec<Vec<usize>>,
@@ -63,6 +65,7 @@ pub(super) fn scene(
         table: spec.table.is_some(),
         tabulated: format!("0x{TABULATED:x}u"),
         shadows: spec.features.shadows,
+        glass: spec.glass_shadows(),
         refine: !spec.refined.is_empty(),
         refined: switch_chunks(&spec.refined),
         surface_hit: spec.kernel.shades_hits,

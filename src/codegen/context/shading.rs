@@ -16,13 +16,15 @@ struct LightCtx {
     /// Its `light_sample` case, 0-based, and its number in words, 1-based.
     index: usize,
     number: usize,
-    /// "point", "directional" or "spot".
+    /// "point", "directional", "spot" or "cell".
     kind: &'static str,
     position: String,
     to_light: String,
     color: String,
-    /// A spot's axis and the cosines of its cone and hotspot.
+    /// A spot's axis and the cosines of its cone and hotspot; a cell's
+    /// corner is `position`, its sides `axis` and `edge`.
     axis: String,
+    edge: String,
     cos_cone: String,
     cos_hotspot: String,
 }
@@ -34,6 +36,16 @@ struct NestedCtx {
     name: String,
     ior: String,
     absorption: String,
+}
+
+/// A dielectric case in `surface_medium`: what a shadow ray crossing it
+/// needs (§4.4).
+#[derive(Serialize, Clone)]
+struct MediumCtx {
+    label: u32,
+    comment: String,
+    /// Its ior, or (ior, absorption) where some dielectric absorbs.
+    medium: String,
 }
 
 #[derive(Serialize, Clone)]
@@ -65,6 +77,9 @@ struct ShadingCtx {
     /// The lights, in switches of at most `max_cases`; whether one is a
     /// spot (which may not shine at a point).
     spots: bool,
+    /// Some light is a cell of an area light, aimed at by the sample's
+    /// jitter `qr_jitter` (§4.5).
+    cells: bool,
     light_count: usize,
     lights: Vec<Vec<LightCtx>>,
     /// The `surface_at` cases, in switches of at most `max_cases`.
@@ -81,6 +96,13 @@ struct ShadingCtx {
     absorbing: bool,
     metal: bool,
     cast: bool,
+    /// Shadow rays cross glass (§4.4): the dielectric cases, in switches,
+    /// and the most crossings a shadow ray can make; `counted` where each
+    /// crossing counts against the looped form's ray budget.
+    glass: bool,
+    media: Vec<Vec<MediumCtx>>,
+    crossings: String,
+    counted: bool,
 }
 
 pub(super) fn shading(
@@ -102,6 +124,23 @@ pub(super) fn shading(
         .collect();
     let lights: Vec<LightCtx> = module.lights.iter().enumerate().map(|(i, l)| light_ctx(i, l, live)).collect();
     let cases = surface_cases(module, spec, names, live);
+    let absorbing = features.has(Term::Absorption);
+    let media: Vec<MediumCtx> = (spec.shading.media.iter())
+        .map(|&k| {
+            let terms = &module.materials[spec.shading.cases[k].material].terms;
+            let ior = f32_literal(terms.ior.unwrap_or(1.0));
+            MediumCtx {
+                label: cases[k].label,
+                comment: cases[k].comment.clone(),
+                medium: if absorbing {
+                    let a = terms.absorption;
+                    format!("vec4f({ior}, {}, {}, {})", f32_literal(a.x), f32_literal(a.y), f32_literal(a.z))
+                } else {
+                    ior
+                },
+            }
+        })
+        .collect();
     let ctx = ShadingCtx {
         scaled_offset: options.numerics.offset == crate::passes::Offset::Scaled,
         scaled_offset_value: f32_literal(crate::passes::SCALED_OFFSET),
@@ -115,6 +154,7 @@ pub(super) fn shading(
         mirror: features.has(Term::Mirror),
         shadows: features.shadows,
         spots: spec.features.spots,
+        cells: spec.features.area_lights,
         light_count: lights.len(),
         lights: lights.chunks(MAX_SWITCH_CASES).map(<[LightCtx]>::to_vec).collect(),
         cases: cases.chunks(MAX_SWITCH_CASES).map(<[CaseCtx]>::to_vec).collect(),
@@ -123,9 +163,13 @@ pub(super) fn shading(
         empty_surface: empty_surface(features),
         nested,
         nested_ior: spec.nested_ior(),
-        absorbing: features.has(Term::Absorption),
+        absorbing,
         metal: features.has(Term::Metal),
         cast: spec.kernel.casts,
+        glass: spec.glass_shadows(),
+        media: media.chunks(MAX_SWITCH_CASES).map(<[MediumCtx]>::to_vec).collect(),
+        crossings: crate::codegen::literal::u32_literal(spec.kernel.crossings),
+        counted: spec.kernel.form == crate::passes::KernelForm::Looped && options.aov.is_none(),
     };
     ("shading.wgsl", None, Value::from_serialize(&ctx))
 }
@@ -139,6 +183,7 @@ fn light_ctx(index: usize, light: &ir::Light, live: &mut Live) -> LightCtx {
         to_light: String::new(),
         color: String::new(),
         axis: String::new(),
+        edge: String::new(),
         cos_cone: String::new(),
         cos_hotspot: String::new(),
     };
@@ -153,6 +198,10 @@ fn light_ctx(index: usize, light: &ir::Light, live: &mut Live) -> LightCtx {
             (ctx.kind, ctx.position, ctx.color) = ("spot", live.vec3(position), live.vec3(color));
             (ctx.axis, ctx.cos_cone, ctx.cos_hotspot) =
                 (vec3_literal(axis), f32_literal(cos_cone), f32_literal(cos_hotspot));
+        }
+        ir::Light::Cell { corner, edges, color, .. } => {
+            (ctx.kind, ctx.position, ctx.color) = ("cell", live.vec3(corner), live.vec3(color));
+            (ctx.axis, ctx.edge) = (vec3_literal(edges[0]), vec3_literal(edges[1]));
         }
     }
     ctx

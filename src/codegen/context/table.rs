@@ -64,6 +64,9 @@ struct TableCtx {
     kinds: Vec<KindCtx>,
     groups: Vec<GroupCtx>,
     non_casters: bool,
+    /// A shadow ray's walk finds the nearest caster, not the first: it
+    /// crosses glass (§4.4).
+    glass: bool,
     /// The walk's step limit, where the kernel counts steps.
     steps: Option<String>,
     naive_roots: bool,
@@ -142,6 +145,7 @@ pub(super) fn table(module: &ir::Module, spec: &Specialization, options: &Codege
         kinds,
         groups,
         non_casters,
+        glass: spec.glass_shadows(),
         steps: (spec.kernel.table_steps > 0).then(|| u32_literal(spec.kernel.table_steps)),
         naive_roots: options.numerics.roots == crate::passes::Roots::Naive,
     };

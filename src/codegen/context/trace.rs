@@ -36,6 +36,8 @@ struct TraceCommon {
     adaptive: bool,
     /// Some light is a spot, which may not shine at a point (§4.1).
     spots: bool,
+    /// Shadow rays cross glass (§4.4).
+    glass: bool,
 }
 
 /// One level of the unrolled form.
@@ -55,6 +57,8 @@ struct LoopCtx {
     stack: u32,
     max_depth: String,
     ray_budget: String,
+    /// What a ray adds to `qr_traced` where it counts loop iterations.
+    ray_cost: Option<String>,
 }
 
 /// The trace sections of the kernel form the passes chose: one per level
@@ -82,6 +86,7 @@ pub(super) fn trace(module: &ir::Module, spec: &Specialization, options: &Codege
         filtered: features.filtered_textures,
         adaptive: spec.kernel.adaptive.is_some(),
         spots: spec.features.spots,
+        glass: spec.glass_shadows(),
     };
     match spec.kernel.form {
         KernelForm::Looped => {
@@ -90,6 +95,7 @@ pub(super) fn trace(module: &ir::Module, spec: &Specialization, options: &Codege
                 stack: spec.kernel.stack,
                 max_depth: u32_literal(features.trace_levels - 1),
                 ray_budget: u32_literal(spec.kernel.loop_budget),
+                ray_cost: spec.kernel.ray_cost.map(u32_literal),
             };
             vec![("trace_looped.wgsl", None, Value::from_serialize(&ctx))]
         }
