@@ -66,7 +66,14 @@ pub fn principal(q: &Coeffs, axis_aligned: bool) -> Principal {
 /// principal form is used: beyond it the eye sits close to the surface of a
 /// quadric large against its distance, where f formed about the centre
 /// cancels and the frame-origin form (f(eye) an exact literal) is better.
-const MAX_CANCELLATION_AT_EYE: f64 = 1e3;
+/// Secondary rays bound it: they start on surfaces off by an offset
+/// proportional to their distance from the eye (SCALED_OFFSET·|p|), while
+/// the principal form's rounding of f there is 2⁻²⁴·λ|u|² whatever that
+/// distance, so near the eye it passes the offset's own change of f once
+/// the cancellation passes SCALED_OFFSET·2²⁴ ≈ 170: reflections came out
+/// speckled at 347 (a paraboloid 0.04 from the eye, tests/differential.rs).
+/// 30 keeps a margin.
+const MAX_CANCELLATION_AT_EYE: f64 = 30.0;
 
 /// Whether the principal-frame routine pays for rays from `eye` (the
 /// primary rays, most of the work): the quadric is small or far against
