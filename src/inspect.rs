@@ -209,11 +209,21 @@ pub fn report(compiled: &Compiled, unspecialized: Option<&Compiled>, scene: &str
     }
 }
 
+/// How inspect names a texture's space: nothing for the default.
+fn space_words(space: ir::TextureSpace) -> &'static str {
+    match space {
+        ir::TextureSpace::Object => "",
+        ir::TextureSpace::World => ", in world space",
+    }
+}
+
 fn material_features(m: &ir::Material) -> Vec<String> {
     let mut out = vec![match m.surface {
         Surface::Solid(c) => format!("colour ({}, {}, {})", c.x, c.y, c.z),
-        Surface::Checker { size, .. } => format!("checker texture, size {size}"),
-        Surface::Stripes { width, axis, .. } => format!("stripes along {}, width {width}", ["x", "y", "z"][axis]),
+        Surface::Checker { size, space, .. } => format!("checker texture, size {size}{}", space_words(space)),
+        Surface::Stripes { width, axis, space, .. } => {
+            format!("stripes along {}, width {width}{}", ["x", "y", "z"][axis], space_words(space))
+        }
     }];
     let used = crate::terms::Term::ALL.iter().filter(|&&t| m.terms.uses(t));
     out.extend(used.map(|&t| m.terms.show(t)));

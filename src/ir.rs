@@ -396,26 +396,66 @@ pub const TEXTURE_INSET: f64 = 1e-3;
 pub enum Surface {
     /// One linear RGB colour everywhere.
     Solid(DVec3),
-    /// A 3D checkerboard of world-space cubes (§5).
+    /// A 3D checkerboard of cubes (§5).
     Checker {
         /// Colour where ⌊x/size⌋ + ⌊y/size⌋ + ⌊z/size⌋ is even.
         a: DVec3,
         /// Colour where that sum is odd.
         b: DVec3,
-        /// Side of a cube, > 0, in world units.
+        /// Side of a cube, > 0, in the units of its space.
         size: f64,
+        /// The object's own space or world space.
+        space: TextureSpace,
     },
-    /// World-space layers across one axis (§5).
+    /// Layers across one axis (§5).
     Stripes {
         /// Colour where ⌊q_axis/width⌋ is even.
         a: DVec3,
         /// Colour where it is odd.
         b: DVec3,
-        /// Thickness of a layer, > 0, in world units.
+        /// Thickness of a layer, > 0, in the units of its space.
         width: f64,
         /// 0, 1 or 2 for x, y or z.
         axis: usize,
+        /// The object's own space or world space.
+        space: TextureSpace,
     },
+}
+
+/// Where a texture is evaluated (§5).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TextureSpace {
+    /// The object's own space: world points mapped by [`Object::frame`].
+    Object,
+    /// World space.
+    World,
+}
+
+impl Surface {
+    /// Whether this surface's texture lies in its object's own space.
+    pub fn in_object_space(&self) -> bool {
+        matches!(
+            self,
+            Surface::Checker { space: TextureSpace::Object, .. } | Surface::Stripes { space: TextureSpace::Object, .. }
+        )
+    }
+}
+
+/// World space to an object's own space: q = linear·p + offset, the
+/// inverse of the object's transform (§1.1).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Frame {
+    /// The linear part.
+    pub linear: glam::DMat3,
+    /// The translation.
+    pub offset: DVec3,
+}
+
+impl Frame {
+    /// The point p in the object's space.
+    pub fn point(&self, p: DVec3) -> DVec3 {
+        self.linear * p + self.offset
+    }
 }
 
 /// A solid: the points inside all of its quadrics (§2).
@@ -429,6 +469,18 @@ pub struct Object {
     pub quadrics: Vec<Quadric>,
     /// Whether the object blocks shadow rays.
     pub shadows: bool,
+    /// World space to the object's own space, where its texture lies
+    /// (§5); None for an object without a transform (its space is the
+    /// world's).
+    pub frame: Option<Frame>,
+}
+
+impl Object {
+    /// The frame its material's texture is evaluated in: its own, where the
+    /// texture lies in object space and the object has a transform.
+    pub fn texture_frame(&self, material: &Material) -> Option<&Frame> {
+        self.frame.as_ref().filter(|_| material.surface.in_object_space())
+    }
 }
 
 /// One surface of an object, after its shape's and object's transforms.

@@ -21,6 +21,10 @@ fn offset_origin(p: vec3f, o: vec3f, n: vec3f) -> vec3f {
 {{ library.Footprint }}
 
 {{ library.footprint }}
+{% if object_space %}
+
+{{ library.footprint_in }}
+{% endif %}
 {% if checker %}
 
 {{ library.checker_box }}

@@ -288,3 +288,92 @@ fn an_area_lights_penumbra_agrees_with_povray() {
     let _ = std::fs::remove_dir_all(&dir);
     tidy();
 }
+
+/// Textures in object space (§5): checkers on a box and a ball, each turned,
+/// scaled unevenly and moved by its object's transform, and a world-space
+/// checker on a floor moved under it, flat (ambient only), against POV-Ray's
+/// `checker` declared inside each object before its transform (so that it
+/// moves with the object) or after it (world space). The cells are sized
+/// so that no face lies on a cell boundary. Every pixel's colour must be
+/// POV-Ray's within a level, but for pixels straddling a cell edge (at
+/// most 0.5 %).
+#[test]
+fn a_texture_moves_with_its_object_as_povrays_does() {
+    if !povray::available() {
+        return;
+    }
+    let (w, h) = (320u32, 240u32);
+    let scene = format!(
+        r#"Scene(
+            camera: (eye: (0.0, 3.0, 6.0), look_at: (0.0, 0.6, 0.0), fov_y: 40.0),
+            image: (width: {w}, height: {h}, texture_filter: Point),
+            ambient: (1.0, 1.0, 1.0),
+            materials: {{
+                "block": (texture: Checker(a: (1.0, 0.0, 0.0), b: (0.0, 0.0, 1.0), size: 0.3), diffuse: 0.0),
+                "ball": (texture: Checker(a: (0.0, 1.0, 0.0), b: (1.0, 1.0, 0.0), size: 0.35), diffuse: 0.0),
+                "floor": (texture: Checker(a: (1.0, 1.0, 1.0), b: (0.0, 1.0, 1.0), size: 0.7, space: World), diffuse: 0.0),
+            }},
+            objects: [
+                (name: "floor", material: "floor", shape: [Plane(normal: (0.0, 1.0, 0.0), offset: -0.05)],
+                 transform: (translate: (0.37, 0.0, 0.21))),
+                (name: "block", material: "block", shape: [
+                    Slab(normal: (1.0, 0.0, 0.0), min: -1.0, max: 1.0),
+                    Slab(normal: (0.0, 1.0, 0.0), min: -1.0, max: 1.0),
+                    Slab(normal: (0.0, 0.0, 1.0), min: -1.0, max: 1.0),
+                ], transform: (translate: (-1.3, 0.9, 0.0), rotate: (25.0, 40.0, 10.0), scale: (0.9, 0.6, 0.7))),
+                (name: "ball", material: "ball", shape: [Sphere(center: (0.0, 0.0, 0.0), radius: 1.0)],
+                 transform: (translate: (1.4, 1.0, -0.4), rotate: (0.0, 20.0, 35.0), scale: (0.8, 1.1, 0.8))),
+            ],
+        )"#
+    );
+    let tan = 20f64.to_radians().tan();
+    let camera = common::Camera::new([0.0, 3.0, 6.0], [0.0, 0.6, 0.0], [0.0, 1.0, 0.0], 40.0, w, h);
+    let v = |a: [f64; 3], k: f64| format!("<{}, {}, {}>", a[0] * k, a[1] * k, a[2] * k);
+    let checker = |a: &str, b: &str, size: f64| format!("pigment {{ checker rgb {a}, rgb {b} scale {size} }}");
+    let flat = "finish { ambient 1 diffuse 0 }";
+    let source = format!(
+        "#version 3.7;\nglobal_settings {{ assumed_gamma 1.0 }}\nbackground {{ rgb 0 }}\n\
+         camera {{ perspective location <0, 3, 6> direction {} right {} up {} }}\n\
+         plane {{ y, -0.05 translate <0.37, 0, 0.21> {} {flat} }}\n\
+         box {{ <-1, -1, -1>, <1, 1, 1> {} {flat} scale <0.9, 0.6, 0.7> rotate <25, 40, 10> translate <-1.3, 0.9, 0> }}\n\
+         sphere {{ <0, 0, 0>, 1 {} {flat} scale <0.8, 1.1, 0.8> rotate <0, 20, 35> translate <1.4, 1, -0.4> }}\n",
+        v(camera.forward, 1.0),
+        v(camera.right, 2.0 * tan * f64::from(w) / f64::from(h)),
+        v(camera.up, 2.0 * tan),
+        checker("<1, 1, 1>", "<0, 1, 1>", 0.7),
+        checker("<1, 0, 0>", "<0, 0, 1>", 0.3),
+        checker("<0, 1, 0>", "<1, 1, 0>", 0.35),
+    );
+    let dir = work_dir("object_space");
+    let theirs = povray::render_source(&dir, "textured", &source, w, h);
+    let module = quadray::compile_source(&scene, "textured.ron", &Default::default()).unwrap().ir;
+    let mut pictures = vec![("reference", quadray::reference::render(&module, &Default::default()).to_srgb8())];
+    if let Some(gpu) = common::gpu() {
+        let compiled = quadray::compile_source(&scene, "textured.ron", &Default::default()).unwrap();
+        pictures.push(("gpu", quadray::render(gpu, &compiled, Default::default()).unwrap().to_srgb8()));
+        pictures.push((
+            "generic",
+            quadray::generic::render_generic(gpu, &compiled.ir, Default::default()).unwrap().to_srgb8(),
+        ));
+    }
+    let mut failures = Vec::new();
+    for (renderer, ours) in &pictures {
+        let mut differing = 0;
+        for y in 0..h {
+            for x in 0..w {
+                let (a, b) = (ours.get_pixel(x, y).0, theirs.get_pixel(x, y).0);
+                if (0..3).any(|c| (i32::from(a[c]) - i32::from(b[c])).abs() > 1) {
+                    differing += 1;
+                }
+            }
+        }
+        let share = f64::from(differing) / f64::from(w * h);
+        eprintln!("object-space textures, {renderer}: {differing} pixels differ ({:.3} %)", share * 100.0);
+        if share > 0.005 {
+            failures.push(format!("{renderer}: {differing} pixels differ; POV-Ray's picture in {}", dir.display()));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+    let _ = std::fs::remove_dir_all(&dir);
+    tidy();
+}

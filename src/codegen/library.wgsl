@@ -118,6 +118,14 @@ fn footprint(d: vec3f, n: vec3f, width: f32) -> Footprint {
     return Footprint(sqrt(width * width * u * u + part * part * v * v), v * part, taps);
 }
 
+// A footprint seen in the space the linear map m takes world space to (a
+// texture in object space, docs/semantics.md §5): its boxes' centres and
+// steps mapped, each box's widths those of the box bounding its mapped box.
+fn footprint_in(f: Footprint, m: mat3x3f) -> Footprint {
+    let bounds = mat3x3f(abs(m[0]), abs(m[1]), abs(m[2]));
+    return Footprint(bounds * f.w, m * f.step, f.taps);
+}
+
 // checker averaged over footprint f: per box, the product of the filtered
 // square waves is the filtered parity; the boxes' mean mixes a and b.
 fn checker_box(p: vec3f, size: f32, phase: vec3f, a: vec3f, b: vec3f, f: Footprint) -> vec3f {

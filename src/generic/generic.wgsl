@@ -93,6 +93,9 @@ struct Object {
     material: u32,
     // 1 when the object blocks shadow rays.
     shadows: u32,
+    // World space to the space its texture lies in, by rows (the linear
+    // part's row, the offset); the identity for world space.
+    frame: array<vec4f, 3>,
 }
 
 const PATTERN_SOLID: u32 = 0u;
@@ -394,6 +397,8 @@ fn offset_origin(p: vec3f, o: vec3f, n: vec3f) -> vec3f {
 
 // library: footprint
 
+// library: footprint_in
+
 // library: checker_box
 
 // library: stripes_box
@@ -414,14 +419,22 @@ struct Surface {
 // footprint fp (zero widths: the point value); the outside index only when
 // the hit spawns rays (`bounce`), the only time it is read.
 fn surface_at(k: u32, p: vec3f, n_out: vec3f, fp: Footprint, bounce: bool) -> Surface {
-    let m = materials[objects[k].material];
+    let obj = objects[k];
+    let m = materials[obj.material];
     var color = m.color_a;
     if m.pattern != PATTERN_SOLID {
-        let q = (p + header.origin) - n_out * m.epsilon;
+        // In the texture's space (docs/semantics.md §5): the object's own,
+        // or the world's through the identity.
+        let world = (p + header.origin) - n_out * m.epsilon;
+        let f = obj.frame;
+        let q = vec3f(dot(f[0], vec4f(world, 1.0)), dot(f[1], vec4f(world, 1.0)), dot(f[2], vec4f(world, 1.0)));
+        let linear = transpose(mat3x3f(f[0].xyz, f[1].xyz, f[2].xyz));
+        let mapped = footprint_in(fp, linear);
         if m.pattern == PATTERN_CHECKER {
-            color = checker_box(q, m.scale, vec3f(0.0), m.color_a, m.color_b, fp);
+            color = checker_box(q, m.scale, vec3f(0.0), m.color_a, m.color_b, mapped);
         } else {
-            color = stripes_box(q[m.axis], m.scale, 0.0, m.color_a, m.color_b, fp.step[m.axis], fp.w[m.axis], fp.taps);
+            let axis = m.axis;
+            color = stripes_box(q[axis], m.scale, 0.0, m.color_a, m.color_b, mapped.step[axis], mapped.w[axis], fp.taps);
         }
     }
     var ior_outside = 1.0;

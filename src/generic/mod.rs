@@ -150,7 +150,7 @@ pub struct GpuQuadric {
     pub r3: [f32; 4],
 }
 
-/// An object (WGSL `Object`, storage binding 4). 16 bytes.
+/// An object (WGSL `Object`, storage binding 4). 64 bytes.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
 pub struct GpuObject {
@@ -162,6 +162,10 @@ pub struct GpuObject {
     pub material: u32,
     /// offset 12: 1 when it blocks shadow rays.
     pub shadows: u32,
+    /// offset 16: world space to the space its texture lies in (§5), by
+    /// rows (the linear part's row, the offset): the identity for a texture
+    /// in world space or an object without a transform.
+    pub frame: [[f32; 4]; 3],
 }
 
 /// `GpuMaterial::pattern`: a solid colour.
@@ -269,7 +273,7 @@ const _: () = {
     assert!(STACK_SIZE >= crate::lower::MAX_BOUNCES);
     assert!(size_of::<Header>() == 256);
     assert!(size_of::<GpuQuadric>() == 64);
-    assert!(size_of::<GpuObject>() == 16);
+    assert!(size_of::<GpuObject>() == 64);
     assert!(size_of::<GpuMaterial>() == term_offsets().1);
     assert!(size_of::<GpuLight>() == 64);
 };
@@ -390,6 +394,16 @@ pub fn pack_in_frame(world: &ir::Module, frame: Frame) -> Packed {
             count: object.quadrics.len() as u32,
             material: object.material as u32,
             shadows: u32::from(object.shadows),
+            frame: match module.materials.get(object.material).and_then(|m| object.texture_frame(m)) {
+                Some(f) => {
+                    let row = |i: usize| {
+                        let r = f.linear.row(i);
+                        [r.x as f32, r.y as f32, r.z as f32, f.offset[i] as f32]
+                    };
+                    [row(0), row(1), row(2)]
+                }
+                None => [[1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0]],
+            },
         });
         quadrics.extend(object.quadrics.iter().map(|q| pack_quadric(&q.coeffs)));
     }
@@ -446,8 +460,8 @@ fn pack_quadric(q: &ir::Coeffs) -> GpuQuadric {
 fn pack_material(m: &ir::Material) -> GpuMaterial {
     let (color_a, pattern, color_b, scale, axis) = match m.surface {
         Surface::Solid(c) => (c, PATTERN_SOLID, glam::DVec3::ZERO, 0.0, 0),
-        Surface::Checker { a, b, size } => (a, PATTERN_CHECKER, b, size, 0),
-        Surface::Stripes { a, b, width, axis } => (a, PATTERN_STRIPES, b, width, axis as u32),
+        Surface::Checker { a, b, size, .. } => (a, PATTERN_CHECKER, b, size, 0),
+        Surface::Stripes { a, b, width, axis, .. } => (a, PATTERN_STRIPES, b, width, axis as u32),
     };
     let mut terms = [0.0f32; TERM_WORDS];
     let values = terms::Term::ALL.iter().flat_map(|&t| m.terms.values(t));
@@ -614,16 +628,20 @@ mod tests {
         let point = crate::compile_source(&point, "showcase.ron", &options).unwrap().shader.wgsl;
         let lens = source.replace("fov_y: 40.0)", "fov_y: 40.0, aperture: 0.2)");
         let lens = crate::compile_source(&lens, "showcase.ron", &options).unwrap().shader.wgsl;
-        let tinted = source.replace("mirror: 0.9", "metal: (0.95, 0.64, 0.54)").replace(
-            "lights: [",
-            "lights: [Spot(position: (0.0, 5.0, 2.0), direction: (0.0, -1.0, -0.3), cone: 30.0, hotspot: 20.0), \
+        let tinted = source
+            .replace("mirror: 0.9", "metal: (0.95, 0.64, 0.54)")
+            .replace("offset: 0.0)]),", "offset: 0.0)], transform: (rotate: (0.0, 10.0, 0.0))),")
+            .replace(
+                "lights: [",
+                "lights: [Spot(position: (0.0, 5.0, 2.0), direction: (0.0, -1.0, -0.3), cone: 30.0, hotspot: 20.0), \
              Area(corner: (-1.0, 6.0, 0.0), edges: ((1.0, 0.0, 0.0), (0.0, 0.0, 1.0))),",
-        );
+            );
         let tinted = crate::compile_source(&tinted, "showcase.ron", &options).unwrap().shader.wgsl;
         for (name, text) in crate::codegen::library_definitions() {
             let point_only = ["checker", "stripes"].contains(name);
             let lens_only = ["lens_seed", "lens_offset", "concentric_disk"].contains(name);
-            let metal_only = ["schlick", "largest", "spot_factor", "light_seed", "light_jitter"].contains(name);
+            let metal_only =
+                ["schlick", "largest", "spot_factor", "light_seed", "light_jitter", "footprint_in"].contains(name);
             let in_generic = if point_only { 0 } else { 1 };
             assert_eq!(GENERIC_WGSL.matches(text.as_str()).count(), in_generic, "{name} in the generic shader");
             let compiled = if point_only {
@@ -729,6 +747,7 @@ mod tests {
                 ("count", offset_of!(GpuObject, count)),
                 ("material", offset_of!(GpuObject, material)),
                 ("shadows", offset_of!(GpuObject, shadows)),
+                ("frame", offset_of!(GpuObject, frame)),
             ],
         );
         // The colour and pattern, then the terms' fields from the one list

@@ -43,6 +43,10 @@ pub(super) fn objects(scene: &Scene, slot: &[usize]) -> Result<Vec<ir::Object>, 
             material: slot[material],
             quadrics,
             shadows: object.shadows,
+            frame: (object_matrix != DMat4::IDENTITY).then(|| {
+                let inverse = object_matrix.inverse();
+                ir::Frame { linear: glam::DMat3::from_mat4(inverse), offset: inverse.w_axis.truncate() }
+            }),
         });
     }
     Ok(objects)

@@ -219,6 +219,13 @@ fn area_light(
         .collect())
 }
 
+fn texture_space(space: scene::TextureSpace) -> ir::TextureSpace {
+    match space {
+        scene::TextureSpace::Object => ir::TextureSpace::Object,
+        scene::TextureSpace::World => ir::TextureSpace::World,
+    }
+}
+
 pub(super) fn material(index: usize, name: &str, m: &scene::Material) -> Result<ir::Material, LowerError> {
     let place = Place::root().item("materials", index, format!("material \"{name}\""));
     let at = |field| place.field(field);
@@ -229,16 +236,18 @@ pub(super) fn material(index: usize, name: &str, m: &scene::Material) -> Result<
         }
         (Some(c), None) => ir::Surface::Solid(color(&at("color"), *c)?),
         (None, None) => ir::Surface::Solid(DVec3::ONE),
-        (None, Some(scene::Texture::Checker { a, b, size })) => ir::Surface::Checker {
+        (None, Some(scene::Texture::Checker { a, b, size, space })) => ir::Surface::Checker {
             a: color(&texture.field("a"), *a)?,
             b: color(&texture.field("b"), *b)?,
             size: positive(&texture.field("size"), *size)?,
+            space: texture_space(*space),
         },
-        (None, Some(scene::Texture::Stripes { a, b, width, axis })) => ir::Surface::Stripes {
+        (None, Some(scene::Texture::Stripes { a, b, width, axis, space })) => ir::Surface::Stripes {
             a: color(&texture.field("a"), *a)?,
             b: color(&texture.field("b"), *b)?,
             width: positive(&texture.field("width"), *width)?,
             axis: axis.index(),
+            space: texture_space(*space),
         },
     };
     let terms = terms(m, &at)?;

@@ -1,8 +1,8 @@
 //! Shading: which `surface_at` case shades each object, and which objects
 //! the index outside a dielectric tests.
 //!
-//! One case per material the scene uses, in the order objects first use
-//! them; case k has the label k + 1, the `hit.surface` of its members (the
+//! One case per material the scene uses (and, for a texture in object
+//! space, per object frame), in the order objects first use them; case k has the label k + 1, the `hit.surface` of its members (the
 //! literal routines return it, the table's records carry it). With nested
 //! dielectrics, the index just outside a dielectric at a hit is that of the
 //! last other dielectric containing the point (docs/semantics.md §6): one
@@ -41,6 +41,10 @@ pub struct SurfaceCase {
     /// Its colour in the tracing frame.
     #[serde(skip)]
     pub colour: CaseColour,
+    /// The object space its texture lies in (§5), shared by its members;
+    /// None for world space (or no texture, or members without transforms).
+    #[serde(skip)]
+    pub frame: Option<ir::Frame>,
 }
 
 /// A material's colour as the shader evaluates it in a tracing frame whose
@@ -52,8 +56,11 @@ pub struct SurfaceCase {
 pub enum CaseColour {
     /// One colour.
     Solid(DVec3),
-    /// checker(p − n_out·inset, size, phase, even, odd).
+    /// checker(p − n_out·inset, size, phase, even, odd), p first mapped
+    /// by `linear` where the texture lies in object space.
     Checker {
+        /// The linear part of the map to the object's space, if any.
+        linear: Option<glam::DMat3>,
         /// How far inside the surface it is evaluated (size · TEXTURE_INSET).
         inset: f64,
         /// Side of a cell.
@@ -65,8 +72,11 @@ pub enum CaseColour {
         /// See `even`.
         odd: DVec3,
     },
-    /// stripes((p − n_out·inset)[axis], width, phase, even, odd).
+    /// stripes((p − n_out·inset)[axis], width, phase, even, odd), p first
+    /// mapped by `linear` where the texture lies in object space.
     Stripes {
+        /// The linear part of the map to the object's space, if any.
+        linear: Option<glam::DMat3>,
         /// How far inside the surface it is evaluated (width · TEXTURE_INSET).
         inset: f64,
         /// 0, 1 or 2 for x, y or z.
@@ -83,8 +93,12 @@ pub enum CaseColour {
 }
 
 impl CaseColour {
-    /// `surface` seen from a frame with origin `origin`.
-    pub fn of(surface: &Surface, origin: DVec3) -> CaseColour {
+    /// `surface` seen from a frame with origin `origin`, its texture in the
+    /// object space `frame` takes world points to (None: world space).
+    /// There q = L·(p + origin) + offset = L·p + c: c takes origin's part.
+    pub fn of(surface: &Surface, origin: DVec3, frame: Option<&ir::Frame>) -> CaseColour {
+        let linear = frame.map(|f| f.linear);
+        let origin = frame.map_or(origin, |f| f.point(origin));
         let split = |v: DVec3, cell: f64| {
             let cells = (v / cell).floor();
             let odd = (cells.x + cells.y + cells.z).rem_euclid(2.0) == 1.0;
@@ -93,17 +107,17 @@ impl CaseColour {
         let ordered = |a, b, odd: bool| if odd { (b, a) } else { (a, b) };
         match *surface {
             Surface::Solid(c) => CaseColour::Solid(c),
-            Surface::Checker { a, b, size } => {
+            Surface::Checker { a, b, size, .. } => {
                 let (phase, odd) = split(origin, size);
                 let (even, odd) = ordered(a, b, odd);
-                CaseColour::Checker { inset: size * TEXTURE_INSET, size, phase, even, odd }
+                CaseColour::Checker { linear, inset: size * TEXTURE_INSET, size, phase, even, odd }
             }
-            Surface::Stripes { a, b, width, axis } => {
+            Surface::Stripes { a, b, width, axis, .. } => {
                 let mut along = DVec3::ZERO;
                 along[axis] = origin[axis];
                 let (phase, odd) = split(along, width);
                 let (even, odd) = ordered(a, b, odd);
-                CaseColour::Stripes { inset: width * TEXTURE_INSET, axis, width, phase: phase[axis], even, odd }
+                CaseColour::Stripes { linear, inset: width * TEXTURE_INSET, axis, width, phase: phase[axis], even, odd }
             }
         }
     }
@@ -118,11 +132,14 @@ pub(super) fn decide(
     let mut cases: Vec<SurfaceCase> = Vec::new();
     let mut labels = Vec::with_capacity(module.objects.len());
     for (oi, object) in module.objects.iter().enumerate() {
-        let k = match cases.iter().position(|c| c.material == object.material) {
+        let material = &module.materials[object.material];
+        // A texture in object space takes a case per object frame.
+        let frame = object.texture_frame(material).copied();
+        let k = match cases.iter().position(|c| c.material == object.material && c.frame == frame) {
             Some(k) => k,
             None => {
-                let colour = CaseColour::of(&module.materials[object.material].surface, module.origin);
-                cases.push(SurfaceCase { material: object.material, members: Vec::new(), colour });
+                let colour = CaseColour::of(&material.surface, module.origin, frame.as_ref());
+                cases.push(SurfaceCase { material: object.material, members: Vec::new(), colour, frame });
                 cases.len() - 1
             }
         };

@@ -43,7 +43,7 @@ pub fn surface_color(surface: &Surface, p: DVec3, n_out: DVec3, footprint: &Foot
     let centres = |q: DVec3| (0..footprint.taps).map(move |i| q + footprint.step * (f64::from(i) - 0.5 * (taps - 1.0)));
     match *surface {
         Surface::Solid(c) => c,
-        Surface::Checker { a, b, size } => {
+        Surface::Checker { a, b, size, .. } => {
             let q = p - n_out * (size * crate::ir::TEXTURE_INSET);
             let k = footprint.w / size;
             let parity: f64 = centres(q)
@@ -52,7 +52,7 @@ pub fn surface_color(surface: &Surface, p: DVec3, n_out: DVec3, footprint: &Foot
                 .sum();
             b.lerp(a, 0.5 + 0.5 * parity / taps)
         }
-        Surface::Stripes { a, b, width, axis } => {
+        Surface::Stripes { a, b, width, axis, .. } => {
             let q = p - n_out * (width * crate::ir::TEXTURE_INSET);
             let parity: f64 = centres(q).map(|c| square_box(c[axis] / width, footprint.w[axis] / width)).sum();
             b.lerp(a, 0.5 + 0.5 * parity / taps)
@@ -90,6 +90,14 @@ impl Footprint {
 
     /// The hit point alone.
     pub const POINT: Footprint = Footprint { w: DVec3::ZERO, step: DVec3::ZERO, taps: 1 };
+
+    /// The footprint in a space the linear map `m` takes world space to
+    /// (§5): the boxes' centres and steps mapped, each box's widths those
+    /// of the box bounding its mapped box, |m|·w.
+    pub fn mapped(&self, m: &glam::DMat3) -> Footprint {
+        let abs = glam::DMat3::from_cols(m.x_axis.abs(), m.y_axis.abs(), m.z_axis.abs());
+        Footprint { w: abs * self.w, step: *m * self.step, taps: self.taps }
+    }
 
     /// The footprint of a cone `width` across, for a ray along unit d
     /// meeting a surface of unit normal n: an ellipse `width` across the
@@ -270,7 +278,18 @@ impl Tracer<'_> {
         let n = if entering { n_out } else { -n_out };
         // The cone's width at the hit; children start with it (§5).
         let width = width + self.spread * hit.t;
-        let color = surface_color(&material.surface, p + self.origin, n_out, &Footprint::of(d, n_out, width));
+        let footprint = Footprint::of(d, n_out, width);
+        let world = p + self.origin;
+        let color = match module.objects[hit.object].texture_frame(material) {
+            // In the object's own space: q = F(p − ε·n) = F(p) − ε·L·n (§5).
+            Some(frame) => surface_color(
+                &material.surface,
+                frame.point(world),
+                frame.linear * n_out,
+                &footprint.mapped(&frame.linear),
+            ),
+            None => surface_color(&material.surface, world, n_out, &footprint),
+        };
         let mut radiance = module.ambient * color + self.direct(material, color, p, n, d, key);
         // What the medium this ray crossed lets through (§4.3): the object it
         // leaves, or the dielectric around the one it enters.

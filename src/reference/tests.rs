@@ -50,6 +50,7 @@ fn object(material: usize, quadrics: &[Coeffs]) -> Object {
         material,
         quadrics: quadrics.iter().map(|&coeffs| Quadric::new("Quadric", coeffs)).collect(),
         shadows: true,
+        frame: None,
     }
 }
 
@@ -348,11 +349,11 @@ fn mirror_reflects_the_background_while_depth_allows() {
 fn checker_uses_the_floor_toward_minus_infinity_below_the_surface() {
     // On the plane y = 0 with n = y, q.y = −0.001: floor −1.
     let (a, b) = (DVec3::ONE, DVec3::ZERO);
-    let checker = Surface::Checker { a, b, size: 1.0 };
+    let checker = Surface::Checker { a, b, size: 1.0, space: crate::ir::TextureSpace::World };
     assert_eq!(surface_color(&checker, v(0.5, 0.0, 0.5), DVec3::Y, &Footprint::POINT), b); // 0 − 1 + 0
     assert_eq!(surface_color(&checker, v(1.5, 0.0, 0.5), DVec3::Y, &Footprint::POINT), a); // 1 − 1 + 0
     assert_eq!(surface_color(&checker, v(-0.5, 0.0, 0.5), DVec3::Y, &Footprint::POINT), a); // −1 − 1 + 0
-    let stripes = Surface::Stripes { a, b, width: 2.0, axis: 0 };
+    let stripes = Surface::Stripes { a, b, width: 2.0, axis: 0, space: crate::ir::TextureSpace::World };
     assert_eq!(surface_color(&stripes, v(-1.0, 0.0, 0.0), DVec3::Y, &Footprint::POINT), b); // ⌊−0.5⌋ = −1
     assert_eq!(surface_color(&stripes, v(-3.0, 0.0, 0.0), DVec3::Y, &Footprint::POINT), a); // ⌊−1.5⌋ = −2
 }

@@ -60,6 +60,10 @@ pub enum Texture {
         b: Vec3,
         /// Side of a cell, > 0.
         size: f64,
+        /// Where the cells lie: in the object's own space (default), moving
+        /// with its transform, or in world space.
+        #[serde(default)]
+        space: TextureSpace,
     },
     /// `a` where floor(p<sub>axis</sub> / width) is even, else `b`.
     Stripes {
@@ -71,5 +75,20 @@ pub enum Texture {
         width: f64,
         /// The axis the stripes change along.
         axis: Axis,
+        /// Where the stripes lie: in the object's own space (default) or in
+        /// world space.
+        #[serde(default)]
+        space: TextureSpace,
     },
+}
+
+/// The space a texture is evaluated in (docs/semantics.md §5).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+pub enum TextureSpace {
+    /// The object's own space, before its `transform`: the texture moves,
+    /// turns and scales with the object.
+    #[default]
+    Object,
+    /// World space: the object moves through a fixed pattern.
+    World,
 }

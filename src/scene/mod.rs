@@ -11,7 +11,7 @@ mod shape;
 pub mod spans;
 pub mod suggest;
 
-pub use material::{Material, Texture};
+pub use material::{Material, Texture, TextureSpace};
 pub use named::NamedMap;
 pub use parse::{ParseError, from_str, parse};
 pub use shape::{Axis, Object, Shape, Transform};

@@ -3,7 +3,7 @@
 //! from z = 8 toward a point near the origin, at 64×48 with 4 samples.
 
 use proptest::prelude::*;
-use quadray::scene::{self, Axis, Light, Material, NamedMap, Object, Scene, Shape, Texture, Transform};
+use quadray::scene::{self, Axis, Light, Material, NamedMap, Object, Scene, Shape, Texture, TextureSpace, Transform};
 use quadray::terms::{FIELDS, Kind};
 
 fn number(lo: f64, hi: f64) -> impl Strategy<Value = f64> {
@@ -108,18 +108,24 @@ fn shape() -> impl Strategy<Value = Shape> {
     ]
 }
 
+/// Object space three times in four (the default), else world space.
+fn space() -> impl Strategy<Value = TextureSpace> {
+    prop::bool::weighted(0.75).prop_map(|o| if o { TextureSpace::Object } else { TextureSpace::World })
+}
+
 /// A material: a colour or texture, and every field of the one list of
 /// terms (`quadray::terms::FIELDS`) drawn from its range, an optional one
 /// absent half the time; written as RON and parsed, as a user's would be.
 fn material() -> impl Strategy<Value = Material> {
     let texture = prop_oneof![
-        (color(), color(), number(0.1, 2.0)).prop_map(|(a, b, size)| Texture::Checker { a, b, size }),
-        (color(), color(), number(0.1, 2.0), axis()).prop_map(|(a, b, width, axis)| Texture::Stripes {
+        (color(), color(), number(0.1, 2.0), space()).prop_map(|(a, b, size, space)| Texture::Checker {
             a,
             b,
-            width,
-            axis
+            size,
+            space
         }),
+        (color(), color(), number(0.1, 2.0), axis(), space())
+            .prop_map(|(a, b, width, axis, space)| { Texture::Stripes { a, b, width, axis, space } }),
     ];
     let surface =
         prop_oneof![Just((None, None)), color().prop_map(|c| (Some(c), None)), texture.prop_map(|t| (None, Some(t)))];

@@ -96,6 +96,9 @@ struct ShadingCtx {
     absorbing: bool,
     metal: bool,
     cast: bool,
+    /// Some case's texture lies in an object's space: `footprint_in` maps
+    /// its footprint (only where textures are filtered).
+    object_space: bool,
     /// Shadow rays cross glass (§4.4): the dielectric cases, in switches,
     /// and the most crossings a shadow ray can make; `counted` where each
     /// crossing counts against the looped form's ray budget.
@@ -166,6 +169,7 @@ pub(super) fn shading(
         absorbing,
         metal: features.has(Term::Metal),
         cast: spec.kernel.casts,
+        object_space: spec.shading.cases.iter().any(|c| c.frame.is_some()),
         glass: spec.glass_shadows(),
         media: media.chunks(MAX_SWITCH_CASES).map(<[MediumCtx]>::to_vec).collect(),
         crossings: crate::codegen::literal::u32_literal(spec.kernel.crossings),
@@ -242,29 +246,46 @@ fn term_value(field: &Field, value: TermValue, live: &mut Live) -> String {
 }
 
 /// The colour expression of a case at hit point p; a filtered texture
-/// averages over the footprint `fp`.
+/// averages over the footprint `fp`. A texture in object space maps the
+/// point, and the footprint by `footprint_in` (§5).
 fn color_expr(colour: CaseColour, filtered: bool, live: &mut Live) -> String {
-    let (box_suffix, footprint) = if filtered { ("_box", ", fp") } else { ("", "") };
+    let matrix = |m: glam::DMat3| {
+        let cols = [m.x_axis, m.y_axis, m.z_axis]
+            .map(|c| format!("{}, {}, {}", f32_literal(c.x), f32_literal(c.y), f32_literal(c.z)));
+        format!("mat3x3f({})", cols.join(", "))
+    };
+    let point = |inset: f64, linear: Option<glam::DMat3>| match linear {
+        Some(m) => format!("{} * (p - n_out * {})", matrix(m), f32_literal(inset)),
+        None => format!("p - n_out * {}", f32_literal(inset)),
+    };
+    let footprint = |linear: Option<glam::DMat3>| match linear {
+        Some(m) => format!("footprint_in(fp, {})", matrix(m)),
+        None => "fp".to_string(),
+    };
     match colour {
         CaseColour::Solid(c) => live.vec3(c),
-        CaseColour::Checker { inset, size, phase, even, odd } => format!(
-            "checker{box_suffix}(p - n_out * {}, {}, {}, {}, {}{footprint})",
-            f32_literal(inset),
+        CaseColour::Checker { linear, inset, size, phase, even, odd } => format!(
+            "checker{}({}, {}, {}, {}, {}{})",
+            if filtered { "_box" } else { "" },
+            point(inset, linear),
             f32_literal(size),
             vec3_literal(phase),
             live.vec3(even),
-            live.vec3(odd)
+            live.vec3(odd),
+            if filtered { format!(", {}", footprint(linear)) } else { String::new() }
         ),
-        CaseColour::Stripes { inset, axis, width, phase, even, odd } => {
+        CaseColour::Stripes { linear, inset, axis, width, phase, even, odd } => {
             let axis = ["x", "y", "z"][axis];
+            let fp = footprint(linear);
             format!(
-                "stripes{box_suffix}((p - n_out * {}).{axis}, {}, {}, {}, {}{})",
-                f32_literal(inset),
+                "stripes{}(({}).{axis}, {}, {}, {}, {}{})",
+                if filtered { "_box" } else { "" },
+                point(inset, linear),
                 f32_literal(width),
                 f32_literal(phase),
                 live.vec3(even),
                 live.vec3(odd),
-                if filtered { format!(", fp.step.{axis}, fp.w.{axis}, fp.taps") } else { String::new() }
+                if filtered { format!(", {fp}.step.{axis}, {fp}.w.{axis}, fp.taps") } else { String::new() }
             )
         }
     }
