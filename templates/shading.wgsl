@@ -154,6 +154,35 @@ fn surface_medium(surface: u32) -> {{ "vec4f" if absorbing else "f32" }} {
 {% endfor %}
     return m;
 }
+
+// What a shadow ray crossing glass at `hit` keeps (§4.4), the ray from o
+// along d and the glass's medium as surface_medium gives it, and where it
+// goes on from: 1 − F, Fresnel from the lower index into the higher at the
+// straight ray's angle (a pane's exact share, whatever the side){{ ", times
+// exp(−σ·t) of the medium before the crossing" if absorbing }}.
+struct Crossing {
+    kept: vec3f,
+    next: vec3f,
+}
+
+fn cross_glass(o: vec3f, d: vec3f, hit: Hit, medium: {{ "vec4f" if absorbing else "f32" }}) -> Crossing {
+    let h = surface_hit(o, d, hit);
+    let ior = medium{{ ".x" if absorbing }};
+{% if nested_ior %}
+    let outside = outside_ior(hit.object, h.p);
+{% else %}
+    let outside = 1.0;
+{% endif %}
+    var kept = vec3f(1.0 - fresnel(d, h.n, min(ior, outside), max(ior, outside)).x);
+{% if absorbing %}
+    var absorption = medium.yzw;
+    if h.entering {
+        absorption = outside_absorption(hit.object, h.p);
+    }
+    kept *= exp(-absorption * hit.t);
+{% endif %}
+    return Crossing(kept, offset_origin(h.p, o, -h.n));
+}
 {% if not cast %}
 
 // What of a light reaches o along d from t_max away (docs/semantics.md
@@ -184,24 +213,10 @@ fn shadow_through(o: vec3f, d: vec3f, t_max: f32) -> vec4f {
             break;
         }
 {% endif %}
-        let h = surface_hit(start, d, hit);
-{% if nested_ior %}
-        let outside = outside_ior(hit.object, h.p);
-{% else %}
-        let outside = 1.0;
-{% endif %}
-        // Fresnel from the lower index into the higher at the straight
-        // ray's angle: a pane's exact share, whatever the side.
-        kept *= 1.0 - fresnel(d, h.n, min(ior, outside), max(ior, outside)).x;
-{% if absorbing %}
-        var absorption = medium.yzw;
-        if h.entering {
-            absorption = outside_absorption(hit.object, h.p);
-        }
-        kept *= exp(-absorption * hit.t);
-{% endif %}
+        let crossing = cross_glass(start, d, hit, medium);
+        kept *= crossing.kept;
         crossed = 1.0;
-        start = offset_origin(h.p, start, -h.n);
+        start = crossing.next;
         left -= hit.t;
     }
     return vec4f(kept, crossed);

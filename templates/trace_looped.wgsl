@@ -210,21 +210,9 @@ fn trace(o0: vec3f, d0: vec3f) -> vec3f {
             if ior > 0.0 {
                 // Glass: the light goes on past the crossing, dimmed, the
                 // next pass casting the rest of its shadow ray.
-                let h = surface_hit(o, d, hit);
-{% if nested %}
-                let outside = outside_ior(hit.object, h.p);
-{% else %}
-                let outside = 1.0;
-{% endif %}
-                through *= 1.0 - fresnel(d, h.n, min(ior, outside), max(ior, outside)).x;
-{% if absorbing %}
-                var absorption = medium.yzw;
-                if h.entering {
-                    absorption = outside_absorption(hit.object, h.p);
-                }
-                through *= exp(-absorption * hit.t);
-{% endif %}
-                beyond = offset_origin(h.p, o, -h.n);
+                let crossing = cross_glass(o, d, hit, medium);
+                through *= crossing.kept;
+                beyond = crossing.next;
                 past = t_max - hit.t;
                 continue;
             }
