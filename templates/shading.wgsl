@@ -65,6 +65,9 @@ fn surface_at(surface: u32, p: vec3f, n_out: vec3f{% if filtered %}, fp: Footpri
         switch surface {
 {% for case in chunk %}
             {{ "default" if loop.last else "case " ~ case.label ~ "u" }}: { // {{ case.comment }}
+{% if case.to_object %}
+                let to_object = {{ case.to_object }}; // world to the object's space
+{% endif %}
                 s = Surface({{ case.fields }});
             }
 {% endfor %}

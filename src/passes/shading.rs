@@ -93,6 +93,14 @@ pub enum CaseColour {
 }
 
 impl CaseColour {
+    /// The linear map to its texture's object space, if it has one.
+    pub fn linear(&self) -> Option<glam::DMat3> {
+        match *self {
+            CaseColour::Checker { linear, .. } | CaseColour::Stripes { linear, .. } => linear,
+            CaseColour::Solid(_) => None,
+        }
+    }
+
     /// `surface` seen from a frame with origin `origin`, its texture in the
     /// object space `frame` takes world points to (None: world space).
     /// There q = L·(p + origin) + offset = L·p + c: c takes origin's part.

@@ -54,6 +54,9 @@ struct CaseCtx {
     comment: String,
     /// The `Surface(...)` constructor arguments.
     fields: String,
+    /// A texture in object space: the linear map to it, bound as
+    /// `to_object` before the constructor.
+    to_object: Option<String>,
 }
 
 /// What shading.wgsl receives.
@@ -249,17 +252,12 @@ fn term_value(field: &Field, value: TermValue, live: &mut Live) -> String {
 /// averages over the footprint `fp`. A texture in object space maps the
 /// point, and the footprint by `footprint_in` (§5).
 fn color_expr(colour: CaseColour, filtered: bool, live: &mut Live) -> String {
-    let matrix = |m: glam::DMat3| {
-        let cols = [m.x_axis, m.y_axis, m.z_axis]
-            .map(|c| format!("{}, {}, {}", f32_literal(c.x), f32_literal(c.y), f32_literal(c.z)));
-        format!("mat3x3f({})", cols.join(", "))
-    };
     let point = |inset: f64, linear: Option<glam::DMat3>| match linear {
-        Some(m) => format!("{} * (p - n_out * {})", matrix(m), f32_literal(inset)),
+        Some(_) => format!("to_object * (p - n_out * {})", f32_literal(inset)),
         None => format!("p - n_out * {}", f32_literal(inset)),
     };
     let footprint = |linear: Option<glam::DMat3>| match linear {
-        Some(m) => format!("footprint_in(fp, {})", matrix(m)),
+        Some(_) => "footprint_in(fp, to_object)".to_string(),
         None => "fp".to_string(),
     };
     match colour {
@@ -291,6 +289,12 @@ fn color_expr(colour: CaseColour, filtered: bool, live: &mut Live) -> String {
     }
 }
 
+/// `mat3x3f(...)` of a matrix's columns as literals.
+fn matrix_literal(m: glam::DMat3) -> String {
+    let cols = [m.x_axis, m.y_axis, m.z_axis].map(vec3_literal);
+    format!("mat3x3f({})", cols.join(", "))
+}
+
 /// One `switch` case per material (the shading pass's cases).
 fn surface_cases(module: &ir::Module, spec: &Specialization, names: &Names, live: &mut Live) -> Vec<CaseCtx> {
     let features = &spec.features;
@@ -314,6 +318,7 @@ fn surface_cases(module: &ir::Module, spec: &Specialization, names: &Names, live
                 label: k as u32 + 1,
                 comment: format!("material \"{}\": {objects}", names.materials[mi]),
                 fields: fields.join(", "),
+                to_object: case.colour.linear().map(matrix_literal),
             }
         })
         .collect()
