@@ -67,6 +67,9 @@ fn surface_at(surface: u32, p: vec3f, n_out: vec3f{% if filtered %}, fp: Footpri
             {{ "default" if loop.last else "case " ~ case.label ~ "u" }}: { // {{ case.comment }}
 {% if case.to_object %}
                 let to_object = {{ case.to_object }}; // world to the object's space
+{% if filtered %}
+                let fp_object = footprint_in(fp, to_object);
+{% endif %}
 {% endif %}
                 s = Surface({{ case.fields }});
             }

@@ -1,7 +1,8 @@
 //! Box-filtered textures (docs/semantics.md §5.1): the filter is the average
 //! of the square wave, worked out here by quadrature; a far checker at one
 //! sample is near the picture many point samples converge to, and far
-//! nearer than the point-sampled one; every renderer filters alike.
+//! nearer than the point-sampled one; every renderer filters alike; a
+//! texture in object space keeps its phase 1e5 from the origin.
 
 mod common;
 
@@ -94,5 +95,54 @@ fn every_renderer_filters_alike() {
         let point = module("Point", samples);
         let point_picture = quadray::render(gpu, &point, Default::default()).unwrap();
         assert!(rmse(&point_picture, &reference) > 0.02, "{samples} samples");
+    }
+}
+
+/// A turned, unevenly scaled box with a checker in its own space (§5),
+/// seen from a camera that moves with it: at (30000, −12000, 80000) the
+/// picture is the one at the origin, in the reference and on the GPU, the
+/// texture's phase split off in f64 (whole cells from the frame's origin
+/// mapped into the object's space) rather than rounded away in f32.
+#[test]
+fn an_object_space_texture_keeps_its_phase_far_from_the_origin() {
+    let scene = |[x, y, z]: [f64; 3]| {
+        format!(
+            r#"Scene(
+                camera: (eye: ({}, {}, {}), look_at: ({x}, {}, {z}), fov_y: 40.0),
+                image: (width: 96, height: 72),
+                ambient: (1.0, 1.0, 1.0),
+                materials: {{ "cubes": (texture: Checker(a: (1.0, 0.0, 0.0), b: (0.0, 0.0, 1.0), size: 0.3), diffuse: 0.0) }},
+                objects: [(name: "box", material: "cubes", shape: [
+                    Slab(normal: (1.0, 0.0, 0.0), min: -1.0, max: 1.0),
+                    Slab(normal: (0.0, 1.0, 0.0), min: -1.0, max: 1.0),
+                    Slab(normal: (0.0, 0.0, 1.0), min: -1.0, max: 1.0),
+                ], transform: (translate: ({x}, {}, {z}), rotate: (25.0, 40.0, 10.0), scale: (0.9, 0.6, 0.7)))],
+            )"#,
+            x + 0.5,
+            y + 2.5,
+            z + 4.0,
+            y + 0.2,
+            y + 0.2,
+        )
+    };
+    let near = scene([0.0; 3]);
+    let far = scene([30000.0, -12000.0, 80000.0]);
+    let compile = |s: &str| quadray::compile_source(s, "box.ron", &Default::default()).unwrap();
+    let (near, far) = (compile(&near), compile(&far));
+    let mut pictures = vec![(
+        "reference",
+        quadray::reference::render(&near.ir, &Default::default()),
+        quadray::reference::render(&far.ir, &Default::default()),
+    )];
+    if let Some(gpu) = common::gpu() {
+        let render = |c: &quadray::Compiled| quadray::render(gpu, c, Default::default()).unwrap();
+        pictures.push(("gpu", render(&near), render(&far)));
+    }
+    for (renderer, a, b) in pictures {
+        let (a, b) = (a.to_srgb8(), b.to_srgb8());
+        let differing = a.pixels().zip(b.pixels()).filter(|(p, q)| (0..3).any(|c| p[c].abs_diff(q[c]) > 1)).count();
+        let red = a.pixels().filter(|p| p[0] > 200).count();
+        assert!(red > 300, "{renderer}: {red} pixels of the box's red cells");
+        assert!(differing <= 3, "{renderer}: {differing} pixels differ between the origin and 1e5 away");
     }
 }

@@ -158,10 +158,17 @@ pub fn generic_iterations(
     rays: f64,
     samples: u32,
 ) -> f64 {
-    let per_pass: usize = quadric_counts.iter().map(|&q| 1 + q + 2 * q * q).sum();
+    let per_pass = generic_pass_iterations(quadric_counts);
     let per_shadow = per_pass + 1 + (2 * per_pass + 1) * crossings as usize;
     let per_ray = (per_pass + per_shadow * lights) as f64 + f64::from(taps);
     rays * per_ray + f64::from(sample_loop_iterations(samples))
+}
+
+/// Loop iterations of one of the generic shader's passes over the objects
+/// (quadrics of each object as counted): per object its loop's, its
+/// quadrics' and each candidate's inside tests against the others.
+pub fn generic_pass_iterations(quadric_counts: &[usize]) -> usize {
+    quadric_counts.iter().map(|&q| 1 + q + 2 * q * q).sum()
 }
 
 /// Iterations of a pixel's sample loop: one per sample, none for one

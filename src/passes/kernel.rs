@@ -456,7 +456,7 @@ pub(super) fn decide(
 /// `rays` is [`ray_bound`] times the samples.
 pub fn generic_crossing_budget(module: &ir::Module, rays: f64) -> u32 {
     let counts: Vec<usize> = module.objects.iter().map(|o| o.quadrics.len()).collect();
-    let per_pass: usize = counts.iter().map(|&q| 1 + q + 2 * q * q).sum();
+    let per_pass = super::cost::generic_pass_iterations(&counts);
     let rest = generic_iterations(&counts, module.lights.len(), 0, tap_iterations(module), rays, module.image.samples);
     let left = (f64::from(LOOP_ITERATIONS) - rest).max(f64::from(LOOP_ITERATIONS / 2));
     (left / (2 * per_pass + 1) as f64) as u32

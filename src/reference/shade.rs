@@ -212,7 +212,6 @@ pub fn through(module: &Module, ray: &Ray, t_max: f64) -> Shadow {
     let mut kept = DVec3::ONE;
     let mut crossed = false;
     let mut last = 0.0;
-    let absorbs = module.materials.iter().any(|m| m.terms.absorption != DVec3::ZERO);
     while let Some(hit) = nearest(module, ray, last, t_max, true) {
         let Some(material) = module.objects.get(hit.object).and_then(|o| module.materials.get(o.material)) else {
             return Shadow::Blocked;
@@ -225,18 +224,26 @@ pub fn through(module: &Module, ray: &Ray, t_max: f64) -> Shadow {
         // From the lower index into the higher, at the straight ray's angle.
         let outside = outside_ior(module, hit.object, p);
         let (f, _) = fresnel(hit.normal.dot(ray.dir).abs(), outside.min(eta), outside.max(eta));
-        let absorption = if !entering {
-            material.terms.absorption
-        } else if absorbs {
-            outside_medium(module, hit.object, p).map_or(DVec3::ZERO, |m| m.terms.absorption)
-        } else {
-            DVec3::ZERO
-        };
+        let absorption = segment_absorption(module, hit.object, material, p, entering);
         kept *= (1.0 - f) * (-absorption * (hit.t - last)).exp();
         crossed = true;
         last = hit.t;
     }
     if crossed { Shadow::Through(kept) } else { Shadow::Clear }
+}
+
+/// The absorption per unit length of the medium a ray crossed to hit object
+/// `k` (of `material`) at p (§4.3): the object it leaves, or the dielectric
+/// around the one it enters. That search looks at every object, so it is
+/// made only where some material absorbs (O(materials) to know).
+fn segment_absorption(module: &Module, k: usize, material: &Material, p: DVec3, entering: bool) -> DVec3 {
+    if !entering {
+        material.terms.absorption
+    } else if module.materials.iter().any(|m| m.terms.absorption != DVec3::ZERO) {
+        outside_medium(module, k, p).map_or(DVec3::ZERO, |m| m.terms.absorption)
+    } else {
+        DVec3::ZERO
+    }
 }
 
 /// Recursive Whitted tracer over one module.
@@ -291,18 +298,8 @@ impl Tracer<'_> {
             None => surface_color(&material.surface, world, n_out, &footprint),
         };
         let mut radiance = module.ambient * color + self.direct(material, color, p, n, d, key);
-        // What the medium this ray crossed lets through (§4.3): the object it
-        // leaves, or the dielectric around the one it enters.
-        // The search for the medium around an entered object looks at every
-        // object: only where some material absorbs (O(materials) to know).
-        let absorbs = |m: &Material| m.terms.absorption != DVec3::ZERO;
-        let absorption = if !entering {
-            material.terms.absorption
-        } else if module.materials.iter().any(absorbs) {
-            outside_medium(module, hit.object, p).map_or(DVec3::ZERO, |m| m.terms.absorption)
-        } else {
-            DVec3::ZERO
-        };
+        // What the medium this ray crossed lets through (§4.3).
+        let absorption = segment_absorption(module, hit.object, material, p, entering);
         let kept = if absorption == DVec3::ZERO { DVec3::ONE } else { (-absorption * hit.t).exp() };
         let weight = weight * kept;
 

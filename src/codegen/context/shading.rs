@@ -55,7 +55,8 @@ struct CaseCtx {
     /// The `Surface(...)` constructor arguments.
     fields: String,
     /// A texture in object space: the linear map to it, bound as
-    /// `to_object` before the constructor.
+    /// `to_object` before the constructor (and, filtered, the footprint
+    /// mapped by it as `fp_object`).
     to_object: Option<String>,
 }
 
@@ -257,7 +258,7 @@ fn color_expr(colour: CaseColour, filtered: bool, live: &mut Live) -> String {
         None => format!("p - n_out * {}", f32_literal(inset)),
     };
     let footprint = |linear: Option<glam::DMat3>| match linear {
-        Some(_) => "footprint_in(fp, to_object)".to_string(),
+        Some(_) => "fp_object".to_string(),
         None => "fp".to_string(),
     };
     match colour {
