@@ -60,6 +60,8 @@ pub struct ObjectReport {
     pub casts_shadows: bool,
     /// Its quadrics, one per shape, in order.
     pub quadrics: Vec<QuadricReport>,
+    /// Its solid in words, for a difference, union or merge (§2.3).
+    pub solid: Option<String>,
 }
 
 /// One quadric of an object.
@@ -135,6 +137,7 @@ pub fn report(compiled: &Compiled, unspecialized: Option<&Compiled>, scene: &str
             name: o.name.clone(),
             material: ir.materials[o.material].name.clone(),
             casts_shadows: o.shadows,
+            solid: o.solid.as_ref().map(|s| crate::passes::solid::describe(s, o.quadrics.len(), ids.start)),
             quadrics: o
                 .quadrics
                 .iter()
@@ -309,6 +312,9 @@ impl std::fmt::Display for Report {
         for o in &self.objects {
             let shadows = if o.casts_shadows { "" } else { ", casts no shadow" };
             writeln!(out, "  \"{}\" (material \"{}\"{shadows})", o.name, o.material)?;
+            if let Some(solid) = &o.solid {
+                writeln!(out, "    {solid}")?;
+            }
             for q in &o.quadrics {
                 writeln!(out, "    {:<4} {:<12} {}", q.function, q.kind, q.routine)?;
                 writeln!(out, "         {}", polynomial(&q.coefficients))?;

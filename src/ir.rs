@@ -458,7 +458,8 @@ impl Frame {
     }
 }
 
-/// A solid: the points inside all of its quadrics (§2).
+/// A scene object: the points inside all of its quadrics (§2), or its
+/// solid's interior (§2.3).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Object {
     /// Its name in the scene; no two objects share one.
@@ -473,6 +474,84 @@ pub struct Object {
     /// (§5); None for an object without a transform (its space is the
     /// world's).
     pub frame: Option<Frame>,
+    /// How its quadrics make its interior where that is more than their
+    /// intersection: a difference, union or merge (§2.3). None: the
+    /// intersection of every quadric.
+    pub solid: Option<Solid>,
+}
+
+/// An interior built from the object's quadrics (§2.3): the union of its
+/// bodies. A union keeps each body's surfaces where it lies inside another
+/// (POV-Ray's `union`); the parts of one body merge (POV-Ray's `merge`).
+///
+/// The quadrics of a cut are complemented when lowered (their coefficients
+/// negated), so every quadric's inside lies toward the interior and its
+/// gradient points out of it, and the interior is monotone in the insides:
+/// a part holds a point inside all of its kept quadrics and, for each cut,
+/// inside one of the cut's quadrics at least.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Solid {
+    /// At least one; bodies are disjoint in their quadrics.
+    pub bodies: Vec<Body>,
+}
+
+/// A body of a [`Solid`]: the union of its parts, without surfaces inside it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Body {
+    /// At least one.
+    pub parts: Vec<Part>,
+}
+
+/// A part of a [`Body`]: the intersection of `keep`, less each cut.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Part {
+    /// Indices into the object's quadrics; at least one.
+    pub keep: Vec<usize>,
+    /// Each a cut's quadrics (complemented): a point of the part is inside
+    /// one of them at least.
+    pub cuts: Vec<Vec<usize>>,
+}
+
+impl Part {
+    /// Whether the point whose insides `inside(j)` gives is in the part.
+    pub fn contains(&self, inside: &impl Fn(usize) -> bool) -> bool {
+        self.keep.iter().all(|&j| inside(j)) && self.cuts.iter().all(|cut| cut.iter().any(|&j| inside(j)))
+    }
+
+    /// The object's quadrics the part names.
+    pub fn quadrics(&self) -> impl Iterator<Item = usize> + '_ {
+        self.keep.iter().chain(self.cuts.iter().flatten()).copied()
+    }
+}
+
+impl Body {
+    /// Whether the point whose insides `inside(j)` gives is in the body.
+    pub fn contains(&self, inside: &impl Fn(usize) -> bool) -> bool {
+        self.parts.iter().any(|part| part.contains(inside))
+    }
+
+    /// Whether the body names quadric `i`.
+    pub fn names(&self, i: usize) -> bool {
+        self.parts.iter().any(|part| part.quadrics().any(|j| j == i))
+    }
+}
+
+impl Solid {
+    /// Whether the point whose insides `inside(j)` gives is in the interior.
+    pub fn contains(&self, inside: &impl Fn(usize) -> bool) -> bool {
+        self.bodies.iter().any(|body| body.contains(inside))
+    }
+
+    /// Whether a point on quadric `i`, inside the others where `inside(j)`
+    /// says so, is on the surface (§2.3): its body holds the point on one
+    /// side of quadric `i` and not on the other. `inside(i)` is not asked.
+    pub fn crosses(&self, i: usize, inside: &impl Fn(usize) -> bool) -> bool {
+        self.bodies.iter().filter(|body| body.names(i)).any(|body| {
+            let within = body.contains(&|j| j == i || inside(j));
+            let without = body.contains(&|j| j != i && inside(j));
+            within && !without
+        })
+    }
 }
 
 impl Object {
@@ -480,6 +559,24 @@ impl Object {
     /// texture lies in object space and the object has a transform.
     pub fn texture_frame(&self, material: &Material) -> Option<&Frame> {
         self.frame.as_ref().filter(|_| material.surface.in_object_space())
+    }
+
+    /// Whether the point whose insides of the object's quadrics `inside(j)`
+    /// gives is in the interior: inside every quadric, or its solid's rule.
+    pub fn contains(&self, inside: impl Fn(usize) -> bool) -> bool {
+        match &self.solid {
+            None => (0..self.quadrics.len()).all(inside),
+            Some(solid) => solid.contains(&inside),
+        }
+    }
+
+    /// Whether a point on quadric `i` is on the object's surface, given the
+    /// insides of its other quadrics there (§2.2, §2.3).
+    pub fn crosses(&self, i: usize, inside: impl Fn(usize) -> bool) -> bool {
+        match &self.solid {
+            None => (0..self.quadrics.len()).all(|j| j == i || inside(j)),
+            Some(solid) => solid.crosses(i, &inside),
+        }
     }
 }
 
@@ -516,6 +613,12 @@ impl Quadric {
     /// that hold its square.
     pub fn moved(&self, to: &DMat4) -> Self {
         Self::placed(self.source, self.shape, *to * self.placement)
+    }
+
+    /// The complement (§2.3): −f, whose inside is the shape's outside and
+    /// whose gradient points into the shape.
+    pub fn complement(&self) -> Self {
+        Self { shape: self.shape.negated(), coeffs: self.coeffs.negated(), ..self.clone() }
     }
 }
 
@@ -565,6 +668,12 @@ pub struct Coeffs {
 }
 
 impl Coeffs {
+    /// −f: the closure of the outside of f (§2.3's complement).
+    pub fn negated(&self) -> Coeffs {
+        let [xx, yy, zz, xy, xz, yz, x, y, z, c] = self.to_array().map(|v| -v);
+        Coeffs { xx, yy, zz, xy, xz, yz, x, y, z, c }
+    }
+
     /// The ten coefficients in declaration order.
     pub fn to_array(&self) -> [f64; 10] {
         [self.xx, self.yy, self.zz, self.xy, self.xz, self.yz, self.x, self.y, self.z, self.c]

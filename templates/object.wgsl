@@ -1,5 +1,5 @@
 
-// object "{{ name }}": {{ quadrics | length }} quadric{{ "s" if quadrics | length > 1 }}, material "{{ material }}"
+// object "{{ name }}": {% if kind %}a {{ kind }} of {% endif %}{{ quadrics | length }} quadric{{ "s" if quadrics | length > 1 }}, material "{{ material }}"
 fn o{{ id }}_hit(o: vec3f, d: vec3f) -> Candidate {
 {% if bounds %}
     if !hits_box(o, d, {{ bounds[0] }}, {{ bounds[1] }}) {
@@ -11,7 +11,7 @@ fn o{{ id }}_hit(o: vec3f, d: vec3f) -> Candidate {
 {% endfor %}
     var best = Candidate(T_FAR, 0u);
 {% for c in candidates %}
-    if ({{ c.root }} > 0.0) & ({{ c.root }} < best.t){% for test in c.inside %} & in_span({{ test }}, {{ c.root }}){% endfor %} {
+    if ({{ c.root }} > 0.0) & ({{ c.root }} < best.t){% for test in c.inside %} & {{ test }}{% endfor %} {
         best = Candidate({{ c.root }}, {{ c.quadric }}u);
     }
 {% endfor %}
@@ -20,6 +20,6 @@ fn o{{ id }}_hit(o: vec3f, d: vec3f) -> Candidate {
 {% if with_inside %}
 
 fn o{{ id }}_inside(p: vec3f) -> bool {
-    return {% for q in quadrics %}{{ " && " if not loop.first }}q{{ q }}_value(p) <= 0.0{% endfor %};
+    return {{ inside }};
 }
 {% endif %}

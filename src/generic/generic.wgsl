@@ -18,7 +18,7 @@
 // ABI shared with generated shaders: the tile uniform qr_tile at group 0
 // binding 0, the storage buffer qr_output at group 0 binding 1 (one vec4f per
 // pixel of the tile, row-major, the unclamped linear average of the samples), the
-// compute entry point qr_main. The scene lives at bindings 2..=6.
+// compute entry point qr_main. The scene lives at bindings 2..=7.
 
 struct QrTile {
     origin: vec2u,
@@ -86,7 +86,9 @@ struct Quadric {
     r3: vec4f,
 }
 
-// An object: the intersection of quadrics first .. first + count.
+// An object: the intersection of quadrics first .. first + count, or with
+// parts > 0 the solid (docs/semantics.md §2.3) whose parts are
+// solids[solid .. solid + parts].
 struct Object {
     first: u32,
     count: u32,
@@ -96,6 +98,9 @@ struct Object {
     // World space to the space its texture lies in, by rows (the linear
     // part's row, the offset); the identity for world space.
     frame: array<vec4f, 3>,
+    solid: u32,
+    parts: u32,
+    pad: vec2u,
 }
 
 const PATTERN_SOLID: u32 = 0u;
@@ -137,13 +142,17 @@ struct Light {
 }
 
 @group(0) @binding(2) var<uniform> header: Header;
-// The host loads a module with these four in uniform buffers of fixed
+// The host loads a module with these five in uniform buffers of fixed
 // length for scenes that fit them (lavapipe reads a storage buffer one lane
 // and one component at a time, a uniform buffer in vector gathers).
 @group(0) @binding(3) var<storage, read> quadrics: array<Quadric>;
 @group(0) @binding(4) var<storage, read> objects: array<Object>;
 @group(0) @binding(5) var<storage, read> materials: array<Material>;
 @group(0) @binding(6) var<storage, read> lights: array<Light>;
+// A solid's part: (its body's quadrics, the quadrics it keeps, its first
+// cut's index here, its cuts), each set a mask of the object's quadrics
+// (bit j: quadric first + j); a cut: (the mask of its quadrics, 0, 0, 0).
+@group(0) @binding(7) var<storage, read> solids: array<vec4u>;
 
 const T_FAR: f32 = 1e30f;
 
@@ -172,6 +181,10 @@ const ONE_LIGHT: bool = false;
 // Whether some dielectric absorbs (docs/semantics.md §4.3). The host loads a
 // module with this false otherwise, which looks up no medium at a hit.
 const ABSORBS: bool = true;
+
+// Whether some object is a difference, union or merge (§2.3). The host
+// loads a module with this false otherwise, which tests no solid.
+const SOLIDS: bool = true;
 
 // library: Span
 
@@ -253,11 +266,71 @@ fn pair_candidate(s: Span, other: Span, q: u32, best: Candidate) -> Candidate {
     return c;
 }
 
+// The insides at t of the quadrics of obj but its i-th, as a mask.
+fn inside_mask(obj: Object, i: u32, t: f32, o: vec3f, d: vec3f) -> u32 {
+    var mask = 0u;
+    for (var j = 0u; j < obj.count; j++) {
+        if j != i && in_span(quadric_span(quadrics[obj.first + j], o, d), t) {
+            mask |= 1u << j;
+        }
+    }
+    return mask;
+}
+
+// Whether the insides `mask` are in the part: inside all it keeps, and
+// inside one quadric of each cut at least (cuts are complemented).
+fn part_holds(part: vec4u, mask: u32) -> bool {
+    if (mask & part.y) != part.y {
+        return false;
+    }
+    for (var c = 0u; c < part.w; c++) {
+        if (mask & solids[part.z + c].x) == 0u {
+            return false;
+        }
+    }
+    return true;
+}
+
+// Whether a point on quadric i of obj, inside the others as `mask` says, is
+// on its solid's surface: i's body holds it with i inside and not without.
+fn solid_crosses(obj: Object, i: u32, mask: u32) -> bool {
+    let bit = 1u << i;
+    var within = false;
+    var without = false;
+    for (var k = 0u; k < obj.parts; k++) {
+        let part = solids[obj.solid + k];
+        if (part.x & bit) != 0u {
+            within = within || part_holds(part, mask | bit);
+            without = without || part_holds(part, mask & ~bit);
+        }
+    }
+    return within && !without;
+}
+
+// object_hit for a solid: the smallest root t > 0 of one of its quadrics
+// where its solid's surface is.
+fn solid_hit(obj: Object, o: vec3f, d: vec3f, t_best: f32) -> Candidate {
+    var best = Candidate(t_best, 0u);
+    for (var i = 0u; i < obj.count; i++) {
+        let si = quadric_span(quadrics[obj.first + i], o, d);
+        if si.lo > 0.0 && si.lo < best.t && solid_crosses(obj, i, inside_mask(obj, i, si.lo, o, d)) {
+            best = Candidate(si.lo, obj.first + i);
+        }
+        if si.hi > 0.0 && si.hi < best.t && solid_crosses(obj, i, inside_mask(obj, i, si.hi, o, d)) {
+            best = Candidate(si.hi, obj.first + i);
+        }
+    }
+    return best;
+}
+
 // The nearest boundary crossing of `obj` closer than t_best: the smallest
-// root t > 0 of one of its quadrics that lies inside every other one.
-// Returns t_best when there is none. One and two quadrics (most objects)
-// keep their spans in locals.
+// root t > 0 of one of its quadrics that lies inside every other one (or
+// on its solid's surface). Returns t_best when there is none. One and two
+// quadrics (most objects) keep their spans in locals.
 fn object_hit(obj: Object, o: vec3f, d: vec3f, t_best: f32) -> Candidate {
+    if SOLIDS && obj.parts > 0u {
+        return solid_hit(obj, o, d, t_best);
+    }
     if obj.count == 1u {
         // One quadric: its nearer root in range (lo <= hi), nothing else to test.
         let s = quadric_span(quadrics[obj.first], o, d);
@@ -328,6 +401,20 @@ fn shadow_search(o: vec3f, d: vec3f, t_max: f32) -> Hit {
 }
 
 fn object_inside(obj: Object, p: vec3f) -> bool {
+    if SOLIDS && obj.parts > 0u {
+        var mask = 0u;
+        for (var j = 0u; j < obj.count; j++) {
+            if quadric_value(quadrics[obj.first + j], p) <= 0.0 {
+                mask |= 1u << j;
+            }
+        }
+        for (var k = 0u; k < obj.parts; k++) {
+            if part_holds(solids[obj.solid + k], mask) {
+                return true;
+            }
+        }
+        return false;
+    }
     for (var j = 0u; j < obj.count; j++) {
         if quadric_value(quadrics[obj.first + j], p) > 0.0 {
             return false;

@@ -150,7 +150,7 @@ pub struct GpuQuadric {
     pub r3: [f32; 4],
 }
 
-/// An object (WGSL `Object`, storage binding 4). 64 bytes.
+/// An object (WGSL `Object`, storage binding 4). 80 bytes.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
 pub struct GpuObject {
@@ -166,7 +166,20 @@ pub struct GpuObject {
     /// rows (the linear part's row, the offset): the identity for a texture
     /// in world space or an object without a transform.
     pub frame: [[f32; 4]; 3],
+    /// offset 64: index of its solid's first part in the solids (§2.3).
+    pub solid: u32,
+    /// offset 68: its solid's parts; 0 for an intersection of its quadrics.
+    pub parts: u32,
+    /// offset 72: padding to the 16-byte stride.
+    pub pad: [u32; 2],
 }
+
+/// An entry of a solid (WGSL `vec4u`, storage binding 7), §2.3. A part is
+/// (its body's quadrics, the quadrics it keeps, the index of its first
+/// cut, its cuts), each set of quadrics a mask of the object's; a cut is
+/// (its quadrics' mask, 0, 0, 0). An object's parts come first, then the
+/// cuts they name.
+pub type GpuSolid = [u32; 4];
 
 /// `GpuMaterial::pattern`: a solid colour.
 pub const PATTERN_SOLID: u32 = 0;
@@ -273,7 +286,7 @@ const _: () = {
     assert!(STACK_SIZE >= crate::lower::MAX_BOUNCES);
     assert!(size_of::<Header>() == 256);
     assert!(size_of::<GpuQuadric>() == 64);
-    assert!(size_of::<GpuObject>() == 64);
+    assert!(size_of::<GpuObject>() == 80);
     assert!(size_of::<GpuMaterial>() == term_offsets().1);
     assert!(size_of::<GpuLight>() == 64);
 };
@@ -293,6 +306,8 @@ pub struct Packed {
     pub materials: Vec<GpuMaterial>,
     /// Binding 6.
     pub lights: Vec<GpuLight>,
+    /// The solids' parts and cuts, binding 7.
+    pub solids: Vec<GpuSolid>,
 }
 
 impl Packed {
@@ -306,6 +321,7 @@ impl Packed {
             objects: bytemuck::cast_slice(&self.objects),
             materials: bytemuck::cast_slice(&self.materials),
             lights: bytemuck::cast_slice(&self.lights),
+            solids: bytemuck::cast_slice(&self.solids),
         }
     }
 }
@@ -387,9 +403,14 @@ pub fn pack_in_frame(world: &ir::Module, frame: Frame) -> Packed {
     };
 
     let mut quadrics = Vec::new();
+    let mut solids = Vec::new();
     let mut objects = Vec::with_capacity(module.objects.len());
     for object in &module.objects {
+        let (solid, parts) = pack_solid(object.solid.as_ref(), &mut solids);
         objects.push(GpuObject {
+            solid,
+            parts,
+            pad: [0; 2],
             first: quadrics.len() as u32,
             count: object.quadrics.len() as u32,
             material: object.material as u32,
@@ -443,7 +464,29 @@ pub fn pack_in_frame(world: &ir::Module, frame: Frame) -> Packed {
         objects: non_empty(objects),
         materials: non_empty(materials),
         lights: non_empty(lights),
+        solids: non_empty(solids),
     }
+}
+
+/// Appends a solid's parts and cuts (see [`GpuSolid`]); returns where its
+/// parts start and how many there are, (0, 0) for none.
+fn pack_solid(solid: Option<&ir::Solid>, solids: &mut Vec<GpuSolid>) -> (u32, u32) {
+    let Some(solid) = solid else { return (0, 0) };
+    let mask = |quadrics: &mut dyn Iterator<Item = usize>| quadrics.fold(0u32, |m, j| m | 1 << j);
+    let first = solids.len();
+    let parts: usize = solid.bodies.iter().map(|b| b.parts.len()).sum();
+    let mut cut = first + parts;
+    for body in &solid.bodies {
+        let body_mask = mask(&mut body.parts.iter().flat_map(ir::Part::quadrics));
+        for part in &body.parts {
+            solids.push([body_mask, mask(&mut part.keep.iter().copied()), cut as u32, part.cuts.len() as u32]);
+            cut += part.cuts.len();
+        }
+    }
+    for part in solid.bodies.iter().flat_map(|b| &b.parts) {
+        solids.extend(part.cuts.iter().map(|c| [mask(&mut c.iter().copied()), 0, 0, 0]));
+    }
+    (first as u32, parts as u32)
 }
 
 fn pack_quadric(q: &ir::Coeffs) -> GpuQuadric {
@@ -504,14 +547,16 @@ pub fn validate_generic() -> Result<Validated, ValidateError> {
 ///   there instead of in storage buffers: lavapipe reads storage one lane
 ///   and one component at a time (the lens scene: 1,361 → 497 ms).
 pub fn generic_module(module: &ir::Module) -> Result<&'static naga::Module, ValidateError> {
-    static MODULES: [OnceLock<Result<naga::Module, ValidateError>>; 64] = [const { OnceLock::new() }; 64];
+    static MODULES: [OnceLock<Result<naga::Module, ValidateError>>; 128] = [const { OnceLock::new() }; 128];
     let tree = module.max_bounces > 0 && module.materials.iter().any(|m| m.terms.ior.is_some());
     let many = module.image.samples > 1;
     let bounces = module.max_bounces > 0 && module.materials.iter().any(ir::Material::reflects);
     let one_light = module.lights.len() == 1;
     let uniform = fits_uniform(module);
     let absorbs = module.materials.iter().any(|m| m.terms.uses(crate::terms::Term::Absorption));
+    let solids = module.objects.iter().any(|o| o.solid.is_some());
     let key = usize::from(tree)
+        | usize::from(solids) << 6
         | usize::from(absorbs) << 5
         | usize::from(many) << 1
         | usize::from(bounces) << 2
@@ -522,7 +567,7 @@ pub fn generic_module(module: &ir::Module) -> Result<&'static naga::Module, Vali
         if !tree {
             source = source.replace(&stack_line(STACK_SIZE), &stack_line(1));
         }
-        for (name, on) in FLAGS.iter().zip([many, bounces, one_light, absorbs]) {
+        for (name, on) in FLAGS.iter().zip([many, bounces, one_light, absorbs, solids]) {
             source = source.replace(&flag_line(name, !on), &flag_line(name, on));
         }
         if uniform {
@@ -537,18 +582,22 @@ pub fn generic_module(module: &ir::Module) -> Result<&'static naga::Module, Vali
 
 /// The scene arrays of [`GENERIC_WGSL`] at bindings 3..=6: name, WGSL type
 /// and the size of one entry in bytes.
-const SCENE_ARRAYS: [(&str, &str, usize); 4] = [
+const SCENE_ARRAYS: [(&str, &str, usize); 5] = [
     ("quadrics", "Quadric", size_of::<GpuQuadric>()),
     ("objects", "Object", size_of::<GpuObject>()),
     ("materials", "Material", size_of::<GpuMaterial>()),
     ("lights", "Light", size_of::<GpuLight>()),
+    ("solids", "vec4u", size_of::<GpuSolid>()),
 ];
 
 /// Whether every scene array of `module` fits one uniform buffer binding
 /// ([`crate::abi::UNIFORM_BINDING_BYTES`]).
 pub fn fits_uniform(module: &ir::Module) -> bool {
     let quadrics: usize = module.objects.iter().map(|o| o.quadrics.len()).sum();
-    let counts = [quadrics, module.objects.len(), module.materials.len(), module.lights.len()];
+    let solids: usize = (module.objects.iter().flat_map(|o| &o.solid).flat_map(|s| &s.bodies).flat_map(|b| &b.parts))
+        .map(|p| 1 + p.cuts.len())
+        .sum();
+    let counts = [quadrics, module.objects.len(), module.materials.len(), module.lights.len(), solids];
     counts.iter().zip(SCENE_ARRAYS).all(|(&n, (_, _, size))| n * size <= crate::abi::UNIFORM_BINDING_BYTES)
 }
 
@@ -564,7 +613,7 @@ fn uniform_line(name: &str, ty: &str, size: usize) -> String {
 
 /// The boolean constants of [`GENERIC_WGSL`] a variant sets: the sample
 /// grid, rays with children, exactly one light.
-const FLAGS: [&str; 4] = ["SAMPLES", "BOUNCES", "ONE_LIGHT", "ABSORBS"];
+const FLAGS: [&str; 5] = ["SAMPLES", "BOUNCES", "ONE_LIGHT", "ABSORBS", "SOLIDS"];
 
 /// The line of [`GENERIC_WGSL`] that declares flag `name` with `value`.
 fn flag_line(name: &str, value: bool) -> String {
@@ -748,6 +797,9 @@ mod tests {
                 ("material", offset_of!(GpuObject, material)),
                 ("shadows", offset_of!(GpuObject, shadows)),
                 ("frame", offset_of!(GpuObject, frame)),
+                ("solid", offset_of!(GpuObject, solid)),
+                ("parts", offset_of!(GpuObject, parts)),
+                ("pad", offset_of!(GpuObject, pad)),
             ],
         );
         // The colour and pattern, then the terms' fields from the one list

@@ -1,7 +1,7 @@
 //! Dispatch of the generic baseline shader (`crate::generic`): the same
 //! tile loop as [`super::render`] (`dispatch::run_tiles`: tile uniform at
 //! binding 0, the tile's output buffer at binding 1, one dispatch and
-//! one read-back per tile), plus the scene's buffers at bindings 2..=6.
+//! one read-back per tile), plus the scene's buffers at bindings 2..=7.
 
 use super::dispatch::{create_pipeline, run_tiles, time_tiles};
 use super::{Gpu, GpuError, RenderSettings, TimedRender};
@@ -27,6 +27,8 @@ pub struct GenericScene<'a> {
     pub materials: &'a [u8],
     /// Binding 6.
     pub lights: &'a [u8],
+    /// Binding 7: the solids' parts and cuts.
+    pub solids: &'a [u8],
 }
 
 /// The generic shader's pipeline, created once; renders any scene.
@@ -37,15 +39,15 @@ pub struct GenericPipeline {
     uniform: bool,
 }
 
-/// The scene's buffers on the device, in binding order 2..=6.
-struct SceneBuffers([wgpu::Buffer; 5]);
+/// The scene's buffers on the device, in binding order 2..=7.
+struct SceneBuffers([wgpu::Buffer; 6]);
 
 impl SceneBuffers {
-    /// With `uniform`, the four scene arrays go into uniform buffers of one
+    /// With `uniform`, the five scene arrays go into uniform buffers of one
     /// whole binding each (the module declares them at that length).
     fn new(gpu: &Gpu, scene: &GenericScene<'_>, uniform: bool) -> Result<Self, GpuError> {
         let bytes = crate::abi::UNIFORM_BINDING_BYTES;
-        let arrays = [scene.quadrics, scene.objects, scene.materials, scene.lights];
+        let arrays = [scene.quadrics, scene.objects, scene.materials, scene.lights, scene.solids];
         if uniform && arrays.iter().any(|a| a.len() > bytes) {
             return Err(GpuError::Pipeline(format!(
                 "the generic shader's uniform variant holds {bytes} bytes per scene array; this scene needs the \
@@ -70,6 +72,7 @@ impl SceneBuffers {
             array("generic objects", scene.objects),
             array("generic materials", scene.materials),
             array("generic lights", scene.lights),
+            array("generic solids", scene.solids),
         ]))
     }
 

@@ -12,6 +12,7 @@ mod shapes;
 mod transform;
 
 pub use locate::locate;
+pub use objects::MAX_SOLID_QUADRICS;
 pub use shapes::{shape_coeffs, shape_form};
 pub use transform::transform_matrix;
 
@@ -157,6 +158,10 @@ pub fn empty_view_warning() -> Warning {
 fn object_warnings(index: usize, object: &ir::Object) -> Vec<Warning> {
     let place = Place::root().item("objects", index, format!("object \"{}\"", object.name));
     let mut out = Vec::new();
+    if object.solid.is_some() {
+        // Its quadrics are not the `shape` list these warnings point into.
+        return out;
+    }
     let mut empty_shape = false;
     for (k, q) in object.quadrics.iter().enumerate() {
         if q.coeffs.to_array()[..9].iter().any(|v| *v != 0.0) {

@@ -30,6 +30,14 @@ impl Place {
         place
     }
 
+    /// Element `index` of the list this place is, called `label` in messages.
+    pub fn entry(&self, index: usize, label: String) -> Self {
+        let mut place = self.clone();
+        place.text = self.join_text(&label);
+        place.path.push(Step::Index(index));
+        place
+    }
+
     /// Component `index` of a vector: the path goes on, the words do not.
     pub fn component(&self, index: usize) -> Self {
         let mut place = self.clone();

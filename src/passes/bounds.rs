@@ -99,16 +99,36 @@ fn describe(b: &Aabb, origin: DVec3) -> String {
 /// axes, the same in the principal frame of each of the object's quadrics
 /// (a rotated capped cylinder is axis-aligned there, its box then turned
 /// back into world axes), and the exact box of each ellipsoid among them.
+///
+/// A solid's box (§2.3) is the box around its parts' boxes, each from the
+/// quadrics the part keeps (its cuts only take away).
 pub fn object_box(object: &ir::Object) -> Option<Aabb> {
+    union_of(object, intersection_box)
+}
+
+/// The box around `of` each part's kept quadrics (the object's quadrics
+/// for an intersection); None where one part has none.
+fn union_of(object: &ir::Object, of: impl Fn(&[ir::Quadric]) -> Option<Aabb>) -> Option<Aabb> {
+    let Some(solid) = &object.solid else { return of(&object.quadrics) };
+    let parts = solid.bodies.iter().flat_map(|b| &b.parts);
+    let boxes: Option<Vec<Aabb>> =
+        parts.map(|part| of(&part.keep.iter().map(|&j| object.quadrics[j].clone()).collect::<Vec<_>>())).collect();
+    boxes?.into_iter().reduce(|a, b| Aabb {
+        min: [0, 1, 2].map(|i| a.min[i].min(b.min[i])),
+        max: [0, 1, 2].map(|i| a.max[i].max(b.max[i])),
+    })
+}
+
+fn intersection_box(quadrics: &[ir::Quadric]) -> Option<Aabb> {
     let mut frames = vec![DMat3::IDENTITY];
-    for q in &object.quadrics {
+    for q in quadrics {
         let c = &q.coeffs;
         if !c.is_linear() && (c.xy != 0.0 || c.xz != 0.0 || c.yz != 0.0) {
             frames.push(super::principal::principal(c, false).rotation);
         }
     }
     let boxes =
-        frames.iter().filter_map(|r| box_in_frame(object, r)).chain(object.quadrics.iter().filter_map(ellipsoid_box));
+        frames.iter().filter_map(|r| box_in_frame(quadrics, r)).chain(quadrics.iter().filter_map(ellipsoid_box));
     let b = boxes.reduce(|a, b| Aabb {
         min: [0, 1, 2].map(|i| a.min[i].max(b.min[i])),
         max: [0, 1, 2].map(|i| a.max[i].min(b.max[i])),
@@ -123,15 +143,14 @@ pub fn object_box(object: &ir::Object) -> Option<Aabb> {
 /// against 23.9 ms (`frame_time`, 9 rounds), its objects large on screen;
 /// the table, which needs every member bounded, takes the tighter one.
 pub fn world_box(object: &ir::Object) -> Option<Aabb> {
-    box_in_frame(object, &DMat3::IDENTITY)
+    union_of(object, |quadrics| box_in_frame(quadrics, &DMat3::IDENTITY))
 }
 
 /// Interval propagation over the object's quadrics written in the frame
 /// whose axes are the columns of `r` (u = rᵀp), turned back into a world box.
-fn box_in_frame(object: &ir::Object, r: &DMat3) -> Option<Aabb> {
+fn box_in_frame(quadrics: &[ir::Quadric], r: &DMat3) -> Option<Aabb> {
     let to_local = DMat4::from_mat3(r.transpose());
-    let local: Vec<ir::Coeffs> = object
-        .quadrics
+    let local: Vec<ir::Coeffs> = quadrics
         .iter()
         .map(|q| if *r == DMat3::IDENTITY { q.coeffs } else { clean(q.coeffs.transformed(&to_local)) })
         .filter(|c| c.xy == 0.0 && c.xz == 0.0 && c.yz == 0.0)

@@ -151,24 +151,34 @@ pub fn generic_picture_seconds(pixel_samples: u64, lights: usize, quadrics: usiz
 /// word ([`super::LOOP_ITERATIONS`]), so past that the generic shader's
 /// picture would be wrong and it is not chosen.
 pub fn generic_iterations(
-    quadric_counts: &[usize],
+    objects: &[crate::ir::Object],
     lights: usize,
     crossings: u32,
     taps: u32,
     rays: f64,
     samples: u32,
 ) -> f64 {
-    let per_pass = generic_pass_iterations(quadric_counts);
+    let per_pass = generic_pass_iterations(objects);
     let per_shadow = per_pass + 1 + (2 * per_pass + 1) * crossings as usize;
     let per_ray = (per_pass + per_shadow * lights) as f64 + f64::from(taps);
     rays * per_ray + f64::from(sample_loop_iterations(samples))
 }
 
-/// Loop iterations of one of the generic shader's passes over the objects
-/// (quadrics of each object as counted): per object its loop's, its
-/// quadrics' and each candidate's inside tests against the others.
-pub fn generic_pass_iterations(quadric_counts: &[usize]) -> usize {
-    quadric_counts.iter().map(|&q| 1 + q + 2 * q * q).sum()
+/// Loop iterations of one of the generic shader's passes over the objects:
+/// per object its loop's, its quadrics' and each candidate's inside tests
+/// against the others, and for a solid (§2.3) each candidate's walk over
+/// its parts, each part's cuts tested twice (with the candidate's quadric
+/// inside and outside).
+pub fn generic_pass_iterations(objects: &[crate::ir::Object]) -> usize {
+    objects
+        .iter()
+        .map(|o| {
+            let q = o.quadrics.len();
+            let parts = o.solid.iter().flat_map(|s| &s.bodies).flat_map(|b| &b.parts);
+            let solid: usize = parts.map(|p| 1 + 2 * p.cuts.len()).sum();
+            1 + q + 2 * q * (q + solid)
+        })
+        .sum()
 }
 
 /// Iterations of a pixel's sample loop: one per sample, none for one

@@ -455,9 +455,9 @@ pub(super) fn decide(
 /// one of its loop's). Past it the generic shader marks the pixel cut.
 /// `rays` is [`ray_bound`] times the samples.
 pub fn generic_crossing_budget(module: &ir::Module, rays: f64) -> u32 {
-    let counts: Vec<usize> = module.objects.iter().map(|o| o.quadrics.len()).collect();
-    let per_pass = super::cost::generic_pass_iterations(&counts);
-    let rest = generic_iterations(&counts, module.lights.len(), 0, tap_iterations(module), rays, module.image.samples);
+    let per_pass = super::cost::generic_pass_iterations(&module.objects);
+    let rest =
+        generic_iterations(&module.objects, module.lights.len(), 0, tap_iterations(module), rays, module.image.samples);
     let left = (f64::from(LOOP_ITERATIONS) - rest).max(f64::from(LOOP_ITERATIONS / 2));
     (left / (2 * per_pass + 1) as f64) as u32
 }
@@ -489,7 +489,7 @@ fn first_picture(
     // object) per shadow ray stay within lavapipe's limit.
     let taps = tap_iterations(module);
     let crossings = if features.glass_shadows { 2 } else { 0 };
-    let generic_iterations = generic_iterations(&counts, lights, crossings, taps, rays, module.image.samples);
+    let generic_iterations = generic_iterations(&module.objects, lights, crossings, taps, rays, module.image.samples);
     let within = generic_iterations <= f64::from(LOOP_ITERATIONS);
     let inside = |b: Aabb| b.min.iter().chain(&b.max).all(|x| x.abs() <= GENERIC_NEAR);
     let near = module.origin.length() <= GENERIC_NEAR

@@ -15,6 +15,7 @@ pub mod principal;
 mod prune;
 mod routines;
 mod shading;
+pub mod solid;
 mod table;
 mod table_layout;
 mod view;
@@ -109,6 +110,9 @@ pub struct Specialization {
     /// The groups of objects that share a routine, their constants in a
     /// table, and the hierarchy over them; None when no group is tabulated.
     pub table: Option<Table>,
+    /// Per object: the tests of its solid (§2.3), for a difference, union
+    /// or merge; None for an intersection.
+    pub solids: Vec<Option<solid::SolidTests>>,
     /// The primary ray's direction, each component about its zero line.
     pub primary: PrimaryRay,
     /// Where the primary rays start: the eye, the view's plane or the lens.
@@ -183,6 +187,7 @@ pub fn run(module: &ir::Module, options: PassOptions, numerics: Numerics) -> Spe
     let mut log = Vec::new();
     let forms = classify::classify(module, options.classify, &mut log);
     let bounds = bounds::bound(module, options.bounds, &mut log);
+    let solids = solid::decide(module, &mut log);
     let features = prune::prune(module, options.prune, &mut log);
     let routines = routines::decide(module, &forms, &features, options.classify, &numerics, &mut log);
     let shading = shading::decide(module, &routines.inside_tests, features.glass_shadows, &mut log);
@@ -224,6 +229,7 @@ pub fn run(module: &ir::Module, options: PassOptions, numerics: Numerics) -> Spe
         shading,
         refined: routines.refined,
         table,
+        solids,
         primary,
         rays,
     }

@@ -191,7 +191,9 @@ pub(super) fn decide(
     let mut boxes: Vec<Option<Aabb>> = vec![None; module.objects.len()];
     for (oi, object) in module.objects.iter().enumerate() {
         let ids = quadric_ids[oi].clone();
-        if choice == TableChoice::Never || inside_tests[oi] || ids.clone().any(|q| refined.contains(&q)) {
+        // A solid's routine tests more than its quadrics' insides.
+        let solid = object.solid.is_some();
+        if choice == TableChoice::Never || inside_tests[oi] || solid || ids.clone().any(|q| refined.contains(&q)) {
             continue;
         }
         let kinds: Option<Vec<TableKind>> = forms[oi]

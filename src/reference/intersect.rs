@@ -107,6 +107,9 @@ const SPAN_BUFFER: usize = 8;
 /// The object's hit (§2.2): the smallest root t of any quadric fᵢ with
 /// t_min < t < t_max and t inside every other quadric. Returns (t, i).
 pub fn object_hit(object: &Object, ray: &Ray, t_min: f64, t_max: f64) -> Option<(f64, usize)> {
+    if object.solid.is_some() {
+        return solid_hit(object, ray, t_min, t_max);
+    }
     let n = object.quadrics.len();
     let buffered = n <= SPAN_BUFFER;
     let mut spans = [Inside::Nothing; SPAN_BUFFER];
@@ -126,6 +129,28 @@ pub fn object_hit(object: &Object, ray: &Ray, t_min: f64, t_max: f64) -> Option<
         for t in span(i).roots().into_iter().flatten() {
             let limit = best.map_or(t_max, |(b, _)| b);
             if t > t_min && t < limit && (0..n).all(|j| j == i || span(j).contains(t)) {
+                best = Some((t, i));
+            }
+        }
+    }
+    best
+}
+
+/// The hit of an object with a solid (§2.3): the smallest root t of a
+/// quadric fᵢ with t_min < t < t_max where the solid's surface is, by the
+/// insides of the other quadrics at t. At most 32 quadrics (lowering keeps
+/// to it), so the spans live on the stack.
+fn solid_hit(object: &Object, ray: &Ray, t_min: f64, t_max: f64) -> Option<(f64, usize)> {
+    let n = object.quadrics.len();
+    let mut spans = [Inside::Nothing; crate::lower::MAX_SOLID_QUADRICS];
+    for (slot, quadric) in spans.iter_mut().zip(&object.quadrics) {
+        *slot = inside_along_ray(&quadric.coeffs, ray);
+    }
+    let mut best: Option<(f64, usize)> = None;
+    for i in 0..n {
+        for t in spans[i].roots().into_iter().flatten() {
+            let limit = best.map_or(t_max, |(b, _)| b);
+            if t > t_min && t < limit && object.crosses(i, |j| spans[j].contains(t)) {
                 best = Some((t, i));
             }
         }
@@ -160,7 +185,7 @@ pub fn nearest(module: &Module, ray: &Ray, t_min: f64, t_max: f64, shadow: bool)
     Some(Hit { t, object, quadric, normal })
 }
 
-/// Whether p is in the object's interior: every fᵢ(p) <= 0.
+/// Whether p is in the object's interior: every fᵢ(p) <= 0, or by its solid (§2.3).
 pub fn contains_point(object: &Object, p: DVec3) -> bool {
-    object.quadrics.iter().all(|q| q.coeffs.eval(p) <= 0.0)
+    object.contains(|j| object.quadrics[j].coeffs.eval(p) <= 0.0)
 }

@@ -51,6 +51,7 @@ fn object(material: usize, quadrics: &[Coeffs]) -> Object {
         quadrics: quadrics.iter().map(|&coeffs| Quadric::new("Quadric", coeffs)).collect(),
         shadows: true,
         frame: None,
+        solid: None,
     }
 }
 

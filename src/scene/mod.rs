@@ -14,7 +14,7 @@ pub mod suggest;
 pub use material::{Material, Texture, TextureSpace};
 pub use named::NamedMap;
 pub use parse::{ParseError, from_str, parse};
-pub use shape::{Axis, Object, Shape, Transform};
+pub use shape::{Axis, Object, Part, Shape, Transform};
 pub use spans::{Step, ValuePath};
 
 /// Every `.ron` file in `dir`, in file-name order: the scenes a folder holds

@@ -26,7 +26,8 @@ impl Axis {
     }
 }
 
-/// A scene object: the intersection of the insides of its shapes.
+/// A scene object: the intersection of the insides of its shapes, less the
+/// parts in `minus`; or a `union` or `merge` of parts (docs/semantics.md §2.3).
 ///
 /// ```
 /// let o: quadray::scene::Object = quadray::scene::from_str(r#"(name: "pillar", material: "red", shape: [
@@ -42,8 +43,22 @@ pub struct Object {
     pub name: String,
     /// Name of an entry of `materials`.
     pub material: String,
-    /// At least one; the object is the intersection of their insides.
+    /// The object is the intersection of their insides. At least one,
+    /// unless the object is a `union` or `merge`.
+    #[serde(default)]
     pub shape: Vec<Shape>,
+    /// Parts taken away from the intersection, each the intersection of its
+    /// shapes (POV-Ray's `difference`). Default none.
+    #[serde(default)]
+    pub minus: Vec<Vec<Shape>>,
+    /// The object is the union of these parts, each keeping its own surfaces
+    /// where it lies inside another (POV-Ray's `union`). Default none.
+    #[serde(default)]
+    pub union: Vec<Part>,
+    /// The object is the union of these parts without the surfaces inside
+    /// it (POV-Ray's `merge`). Default none.
+    #[serde(default)]
+    pub merge: Vec<Part>,
     /// Applied to every shape, after the shape's own transform. Default: identity.
     #[serde(default)]
     pub transform: Transform,
@@ -55,8 +70,37 @@ pub struct Object {
 impl Object {
     /// An object with no transform that casts shadows.
     pub fn new(name: impl Into<String>, material: impl Into<String>, shape: Vec<Shape>) -> Self {
-        Self { name: name.into(), material: material.into(), shape, transform: Transform::default(), shadows: true }
+        Self {
+            name: name.into(),
+            material: material.into(),
+            shape,
+            minus: Vec::new(),
+            union: Vec::new(),
+            merge: Vec::new(),
+            transform: Transform::default(),
+            shadows: true,
+        }
     }
+}
+
+/// One part of a `union` or `merge`: the intersection of its shapes, less
+/// the parts in `minus`.
+///
+/// ```
+/// let p: quadray::scene::Part = quadray::scene::from_str(r#"(shape: [
+///     Slab(normal: (1.0, 0.0, 0.0), min: -1.0, max: 1.0),
+///     Slab(normal: (0.0, 1.0, 0.0), min: -1.0, max: 1.0),
+/// ], minus: [[Sphere(center: (0.0, 0.0, 0.0), radius: 0.5)]])"#).unwrap();
+/// assert_eq!(p.minus.len(), 1);
+/// ```
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Part {
+    /// At least one; the part is the intersection of their insides.
+    pub shape: Vec<Shape>,
+    /// Parts taken away, each the intersection of its shapes. Default none.
+    #[serde(default)]
+    pub minus: Vec<Vec<Shape>>,
 }
 
 fn yes() -> bool {

@@ -26,7 +26,7 @@
 //!   right-handed forward × up.
 
 use super::Camera;
-use quadray::scene::{Object, Scene, Shape, Transform, Vec3};
+use quadray::scene::{Object, Part, Scene, Shape, Transform, Vec3};
 use std::fmt::Write;
 use std::path::Path;
 use std::process::Command;
@@ -138,6 +138,9 @@ fn camera(scene: &Scene) -> String {
 }
 
 fn object(object: &Object, id: u32) -> String {
+    if !object.minus.is_empty() || !object.union.is_empty() || !object.merge.is_empty() {
+        return solid(object, id);
+    }
     let shapes: String = object.shape.iter().map(|s| format!("  {}\n", shape(s))).collect();
     // One child is not an intersection in POV-Ray's terms (it warns).
     let kind = if object.shape.len() == 1 { "object" } else { "intersection" };
@@ -147,6 +150,41 @@ fn object(object: &Object, id: u32) -> String {
         transform(&object.transform),
         vector(color(id))
     )
+}
+
+/// A difference, union or merge (docs/semantics.md §2.3) as POV-Ray's
+/// `difference`, `union` or `merge` of `intersection`s, written from the
+/// scene's lists alone: a part is the intersection of its shapes less each
+/// cut, a cut the intersection of its shapes.
+fn solid(object: &Object, id: u32) -> String {
+    let parts = |kind: &str, parts: &[Part]| {
+        let lines: String = parts.iter().map(|p| format!("    {}\n", part(&p.shape, &p.minus))).collect();
+        format!("{kind} {{\n{lines}  }}")
+    };
+    let body = match (&object.union[..], &object.merge[..]) {
+        ([], []) => part(&object.shape, &object.minus),
+        (union, []) => parts("union", union),
+        (_, merge) => parts("merge", merge),
+    };
+    format!(
+        "// {}\nobject {{\n  {body}\n  {}\n  pigment {{ rgb {} }}\n  finish {{ ambient 1 diffuse 0 }}\n}}\n",
+        object.name,
+        transform(&object.transform),
+        vector(color(id))
+    )
+}
+
+/// The intersection of `shapes` (one shape alone as itself), less each of `minus`.
+fn part(shapes: &[Shape], minus: &[Vec<Shape>]) -> String {
+    let intersection = |shapes: &[Shape]| match shapes {
+        [one] => shape(one),
+        _ => format!("intersection {{ {} }}", shapes.iter().map(shape).collect::<Vec<_>>().join(" ")),
+    };
+    if minus.is_empty() {
+        return intersection(shapes);
+    }
+    let cuts: Vec<String> = minus.iter().map(|cut| intersection(cut)).collect();
+    format!("difference {{ {} {} }}", intersection(shapes), cuts.join(" "))
 }
 
 /// POV-Ray's transforms in quadray's order: scale, then rotate about x,

@@ -227,11 +227,9 @@ pub fn valid_scene() -> impl Strategy<Value = Scene> {
                     .into_iter()
                     .enumerate()
                     .map(|(i, (shape, transform, shadows))| Object {
-                        name: format!("o{i}"),
-                        material: names[i % names.len()].clone(),
-                        shape,
                         transform,
                         shadows,
+                        ..Object::new(format!("o{i}"), names[i % names.len()].clone(), shape)
                     })
                     .collect(),
             }

@@ -4,6 +4,7 @@ use super::super::literal::vec3_literal;
 use super::{Names, Plan, tabulated};
 use crate::ir;
 use crate::passes::Specialization;
+use crate::passes::solid::Cond;
 use minijinja::Value;
 use serde::Serialize;
 
@@ -22,6 +23,10 @@ struct ObjectCtx {
     quadrics: Vec<usize>,
     candidates: Vec<CandidateCtx>,
     with_inside: bool,
+    /// The inside test's condition.
+    inside: String,
+    /// difference, union or merge: an object with a solid (§2.3).
+    kind: Option<&'static str>,
     /// [min, max] of the bounding box, when the object has one.
     bounds: Option<[String; 2]>,
 }
@@ -34,27 +39,41 @@ pub(super) fn objects(module: &ir::Module, spec: &Specialization, names: &Names)
         if tabulated(spec, oi) {
             continue;
         }
+        let solid = spec.solids[oi].as_ref();
         let mut candidates = Vec::new();
         for li in 0..object.quadrics.len() {
-            let others: Vec<String> =
-                (0..object.quadrics.len()).filter(|&j| j != li).map(|j| format!("s{j}")).collect();
             // A plane's span ends at T_FAR, which is never a hit.
             let roots = spec.forms[oi][li].roots();
             for root in roots {
-                candidates.push(CandidateCtx {
-                    root: format!("s{li}.{root}"),
-                    quadric: ids[li],
-                    inside: others.clone(),
-                });
+                let root = format!("s{li}.{root}");
+                let in_span = |j: usize| format!("in_span(s{j}, {root})");
+                let inside = match solid {
+                    None => (0..object.quadrics.len()).filter(|&j| j != li).map(in_span).collect(),
+                    Some(tests) if tests.crossings[li] == Cond::False => continue,
+                    Some(tests) => tests.crossings[li].conjuncts().iter().map(|c| c.atom(&in_span, "&", "|")).collect(),
+                };
+                candidates.push(CandidateCtx { root, quadric: ids[li], inside });
             }
         }
+        let inside = match solid {
+            None => Cond::All((0..object.quadrics.len()).map(Cond::Inside).collect()),
+            Some(tests) => tests.inside.clone(),
+        };
+        let kind = match &object.solid {
+            None => None,
+            Some(s) if s.bodies.len() > 1 => Some("union"),
+            Some(s) if s.bodies[0].parts.len() > 1 => Some("merge"),
+            Some(_) => Some("difference"),
+        };
         let ctx = ObjectCtx {
             id: oi,
             name: names.objects[oi].clone(),
             material: names.materials[object.material].clone(),
-            quadrics: ids,
             candidates,
             with_inside: spec.inside_tests[oi],
+            inside: inside.write(&|j| format!("q{}_value(p) <= 0.0", ids[j]), "&&", "||"),
+            quadrics: ids,
+            kind,
             bounds: spec.bounds[oi]
                 .map(|b| [vec3_literal(glam::DVec3::from_array(b.min)), vec3_literal(glam::DVec3::from_array(b.max))]),
         };
