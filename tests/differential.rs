@@ -96,7 +96,8 @@ proptest! {
 /// `passes::world_box` of a literal object's box test): for each boxed
 /// object of a random scene, rotations and uneven scales included, 20,000
 /// points around the box (out to twice its size and a unit beyond) and
-/// 20,000 in a cube of side 40.
+/// 20,000 in a cube of side 40. An object built of parts (§2.3) holds the
+/// points of its parts, by the reference's inside test.
 fn boxes_hold_interiors(scene: &quadray::scene::Scene) -> Result<usize, TestCaseError> {
     let module = quadray::lower::lower(scene).map_err(|e| TestCaseError::fail(format!("{e:?}")))?;
     let boxes: Vec<_> = module
@@ -120,7 +121,7 @@ fn boxes_hold_interiors(scene: &quadray::scene::Scene) -> Result<usize, TestCase
         for i in 0..40_000 {
             let r = glam::DVec3::new(unit(), unit(), unit()) * 2.0 - 1.0;
             let p = if i % 2 == 0 { mid + r * (half * 2.0 + 1.0) } else { r * 20.0 };
-            if object.quadrics.iter().all(|q| q.coeffs.eval(p) <= 0.0) {
+            if quadray::reference::contains_point(object, p) {
                 checked += 1;
                 let outside = (p - lo).min_element() < -slack || (hi - p).min_element() < -slack;
                 prop_assert!(

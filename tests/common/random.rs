@@ -1,5 +1,6 @@
 //! Random valid scenes for property tests: every shape kind with random
-//! transforms, materials (textures, mirrors, dielectrics) and lights, seen
+//! transforms, differences, unions and merges of them, materials
+//! (textures, mirrors, dielectrics) and lights, seen
 //! from z = 8 toward a point near the origin, at 64×48 with 4 samples.
 
 use proptest::prelude::*;
@@ -185,8 +186,39 @@ fn light() -> impl Strategy<Value = Light> {
     ]
 }
 
+/// How an object's shapes make it (docs/semantics.md §2.3): their
+/// intersection, less cuts, or a union or merge of parts.
+#[derive(Debug, Clone)]
+enum Build {
+    Intersection,
+    Difference(Vec<Vec<Shape>>),
+    Union(Vec<scene::Part>),
+    Merge(Vec<scene::Part>),
+}
+
+fn cuts(most: usize) -> impl Strategy<Value = Vec<Vec<Shape>>> {
+    prop::collection::vec(prop::collection::vec(shape(), 1..3), 1..most)
+}
+
+fn parts() -> impl Strategy<Value = Vec<scene::Part>> {
+    let part = (prop::collection::vec(shape(), 1..3), prop::bool::weighted(0.3), cuts(2))
+        .prop_map(|(shape, cut, minus)| scene::Part { shape, minus: if cut { minus } else { Vec::new() } });
+    prop::collection::vec(part, 2..4)
+}
+
+/// One object in two an intersection, the rest differences, unions and merges.
+fn build() -> impl Strategy<Value = Build> {
+    prop_oneof![
+        4 => Just(Build::Intersection),
+        2 => cuts(3).prop_map(Build::Difference),
+        1 => parts().prop_map(Build::Union),
+        1 => parts().prop_map(Build::Merge),
+    ]
+}
+
 pub fn valid_scene() -> impl Strategy<Value = Scene> {
-    let objects = prop::collection::vec((prop::collection::vec(shape(), 1..4), transform(), prop::bool::ANY), 1..4);
+    let objects =
+        prop::collection::vec((prop::collection::vec(shape(), 1..4), transform(), prop::bool::ANY, build()), 1..4);
     (
         vec3(-2.0, 2.0),
         number(10.0, 90.0),
@@ -201,6 +233,7 @@ pub fn valid_scene() -> impl Strategy<Value = Scene> {
     )
         .prop_map(|(look_at, fov_y, materials, lights, objects, max_bounces, ambient, orthographic)| {
             let names: Vec<String> = (0..materials.len()).map(|i| format!("m{i}")).collect();
+            let glass: Vec<bool> = materials.iter().map(|m| m.ior.is_some()).collect();
             Scene {
                 // The view runs along −z, never along the up axis y.
                 camera: scene::Camera {
@@ -226,10 +259,22 @@ pub fn valid_scene() -> impl Strategy<Value = Scene> {
                 objects: objects
                     .into_iter()
                     .enumerate()
-                    .map(|(i, (shape, transform, shadows))| Object {
-                        transform,
-                        shadows,
-                        ..Object::new(format!("o{i}"), names[i % names.len()].clone(), shape)
+                    .map(|(i, (shape, transform, shadows, build))| {
+                        let object = Object {
+                            transform,
+                            shadows,
+                            ..Object::new(format!("o{i}"), names[i % names.len()].clone(), shape)
+                        };
+                        match build {
+                            Build::Intersection => object,
+                            Build::Difference(minus) => Object { minus, ..object },
+                            // A union of glass is an error (§2.3): glass merges.
+                            Build::Union(parts) | Build::Merge(parts) if glass[i % names.len()] => {
+                                Object { shape: Vec::new(), merge: parts, ..object }
+                            }
+                            Build::Union(parts) => Object { shape: Vec::new(), union: parts, ..object },
+                            Build::Merge(parts) => Object { shape: Vec::new(), merge: parts, ..object },
+                        }
                     })
                     .collect(),
             }
