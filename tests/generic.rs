@@ -143,3 +143,39 @@ fn generic_scene_arrays_in_uniform_and_in_storage_buffers() {
         assert!(rmse <= 1.0 / 255.0, "{} quadrics: {:.3}/255", 2 * n, rmse * 255.0);
     }
 }
+
+proptest::proptest! {
+    #![proptest_config(proptest::test_runner::Config {
+        cases: 12,
+        failure_persistence: None,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(0x736f_6c69_6473),
+        ..Default::default()
+    })]
+
+    /// Random scenes with a difference, union or merge (docs/semantics.md
+    /// §2.3; tests/common/random.rs) in the generic shader against the f64
+    /// reference at 48×36 with 4 samples: within tests/differential.rs's
+    /// colour bound (4/255 RMSE) for the compiled shader. The catalogue has
+    /// one solid scene; these walk cuts of several shapes and parts with
+    /// cuts of their own, which it does not.
+    #[test]
+    fn generic_solids_agree_with_the_reference(scene in common::random::valid_scene()) {
+        proptest::prop_assume!(scene.objects.iter().any(|o| !o.minus.is_empty() || !o.union.is_empty() || !o.merge.is_empty()));
+        let Some(gpu) = common::gpu() else { return Ok(()) };
+        let options = CompileOptions { width: Some(48), height: Some(36), samples: Some(4), ..Default::default() };
+        let compiled = quadray::compile(&scene, &options).map_err(|e| proptest::test_runner::TestCaseError::fail(e.report()))?;
+        let ids = quadray::reference::render_aov(&compiled.ir, quadray::Aov::Id).data;
+        let hits = ids.iter().filter(|id| **id != 0.0).count() as f64 / ids.len() as f64;
+        proptest::prop_assume!(hits >= 0.05, "{:.1}% of the pixels hit an object", hits * 100.0);
+        let generic = match quadray::generic::render_generic(gpu, &compiled.ir, Default::default()) {
+            Ok(image) => image,
+            // A tree past the driver's budget is reported, not drawn.
+            Err(quadray::Error::RaysCut { .. }) => return Ok(()),
+            Err(e) => return Err(proptest::test_runner::TestCaseError::fail(e.report())),
+        };
+        let reference = quadray::reference::render(&compiled.ir, &Default::default());
+        let c = quadray::metrics::compare_rgba8(&generic.to_srgb8(), &reference.to_srgb8())
+            .map_err(proptest::test_runner::TestCaseError::fail)?;
+        proptest::prop_assert!(c.rmse <= 4.0 / 255.0, "RMSE {:.2}/255", c.rmse * 255.0);
+    }
+}

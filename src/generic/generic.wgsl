@@ -10,7 +10,8 @@
 // numerics and without the specialisation passes (`--no-specialize`): the
 // general routine for every quadric, spans with the inside convention, roots
 // without cancellation, candidates = roots inside every other quadric of the
-// object, the camera-centred frame, the same shading, Fresnel, textures,
+// object (or, for a difference, union or merge, roots where its solid's
+// surface is: §2.3), the camera-centred frame, the same shading, Fresnel, textures,
 // outside-ior rule and secondary-ray offsets. The Rust side is
 // src/generic/mod.rs (packing, layouts checked against this file through
 // naga) and src/gpu/generic.rs (dispatch).
