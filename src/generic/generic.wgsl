@@ -88,8 +88,8 @@ struct Quadric {
 }
 
 // An object: the intersection of quadrics first .. first + count, or with
-// parts > 0 the solid (docs/semantics.md §2.3) whose parts are
-// solids[solid .. solid + parts].
+// parts > 0 the solid (docs/semantics.md §2.3) whose parts are the
+// entries of binding 7 from index `solid` on.
 struct Object {
     first: u32,
     count: u32,
@@ -150,10 +150,14 @@ struct Light {
 @group(0) @binding(4) var<storage, read> objects: array<Object>;
 @group(0) @binding(5) var<storage, read> materials: array<Material>;
 @group(0) @binding(6) var<storage, read> lights: array<Light>;
+// solids: begin
+// The lines between "solids: begin" and "solids: end" are only in the
+// module for scenes with a difference, union or merge (§2.3).
 // A solid's part: (its body's quadrics, the quadrics it keeps, its first
 // cut's index here, its cuts), each set a mask of the object's quadrics
 // (bit j: quadric first + j); a cut: (the mask of its quadrics, 0, 0, 0).
 @group(0) @binding(7) var<storage, read> solids: array<vec4u>;
+// solids: end
 
 const T_FAR: f32 = 1e30f;
 
@@ -182,10 +186,6 @@ const ONE_LIGHT: bool = false;
 // Whether some dielectric absorbs (docs/semantics.md §4.3). The host loads a
 // module with this false otherwise, which looks up no medium at a hit.
 const ABSORBS: bool = true;
-
-// Whether some object is a difference, union or merge (§2.3). The host
-// loads a module with this false otherwise, which tests no solid.
-const SOLIDS: bool = true;
 
 // library: Span
 
@@ -267,6 +267,7 @@ fn pair_candidate(s: Span, other: Span, q: u32, best: Candidate) -> Candidate {
     return c;
 }
 
+// solids: begin
 // The insides at t of the quadrics of obj but its i-th, as a mask.
 fn inside_mask(obj: Object, i: u32, t: f32, o: vec3f, d: vec3f) -> u32 {
     var mask = 0u;
@@ -324,14 +325,18 @@ fn solid_hit(obj: Object, o: vec3f, d: vec3f, t_best: f32) -> Candidate {
     return best;
 }
 
+// solids: end
+
 // The nearest boundary crossing of `obj` closer than t_best: the smallest
 // root t > 0 of one of its quadrics that lies inside every other one (or
 // on its solid's surface). Returns t_best when there is none. One and two
 // quadrics (most objects) keep their spans in locals.
 fn object_hit(obj: Object, o: vec3f, d: vec3f, t_best: f32) -> Candidate {
-    if SOLIDS && obj.parts > 0u {
+// solids: begin
+    if obj.parts > 0u {
         return solid_hit(obj, o, d, t_best);
     }
+// solids: end
     if obj.count == 1u {
         // One quadric: its nearer root in range (lo <= hi), nothing else to test.
         let s = quadric_span(quadrics[obj.first], o, d);
@@ -402,7 +407,8 @@ fn shadow_search(o: vec3f, d: vec3f, t_max: f32) -> Hit {
 }
 
 fn object_inside(obj: Object, p: vec3f) -> bool {
-    if SOLIDS && obj.parts > 0u {
+// solids: begin
+    if obj.parts > 0u {
         var mask = 0u;
         for (var j = 0u; j < obj.count; j++) {
             if quadric_value(quadrics[obj.first + j], p) <= 0.0 {
@@ -416,6 +422,7 @@ fn object_inside(obj: Object, p: vec3f) -> bool {
         }
         return false;
     }
+// solids: end
     for (var j = 0u; j < obj.count; j++) {
         if quadric_value(quadrics[obj.first + j], p) > 0.0 {
             return false;

@@ -567,7 +567,10 @@ pub fn generic_module(module: &ir::Module) -> Result<&'static naga::Module, Vali
         if !tree {
             source = source.replace(&stack_line(STACK_SIZE), &stack_line(1));
         }
-        for (name, on) in FLAGS.iter().zip([many, bounces, one_light, absorbs, solids]) {
+        if !solids {
+            source = without_solids(&source);
+        }
+        for (name, on) in FLAGS.iter().zip([many, bounces, one_light, absorbs]) {
             source = source.replace(&flag_line(name, !on), &flag_line(name, on));
         }
         if uniform {
@@ -613,7 +616,27 @@ fn uniform_line(name: &str, ty: &str, size: usize) -> String {
 
 /// The boolean constants of [`GENERIC_WGSL`] a variant sets: the sample
 /// grid, rays with children, exactly one light.
-const FLAGS: [&str; 5] = ["SAMPLES", "BOUNCES", "ONE_LIGHT", "ABSORBS", "SOLIDS"];
+const FLAGS: [&str; 4] = ["SAMPLES", "BOUNCES", "ONE_LIGHT", "ABSORBS"];
+
+/// [`GENERIC_WGSL`] without its solids' code (the lines from each
+/// `// solids: begin` to its `// solids: end`), binding 7 included, so that
+/// a scene without a difference, union or merge gets the module it had
+/// before solids existed but for the Object's two words (its frame within
+/// noise of that one's: `generic_vs_compiled` at 320×240, showcase
+/// 167–253 against 258–278 ms, glass 555–590 against 560–607 ms).
+fn without_solids(source: &str) -> String {
+    let mut out = String::with_capacity(source.len());
+    let mut skipping = false;
+    for line in source.split_inclusive('\n') {
+        match line.trim_end() {
+            "// solids: begin" => skipping = true,
+            "// solids: end" => skipping = false,
+            _ if !skipping => out.push_str(line),
+            _ => {}
+        }
+    }
+    out
+}
 
 /// The line of [`GENERIC_WGSL`] that declares flag `name` with `value`.
 fn flag_line(name: &str, value: bool) -> String {
@@ -657,6 +680,22 @@ mod tests {
         let entry = &validated.module.entry_points;
         assert_eq!(entry.len(), 1);
         assert_eq!(entry[0].name, "qr_main");
+    }
+
+    /// Without its solids the module has no trace of them (no binding 7,
+    /// no solid routine) and still validates; with them it reads binding 7.
+    #[test]
+    fn a_module_without_solids_leaves_their_code_out() {
+        let bare = without_solids(&GENERIC_WGSL);
+        for trace in ["solids[", "solid_hit", "part_holds", "@binding(7)"] {
+            assert!(!bare.contains(trace), "{trace} left in");
+        }
+        let module = crate::validate::validate(&bare, "generic without solids").unwrap().module;
+        let binds_7 = |m: &naga::Module| {
+            m.global_variables.iter().any(|(_, g)| g.binding.as_ref().is_some_and(|b| b.binding == 7))
+        };
+        assert!(!binds_7(&module));
+        assert!(binds_7(&validate_generic().unwrap().module));
     }
 
     /// Every library definition is in the generic shader once, word for

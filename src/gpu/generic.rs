@@ -37,6 +37,9 @@ pub struct GenericPipeline {
     workgroup: [u32; 3],
     /// The scene arrays are uniform buffers, not storage.
     uniform: bool,
+    /// The module reads the solids (binding 7): a variant for scenes
+    /// without a difference, union or merge leaves them out.
+    solids: bool,
 }
 
 /// The scene's buffers on the device, in binding order 2..=7.
@@ -76,8 +79,10 @@ impl SceneBuffers {
         ]))
     }
 
-    fn entries(&self) -> Vec<wgpu::BindGroupEntry<'_>> {
-        self.0
+    /// The bindings the module has: the solids' only where it reads them.
+    fn entries(&self, solids: bool) -> Vec<wgpu::BindGroupEntry<'_>> {
+        let used = if solids { self.0.len() } else { self.0.len() - 1 };
+        self.0[..used]
             .iter()
             .enumerate()
             .map(|(i, b)| wgpu::BindGroupEntry { binding: 2 + i as u32, resource: b.as_entire_binding() })
@@ -111,7 +116,8 @@ impl GenericPipeline {
         let uniform = module.global_variables.iter().any(|(_, g)| {
             g.binding.as_ref().is_some_and(|b| (b.group, b.binding) == (0, 3)) && g.space == naga::AddressSpace::Uniform
         });
-        Ok(Self { pipeline, workgroup: entry.workgroup_size, uniform })
+        let solids = module.global_variables.iter().any(|(_, g)| g.binding.as_ref().is_some_and(|b| b.binding == 7));
+        Ok(Self { pipeline, workgroup: entry.workgroup_size, uniform, solids })
     }
 
     /// Renders a packed scene: the full image as linear RGBA f32, row-major.
@@ -124,7 +130,7 @@ impl GenericPipeline {
             scene.width,
             scene.height,
             settings,
-            &buffers.entries(),
+            &buffers.entries(self.solids),
             None,
         )?;
         Ok(frame.pixels)
@@ -149,7 +155,7 @@ impl GenericPipeline {
             self.workgroup,
             (scene.width, scene.height),
             settings,
-            &buffers.entries(),
+            &buffers.entries(self.solids),
             (warmup, runs),
             pipeline_seconds,
         )
