@@ -271,8 +271,15 @@ pub fn render_counted(
 /// the adaptive shader `abi` refines past `threshold` (§3.1), as image
 /// indices.
 pub fn refine_list(abi: &abi::Abi, threshold: f32, first: &[f32]) -> Vec<u32> {
+    refined(abi.width, abi.height, &abi.display, f64::from(threshold), first)
+}
+
+/// The pixels a width × height first pass `first` refines past
+/// `threshold`, as `display` shows it (§3.1), as image indices: for the
+/// compiled and the generic shader alike.
+pub fn refined(width: u32, height: u32, display: &crate::ir::Display, threshold: f64, first: &[f32]) -> Vec<u32> {
     let keys: Vec<u32> = first.chunks_exact(4).map(|p| (p[3] - 1.0).max(0.0) as u32).collect();
-    let mask = crate::adaptive::refine_mask(abi.width, abi.height, first, &keys, f64::from(threshold), &abi.display);
+    let mask = crate::adaptive::refine_mask(width, height, first, &keys, threshold, display);
     (0..mask.len() as u32).filter(|&i| mask[i as usize]).collect()
 }
 

@@ -64,6 +64,77 @@ fn generic_agrees_with_the_compiled_shader_on_every_scene() {
     assert!(failures.is_empty(), "above the thresholds:\n{}", failures.join("\n"));
 }
 
+/// Keys of pixels of an adaptive first pass (alpha 1 + key) that two
+/// shaders may disagree on, as a share: at most 0.2 % (measured: 0 to 0.031
+/// % over the scenes below, the pixels whose centre ray rounds to the other
+/// side of an edge in the two shaders, as their fixed pictures differ).
+const MAX_KEYS_DIFFERING: f64 = 0.002;
+
+/// An adaptive picture (docs/semantics.md §3.1) in the generic shader is
+/// the compiled shader's: the same first-pass keys (the reflected subtree
+/// before the refracted one, blocked lights, lights through glass), the
+/// same pixels refined, the same picture. Scenes with glass, mirrors, area
+/// lights (the cells' jitter), an orthographic camera (the first pass's
+/// cone) and solids, at 160×120, 8 samples, threshold 0.05.
+#[test]
+fn generic_adaptive_pictures_are_the_compiled_shaders() {
+    let Some(gpu) = common::gpu() else { return };
+    let mut failures = Vec::new();
+    for name in ["showcase.ron", "glass.ron", "mirrors.ron", "soft_shadows.ron", "csg.ron", "textured.ron"] {
+        let mut source = std::fs::read_to_string(common::root().join("scenes").join(name)).unwrap();
+        if name == "textured.ron" {
+            source = source.replacen("fov_y: 40.0", "projection: Orthographic(height: 6.0)", 1);
+        }
+        let options = CompileOptions {
+            width: Some(160),
+            height: Some(120),
+            samples: Some(8),
+            adaptive: Some(0.05),
+            ..Default::default()
+        };
+        let compiled = quadray::compile_source(&source, name, &options).unwrap_or_else(|e| panic!("{}", e.report()));
+        let image = &compiled.ir.image;
+        let threshold = image.adaptive.expect("adaptive");
+        let mut refine = |first: &[f32]| quadray::refined(160, 120, &image.display, threshold, first);
+        let settings = Default::default();
+        let ours =
+            quadray::gpu::render_twice(gpu, &compiled.validated.module, &compiled.abi, settings, &mut refine).unwrap();
+        let module = quadray::generic::generic_module(&compiled.ir).unwrap();
+        let pipeline = quadray::gpu::GenericPipeline::new(gpu, module).unwrap();
+        assert!(pipeline.is_adaptive(), "{name}: the generic module is not the adaptive one");
+        let packed = quadray::generic::pack(&compiled.ir);
+        let theirs = pipeline.render_twice(gpu, &packed.scene(), image.samples, settings, &mut refine).unwrap();
+
+        let keys = |first: &[f32]| -> Vec<u32> { first.chunks_exact(4).map(|p| p[3] as u32).collect() };
+        let (a, b) = (keys(&ours.first), keys(&theirs.first));
+        let differing = a.iter().zip(&b).filter(|(x, y)| x != y).count() as f64 / a.len() as f64;
+        let only = |x: &[u32], y: &[u32]| x.iter().filter(|i| !y.contains(i)).count();
+        let (refined, apart) =
+            (ours.listed.len(), only(&ours.listed, &theirs.listed) + only(&theirs.listed, &ours.listed));
+        let ours = quadray::adaptive_picture(ours, image.samples).unwrap();
+        let theirs = quadray::adaptive_picture(theirs, image.samples).unwrap();
+        let (w, h) = (160, 120);
+        let to8 = |p: Vec<f32>| quadray::image_io::FloatImage { width: w, height: h, pixels: p }.to_srgb8();
+        let c = quadray::metrics::compare_rgba8(&to8(ours), &to8(theirs)).unwrap();
+        eprintln!(
+            "{name:<18} keys differing {:.3}%, refined {refined}, refined by one only {apart}, RMSE {:.3}/255",
+            differing * 100.0,
+            c.rmse * 255.0
+        );
+        if differing > MAX_KEYS_DIFFERING {
+            failures.push(format!("{name}: {:.3}% of the keys differ", differing * 100.0));
+        }
+        // Each differing key moves the refinement of its pixel and its four neighbours at most.
+        if apart as f64 > 5.0 * differing * a.len() as f64 + 0.01 * refined as f64 {
+            failures.push(format!("{name}: {apart} of {refined} refined pixels refined by one shader only"));
+        }
+        if c.rmse > 1.0 / 255.0 {
+            failures.push(format!("{name}: RMSE {:.3}/255", c.rmse * 255.0));
+        }
+    }
+    assert!(failures.is_empty(), "the generic shader's adaptive pictures differ:\n{}", failures.join("\n"));
+}
+
 /// Tiles smaller than the image, and not dividing it, give the same image.
 #[test]
 fn generic_tiles_do_not_change_the_picture() {

@@ -75,6 +75,12 @@ struct Header {
     focal_distance: f32,
     cone_start: f32,
     x_scale: f32,
+    // An adaptive picture's first pass (docs/semantics.md §3.1): its one
+    // sample's spread and cone start (spread and cone_start are its
+    // refined samples').
+    spread_one: f32,
+    cone_start_one: f32,
+    tail: vec2u,
 }
 
 // A quadric as its symmetric 4×4 matrix A = [[Q, l], [lᵀ, c]], by rows:
@@ -150,23 +156,41 @@ struct Light {
 @group(0) @binding(4) var<storage, read> objects: array<Object>;
 @group(0) @binding(5) var<storage, read> materials: array<Material>;
 @group(0) @binding(6) var<storage, read> lights: array<Light>;
+// The lines from a "solids: begin" to its "solids: end" are only in the
+// module for scenes with a difference, union or merge (§2.3), those from
+// an "adaptive: begin" to its "adaptive: end" only for adaptive pictures.
 // solids: begin
-// The lines between "solids: begin" and "solids: end" are only in the
-// module for scenes with a difference, union or merge (§2.3).
 // A solid's part: (its body's quadrics, the quadrics it keeps, its first
 // cut's index here, its cuts), each set a mask of the object's quadrics
 // (bit j: quadric first + j); a cut: (the mask of its quadrics, 0, 0, 0).
 @group(0) @binding(7) var<storage, read> solids: array<vec4u>;
 // solids: end
+// adaptive: begin
+// An adaptive picture's pixels to refine (docs/semantics.md §3.1): their
+// count, then their image indices (y·width + x); 0 in the first pass.
+@group(0) @binding(8) var<storage, read> qr_refine: array<u32>;
+
+// The pixel's key (§3.1): a hash over what its ray tree met, in the order
+// traced, kept to its low 24 bits.
+var<private> qr_key: u32 = 0u;
+const KEY_MASK: u32 = 0xFFFFFFu;
+// The second pass's grid is REFINE_ROW invocations wide.
+const REFINE_ROW: u32 = 256u;
+
+// qr_key after meeting an object id, or a blocked light's index + 2³¹.
+fn key_step(value: u32) {
+    qr_key = (qr_key ^ value) * 16777619u;
+}
+// adaptive: end
 
 const T_FAR: f32 = 1e30f;
 
 
 // Pending rays of the ray tree. A ray with two children continues with the
-// heavier one and pushes the other, so the stack holds at most one ray per
-// depth level 1..=max_bounces, with depths strictly increasing: 32 entries
-// suffice for every scene quadray accepts (max_bounces <= 32). Were it ever
-// full, the lighter child would be dropped (its contribution lost).
+// reflected one and pushes the refracted one, so the stack holds at most one
+// ray per depth level 1..=max_bounces, with depths strictly increasing: 32
+// entries suffice for every scene quadray accepts (max_bounces <= 32). Were
+// it ever full, the refracted child would be dropped (its contribution lost).
 const STACK_SIZE: u32 = 32u;
 
 // Whether pixels take more than one sample. The host loads a module with
@@ -581,10 +605,18 @@ fn light_sample(i: u32, p: vec3f) -> LightSample {
 // (its value would be wrong: alpha 0, which the host refuses).
 var<private> qr_crossed: u32 = 0u;
 var<private> qr_cut: bool = false;
+// What the last shadow ray met: 0 nothing, 1 glass alone, 2 an opaque caster.
+var<private> qr_shadow: u32 = 0u;
+// The spread and start of this invocation's primary ray cone (§5.1).
+var<private> qr_spread: f32 = 0.0;
+var<private> qr_cone_start: f32 = 0.0;
 
 fn shadow_kept(o: vec3f, d: vec3f, t_max: f32) -> vec3f {
+    qr_shadow = 0u;
     if header.crossings == 0u {
-        return select(vec3f(1.0), vec3f(0.0), occluded(o, d, t_max));
+        let blocked = occluded(o, d, t_max);
+        qr_shadow = select(0u, 2u, blocked);
+        return select(vec3f(1.0), vec3f(0.0), blocked);
     }
     var kept = vec3f(1.0);
     var start = o;
@@ -596,8 +628,10 @@ fn shadow_kept(o: vec3f, d: vec3f, t_max: f32) -> vec3f {
         }
         let m = materials[objects[hit.object - 1u].material];
         if m.ior == 0.0 {
+            qr_shadow = 2u;
             return vec3f(0.0);
         }
+        qr_shadow = 1u;
         qr_crossed++;
         if qr_crossed > header.crossings {
             qr_cut = true;
@@ -628,6 +662,13 @@ fn light_term(i: u32, p: vec3f, origin: vec3f, n: vec3f, d: vec3f, s: Surface) -
     var term = vec3f(0.0);
     if n_dot_l > 0.0 && light.dist >= 0.0 {
         let kept = shadow_kept(origin, light.l, light.dist);
+// adaptive: begin
+        if qr_shadow == 2u {
+            key_step(i | 0x80000000u);
+        } else if qr_shadow == 1u {
+            key_step(i | 0xC0000000u); // through glass
+        }
+// adaptive: end
         if any(kept > vec3f(0.0)) {
             var highlight = 0.0;
             if s.specular > 0.0 {
@@ -672,8 +713,11 @@ fn trace_once(o: vec3f, d: vec3f) -> vec3f {
     if hit.object == 0u {
         return header.background;
     }
+// adaptive: begin
+    key_step(hit.object);
+// adaptive: end
     let h = surface_hit(o, d, hit);
-    let fp = footprint(d, h.n_out, header.cone_start + header.spread * hit.t);
+    let fp = footprint(d, h.n_out, qr_cone_start + qr_spread * hit.t);
     let s = surface_at(hit.object - 1u, h.p, h.n_out, fp, false);
     var color = header.ambient * s.color;
     if header.light_count > 0u {
@@ -689,7 +733,7 @@ fn trace(eye: vec3f, dir: vec3f) -> vec3f {
     }
     var stack: array<Ray, STACK_SIZE>;
     var top = 0u;
-    var ray = Ray(eye, 0u, dir, header.cone_start, vec3f(1.0));
+    var ray = Ray(eye, 0u, dir, qr_cone_start, vec3f(1.0));
     var total = vec3f(0.0);
     loop {
         let hit = intersect_scene(ray.o, ray.d);
@@ -697,6 +741,9 @@ fn trace(eye: vec3f, dir: vec3f) -> vec3f {
         if hit.object == 0u {
             total += ray.weight * header.background;
         } else {
+// adaptive: begin
+            key_step(hit.object);
+// adaptive: end
             let h = surface_hit(ray.o, ray.d, hit);
             let p = h.p;
             let n_out = h.n_out;
@@ -704,7 +751,7 @@ fn trace(eye: vec3f, dir: vec3f) -> vec3f {
             let n = h.n;
             let bounce = ray.depth < header.max_bounces;
             // The cone's width at the hit: its textures' footprint (§5).
-            let width = ray.width + header.spread * hit.t;
+            let width = ray.width + qr_spread * hit.t;
             let s = surface_at(hit.object - 1u, p, n_out, footprint(ray.d, n_out, width), bounce);
             ray.weight *= kept(hit.object - 1u, p, hit.t, entering, s);
             var color = header.ambient * s.color;
@@ -737,15 +784,12 @@ fn trace(eye: vec3f, dir: vec3f) -> vec3f {
                 let reflect_ray = Ray(offset_origin(p, ray.o, n), depth, reflect(ray.d, n), width, path_r);
                 let refract_ray = Ray(offset_origin(p, ray.o, -n), depth, refracted, width, path_t);
                 if go_r && go_t {
-                    // Continue with the heavier child, keep the other for later.
-                    var lighter = refract_ray;
+                    // The reflected subtree first, as the compiled shader
+                    // traces it (the order of the adaptive key, §3.1); the
+                    // refracted child waits.
                     ray = reflect_ray;
-                    if largest(path_t) > largest(path_r) {
-                        lighter = reflect_ray;
-                        ray = refract_ray;
-                    }
                     if top < STACK_SIZE {
-                        stack[top] = lighter;
+                        stack[top] = refract_ray;
                         top++;
                     }
                     more = true;
@@ -830,6 +874,37 @@ fn qr_main(@builtin(global_invocation_id) gid: vec3u) {
         return;
     }
     let px = qr_tile.origin + gid.xy;
+    qr_spread = header.spread;
+    qr_cone_start = header.cone_start;
+// adaptive: begin
+    // Adaptive (docs/semantics.md §3.1), one sample an invocation: the first
+    // pass traces each pixel's centre and keeps 1 + its key in alpha; the
+    // second, over a grid REFINE_ROW wide, traces sample j mod samples of
+    // listed pixel j / samples (the host averages them).
+    let listed = qr_refine[0];
+    var pixel = px;
+    var s = vec2f(0.5);
+    qr_spread = header.spread_one;
+    qr_cone_start = header.cone_start_one;
+    if listed > 0u {
+        let j = px.y * REFINE_ROW + px.x;
+        if j >= listed * header.samples {
+            return;
+        }
+        let index = qr_refine[1u + j / header.samples];
+        pixel = vec2u(index % header.width, index / header.width);
+        let seed = sample_seed(pixel);
+        s = sample_offset(seed, j % header.samples);
+        qr_jitter = light_jitter(light_seed(lens_seed(seed)), j % header.samples);
+        qr_spread = header.spread;
+        qr_cone_start = header.cone_start;
+    }
+    let first = primary(pixel, s, vec2f(0.5));
+    let color = trace(first.o, first.d);
+    let key = select(f32(qr_key & KEY_MASK) + 1.0, 1.0, listed > 0u);
+    qr_output[gid.y * qr_tile.size.x + gid.x] = vec4f(color, select(key, 0.0, qr_cut));
+    return;
+// adaptive: end
     // The pixel's samples, the R2 sequence shifted per pixel (docs/semantics.md
     // §3), or its centre alone in the module for one sample per pixel.
     var sum = vec3f(0.0);

@@ -58,13 +58,14 @@ pub static GENERIC_WGSL: LazyLock<String> = LazyLock::new(|| {
 });
 
 /// Entries of the shader's stack of pending rays (`STACK_SIZE` in the WGSL).
-/// A ray with two children continues with the heavier and pushes the other,
-/// so the stack holds at most one ray per depth 1..=max_bounces: this is
-/// enough for [`crate::lower::MAX_BOUNCES`]. Were it exceeded, the lighter
-/// child of a dielectric hit would be dropped.
+/// A ray with two children continues with the reflected one and pushes the
+/// refracted one (the compiled shader's order, which the adaptive key
+/// follows), so the stack holds at most one ray per depth
+/// 1..=max_bounces: this is enough for [`crate::lower::MAX_BOUNCES`]. Were
+/// it exceeded, the refracted child of a dielectric hit would be dropped.
 pub const STACK_SIZE: u32 = 32;
 
-/// The uniform header (WGSL `Header`, group 0 binding 2). 256 bytes.
+/// The uniform header (WGSL `Header`, group 0 binding 2). 272 bytes.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
 pub struct Header {
@@ -133,6 +134,13 @@ pub struct Header {
     pub cone_start: f32,
     /// offset 252: 2 / width.
     pub x_scale: f32,
+    /// offset 256: an adaptive picture's first pass (§3.1): its one
+    /// sample's ray-cone spread (`spread` is its refined samples').
+    pub spread_one: f32,
+    /// offset 260: the first pass's cone width at its start.
+    pub cone_start_one: f32,
+    /// offset 264: padding to the 16-byte stride.
+    pub tail: [u32; 2],
 }
 
 /// A quadric as the rows of its symmetric matrix A = [[Q, l], [lᵀ, c]]
@@ -284,7 +292,7 @@ pub struct GpuLight {
 
 const _: () = {
     assert!(STACK_SIZE >= crate::lower::MAX_BOUNCES);
-    assert!(size_of::<Header>() == 256);
+    assert!(size_of::<Header>() == 272);
     assert!(size_of::<GpuQuadric>() == 64);
     assert!(size_of::<GpuObject>() == 80);
     assert!(size_of::<GpuMaterial>() == term_offsets().1);
@@ -400,6 +408,9 @@ pub fn pack_in_frame(world: &ir::Module, frame: Frame) -> Packed {
         focal_distance: cam.lens.map_or(1.0, |l| l.focal_distance as f32),
         cone_start: module.image.cone_start(cam, samples) as f32,
         x_scale: (2.0 / f64::from(module.image.width)) as f32,
+        spread_one: module.image.cone_spread(cam, 1) as f32,
+        cone_start_one: module.image.cone_start(cam, 1) as f32,
+        tail: [0; 2],
     };
 
     let mut quadrics = Vec::new();
@@ -547,7 +558,7 @@ pub fn validate_generic() -> Result<Validated, ValidateError> {
 ///   there instead of in storage buffers: lavapipe reads storage one lane
 ///   and one component at a time (the lens scene: 1,361 → 497 ms).
 pub fn generic_module(module: &ir::Module) -> Result<&'static naga::Module, ValidateError> {
-    static MODULES: [OnceLock<Result<naga::Module, ValidateError>>; 128] = [const { OnceLock::new() }; 128];
+    static MODULES: [OnceLock<Result<naga::Module, ValidateError>>; 256] = [const { OnceLock::new() }; 256];
     let tree = module.max_bounces > 0 && module.materials.iter().any(|m| m.terms.ior.is_some());
     let many = module.image.samples > 1;
     let bounces = module.max_bounces > 0 && module.materials.iter().any(ir::Material::reflects);
@@ -555,8 +566,10 @@ pub fn generic_module(module: &ir::Module) -> Result<&'static naga::Module, Vali
     let uniform = fits_uniform(module);
     let absorbs = module.materials.iter().any(|m| m.terms.uses(crate::terms::Term::Absorption));
     let solids = module.objects.iter().any(|o| o.solid.is_some());
+    let adaptive = module.image.adaptive.is_some();
     let key = usize::from(tree)
         | usize::from(solids) << 6
+        | usize::from(adaptive) << 7
         | usize::from(absorbs) << 5
         | usize::from(many) << 1
         | usize::from(bounces) << 2
@@ -568,7 +581,10 @@ pub fn generic_module(module: &ir::Module) -> Result<&'static naga::Module, Vali
             source = source.replace(&stack_line(STACK_SIZE), &stack_line(1));
         }
         if !solids {
-            source = without_solids(&source);
+            source = without(&source, "solids");
+        }
+        if !adaptive {
+            source = without(&source, "adaptive");
         }
         for (name, on) in FLAGS.iter().zip([many, bounces, one_light, absorbs]) {
             source = source.replace(&flag_line(name, !on), &flag_line(name, on));
@@ -618,19 +634,22 @@ fn uniform_line(name: &str, ty: &str, size: usize) -> String {
 /// grid, rays with children, exactly one light.
 const FLAGS: [&str; 4] = ["SAMPLES", "BOUNCES", "ONE_LIGHT", "ABSORBS"];
 
-/// [`GENERIC_WGSL`] without its solids' code (the lines from each
-/// `// solids: begin` to its `// solids: end`), binding 7 included, so that
-/// a scene without a difference, union or merge gets the module it had
-/// before solids existed but for the Object's two words (its frame within
-/// noise of that one's: `generic_vs_compiled` at 320×240, showcase
-/// 167–253 against 258–278 ms, glass 555–590 against 560–607 ms).
-fn without_solids(source: &str) -> String {
+/// `source` without the lines of `part` (from each `// {part}: begin` to
+/// its `// {part}: end`): the solids' code and binding 7 for a scene
+/// without a difference, union or merge, the adaptive passes' and binding 8
+/// for a fixed-sample picture. So a scene without them gets the module it
+/// had before they existed, but for the header's and Object's added words
+/// (its frame within noise of that one's: `generic_vs_compiled` at
+/// 320×240, showcase 167–253 against 258–278 ms, glass 555–590 against
+/// 560–607 ms, without solids against the build before them).
+fn without(source: &str, part: &str) -> String {
+    let (begin, end) = (format!("// {part}: begin"), format!("// {part}: end"));
     let mut out = String::with_capacity(source.len());
     let mut skipping = false;
     for line in source.split_inclusive('\n') {
         match line.trim_end() {
-            "// solids: begin" => skipping = true,
-            "// solids: end" => skipping = false,
+            l if l == begin => skipping = true,
+            l if l == end => skipping = false,
             _ if !skipping => out.push_str(line),
             _ => {}
         }
@@ -649,7 +668,8 @@ fn stack_line(size: u32) -> String {
 }
 
 /// Renders a lowered scene with the generic shader: the same picture as
-/// [`crate::render`] of the compiled scene, up to f32 rounding. Creates
+/// [`crate::render`] of the compiled scene, up to f32 rounding (an
+/// adaptive one in its two passes, §3.1). Creates
 /// the pipeline on every call; to render repeatedly, create a
 /// [`GenericPipeline`] once.
 pub fn render_generic(
@@ -657,12 +677,34 @@ pub fn render_generic(
     module: &ir::Module,
     settings: RenderSettings,
 ) -> Result<FloatImage, crate::Error> {
+    Ok(render_generic_counted(gpu, module, settings)?.image)
+}
+
+/// [`render_generic`], and for an adaptive picture how many pixels it refined.
+pub fn render_generic_counted(
+    gpu: &crate::gpu::Gpu,
+    module: &ir::Module,
+    settings: RenderSettings,
+) -> Result<crate::Rendered, crate::Error> {
     let naga_module = generic_module(module).map_err(invalid)?;
     let pipeline = GenericPipeline::new(gpu, naga_module)?;
     let packed = pack(module);
-    let pixels = pipeline.render(gpu, &packed.scene(), settings)?;
-    crate::pipeline::refuse_cut_trees(&pixels)?;
-    Ok(FloatImage { width: module.image.width, height: module.image.height, pixels })
+    let (width, height) = (module.image.width, module.image.height);
+    let (pixels, refined) = match module.image.adaptive {
+        None => {
+            let pixels = pipeline.render(gpu, &packed.scene(), settings)?;
+            crate::pipeline::refuse_cut_trees(&pixels)?;
+            (pixels, None)
+        }
+        Some(threshold) => {
+            let image = &module.image;
+            let mut refine = |first: &[f32]| crate::pipeline::refined(width, height, &image.display, threshold, first);
+            let passes = pipeline.render_twice(gpu, &packed.scene(), image.samples, settings, &mut refine)?;
+            let refined = passes.listed.len();
+            (crate::pipeline::adaptive_picture(passes, image.samples)?, Some(refined))
+        }
+    };
+    Ok(crate::Rendered { image: FloatImage { width, height, pixels }, refined })
 }
 
 fn invalid(e: ValidateError) -> GpuError {
@@ -686,7 +728,7 @@ mod tests {
     /// no solid routine) and still validates; with them it reads binding 7.
     #[test]
     fn a_module_without_solids_leaves_their_code_out() {
-        let bare = without_solids(&GENERIC_WGSL);
+        let bare = without(&GENERIC_WGSL, "solids");
         for trace in ["solids[", "solid_hit", "part_holds", "@binding(7)"] {
             assert!(!bare.contains(trace), "{trace} left in");
         }
@@ -815,6 +857,9 @@ mod tests {
                 ("focal_distance", offset_of!(Header, focal_distance)),
                 ("cone_start", offset_of!(Header, cone_start)),
                 ("x_scale", offset_of!(Header, x_scale)),
+                ("spread_one", offset_of!(Header, spread_one)),
+                ("cone_start_one", offset_of!(Header, cone_start_one)),
+                ("tail", offset_of!(Header, tail)),
             ],
         );
         check(

@@ -60,7 +60,7 @@ pub fn render_twice(
 ) -> Result<TwoPasses, GpuError> {
     let pipeline = create_pipeline(gpu, module, abi)?;
     let table = table_resource(gpu, abi);
-    Ok(two_passes(gpu, &pipeline, abi, table.as_ref(), settings, refine, None)?.0)
+    Ok(two_passes(gpu, &pipeline, Passes::of(abi), &table_entry(table.as_ref()), settings, refine, None)?.0)
 }
 
 /// What an adaptive shader's two passes return.
@@ -75,22 +75,53 @@ pub struct TwoPasses {
 
 /// Device time of both passes (with a timer), and wall time of the mark
 /// between them, in seconds.
-struct PassTimes {
+pub(super) struct PassTimes {
     device_s: Option<f64>,
     mark_s: f64,
 }
 
-/// The two passes of [`render_twice`] on a pipeline made already.
-fn two_passes(
+/// The shape of an adaptive shader's two passes: its workgroup, image and
+/// samples, the binding of its list of pixels to refine (group 0).
+#[derive(Debug, Clone, Copy)]
+pub struct Passes {
+    /// The entry point's workgroup size.
+    pub workgroup: [u32; 3],
+    /// Image width in pixels.
+    pub width: u32,
+    /// Image height in pixels.
+    pub height: u32,
+    /// Samples of a refined pixel, one invocation each.
+    pub samples: u32,
+    /// The list's binding: [`crate::abi::REFINE_BINDING`] in a compiled
+    /// shader, 8 in the generic one.
+    pub refine_binding: u32,
+}
+
+impl Passes {
+    /// A compiled adaptive shader's passes.
+    fn of(abi: &Abi) -> Self {
+        Passes {
+            workgroup: abi.workgroup,
+            width: abi.width,
+            height: abi.height,
+            samples: abi.samples,
+            refine_binding: crate::abi::REFINE_BINDING.1,
+        }
+    }
+}
+
+/// The two passes of [`render_twice`] on a pipeline made already, its
+/// bindings but the list's in `base`.
+pub(super) fn two_passes(
     gpu: &Gpu,
     pipeline: &wgpu::ComputePipeline,
-    abi: &Abi,
-    table: Option<&TableResource>,
+    passes: Passes,
+    base: &[wgpu::BindGroupEntry<'_>],
     settings: RenderSettings,
     refine: Refine<'_>,
     timer: Option<&TileTimer>,
 ) -> Result<(TwoPasses, PassTimes), GpuError> {
-    use crate::abi::{REFINE_BINDING, REFINE_ROW};
+    use crate::abi::REFINE_ROW;
     use wgpu::util::DeviceExt;
     let list = |words: &[u32]| {
         gpu.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
@@ -99,14 +130,18 @@ fn two_passes(
             usage: wgpu::BufferUsages::STORAGE,
         })
     };
-    fn with_list<'a>(table: Option<&'a TableResource>, buffer: &'a wgpu::Buffer) -> Vec<wgpu::BindGroupEntry<'a>> {
-        let mut entries = table_entry(table);
-        entries.push(wgpu::BindGroupEntry { binding: REFINE_BINDING.1, resource: buffer.as_entire_binding() });
+    fn with_list<'a>(
+        base: &[wgpu::BindGroupEntry<'a>],
+        binding: u32,
+        buffer: &'a wgpu::Buffer,
+    ) -> Vec<wgpu::BindGroupEntry<'a>> {
+        let mut entries = base.to_vec();
+        entries.push(wgpu::BindGroupEntry { binding, resource: buffer.as_entire_binding() });
         entries
     }
     let none = list(&[0]);
-    let entries = with_list(table, &none);
-    let first = run_tiles(gpu, pipeline, abi.workgroup, abi.width, abi.height, settings, &entries, timer)?;
+    let entries = with_list(base, passes.refine_binding, &none);
+    let first = run_tiles(gpu, pipeline, passes.workgroup, passes.width, passes.height, settings, &entries, timer)?;
     let started = Instant::now();
     let listed = refine(&first.pixels);
     let mark_s = started.elapsed().as_secs_f64();
@@ -119,10 +154,11 @@ fn two_passes(
     let words: Vec<u32> = std::iter::once(n).chain(listed.iter().copied()).collect();
     let buffer = list(&words);
     // One invocation a sample.
-    let invocations = n * abi.samples;
+    let invocations = n * passes.samples;
     let rows = invocations.div_ceil(REFINE_ROW);
-    let entries = with_list(table, &buffer);
-    let grid = run_tiles(gpu, pipeline, abi.workgroup, REFINE_ROW.min(invocations), rows, settings, &entries, timer)?;
+    let entries = with_list(base, passes.refine_binding, &buffer);
+    let width = REFINE_ROW.min(invocations);
+    let grid = run_tiles(gpu, pipeline, passes.workgroup, width, rows, settings, &entries, timer)?;
     let device_s = ns(&first).zip(ns(&grid)).map(|(a, b)| a + b);
     let mut values = grid.pixels;
     values.truncate(invocations as usize * 4);
@@ -150,7 +186,8 @@ pub fn time_render_twice(
     let mut last = None;
     for i in 0..warmup + runs.max(1) {
         let started = Instant::now();
-        let (frame, times) = two_passes(gpu, &pipeline, abi, table.as_ref(), settings, refine, timer.as_ref())?;
+        let base = table_entry(table.as_ref());
+        let (frame, times) = two_passes(gpu, &pipeline, Passes::of(abi), &base, settings, refine, timer.as_ref())?;
         let seconds = times.device_s.map_or_else(|| started.elapsed().as_secs_f64(), |s| s + times.mark_s);
         if i >= warmup {
             frames.push(seconds);

@@ -3,7 +3,11 @@
 //! binding 0, the tile's output buffer at binding 1, one dispatch and
 //! one read-back per tile), plus the scene's buffers at bindings 2..=7.
 
-use super::dispatch::{create_pipeline, run_tiles, time_tiles};
+use super::dispatch::{Passes, Refine, TwoPasses, create_pipeline, run_tiles, time_tiles, two_passes};
+
+/// The binding (group 0) of an adaptive generic module's list of pixels to
+/// refine: `qr_refine` in src/generic/generic.wgsl.
+pub const REFINE_BINDING: u32 = 8;
 use super::{Gpu, GpuError, RenderSettings, TimedRender};
 use crate::abi::Abi;
 use wgpu::util::DeviceExt;
@@ -40,6 +44,9 @@ pub struct GenericPipeline {
     /// The module reads the solids (binding 7): a variant for scenes
     /// without a difference, union or merge leaves them out.
     solids: bool,
+    /// The module makes an adaptive picture in two passes (binding 8, the
+    /// pixels to refine).
+    adaptive: bool,
 }
 
 /// The scene's buffers on the device, in binding order 2..=7.
@@ -116,8 +123,37 @@ impl GenericPipeline {
         let uniform = module.global_variables.iter().any(|(_, g)| {
             g.binding.as_ref().is_some_and(|b| (b.group, b.binding) == (0, 3)) && g.space == naga::AddressSpace::Uniform
         });
-        let solids = module.global_variables.iter().any(|(_, g)| g.binding.as_ref().is_some_and(|b| b.binding == 7));
-        Ok(Self { pipeline, workgroup: entry.workgroup_size, uniform, solids })
+        let binds =
+            |n: u32| module.global_variables.iter().any(|(_, g)| g.binding.as_ref().is_some_and(|b| b.binding == n));
+        let (solids, adaptive) = (binds(7), binds(REFINE_BINDING));
+        Ok(Self { pipeline, workgroup: entry.workgroup_size, uniform, solids, adaptive })
+    }
+
+    /// Whether the module makes an adaptive picture ([`Self::render_twice`]).
+    pub fn is_adaptive(&self) -> bool {
+        self.adaptive
+    }
+
+    /// An adaptive module's two passes (docs/semantics.md §3.1), as
+    /// [`super::render_twice`] runs a compiled one's: the first pass, then
+    /// `samples` samples of each pixel `refine` lists from it.
+    pub fn render_twice(
+        &self,
+        gpu: &Gpu,
+        scene: &GenericScene<'_>,
+        samples: u32,
+        settings: RenderSettings,
+        refine: Refine<'_>,
+    ) -> Result<TwoPasses, GpuError> {
+        let buffers = SceneBuffers::new(gpu, scene, self.uniform)?;
+        let passes = Passes {
+            workgroup: self.workgroup,
+            width: scene.width,
+            height: scene.height,
+            samples,
+            refine_binding: REFINE_BINDING,
+        };
+        Ok(two_passes(gpu, &self.pipeline, passes, &buffers.entries(self.solids), settings, refine, None)?.0)
     }
 
     /// Renders a packed scene: the full image as linear RGBA f32, row-major.

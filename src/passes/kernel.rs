@@ -495,7 +495,8 @@ fn first_picture(
     let near = module.origin.length() <= GENERIC_NEAR
         && module.objects.iter().all(|o| super::bounds::object_box(o).is_none_or(inside));
     let faster = generic_s + GENERIC_PIPELINE_S < compiled_s;
-    // The generic shader samples every pixel alike: an adaptive image is this shader's.
+    // The cost model does not time the generic shader's two adaptive
+    // passes: an adaptive image is this shader's unless `--generic` asks.
     let adaptive = module.image.adaptive.is_some();
     let generic = choice == KernelChoice::Auto && faster && within && near && !adaptive;
     log.push(PassEntry {
@@ -511,7 +512,9 @@ fn first_picture(
                 (true, _, false) => format!(
                     "; the generic shader is checked only on scenes within {GENERIC_NEAR} of the origin and the eye"
                 ),
-                (true, true, true) if adaptive => "; the generic shader does not refine adaptively".to_string(),
+                (true, true, true) if adaptive => {
+                    "; the cost model does not time the generic shader's adaptive passes".to_string()
+                }
                 (true, true, true) if !generic => "; a kernel form was asked for".to_string(),
                 _ => String::new(),
             }

@@ -114,11 +114,13 @@ pub fn run(args: RenderArgs) -> Result<(), Failure> {
                         first.compiled_s
                     );
                 }
-                let image = quadray::generic::render_generic(&gpu, &compiled.ir, RenderSettings { tile: args.tile })?;
+                let rendered =
+                    quadray::generic::render_generic_counted(&gpu, &compiled.ir, RenderSettings { tile: args.tile })?;
+                let image = rendered.image;
                 let summary = report(
                     &args.output,
                     &compiled.abi,
-                    None,
+                    rendered.refined,
                     &format!("{} (generic shader)", gpu.describe()),
                     compiled_in,
                     started.elapsed() - compiled_in,
