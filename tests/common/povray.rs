@@ -331,3 +331,88 @@ fn shape(shape: &Shape) -> String {
         }
     }
 }
+
+/// The scene shaded, in POV-Ray's language, for comparing pictures rather
+/// than ids: §3's camera, its background, each point light as a
+/// `light_source` (no fading, shadows on), `max_trace_level` one past
+/// `max_bounces`, and each material's colour or checker, `diffuse`,
+/// `specular` (POV-Ray's `specular` is Blinn's half-vector highlight,
+/// (N·H)^(1/roughness), so roughness = 1/shininess) and `mirror` (an
+/// untinted `reflection`). What the models leave apart: POV-Ray's checker
+/// is not box-filtered, its ambient is the pigment times `ambient` (here
+/// the scene's ambient colour), and its `specular` is scaled as quadray's
+/// (POV-Ray 3.7 multiplies it by the light's colour alone). Only what the
+/// anchors' sphere scenes use is written: other materials and lights panic.
+pub fn shaded_source(scene: &Scene) -> String {
+    use quadray::scene::{Light, Texture};
+    let mut out = format!(
+        "#version 3.7;\nglobal_settings {{ assumed_gamma 1.0 max_trace_level {} ambient_light rgb <1, 1, 1> }}\nbackground {{ rgb {} }}\n",
+        scene.max_bounces + 1,
+        vector(scene.background)
+    );
+    out += &camera(scene);
+    for light in &scene.lights {
+        match light {
+            Light::Point { position, color } => {
+                writeln!(out, "light_source {{ {} color rgb {} }}", vector(*position), vector(*color)).unwrap()
+            }
+            other => panic!("no POV-Ray light written for {other:?}"),
+        }
+    }
+    for object in &scene.objects {
+        let (_, m) = scene.materials.iter().find(|(name, _)| *name == object.material).expect("its material");
+        assert!(m.ior.is_none() && m.metal == (0.0, 0.0, 0.0), "{}: only opaque, non-metal materials", object.name);
+        let pigment = match (&m.texture, m.color) {
+            (Some(Texture::Checker { a, b, size, .. }), _) => {
+                format!("pigment {{ checker rgb {}, rgb {} scale {size} }}", vector(*a), vector(*b))
+            }
+            (None, color) => format!("pigment {{ rgb {} }}", vector(color.unwrap_or((1.0, 1.0, 1.0)))),
+            (Some(other), _) => panic!("{}: no POV-Ray pigment written for {other:?}", object.name),
+        };
+        let mut finish = format!("ambient {} diffuse {}", vector(scene.ambient), m.diffuse);
+        if m.specular > 0.0 {
+            write!(finish, " specular {} roughness {}", m.specular, 1.0 / m.shininess).unwrap();
+        }
+        if m.mirror > 0.0 {
+            write!(finish, " reflection {{ {} }}", m.mirror).unwrap();
+        }
+        let shapes: String = object.shape.iter().map(|s| format!("  {}\n", shape(s))).collect();
+        let kind = if object.shape.len() == 1 { "object" } else { "intersection" };
+        writeln!(
+            out,
+            "{kind} {{\n{shapes}  {}\n  {pigment}\n  finish {{ {finish} }}\n}}",
+            transform(&object.transform)
+        )
+        .unwrap();
+    }
+    out
+}
+
+/// Renders POV-Ray source with extra command-line `flags` at width × height
+/// as linear 16-bit RGB (`File_Gamma=1.0`), returning the linear picture
+/// and the whole process's wall time in seconds.
+pub fn render_linear(
+    dir: &Path,
+    name: &str,
+    source: &str,
+    width: u32,
+    height: u32,
+    flags: &[&str],
+) -> (Vec<[f64; 3]>, f64) {
+    std::fs::create_dir_all(dir).unwrap();
+    let (pov, png) = (format!("{name}.pov"), format!("{name}.png"));
+    std::fs::write(dir.join(&pov), source).unwrap();
+    let started = std::time::Instant::now();
+    let output = Command::new("povray")
+        .current_dir(dir)
+        .args([format!("+I{pov}"), format!("+O{png}"), format!("+W{width}"), format!("+H{height}")])
+        .args(["+FN16", "-D", "-P", "-V", "File_Gamma=1.0"])
+        .args(flags)
+        .output()
+        .expect("run povray");
+    let seconds = started.elapsed().as_secs_f64();
+    let log = String::from_utf8_lossy(&output.stderr);
+    assert!(output.status.success(), "povray failed on {}:\n{log}", dir.join(&pov).display());
+    let picture = image::open(dir.join(&png)).unwrap().to_rgb16();
+    (picture.pixels().map(|p| p.0.map(|v| f64::from(v) / 65535.0)).collect(), seconds)
+}
