@@ -19,6 +19,8 @@
 //! `cargo build --release && cargo run --release -p quadray-cli --example povray_equal_error [-- SCENES...]`
 //! (default: the anchors' spheres_100 and spheres_1000 at 640×480)
 
+mod support;
+
 #[path = "../../tests/common/mod.rs"]
 #[allow(dead_code)]
 mod common;
@@ -37,11 +39,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     } else {
         args
     };
-    let exe = std::env::current_exe()?;
-    let quadray = exe.parent().and_then(Path::parent).map(|d| d.join("quadray")).ok_or("no target directory")?;
-    if !quadray.exists() {
-        return Err(format!("{} is missing: run `cargo build --release` first", quadray.display()).into());
-    }
+    let quadray = support::quadray_binary()?;
     let scratch = std::env::temp_dir().join(format!("quadray-pov-{}", std::process::id()));
     std::fs::create_dir_all(&scratch)?;
     let gpu = quadray::gpu::Gpu::new(&Default::default())?;
@@ -67,7 +65,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 picture = p;
             }
             let rmse = rmse(&srgb8(&picture, w, h), &converged);
-            println!("| {name} | POV-Ray 3.7 | {label} | {:.2} | {:.2} | |", rmse * 255.0, median(&mut times));
+            println!("| {name} | POV-Ray 3.7 | {label} | {:.2} | {:.2} | |", rmse * 255.0, support::median(times));
         }
 
         // quadray.
@@ -119,8 +117,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             println!(
                 "| {name} | quadray | {label} | {:.2} | {:.2} | {:.2} |",
                 rmse(&picture, &reference) * 255.0,
-                median(&mut cold),
-                median(&mut warm)
+                support::median(cold),
+                support::median(warm)
             );
         }
     }
@@ -134,11 +132,6 @@ fn fresh(scratch: &Path, name: &str) -> PathBuf {
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     dir
-}
-
-fn median(v: &mut [f64]) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
 }
 
 /// A 2w × 2h linear picture averaged 2 × 2 into w × h.

@@ -19,6 +19,8 @@
 //! render` process cold (an empty cache), warm (the same command again),
 //! with `--device cpu` and with `--generic`.
 
+mod support;
+
 use quadray::CompileOptions;
 use quadray::bench::{BenchOptions, time_generic};
 use quadray::gpu::{Gpu, RenderSettings, time_render};
@@ -32,11 +34,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     std::fs::create_dir_all(&cache)?;
     // Set before the device exists, so that every first compile is cold.
     unsafe { std::env::set_var("MESA_SHADER_CACHE_DIR", &cache) };
-    let exe = std::env::current_exe()?;
-    let quadray = exe.parent().and_then(Path::parent).map(|d| d.join("quadray")).ok_or("no target directory")?;
-    if !quadray.exists() {
-        return Err(format!("{} is missing: run `cargo build --release` first", quadray.display()).into());
-    }
+    let quadray = support::quadray_binary()?;
     let gpu = Gpu::new(&Default::default())?;
     println!(
         "Adapter: {}; 640×480; pipeline: the first of the shader in a fresh MESA_SHADER_CACHE_DIR; time to picture: \
@@ -103,14 +101,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             compiled.ir.objects.len(),
             compiled.shader.table.len(),
             compiled.shader.wgsl.lines().count(),
-            median(compiles) * 1e3,
-            median(nagas) * 1e3,
+            support::median(compiles) * 1e3,
+            support::median(nagas) * 1e3,
             compiled.spec.kernel.emitted().pipeline_s,
             cold.timing.pipeline_seconds,
             cold.timing.median() * 1e3,
             generic * 1e3,
-            median(cold_s),
-            median(warm_s),
+            support::median(cold_s),
+            support::median(warm_s),
         );
     }
     let _ = std::fs::remove_dir_all(&cache);
@@ -134,9 +132,4 @@ fn render(quadray: &Path, scene: &Path, cache: &Path, extra: &[&str]) -> Result<
         return Err(format!("render {} failed: {}", scene.display(), String::from_utf8_lossy(&out.stderr)).into());
     }
     Ok(seconds)
-}
-
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
 }

@@ -8,6 +8,8 @@
 //! Each cell is the median of `RUNS` runs; the cold runs each get a fresh
 //! cache directory.
 
+mod support;
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Instant;
@@ -23,11 +25,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         args
     };
     // target/release/examples/time_to_picture -> target/release/quadray
-    let exe = std::env::current_exe()?;
-    let quadray = exe.parent().and_then(Path::parent).map(|d| d.join("quadray")).ok_or("no target directory")?;
-    if !quadray.exists() {
-        return Err(format!("{} is missing: run `cargo build --release` first", quadray.display()).into());
-    }
+    let quadray = support::quadray_binary()?;
     let scratch = std::env::temp_dir().join(format!("quadray-ttp-{}", std::process::id()));
     std::fs::create_dir_all(&scratch)?;
     println!(
@@ -46,7 +44,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             warm.push(render(&quadray, scene, &scratch, &cache, &[])?);
             cpu.push(render(&quadray, scene, &scratch, &cache, &["--device", "cpu"])?);
         }
-        println!("| {name} | {kernel} | {:.2} | {:.2} | {:.2} |", median(cold), median(warm), median(cpu));
+        println!(
+            "| {name} | {kernel} | {:.2} | {:.2} | {:.2} |",
+            support::median(cold),
+            support::median(warm),
+            support::median(cpu)
+        );
     }
     let _ = std::fs::remove_dir_all(&scratch);
     Ok(())
@@ -79,9 +82,4 @@ fn kernel_of(quadray: &Path, scene: &str) -> Result<String, Box<dyn std::error::
     let out = Command::new(quadray).args(["inspect", scene, "--json"]).output()?;
     let report: serde_json::Value = serde_json::from_slice(&out.stdout)?;
     Ok(report["kernel"]["form"].as_str().unwrap_or("?").to_string())
-}
-
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
 }
