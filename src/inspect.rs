@@ -398,8 +398,9 @@ fn polynomial(c: &[f64; 10]) -> String {
         if *value == 0.0 {
             continue;
         }
-        let magnitude = value.abs();
-        let number = if magnitude == 1.0 && !term.is_empty() { String::new() } else { format!("{}", round(magnitude)) };
+        // A unit coefficient (after rounding to six decimals) is left out.
+        let magnitude = round(value.abs());
+        let number = if magnitude == 1.0 && !term.is_empty() { String::new() } else { format!("{magnitude}") };
         let sign = if *value < 0.0 { "−" } else { "+" };
         if out.is_empty() {
             if *value < 0.0 {
