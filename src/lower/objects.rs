@@ -55,7 +55,7 @@ fn solid(
             if object.shape.is_empty() {
                 return Err(place.field("shape").error("an object needs at least one shape"));
             }
-            let part = part(&object.shape, &object.minus, place, object_matrix, &mut quadrics)?;
+            let part = part(&object.shape, &object.minus, place, place, object_matrix, &mut quadrics)?;
             (vec![part], true)
         }
         ([_, ..], [_, ..]) => {
@@ -75,7 +75,7 @@ fn solid(
                 if p.shape.is_empty() {
                     return Err(part_place.field("shape").error("a part needs at least one shape"));
                 }
-                lowered.push(part(&p.shape, &p.minus, &part_place, object_matrix, &mut quadrics)?);
+                lowered.push(part(&p.shape, &p.minus, &part_place, place, object_matrix, &mut quadrics)?);
             }
             if !object.merge.is_empty() || lowered.len() == 1 {
                 (lowered, true)
@@ -109,11 +109,13 @@ fn solid(
 }
 
 /// A part: the intersection of `shapes` less each of `minus`, whose
-/// quadrics are complemented (§2.3). `place` is where the two lists are.
+/// quadrics are complemented (§2.3). `place` is where the two lists are,
+/// `object` the object's place (where its transform is).
 fn part(
     shapes: &[Shape],
     minus: &[Vec<Shape>],
     place: &Place,
+    object: &Place,
     object_matrix: &DMat4,
     quadrics: &mut Vec<ir::Quadric>,
 ) -> Result<ir::Part, LowerError> {
@@ -121,7 +123,7 @@ fn part(
     for (k, shape) in shapes.iter().enumerate() {
         let shape_place = place.item("shape", k, format!("shape {} ({})", k + 1, shape.kind_name()));
         keep.push(quadrics.len());
-        quadrics.push(quadric(shape, &shape_place, place, object_matrix)?);
+        quadrics.push(quadric(shape, &shape_place, object, object_matrix)?);
     }
     let mut cuts = Vec::with_capacity(minus.len());
     for (c, cut) in minus.iter().enumerate() {
@@ -133,7 +135,7 @@ fn part(
         for (k, shape) in cut.iter().enumerate() {
             let shape_place = cut_place.entry(k, format!("shape {} ({})", k + 1, shape.kind_name()));
             members.push(quadrics.len());
-            quadrics.push(quadric(shape, &shape_place, place, object_matrix)?.complement());
+            quadrics.push(quadric(shape, &shape_place, object, object_matrix)?.complement());
         }
         cuts.push(members);
     }
