@@ -2,8 +2,9 @@
 //! §3.1), on the GPU: each picture's RMSE in 8-bit sRGB levels against a
 //! converged f64 reference (K×K jittered strata, point-sampled textures),
 //! its frame time (median of 7 after one, device time by timestamps; an
-//! adaptive frame is both passes' device time and the mark between them on
-//! the CPU) and the share of pixels refined.
+//! adaptive frame is all its passes' device time and the marks between them
+//! on the CPU) and the share of pixels refined (and of those that took all
+//! the samples, from 32 up).
 //!
 //! `cargo run --release --example adaptive -- [WIDTH HEIGHT K] [SCENES...]`
 //! (default 320 240 16 showcase.ron glass.ron mirrors.ron textured.ron crowd.ron)
@@ -37,33 +38,23 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             quadray::reference::render_converged(&module, k, &Default::default())
         };
         let mut settings: Vec<(String, u32, Option<f64>)> =
-            [1, 4, 16].map(|n| (format!("fixed {n}"), n, None)).to_vec();
-        for t in [0.02, 0.05, 0.1, 0.2, 1.0] {
-            settings.push((format!("adaptive 16, threshold {t}"), 16, Some(t)));
+            [1, 4, 16, 64].map(|n| (format!("fixed {n}"), n, None)).to_vec();
+        for (n, t) in [(16, 0.02), (16, 0.05), (16, 0.1), (16, 0.2), (16, 1.0), (64, 0.05), (64, 0.1)] {
+            settings.push((format!("adaptive {n}, threshold {t}"), n, Some(t)));
         }
         for (label, samples, adaptive) in settings {
             let options = quadray::CompileOptions { samples: Some(samples), adaptive, ..base.clone() };
             let compiled = quadray::compile_source(&source, &name, &options).map_err(|e| e.report())?;
             let (module, abi) = (&compiled.validated.module, &compiled.abi);
             let frames = (1, 7);
-            let (timing, image, refined) = match abi.adaptive {
-                Some(threshold) => {
-                    let mut mark = |first: &[f32]| quadray::refine_list(abi, threshold, first);
-                    let (timing, passes) =
-                        quadray::gpu::time_render_twice(&gpu, module, abi, Default::default(), frames, &mut mark)?;
-                    let refined = passes.listed.len();
-                    let pixels = quadray::adaptive_picture(passes, abi.samples)?;
-                    (timing, FloatImage { width, height, pixels }, Some(refined))
-                }
-                None => {
-                    let timed = quadray::gpu::time_render(&gpu, module, abi, Default::default(), frames.0, frames.1)?;
-                    (timed.timing, FloatImage { width, height, pixels: timed.pixels }, None)
-                }
-            };
+            let (timing, rendered) = quadray::time_rendered(&gpu, module, abi, Default::default(), frames)?;
             let best = timing.median();
-            let rendered = quadray::Rendered { image, refined };
-            let share =
-                rendered.refined.map_or("".into(), |n| format!("{:.1}%", 100.0 * n as f64 / f64::from(width * height)));
+            let percent = |n: usize| 100.0 * n as f64 / f64::from(width * height);
+            let share = match rendered.refined {
+                Some(r) if r.all < r.pixels => format!("{:.1}% ({:.1}% all)", percent(r.pixels), percent(r.all)),
+                Some(r) => format!("{:.1}%", percent(r.pixels)),
+                None => String::new(),
+            };
             println!("| {name} | {label} | {:.2} | {:.1} | {share} |", rmse(&rendered.image, &truth), best * 1e3);
         }
     }

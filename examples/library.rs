@@ -11,7 +11,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let floor = Shape::Plane { normal: (0.0, 1.0, 0.0), offset: 0.0, transform: Default::default() };
     let scene = Scene {
         camera: Camera { eye: (0.0, 2.0, 5.0), look_at: (0.0, 0.8, 0.0), ..Camera::default() },
-        image: ImageSettings { width: 320, height: 240, samples: 4, ..Default::default() },
+        image: ImageSettings { width: 320, height: 240, samples: Some(4), ..Default::default() },
         ambient: (0.1, 0.1, 0.1),
         lights: vec![Light::Point { position: (3.0, 5.0, 4.0), color: (1.0, 1.0, 1.0) }],
         materials,

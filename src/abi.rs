@@ -57,15 +57,17 @@ pub const SAMPLES: &str = "QR_SAMPLES";
 /// Optional: what the output holds (0 or absent: colour; see [`Aov::code`]).
 pub const AOV: &str = "QR_AOV";
 /// Optional: the `f32` colour threshold of an adaptive shader
-/// (docs/semantics.md §3.1), which binds [`REFINE_BINDING`] and runs twice.
-/// First with qr_refine[0] = 0: each pixel of the tile traces its centre
-/// and writes its colour with alpha 1 + its 24-bit key (0 if cut). Then
-/// with qr_refine[0] = n and qr_refine[1..=n] the image indices
-/// (y·width + x) of the pixels to refine: invocation j = y·REFINE_ROW + x of a
-/// REFINE_ROW-wide grid traces sample j mod QR_SAMPLES of listed pixel
-/// j / QR_SAMPLES and writes its radiance at its place in that grid (alpha
-/// 1, or 0 if cut); the renderer sums a pixel's samples in order in f32
-/// and multiplies by 1/QR_SAMPLES, as the fixed-sample shader does.
+/// (docs/semantics.md §3.1), which binds [`REFINE_BINDING`] and runs in
+/// passes. First with qr_refine = [0, 0, 0]: each pixel of the tile traces
+/// its centre and writes its colour with alpha 1 + its 24-bit key (0 if
+/// cut). Then, for each later pass, with qr_refine = [n, first, count]
+/// followed by the image indices (y·width + x) of n pixels
+/// ([`crate::adaptive::Batch::words`]): invocation j = y·REFINE_ROW + x of a
+/// REFINE_ROW-wide grid traces sample first + j mod count of listed pixel
+/// j / count and writes its radiance at its place in that grid, alpha
+/// 1 + its key (0 if cut); the renderer sums a pixel's samples in order in
+/// f32 and multiplies by 1/n for the n it took, as the fixed-sample shader
+/// does ([`crate::adaptive::Plan::picture`]).
 pub const ADAPTIVE: &str = "QR_ADAPTIVE";
 /// Optional: the `f32` exposure in stops the renderer shows the picture
 /// with (docs/semantics.md §9.1); absent means 0.
@@ -76,7 +78,7 @@ pub const TONE_MAP: &str = "QR_TONE_MAP";
 /// (group, binding) of an adaptive shader's refine list (`qr_refine`, a
 /// read-only storage `array<u32>`; see [`ADAPTIVE`]).
 pub const REFINE_BINDING: (u32, u32) = (0, 4);
-/// Width of the grid an adaptive shader's second pass runs over.
+/// Width of the grid an adaptive shader's later passes run over.
 pub const REFINE_ROW: u32 = 256;
 /// (group, binding) of the tile uniform: the tile's origin and size in
 /// pixels, as two `vec2u` (`qr_tile`).

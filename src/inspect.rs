@@ -244,11 +244,19 @@ fn feature_lists(ir: &ir::Module, f: &crate::passes::Features) -> (Vec<String>, 
 fn sampler(image: &crate::ir::Image, textured: bool) -> String {
     let n = image.samples;
     let pixels = match (image.adaptive, n) {
-        (Some(t), _) => format!(
-            "adaptive: each pixel's centre, then {n} samples where its key (objects hit, lights blocked) or its 8-bit \
-             colour (by more than {:.1} levels) differs from a neighbour's",
-            t * 255.0
-        ),
+        (Some(t), _) => {
+            let run = crate::adaptive::first_run(n);
+            let rest = if run < n {
+                format!(", and all {n} where those {run} disagree (their keys, or their colours by as much)")
+            } else {
+                String::new()
+            };
+            format!(
+                "adaptive: each pixel's centre, then {run} samples where its key (objects hit, lights blocked) or its \
+                 8-bit colour (by more than {:.1} levels) differs from a neighbour's{rest}",
+                t * 255.0
+            )
+        }
         (None, 1) => "the pixel centre".to_string(),
         (None, _) => format!("{n} samples of the R2 sequence a pixel"),
     };

@@ -3,7 +3,7 @@
 //! runs them in order and carries the options they share.
 
 use crate::codegen::{self, CodegenOptions, Templates};
-use crate::{Aov, Error, abi, gpu, image_io, ir, lower, passes, scene, validate};
+use crate::{Aov, Error, abi, adaptive, gpu, image_io, ir, lower, passes, scene, validate};
 
 /// What to compile, beyond the scene itself. Overrides replace the scene's values.
 #[derive(Debug, Clone)]
@@ -74,12 +74,12 @@ impl CompileOptions {
             match value {
                 Override::Width(v) => scene.image.width = v,
                 Override::Height(v) => scene.image.height = v,
-                Override::Samples(v) => scene.image.samples = v,
+                Override::Samples(v) => scene.image.samples = Some(v),
                 Override::TextureFilter(v) => scene.image.texture_filter = v,
                 Override::Exposure(v) => scene.image.exposure = v,
                 Override::ToneMap(v) => scene.image.tone_map = v,
                 Override::Threshold(v) => {
-                    scene.image.adaptive = true;
+                    scene.image.adaptive = Some(true);
                     scene.image.threshold = v;
                 }
                 Override::Bounces(v) => scene.max_bounces = v,
@@ -242,71 +242,71 @@ pub struct Rendered {
     pub image: image_io::FloatImage,
     /// Pixels traced again with the shader's samples (§3.1); None when the
     /// shader is not adaptive.
-    pub refined: Option<usize>,
+    pub refined: Option<adaptive::Refined>,
 }
 
 /// Renders any validated quadray shader on the GPU; an adaptive one
-/// ([`abi::ADAPTIVE`]) in its two passes, the pixels to refine decided
-/// between them from the first pass's colours and keys
-/// ([`crate::adaptive::refine_mask`]).
+/// ([`abi::ADAPTIVE`]) in its passes, each decided from those before by
+/// [`adaptive::Plan::next`].
 pub fn render_counted(
     gpu: &gpu::Gpu,
     module: &naga::Module,
     abi: &abi::Abi,
     settings: gpu::RenderSettings,
 ) -> Result<Rendered, Error> {
-    let (width, height) = (abi.width, abi.height);
-    let Some(threshold) = abi.adaptive else {
+    let Some(plan) = plan(abi) else {
         let pixels = gpu::render(gpu, module, abi, settings)?;
         refuse_cut_trees(&pixels)?;
-        return Ok(Rendered { image: image_io::FloatImage { width, height, pixels }, refined: None });
+        let image = image_io::FloatImage { width: abi.width, height: abi.height, pixels };
+        return Ok(Rendered { image, refined: None });
     };
-    let passes = gpu::render_twice(gpu, module, abi, settings, &mut |first| refine_list(abi, threshold, first))?;
-    let refined = passes.listed.len();
-    let pixels = adaptive_picture(passes, abi.samples)?;
-    Ok(Rendered { image: image_io::FloatImage { width, height, pixels }, refined: Some(refined) })
+    let passes = gpu::render_adaptive(gpu, module, abi, settings, &mut |first, traced| plan.next(first, traced))?;
+    adaptive_rendered(&plan, passes)
 }
 
-/// The pixels the first pass `first` (linear RGBA, alpha 1 + its key) of
-/// the adaptive shader `abi` refines past `threshold` (§3.1), as image
-/// indices.
-pub fn refine_list(abi: &abi::Abi, threshold: f32, first: &[f32]) -> Vec<u32> {
-    refined(abi.width, abi.height, &abi.display, f64::from(threshold), first)
+/// The plan of an adaptive shader's passes (§3.1); None when `abi` is not
+/// adaptive.
+pub fn plan(abi: &abi::Abi) -> Option<adaptive::Plan<'_>> {
+    let threshold = f64::from(abi.adaptive?);
+    Some(adaptive::Plan {
+        width: abi.width,
+        height: abi.height,
+        samples: abi.samples,
+        threshold,
+        display: &abi.display,
+    })
 }
 
-/// The pixels a width × height first pass `first` refines past
-/// `threshold`, as `display` shows it (§3.1), as image indices: for the
-/// compiled and the generic shader alike.
-pub fn refined(width: u32, height: u32, display: &crate::ir::Display, threshold: f64, first: &[f32]) -> Vec<u32> {
-    let keys: Vec<u32> = first.chunks_exact(4).map(|p| (p[3] - 1.0).max(0.0) as u32).collect();
-    let mask = crate::adaptive::refine_mask(width, height, first, &keys, threshold, display);
-    (0..mask.len() as u32).filter(|&i| mask[i as usize]).collect()
+/// The picture an adaptive shader's `passes` make under `plan`, and how
+/// many pixels they refined: for the compiled and the generic shader
+/// alike. An error if some pass was cut.
+pub fn adaptive_rendered(plan: &adaptive::Plan<'_>, passes: adaptive::Passes) -> Result<Rendered, Error> {
+    let refined = plan.refined(&passes);
+    let pixels = plan.picture(passes);
+    refuse_cut_trees(&pixels)?;
+    let image = image_io::FloatImage { width: plan.width, height: plan.height, pixels };
+    Ok(Rendered { image, refined: Some(refined) })
 }
 
-/// An adaptive picture: the first pass with the listed pixels replaced by
-/// the average of their `samples` refined samples, summed in order in f32
-/// and multiplied by 1/samples in f32 as the fixed-sample shader averages;
-/// alpha 1. An error if either pass was cut.
-pub fn adaptive_picture(passes: gpu::TwoPasses, samples: u32) -> Result<Vec<f32>, Error> {
-    let gpu::TwoPasses { mut first, listed, values } = passes;
-    refuse_cut_trees(&first)?;
-    refuse_cut_trees(&values)?;
-    let inv = (1.0 / f64::from(samples)) as f32;
-    for (&i, pixel) in listed.iter().zip(values.chunks_exact(4 * samples as usize)) {
-        let mut sum = [0.0f32; 3];
-        for sample in pixel.chunks_exact(4) {
-            for c in 0..3 {
-                sum[c] += sample[c];
-            }
-        }
-        let at = i as usize * 4;
-        first[at..at + 3].copy_from_slice(&sum.map(|v| v * inv));
-    }
-    // The first pass's alphas held its keys.
-    for pixel in first.chunks_exact_mut(4) {
-        pixel[3] = 1.0;
-    }
-    Ok(first)
+/// Times any validated quadray shader ([`gpu::time_render`], or for an
+/// adaptive one [`gpu::time_render_adaptive`]): the timing and the last
+/// frame's picture. An error if it was cut.
+pub fn time_rendered(
+    gpu: &gpu::Gpu,
+    module: &naga::Module,
+    abi: &abi::Abi,
+    settings: gpu::RenderSettings,
+    (warmup, runs): (usize, usize),
+) -> Result<(gpu::Timing, Rendered), Error> {
+    let Some(plan) = plan(abi) else {
+        let timed = gpu::time_render(gpu, module, abi, settings, warmup, runs)?;
+        refuse_cut_trees(&timed.pixels)?;
+        let image = image_io::FloatImage { width: abi.width, height: abi.height, pixels: timed.pixels };
+        return Ok((timed.timing, Rendered { image, refined: None }));
+    };
+    let mut next = |first: &[f32], traced: &[adaptive::Traced]| plan.next(first, traced);
+    let (timing, passes) = gpu::time_render_adaptive(gpu, module, abi, settings, (warmup, runs), &mut next)?;
+    Ok((timing, adaptive_rendered(&plan, passes)?))
 }
 
 /// An error when some pixel says its rays were cut (alpha 0: a ray tree

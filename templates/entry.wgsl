@@ -128,28 +128,31 @@ fn qr_main(@builtin(global_invocation_id) gid: vec3u) {
 }
 {% elif adaptive %}
     // Adaptive (docs/semantics.md §3.1), one sample an invocation: the first
-    // pass traces each pixel's centre and keeps 1 + its key in alpha; the
-    // second, over a grid {{ refine_row }} wide, traces sample j mod {{ samples }} of listed
-    // pixel j / {{ samples }} (the renderer averages them). No loop around the trace:
-    // lavapipe runs a trace in a loop of run-time length at about half speed.
+    // pass traces each pixel's centre; a later one, over a grid {{ refine_row }} wide,
+    // traces sample qr_refine[1] + j mod qr_refine[2] of listed pixel j / qr_refine[2]
+    // (the renderer averages them). Each keeps 1 + its key in alpha. No loop
+    // around the trace: lavapipe runs a trace in a loop of run-time length at
+    // about half speed.
     let listed = qr_refine[0];
     let refine = listed > 0u;
     var pixel = px;
     var s = vec2f(0.5);
     if refine {
+        let count = qr_refine[2];
         let j = px.y * {{ refine_row }}u + px.x;
-        if j >= listed * {{ samples }}u {
+        if j >= listed * count {
             return;
         }
-        let index = qr_refine[1u + j / {{ samples }}u];
+        let index = qr_refine[3u + j / count];
+        let i = qr_refine[1] + j % count;
         pixel = vec2u(index % QR_WIDTH, index / QR_WIDTH);
-        s = sample_offset(sample_seed(pixel), j % {{ samples }}u);
+        s = sample_offset(sample_seed(pixel), i);
 {% if cells %}
-        qr_jitter = light_jitter(light_seed(lens_seed(sample_seed(pixel))), j % {{ samples }}u);
+        qr_jitter = light_jitter(light_seed(lens_seed(sample_seed(pixel))), i);
 {% endif %}
     }
     let color = {{ trace }}({{ ray("pixel", "s") }}{% if cone %}, vec2f({{ cone_start_adaptive }}, select({{ cone_one }}, {{ cone }}, refine)){% endif %});
-    let key = select(f32(qr_key & {{ key_mask }}u) + 1.0, 1.0, refine);
+    let key = f32(qr_key & {{ key_mask }}u) + 1.0;
     qr_output[gid.y * qr_tile.size.x + gid.x] = vec4f(color, {{ "select(key, 0.0, qr_cut)" if cuts else "key" }});
 }
 {% else %}

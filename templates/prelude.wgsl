@@ -37,7 +37,8 @@ struct QrTile {
 @group(0) @binding(1) var<storage, read_write> qr_output: array<vec4f>;
 {% if adaptive %}
 // The pixels to refine (docs/semantics.md §3.1): qr_refine[0] of them,
-// then their indices y·QR_WIDTH + x; none in the first pass.
+// the first sample traced and the samples a pixel, then their indices
+// y·QR_WIDTH + x; none in the first pass.
 @group(0) @binding(4) var<storage, read> qr_refine: array<u32>;
 {% endif %}
 {% if values %}

@@ -34,7 +34,7 @@ fn scene(objects: &str, lights: &str) -> String {
     let [lx, ly, lz] = LOOK_AT;
     format!(
         "Scene(camera: (eye: ({ex:?}, {ey:?}, {ez:?}), look_at: ({lx:?}, {ly:?}, {lz:?}), fov_y: 40.0),
-            image: (width: {W}, height: {H}), max_bounces: 0,
+            image: (samples: 1, width: {W}, height: {H}), max_bounces: 0,
             lights: [{lights}],
             materials: {{ \"white\": (specular: 0.0) }},
             objects: [{objects}])"

@@ -61,7 +61,7 @@ fn pictures(compiled: &quadray::Compiled) -> Vec<(&'static str, quadray::image_i
 fn an_orthographic_ball_is_a_disk_of_its_radius() {
     let source = r#"Scene(
         camera: (eye: (0.3, -0.2, 7.0), look_at: (0.3, -0.2, 0.0), projection: Orthographic(height: 3.0)),
-        image: (width: 30, height: 30),
+        image: (samples: 1, width: 30, height: 30),
         ambient: (1.0, 1.0, 1.0),
         materials: { "white": (diffuse: 0.0) },
         objects: [(name: "ball", material: "white", shape: [Sphere(center: (0.0, 0.0, 0.0), radius: 1.0)])],

@@ -98,7 +98,7 @@ fn tube_roots(o: V, d: V, cx: f64, cy: f64, r: f64) -> Option<(f64, f64)> {
 fn a_difference_shows_the_surfaces_of_its_cuts_facing_out_of_it() {
     let source = r#"Scene(
         camera: (eye: (0.3, 0.2, 5.0), look_at: (0.3, 0.2, 0.0), up: (0.0, 1.0, 0.0), fov_y: 40.0),
-        image: (width: 48, height: 36),
+        image: (samples: 1, width: 48, height: 36),
         materials: { "m": () },
         objects: [
             (name: "plate", material: "m", shape: [
@@ -159,7 +159,7 @@ fn a_union_keeps_the_surfaces_inside_it_and_a_merge_does_not() {
         format!(
             r#"Scene(
             camera: (eye: (0.0, 0.0, 0.0), look_at: (1.0, 0.0, 0.0), up: (0.0, 1.0, 0.0), fov_y: 40.0),
-            image: (width: 48, height: 36),
+            image: (samples: 1, width: 48, height: 36),
             materials: {{ "m": () }},
             objects: [(name: "pair", material: "m", {kind}: [
                 (shape: [Sphere(center: (0.0, 0.0, 0.0), radius: 1.0)]),

@@ -78,8 +78,12 @@ fn a_scene_without_a_display_has_no_display_constants() {
     assert!(plain.abi.display.is_identity());
     assert!(!plain.shader.wgsl.contains("QR_EXPOSURE") && !plain.shader.wgsl.contains("QR_TONE_MAP"));
     // The display changes nothing but those two constants.
-    let shown =
-        quadray::compile_source(&wall("exposure: 1.5, tone_map: Reinhard"), "wall.ron", &Default::default()).unwrap();
+    let shown = quadray::compile_source(
+        &wall("samples: 1, exposure: 1.5, tone_map: Reinhard"),
+        "wall.ron",
+        &Default::default(),
+    )
+    .unwrap();
     let extra: Vec<&str> = shown.shader.wgsl.lines().filter(|l| !plain.shader.wgsl.lines().any(|m| m == *l)).collect();
     assert!(
         extra

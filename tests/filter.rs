@@ -109,7 +109,7 @@ fn an_object_space_texture_keeps_its_phase_far_from_the_origin() {
         format!(
             r#"Scene(
                 camera: (eye: ({}, {}, {}), look_at: ({x}, {}, {z}), fov_y: 40.0),
-                image: (width: 96, height: 72),
+                image: (samples: 1, width: 96, height: 72),
                 ambient: (1.0, 1.0, 1.0),
                 materials: {{ "cubes": (texture: Checker(a: (1.0, 0.0, 0.0), b: (0.0, 0.0, 1.0), size: 0.3), diffuse: 0.0) }},
                 objects: [(name: "box", material: "cubes", shape: [

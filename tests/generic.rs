@@ -75,7 +75,8 @@ const MAX_KEYS_DIFFERING: f64 = 0.002;
 /// before the refracted one, blocked lights, lights through glass), the
 /// same pixels refined, the same picture. Scenes with glass, mirrors, area
 /// lights (the cells' jitter), an orthographic camera (the first pass's
-/// cone) and solids, at 160×120, 8 samples, threshold 0.05.
+/// cone) and solids, at 160×120, 32 samples (8, then 24 where they
+/// disagree), threshold 0.05.
 #[test]
 fn generic_adaptive_pictures_are_the_compiled_shaders() {
     let Some(gpu) = common::gpu() else { return };
@@ -88,36 +89,39 @@ fn generic_adaptive_pictures_are_the_compiled_shaders() {
         let options = CompileOptions {
             width: Some(160),
             height: Some(120),
-            samples: Some(8),
+            samples: Some(32),
             adaptive: Some(0.05),
             ..Default::default()
         };
         let compiled = quadray::compile_source(&source, name, &options).unwrap_or_else(|e| panic!("{}", e.report()));
-        let image = &compiled.ir.image;
-        let threshold = image.adaptive.expect("adaptive");
-        let mut refine = |first: &[f32]| quadray::refined(160, 120, &image.display, threshold, first);
+        let plan = quadray::adaptive::Plan::of(&compiled.ir.image).expect("adaptive");
+        let mut next = |first: &[f32], traced: &[quadray::adaptive::Traced]| plan.next(first, traced);
         let settings = Default::default();
         let ours =
-            quadray::gpu::render_twice(gpu, &compiled.validated.module, &compiled.abi, settings, &mut refine).unwrap();
+            quadray::gpu::render_adaptive(gpu, &compiled.validated.module, &compiled.abi, settings, &mut next).unwrap();
         let module = quadray::generic::generic_module(&compiled.ir).unwrap();
         let pipeline = quadray::gpu::GenericPipeline::new(gpu, module).unwrap();
         assert!(pipeline.is_adaptive(), "{name}: the generic module is not the adaptive one");
         let packed = quadray::generic::pack(&compiled.ir);
-        let theirs = pipeline.render_twice(gpu, &packed.scene(), image.samples, settings, &mut refine).unwrap();
+        let theirs = pipeline.render_adaptive(gpu, &packed.scene(), settings, &mut next).unwrap();
 
         let keys = |first: &[f32]| -> Vec<u32> { first.chunks_exact(4).map(|p| p[3] as u32).collect() };
         let (a, b) = (keys(&ours.first), keys(&theirs.first));
         let differing = a.iter().zip(&b).filter(|(x, y)| x != y).count() as f64 / a.len() as f64;
         let only = |x: &[u32], y: &[u32]| x.iter().filter(|i| !y.contains(i)).count();
+        let pass =
+            |p: &quadray::adaptive::Passes, k: usize| p.traced.get(k).map_or(Vec::new(), |t| t.batch.pixels.clone());
         let (refined, apart) =
-            (ours.listed.len(), only(&ours.listed, &theirs.listed) + only(&theirs.listed, &ours.listed));
-        let ours = quadray::adaptive_picture(ours, image.samples).unwrap();
-        let theirs = quadray::adaptive_picture(theirs, image.samples).unwrap();
+            (pass(&ours, 0).len(), only(&pass(&ours, 0), &pass(&theirs, 0)) + only(&pass(&theirs, 0), &pass(&ours, 0)));
+        let (all, all_apart) =
+            (pass(&ours, 1).len(), only(&pass(&ours, 1), &pass(&theirs, 1)) + only(&pass(&theirs, 1), &pass(&ours, 1)));
+        let ours = quadray::adaptive_rendered(&plan, ours).unwrap().image.pixels;
+        let theirs = quadray::adaptive_rendered(&plan, theirs).unwrap().image.pixels;
         let (w, h) = (160, 120);
         let to8 = |p: Vec<f32>| quadray::image_io::FloatImage { width: w, height: h, pixels: p }.to_srgb8();
         let c = quadray::metrics::compare_rgba8(&to8(ours), &to8(theirs)).unwrap();
         eprintln!(
-            "{name:<18} keys differing {:.3}%, refined {refined}, refined by one only {apart}, RMSE {:.3}/255",
+            "{name:<18} keys differing {:.3}%, refined {refined}, by one only {apart}, all samples {all}, by one only {all_apart}, RMSE {:.3}/255",
             differing * 100.0,
             c.rmse * 255.0
         );
@@ -127,6 +131,10 @@ fn generic_adaptive_pictures_are_the_compiled_shaders() {
         // Each differing key moves the refinement of its pixel and its four neighbours at most.
         if apart as f64 > 5.0 * differing * a.len() as f64 + 0.01 * refined as f64 {
             failures.push(format!("{name}: {apart} of {refined} refined pixels refined by one shader only"));
+        }
+        // The third pass decides from f32 samples near the threshold: a few apart.
+        if all_apart as f64 > 5.0 * differing * a.len() as f64 + 0.02 * all as f64 {
+            failures.push(format!("{name}: {all_apart} of {all} pixels given all samples by one shader only"));
         }
         if c.rmse > 1.0 / 255.0 {
             failures.push(format!("{name}: RMSE {:.3}/255", c.rmse * 255.0));
@@ -199,7 +207,7 @@ fn generic_scene_arrays_in_uniform_and_in_storage_buffers() {
     for (n, uniform) in [(500, true), (550, false)] {
         let objects = common::sphere_grid(n, Some(0.3));
         let source = format!(
-            r#"Scene(camera: (eye: (0.0, 4.0, 4.0), look_at: (0.0, 0.0, -6.0)), image: (width: 96, height: 72),
+            r#"Scene(camera: (eye: (0.0, 4.0, 4.0), look_at: (0.0, 0.0, -6.0)), image: (samples: 1, width: 96, height: 72),
                 lights: [Point(position: (-4.0, 9.0, 4.0), color: (1.0, 1.0, 1.0))],
                 materials: {{ "red": (color: (0.8, 0.1, 0.1)), "white": () }},
                 objects: [{objects}])"#

@@ -13,7 +13,7 @@ fn sphere_silhouette_matches_its_projection() {
     let scene = format!(
         r#"Scene(
             camera: (eye: (0.0, 0.0, {distance:?}), look_at: (0.0, 0.0, 0.0), fov_y: {fov:?}),
-            image: (width: {w}, height: {h}),
+            image: (samples: 1, width: {w}, height: {h}),
             ambient: (1.0, 1.0, 1.0),
             background: (0.0, 0.0, 1.0),
             materials: {{ "red": (color: (1.0, 0.0, 0.0)) }},
@@ -43,7 +43,7 @@ fn checker_squares_are_where_the_camera_puts_them() {
     let scene = format!(
         r#"Scene(
             camera: (eye: (0.3, 10.0, 0.2), look_at: (0.3, 0.0, 0.2), up: (0.0, 0.0, -1.0), fov_y: {fov:?}),
-            image: (width: {w}, height: {h}),
+            image: (samples: 1, width: {w}, height: {h}),
             ambient: (1.0, 1.0, 1.0),
             materials: {{ "floor": (texture: Checker(a: (1.0, 1.0, 1.0), b: (0.0, 0.0, 0.0), size: {size:?})) }},
             objects: [(name: "floor", material: "floor", shape: [Plane(normal: (0.0, 1.0, 0.0), offset: 0.0)])],
@@ -80,7 +80,7 @@ fn shadow_lies_under_an_object_lit_from_above() {
     let scene = format!(
         r#"Scene(
             camera: (eye: (0.0, 3.0, 6.0), look_at: (0.0, 0.0, 0.0), fov_y: 45.0),
-            image: (width: {w}, height: {h}),
+            image: (samples: 1, width: {w}, height: {h}),
             ambient: (0.1, 0.1, 0.1),
             lights: [Point(position: (0.0, {light_y:?}, 0.0))],
             materials: {{ "white": (color: (1.0, 1.0, 1.0)) }},
@@ -120,7 +120,7 @@ fn glass_shows_what_is_behind_it_flipped() {
     let scene = format!(
         r#"Scene(
             camera: (eye: (0.0, 0.0, 8.0), look_at: (0.0, 0.0, 0.0), fov_y: 30.0),
-            image: (width: {w}, height: {h}),
+            image: (samples: 1, width: {w}, height: {h}),
             max_bounces: 4,
             ambient: (1.0, 1.0, 1.0),
             materials: {{

@@ -18,7 +18,7 @@ fn scene(hotspot: f64) -> String {
     format!(
         r#"Scene(
             camera: (eye: (0.0, 6.0, 6.0), look_at: (0.0, 0.0, 0.0), fov_y: 40.0),
-            image: (width: {W}, height: {H}),
+            image: (samples: 1, width: {W}, height: {H}),
             max_bounces: 1,
             lights: [Spot(position: (0.0, 4.0, 0.0), direction: (0.0, -1.0, 0.0), cone: 30.0, hotspot: {hotspot})],
             materials: {{ "white": () }},

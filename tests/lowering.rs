@@ -193,7 +193,7 @@ fn the_shape_transform_applies_before_the_objects() {
 fn fov_x_sets_the_horizontal_field_of_view() {
     let lower = |fov: &str| {
         let source = format!(
-            "Scene(camera: (eye: (0.0, 0.0, 5.0), look_at: (0.0, 0.0, 0.0), {fov}), image: (width: 800, height: 400))"
+            "Scene(camera: (eye: (0.0, 0.0, 5.0), look_at: (0.0, 0.0, 0.0), {fov}), image: (samples: 1, width: 800, height: 400))"
         );
         quadray::lower::lower(&quadray::scene::parse(&source, "fov.ron").unwrap()).unwrap().camera
     };

@@ -56,7 +56,7 @@ fn a_metal_floor_reflects_schlicks_tint_of_the_sky() {
     let source = format!(
         r#"Scene(
             camera: (eye: (0.0, 2.0, 4.0), look_at: (0.0, 0.0, -2.0), fov_y: 40.0),
-            image: (width: {W}, height: {H}),
+            image: (samples: 1, width: {W}, height: {H}),
             max_bounces: 1,
             background: (1.0, 1.0, 1.0),
             materials: {{ "gold": (color: (0.0, 0.0, 0.0), diffuse: 0.0, metal: ({}, {}, {})) }},
@@ -95,7 +95,7 @@ fn a_glass_slab_lets_through_its_beer_lambert_share() {
     let source = format!(
         r#"Scene(
             camera: (eye: (0.0, 0.0, 3.0), look_at: (0.0, 0.0, 0.0), fov_y: 40.0),
-            image: (width: {W}, height: {H}),
+            image: (samples: 1, width: {W}, height: {H}),
             max_bounces: 3,
             background: (1.0, 1.0, 1.0),
             materials: {{ "tinted": (color: (0.0, 0.0, 0.0), diffuse: 0.0, ior: Some(1.0), absorption: ({}, {}, {})) }},
@@ -128,7 +128,7 @@ fn an_object_inside_glass_is_seen_through_the_glass_around_it() {
     let source = format!(
         r#"Scene(
             camera: (eye: (0.0, 0.0, 5.0), look_at: (0.0, 0.0, 0.0), fov_y: 40.0),
-            image: (width: {W}, height: {H}),
+            image: (samples: 1, width: {W}, height: {H}),
             max_bounces: 3,
             ambient: (1.0, 1.0, 1.0),
             background: (1.0, 1.0, 1.0),
@@ -195,7 +195,7 @@ fn light_through_a_glass_pane_keeps_its_fresnel_and_beer_lambert_share() {
     let source = format!(
         r#"Scene(
             camera: (eye: (0.0, 0.8, 4.0), look_at: (0.0, 0.0, -2.0), fov_y: 40.0),
-            image: (width: {W}, height: {H}),
+            image: (samples: 1, width: {W}, height: {H}),
             max_bounces: 0,
             lights: [Point(position: (0.0, 3.0, 0.0), color: (1.0, 1.0, 1.0))],
             materials: {{
@@ -248,7 +248,7 @@ fn a_glass_balls_shadow_is_lit_in_the_middle_and_dark_at_its_rim() {
     let source = format!(
         r#"Scene(
             camera: (eye: (0.0, 5.0, 5.0), look_at: (0.0, 0.0, 0.0), fov_y: 40.0),
-            image: (width: {W}, height: {H}),
+            image: (samples: 1, width: {W}, height: {H}),
             lights: [Point(position: (0.5, 6.0, -1.0), color: (1.0, 1.0, 1.0))],
             materials: {{
                 "white": (),

@@ -238,7 +238,7 @@ fn an_area_lights_penumbra_agrees_with_povray() {
     let source = format!(
         r#"Scene(
             camera: (eye: (0.0, 10.0, 0.0), look_at: (0.0, 0.0, 0.0), up: (0.0, 0.0, -1.0), fov_y: 40.0),
-            image: (width: {w}, height: {h}),
+            image: (samples: 1, width: {w}, height: {h}),
             lights: [Area(corner: (-1.0, 4.0, -0.5), edges: ((2.0, 0.0, 0.0), (0.0, 0.0, 1.0)), grid: (16, 16))],
             materials: {{ "white": (color: (0.9, 0.9, 0.9)), "box": () }},
             objects: [
@@ -306,7 +306,7 @@ fn a_texture_moves_with_its_object_as_povrays_does() {
     let scene = format!(
         r#"Scene(
             camera: (eye: (0.0, 3.0, 6.0), look_at: (0.0, 0.6, 0.0), fov_y: 40.0),
-            image: (width: {w}, height: {h}, texture_filter: Point),
+            image: (samples: 1, width: {w}, height: {h}, texture_filter: Point),
             ambient: (1.0, 1.0, 1.0),
             materials: {{
                 "block": (texture: Checker(a: (1.0, 0.0, 0.0), b: (0.0, 0.0, 1.0), size: 0.3), diffuse: 0.0),

@@ -352,7 +352,7 @@ fn scene_ron(shapes: &[Shape], eye: DVec3) -> String {
     let object = |(k, s): (usize, &Shape)| format!("(name: \"o{k}\", material: \"m\", shape: [{}])", s.ron);
     let objects: Vec<String> = shapes.iter().enumerate().map(object).collect();
     format!(
-        "Scene(camera: (eye: {}, look_at: {}), image: (width: 8, height: 8), max_bounces: 0, \
+        "Scene(camera: (eye: {}, look_at: {}), image: (samples: 1, width: 8, height: 8), max_bounces: 0, \
          materials: {{ \"m\": () }}, objects: [{}])",
         v3(eye),
         v3(eye - DVec3::Z),

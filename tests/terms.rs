@@ -16,7 +16,7 @@ fn scene(material: &str) -> String {
     format!(
         r#"Scene(
     camera: (eye: (0.0, 1.5, 5.0), look_at: (0.0, 0.6, 0.0), fov_y: 40.0),
-    image: (width: 64, height: 48),
+    image: (samples: 1, width: 64, height: 48),
     max_bounces: 3,
     ambient: (0.1, 0.1, 0.1),
     background: (0.2, 0.35, 0.8),

@@ -136,7 +136,7 @@ fn an_adaptive_page_matches_render() {
     let scene = common::root().join("scenes/showcase.ron");
     // Shown exposed and tone mapped (docs/semantics.md §9.1): the page must
     // show, and refine by, the same levels.
-    let args = ["--samples", "4", "--adaptive", "0.05", "--exposure", "0.5", "--tone-map", "aces"];
+    let args = ["--samples", "32", "--adaptive", "0.05", "--exposure", "0.5", "--tone-map", "aces"];
     let failures = compare_page_with(&mut browser, &scene, &dir, &args);
     let status = browser.eval("document.getElementById('frame-time').textContent").unwrap();
     assert!(status.as_str().is_some_and(|s| s.contains("refined pixels")), "the page says {status}");

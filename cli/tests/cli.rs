@@ -178,7 +178,7 @@ fn outputs_are_what_their_names_say() {
     let scene = dir.join("bright.ron");
     std::fs::write(
         &scene,
-        r#"Scene(camera: (eye: (0.0, 0.0, 4.0), look_at: (0.0, 0.0, 0.0)), image: (width: 40, height: 40),
+        r#"Scene(camera: (eye: (0.0, 0.0, 4.0), look_at: (0.0, 0.0, 0.0)), image: (samples: 1, width: 40, height: 40),
         lights: [Directional(direction: (0.0, 0.0, -1.0), color: (4.0, 4.0, 4.0))],
         materials: { "white": () },
         objects: [(name: "ball", material: "white", shape: [Sphere(center: (0.0, 0.0, 0.0), radius: 1.0)])])"#,
@@ -229,7 +229,7 @@ fn exposure_and_tone_map_show_the_png_and_leave_the_exr_linear() {
     let scene = dir.join("wall.ron");
     std::fs::write(
         &scene,
-        r#"Scene(camera: (eye: (0.0, 0.0, 5.0), look_at: (0.0, 0.0, 0.0)), image: (width: 8, height: 6),
+        r#"Scene(camera: (eye: (0.0, 0.0, 5.0), look_at: (0.0, 0.0, 0.0)), image: (samples: 1, width: 8, height: 6),
         ambient: (4.0, 4.0, 4.0), materials: { "flat": (color: (0.5, 1.0, 0.25), diffuse: 0.0) },
         objects: [(name: "wall", material: "flat", shape: [Plane(normal: (0.0, 0.0, 1.0), offset: 0.0)])])"#,
     )
@@ -390,7 +390,7 @@ fn an_empty_picture_is_warned_about() {
         std::fs::write(
             &path,
             format!(
-                r#"Scene(camera: (eye: (0.0, 0.0, 5.0), look_at: {look_at}), image: (width: 16, height: 12),
+                r#"Scene(camera: (eye: (0.0, 0.0, 5.0), look_at: {look_at}), image: (samples: 1, width: 16, height: 12),
                 materials: {{ "m": () }}, objects: [{objects}])"#
             ),
         )
@@ -442,7 +442,7 @@ fn frames_are_labelled() {
     let path = dir.join("egg.ron");
     std::fs::write(
         &path,
-        r#"Scene(camera: (eye: (0.0, 1.5, 6.0), look_at: (1.0, 2.0, -3.0)), image: (width: 16, height: 12),
+        r#"Scene(camera: (eye: (0.0, 1.5, 6.0), look_at: (1.0, 2.0, -3.0)), image: (samples: 1, width: 16, height: 12),
         materials: { "m": () },
         objects: [(name: "egg", material: "m", shape: [Ellipsoid(center: (1.0, 2.0, -3.0), radii: (1.0, 0.5, 0.25))])])"#,
     )
@@ -1222,7 +1222,7 @@ fn render_takes_the_generic_shader_where_it_is_predicted_faster() {
         &scene,
         format!(
             r#"Scene(camera: (eye: (0.0, 0.0, 5.0), look_at: (0.0, 0.0, 0.0)), max_bounces: 1, ambient: (0.2, 0.2, 0.2),
-            image: (width: 320, height: 240), lights: [Point(position: (0.0, 10.0, 10.0), color: (1.0, 1.0, 1.0))],
+            image: (samples: 1, width: 320, height: 240), lights: [Point(position: (0.0, 10.0, 10.0), color: (1.0, 1.0, 1.0))],
             materials: {{ "g": (color: (0.8, 0.3, 0.2), diffuse: 0.6, ior: Some(1.5)) }}, objects: [{}])"#,
             spheres.join(", ")
         ),

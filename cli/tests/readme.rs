@@ -107,15 +107,20 @@ fn readme_command_table_and_help_agree() {
 fn readme_defaults_are_the_parsers() {
     let readme = readme();
     let format = section(&readme, "The scene format");
-    let scene = quadray::scene::parse("Scene(camera: (eye: (0.0, 0.0, 5.0), look_at: (0.0, 0.0, 0.0)))", "min.ron")
-        .expect("a minimal scene parses");
+    let minimal = "Scene(camera: (eye: (0.0, 0.0, 5.0), look_at: (0.0, 0.0, 0.0)))";
+    let scene = quadray::scene::parse(minimal, "min.ron").expect("a minimal scene parses");
+    let lowered =
+        quadray::compile_source(minimal, "min.ron", &Default::default()).expect("a minimal scene compiles").ir;
     let v3 = |(a, b, c): (f64, f64, f64)| format!("({a}, {b}, {c})");
     let expected: Vec<(&str, String)> = vec![
         ("camera.up", v3(scene.camera.up)),
         ("camera.fov_y", scene.camera.vertical_fov(640, 480).to_string()),
         ("image.width", scene.image.width.to_string()),
         ("image.height", scene.image.height.to_string()),
-        ("image.samples", scene.image.samples.to_string()),
+        // The sampler is settled at lowering (absent samples: adaptive ones).
+        ("image.samples", lowered.image.samples.to_string()),
+        ("image.adaptive", lowered.image.adaptive.is_some().to_string()),
+        ("image.threshold", lowered.image.adaptive.map_or("-".into(), |t| t.to_string())),
         ("max_bounces", scene.max_bounces.to_string()),
         ("min_weight", format!("1/{}", 1.0 / scene.min_weight)),
         ("ambient", v3(scene.ambient)),

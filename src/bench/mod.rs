@@ -11,7 +11,9 @@ mod reference_cache;
 
 pub use mixed::{MIXED_KINDS, mixed_scene, mixed_scene_at};
 pub use partial::PartialCsv;
-pub use reference_cache::{ConvergedReference, converged_reference};
+pub use reference_cache::{
+    ConvergedReference, REFERENCE_BOUNCES, REFERENCE_BOUND, REFERENCE_FINE, REFERENCE_STRATA, converged_reference,
+};
 
 use crate::abi::Aov;
 use crate::codegen::{Frame, Numerics, Offset, Roots};
@@ -272,31 +274,17 @@ pub fn measure(
         }
         _ => "none".to_string(),
     };
-    let timed = match setting.renderer {
-        Renderer::Generic => time_generic(gpu, &compiled.ir, settings, options)?,
-        _ => match compiled.abi.adaptive {
-            Some(threshold) => {
-                let (module, abi) = (&compiled.validated.module, &compiled.abi);
-                let mut mark = |first: &[f32]| crate::refine_list(abi, threshold, first);
-                let frames = (options.warmup, options.runs);
-                let (timing, passes) = crate::gpu::time_render_twice(gpu, module, abi, settings, frames, &mut mark)?;
-                let pixels = crate::adaptive_picture(passes, abi.samples)?;
-                crate::gpu::TimedRender { timing, pixels }
-            }
-            None => crate::gpu::time_render(
-                gpu,
-                &compiled.validated.module,
-                &compiled.abi,
-                settings,
-                options.warmup,
-                options.runs,
-            )?,
-        },
+    let (timing, pixels) = match setting.renderer {
+        Renderer::Generic => {
+            let timed = time_generic(gpu, &compiled.ir, settings, options)?;
+            (timed.timing, timed.pixels)
+        }
+        _ => {
+            let (module, abi) = (&compiled.validated.module, &compiled.abi);
+            let (timing, rendered) = crate::time_rendered(gpu, module, abi, settings, (options.warmup, options.runs))?;
+            (timing, rendered.image.pixels)
+        }
     };
-    if setting.renderer != Renderer::Generic {
-        crate::refuse_cut_trees(&timed.pixels)?;
-    }
-    let (timing, pixels) = (timed.timing, timed.pixels);
     let image = crate::image_io::FloatImage { width: options.width, height: options.height, pixels };
     let display = compiled.ir.image.display;
     let (ours, theirs) = (image.shown(&display), reference.image.shown(&display));

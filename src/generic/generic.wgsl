@@ -167,14 +167,15 @@ struct Light {
 // solids: end
 // adaptive: begin
 // An adaptive picture's pixels to refine (docs/semantics.md §3.1): their
-// count, then their image indices (y·width + x); 0 in the first pass.
+// count, the first sample traced and the samples a pixel, then their image
+// indices (y·width + x); no pixel in the first pass.
 @group(0) @binding(8) var<storage, read> qr_refine: array<u32>;
 
 // The pixel's key (§3.1): a hash over what its ray tree met, in the order
 // traced, kept to its low 24 bits.
 var<private> qr_key: u32 = 0u;
 const KEY_MASK: u32 = 0xFFFFFFu;
-// The second pass's grid is REFINE_ROW invocations wide.
+// A later pass's grid is REFINE_ROW invocations wide.
 const REFINE_ROW: u32 = 256u;
 
 // qr_key after meeting an object id, or a blocked light's index + 2³¹.
@@ -878,30 +879,33 @@ fn qr_main(@builtin(global_invocation_id) gid: vec3u) {
     qr_cone_start = header.cone_start;
 // adaptive: begin
     // Adaptive (docs/semantics.md §3.1), one sample an invocation: the first
-    // pass traces each pixel's centre and keeps 1 + its key in alpha; the
-    // second, over a grid REFINE_ROW wide, traces sample j mod samples of
-    // listed pixel j / samples (the host averages them).
+    // pass traces each pixel's centre; a later one, over a grid REFINE_ROW
+    // wide, traces sample qr_refine[1] + j mod qr_refine[2] of listed pixel
+    // j / qr_refine[2] (the host averages them). Each keeps 1 + its key in
+    // alpha.
     let listed = qr_refine[0];
     var pixel = px;
     var s = vec2f(0.5);
     qr_spread = header.spread_one;
     qr_cone_start = header.cone_start_one;
     if listed > 0u {
+        let count = qr_refine[2];
         let j = px.y * REFINE_ROW + px.x;
-        if j >= listed * header.samples {
+        if j >= listed * count {
             return;
         }
-        let index = qr_refine[1u + j / header.samples];
+        let index = qr_refine[3u + j / count];
+        let i = qr_refine[1] + j % count;
         pixel = vec2u(index % header.width, index / header.width);
         let seed = sample_seed(pixel);
-        s = sample_offset(seed, j % header.samples);
-        qr_jitter = light_jitter(light_seed(lens_seed(seed)), j % header.samples);
+        s = sample_offset(seed, i);
+        qr_jitter = light_jitter(light_seed(lens_seed(seed)), i);
         qr_spread = header.spread;
         qr_cone_start = header.cone_start;
     }
     let first = primary(pixel, s, vec2f(0.5));
     let color = trace(first.o, first.d);
-    let key = select(f32(qr_key & KEY_MASK) + 1.0, 1.0, listed > 0u);
+    let key = f32(qr_key & KEY_MASK) + 1.0;
     qr_output[gid.y * qr_tile.size.x + gid.x] = vec4f(color, select(key, 0.0, qr_cut));
     return;
 // adaptive: end

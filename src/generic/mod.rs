@@ -690,21 +690,14 @@ pub fn render_generic_counted(
     let pipeline = GenericPipeline::new(gpu, naga_module)?;
     let packed = pack(module);
     let (width, height) = (module.image.width, module.image.height);
-    let (pixels, refined) = match module.image.adaptive {
-        None => {
-            let pixels = pipeline.render(gpu, &packed.scene(), settings)?;
-            crate::pipeline::refuse_cut_trees(&pixels)?;
-            (pixels, None)
-        }
-        Some(threshold) => {
-            let image = &module.image;
-            let mut refine = |first: &[f32]| crate::pipeline::refined(width, height, &image.display, threshold, first);
-            let passes = pipeline.render_twice(gpu, &packed.scene(), image.samples, settings, &mut refine)?;
-            let refined = passes.listed.len();
-            (crate::pipeline::adaptive_picture(passes, image.samples)?, Some(refined))
-        }
+    let Some(plan) = crate::adaptive::Plan::of(&module.image) else {
+        let pixels = pipeline.render(gpu, &packed.scene(), settings)?;
+        crate::pipeline::refuse_cut_trees(&pixels)?;
+        return Ok(crate::Rendered { image: FloatImage { width, height, pixels }, refined: None });
     };
-    Ok(crate::Rendered { image: FloatImage { width, height, pixels }, refined })
+    let mut next = |first: &[f32], traced: &[crate::adaptive::Traced]| plan.next(first, traced);
+    let passes = pipeline.render_adaptive(gpu, &packed.scene(), settings, &mut next)?;
+    crate::pipeline::adaptive_rendered(&plan, passes)
 }
 
 fn invalid(e: ValidateError) -> GpuError {

@@ -4,6 +4,7 @@ use super::readback::read_floats;
 use super::timing::{TileTimer, TimeSource};
 use super::{Gpu, GpuError};
 use crate::abi::Abi;
+use crate::adaptive::{Batch, Passes as AdaptivePasses, Traced};
 use std::borrow::Cow;
 use std::time::Instant;
 
@@ -43,84 +44,71 @@ pub fn render(gpu: &Gpu, module: &naga::Module, abi: &Abi, settings: RenderSetti
     Ok(frame.pixels)
 }
 
-/// The pixels a second pass traces: their image indices (y·width + x), as
-/// the caller picked them from the first pass's pixels.
-pub type Refine<'a> = &'a mut dyn FnMut(&[f32]) -> Vec<u32>;
+/// Picks the batch an adaptive shader's next pass traces from the first
+/// pass's pixels and the passes traced since ([`crate::adaptive::Plan::next`]);
+/// None when the picture is done.
+pub type Next<'a> = &'a mut dyn FnMut(&[f32], &[Traced]) -> Option<Batch>;
 
-/// Renders an adaptive shader ([`crate::abi::ADAPTIVE`]) in its two passes
-/// with one pipeline: the picture, then the samples of the pixels `refine`
-/// lists from it, one invocation each, in a grid [`crate::abi::REFINE_ROW`]
-/// wide.
-pub fn render_twice(
+/// Renders an adaptive shader ([`crate::abi::ADAPTIVE`]) in its passes
+/// with one pipeline: the picture, then each batch `next` picks, one
+/// invocation a sample, in a grid [`crate::abi::REFINE_ROW`] wide.
+pub fn render_adaptive(
     gpu: &Gpu,
     module: &naga::Module,
     abi: &Abi,
     settings: RenderSettings,
-    refine: Refine<'_>,
-) -> Result<TwoPasses, GpuError> {
+    next: Next<'_>,
+) -> Result<AdaptivePasses, GpuError> {
     let pipeline = create_pipeline(gpu, module, abi)?;
     let table = table_resource(gpu, abi);
-    Ok(two_passes(gpu, &pipeline, Passes::of(abi), &table_entry(table.as_ref()), settings, refine, None)?.0)
+    Ok(adaptive_passes(gpu, &pipeline, PassShape::of(abi), &table_entry(table.as_ref()), settings, next, None)?.0)
 }
 
-/// What an adaptive shader's two passes return.
-pub struct TwoPasses {
-    /// The first pass's pixels: linear RGBA, alpha 1 + the pixel's key.
-    pub first: Vec<f32>,
-    /// The pixels the second pass traced, as `refine` listed them.
-    pub listed: Vec<u32>,
-    /// Their samples, QR_SAMPLES a pixel in list order.
-    pub values: Vec<f32>,
-}
-
-/// Device time of both passes (with a timer), and wall time of the mark
-/// between them, in seconds.
+/// Device time of all the passes (with a timer), and wall time of the
+/// marks between them, in seconds.
 pub(super) struct PassTimes {
     device_s: Option<f64>,
     mark_s: f64,
 }
 
-/// The shape of an adaptive shader's two passes: its workgroup, image and
-/// samples, the binding of its list of pixels to refine (group 0).
+/// The shape of an adaptive shader's passes: its workgroup and image, the
+/// binding of its refine list (group 0).
 #[derive(Debug, Clone, Copy)]
-pub struct Passes {
+pub struct PassShape {
     /// The entry point's workgroup size.
     pub workgroup: [u32; 3],
     /// Image width in pixels.
     pub width: u32,
     /// Image height in pixels.
     pub height: u32,
-    /// Samples of a refined pixel, one invocation each.
-    pub samples: u32,
     /// The list's binding: [`crate::abi::REFINE_BINDING`] in a compiled
     /// shader, 8 in the generic one.
     pub refine_binding: u32,
 }
 
-impl Passes {
+impl PassShape {
     /// A compiled adaptive shader's passes.
     fn of(abi: &Abi) -> Self {
-        Passes {
+        PassShape {
             workgroup: abi.workgroup,
             width: abi.width,
             height: abi.height,
-            samples: abi.samples,
             refine_binding: crate::abi::REFINE_BINDING.1,
         }
     }
 }
 
-/// The two passes of [`render_twice`] on a pipeline made already, its
+/// The passes of [`render_adaptive`] on a pipeline made already, its
 /// bindings but the list's in `base`.
-pub(super) fn two_passes(
+pub(super) fn adaptive_passes(
     gpu: &Gpu,
     pipeline: &wgpu::ComputePipeline,
-    passes: Passes,
+    shape: PassShape,
     base: &[wgpu::BindGroupEntry<'_>],
     settings: RenderSettings,
-    refine: Refine<'_>,
+    next: Next<'_>,
     timer: Option<&TileTimer>,
-) -> Result<(TwoPasses, PassTimes), GpuError> {
+) -> Result<(AdaptivePasses, PassTimes), GpuError> {
     use crate::abi::REFINE_ROW;
     use wgpu::util::DeviceExt;
     let list = |words: &[u32]| {
@@ -139,43 +127,59 @@ pub(super) fn two_passes(
         entries.push(wgpu::BindGroupEntry { binding, resource: buffer.as_entire_binding() });
         entries
     }
-    let none = list(&[0]);
-    let entries = with_list(base, passes.refine_binding, &none);
-    let first = run_tiles(gpu, pipeline, passes.workgroup, passes.width, passes.height, settings, &entries, timer)?;
-    let started = Instant::now();
-    let listed = refine(&first.pixels);
-    let mark_s = started.elapsed().as_secs_f64();
     let ns = |frame: &Frame| frame.device_ns.map(|ns| ns * 1e-9);
-    if listed.is_empty() {
-        let times = PassTimes { device_s: ns(&first), mark_s };
-        return Ok((TwoPasses { first: first.pixels, listed, values: Vec::new() }, times));
+    let none = list(&Batch::FIRST_PASS);
+    let first = run_tiles(
+        gpu,
+        pipeline,
+        shape.workgroup,
+        shape.width,
+        shape.height,
+        settings,
+        &with_list(base, shape.refine_binding, &none),
+        timer,
+    )?;
+    let mut device_s = ns(&first);
+    let mut mark_s = 0.0;
+    let mut traced: Vec<Traced> = Vec::new();
+    loop {
+        let started = Instant::now();
+        let batch = next(&first.pixels, &traced);
+        mark_s += started.elapsed().as_secs_f64();
+        let Some(batch) = batch.filter(|b| b.invocations() > 0) else { break };
+        let buffer = list(&batch.words());
+        // One invocation a sample.
+        let invocations = batch.invocations();
+        let (width, rows) = (REFINE_ROW.min(invocations), invocations.div_ceil(REFINE_ROW));
+        let grid = run_tiles(
+            gpu,
+            pipeline,
+            shape.workgroup,
+            width,
+            rows,
+            settings,
+            &with_list(base, shape.refine_binding, &buffer),
+            timer,
+        )?;
+        device_s = device_s.zip(ns(&grid)).map(|(a, b)| a + b);
+        let mut values = grid.pixels;
+        values.truncate(invocations as usize * 4);
+        traced.push(Traced { batch, values });
     }
-    let n = listed.len() as u32;
-    let words: Vec<u32> = std::iter::once(n).chain(listed.iter().copied()).collect();
-    let buffer = list(&words);
-    // One invocation a sample.
-    let invocations = n * passes.samples;
-    let rows = invocations.div_ceil(REFINE_ROW);
-    let entries = with_list(base, passes.refine_binding, &buffer);
-    let width = REFINE_ROW.min(invocations);
-    let grid = run_tiles(gpu, pipeline, passes.workgroup, width, rows, settings, &entries, timer)?;
-    let device_s = ns(&first).zip(ns(&grid)).map(|(a, b)| a + b);
-    let mut values = grid.pixels;
-    values.truncate(invocations as usize * 4);
-    Ok((TwoPasses { first: first.pixels, listed, values }, PassTimes { device_s, mark_s }))
+    Ok((AdaptivePasses { first: first.pixels, traced }, PassTimes { device_s, mark_s }))
 }
 
 /// Times an adaptive shader: pipeline creation, then `warmup` + `runs`
-/// frames, each both passes' device time (or submit to completion) plus
-/// the mark between them. Returns the timing and the last frame.
-pub fn time_render_twice(
+/// frames, each all its passes' device time (or submit to completion) plus
+/// the marks between them. Returns the timing and the last frame.
+pub fn time_render_adaptive(
     gpu: &Gpu,
     module: &naga::Module,
     abi: &Abi,
     settings: RenderSettings,
     (warmup, runs): (usize, usize),
-    refine: Refine<'_>,
-) -> Result<(Timing, TwoPasses), GpuError> {
+    next: Next<'_>,
+) -> Result<(Timing, AdaptivePasses), GpuError> {
     let started = Instant::now();
     let pipeline = create_pipeline(gpu, module, abi)?;
     let table = table_resource(gpu, abi);
@@ -187,7 +191,8 @@ pub fn time_render_twice(
     for i in 0..warmup + runs.max(1) {
         let started = Instant::now();
         let base = table_entry(table.as_ref());
-        let (frame, times) = two_passes(gpu, &pipeline, Passes::of(abi), &base, settings, refine, timer.as_ref())?;
+        let (frame, times) =
+            adaptive_passes(gpu, &pipeline, PassShape::of(abi), &base, settings, next, timer.as_ref())?;
         let seconds = times.device_s.map_or_else(|| started.elapsed().as_secs_f64(), |s| s + times.mark_s);
         if i >= warmup {
             frames.push(seconds);

@@ -3,7 +3,8 @@
 //! binding 0, the tile's output buffer at binding 1, one dispatch and
 //! one read-back per tile), plus the scene's buffers at bindings 2..=7.
 
-use super::dispatch::{Passes, Refine, TwoPasses, create_pipeline, run_tiles, time_tiles, two_passes};
+use super::dispatch::{Next, PassShape, adaptive_passes, create_pipeline, run_tiles, time_tiles};
+use crate::adaptive::Passes;
 
 /// The binding (group 0) of an adaptive generic module's list of pixels to
 /// refine: `qr_refine` in src/generic/generic.wgsl.
@@ -129,31 +130,29 @@ impl GenericPipeline {
         Ok(Self { pipeline, workgroup: entry.workgroup_size, uniform, solids, adaptive })
     }
 
-    /// Whether the module makes an adaptive picture ([`Self::render_twice`]).
+    /// Whether the module makes an adaptive picture ([`Self::render_adaptive`]).
     pub fn is_adaptive(&self) -> bool {
         self.adaptive
     }
 
-    /// An adaptive module's two passes (docs/semantics.md §3.1), as
-    /// [`super::render_twice`] runs a compiled one's: the first pass, then
-    /// `samples` samples of each pixel `refine` lists from it.
-    pub fn render_twice(
+    /// An adaptive module's passes (docs/semantics.md §3.1), as
+    /// [`super::render_adaptive`] runs a compiled one's: the first pass,
+    /// then each batch `next` picks.
+    pub fn render_adaptive(
         &self,
         gpu: &Gpu,
         scene: &GenericScene<'_>,
-        samples: u32,
         settings: RenderSettings,
-        refine: Refine<'_>,
-    ) -> Result<TwoPasses, GpuError> {
+        next: Next<'_>,
+    ) -> Result<Passes, GpuError> {
         let buffers = SceneBuffers::new(gpu, scene, self.uniform)?;
-        let passes = Passes {
+        let shape = PassShape {
             workgroup: self.workgroup,
             width: scene.width,
             height: scene.height,
-            samples,
             refine_binding: REFINE_BINDING,
         };
-        Ok(two_passes(gpu, &self.pipeline, passes, &buffers.entries(self.solids), settings, refine, None)?.0)
+        Ok(adaptive_passes(gpu, &self.pipeline, shape, &buffers.entries(self.solids), settings, next, None)?.0)
     }
 
     /// Renders a packed scene: the full image as linear RGBA f32, row-major.

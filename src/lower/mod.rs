@@ -67,7 +67,7 @@ pub struct Warning {
 
 /// Lowers a parsed scene to the IR.
 pub fn lower(scene: &Scene) -> Result<ir::Module, LowerError> {
-    let image = settings::image(&scene.image)?;
+    let image = settings::image(&scene.image, scene.camera.aperture > 0.0)?;
     let camera = settings::camera(&scene.camera, &image)?;
     if scene.max_bounces > MAX_BOUNCES {
         return Err(Place::root()

@@ -96,15 +96,23 @@ pub(super) fn camera(camera: &scene::Camera, image: &ir::Image) -> Result<ir::Ca
     Ok(ir::Camera { eye, forward, right, up: right.cross(forward), half_height, projection, lens })
 }
 
-pub(super) fn image(image: &scene::ImageSettings) -> Result<ir::Image, LowerError> {
+/// The image; `lens`: whether the camera has an aperture, which makes the
+/// default samples fixed (§3.1, §3.2).
+pub(super) fn image(image: &scene::ImageSettings, lens: bool) -> Result<ir::Image, LowerError> {
     let at = |field| Place::root().field("image").field(field);
     for (field, value) in [("width", image.width), ("height", image.height)] {
         if value == 0 || value > MAX_IMAGE_SIDE {
             return Err(at(field).error(format!("{value} is outside 1..={MAX_IMAGE_SIDE}")));
         }
     }
-    if image.samples == 0 || image.samples > MAX_SAMPLES {
-        return Err(at("samples").error(format!("{} is outside 1..={MAX_SAMPLES}", image.samples)));
+    let (samples, adaptive) = match (image.samples, image.adaptive) {
+        (None, None) => (scene::DEFAULT_SAMPLES, !lens),
+        (None, Some(true)) => (scene::DEFAULT_SAMPLES, true),
+        (None, Some(false)) => (1, false),
+        (Some(n), adaptive) => (n, adaptive.unwrap_or(false)),
+    };
+    if samples == 0 || samples > MAX_SAMPLES {
+        return Err(at("samples").error(format!("{samples} is outside 1..={MAX_SAMPLES}")));
     }
     let texture_filter = match image.texture_filter {
         scene::TextureFilter::Box => ir::TextureFilter::Box,
@@ -113,11 +121,11 @@ pub(super) fn image(image: &scene::ImageSettings) -> Result<ir::Image, LowerErro
     if !(0.0..=1.0).contains(&image.threshold) {
         return Err(at("threshold").error(format!("{} is outside 0..=1 (a share of 8-bit levels)", image.threshold)));
     }
-    if image.adaptive && image.samples == 1 {
+    if adaptive && samples == 1 {
         return Err(at("adaptive")
             .error("an adaptive image refines pixels with `samples`, which is 1 here: give samples > 1".to_string()));
     }
-    let adaptive = image.adaptive.then_some(image.threshold);
+    let adaptive = adaptive.then_some(image.threshold);
     let exposure = number(&at("exposure"), image.exposure)?;
     if exposure.abs() > f64::from(ir::Display::MAX_STOPS) {
         return Err(at("exposure").error(format!("{exposure} is outside ±{} stops", ir::Display::MAX_STOPS)));
@@ -128,14 +136,7 @@ pub(super) fn image(image: &scene::ImageSettings) -> Result<ir::Image, LowerErro
         scene::ToneMap::Aces => ir::ToneMap::Aces,
     };
     let display = ir::Display { exposure: exposure as f32, tone_map };
-    Ok(ir::Image {
-        width: image.width,
-        height: image.height,
-        samples: image.samples,
-        texture_filter,
-        adaptive,
-        display,
-    })
+    Ok(ir::Image { width: image.width, height: image.height, samples, texture_filter, adaptive, display })
 }
 
 /// The most cells along one side of an area light.

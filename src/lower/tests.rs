@@ -172,3 +172,24 @@ fn an_empty_scene_lowers() {
     assert_eq!(w[0].place, "objects");
     assert!(w[0].message.contains("no objects"), "{}", w[0].message);
 }
+
+/// The sampler a scene gets (docs/semantics.md §3): absent samples and
+/// adaptive, 16 adaptive ones at threshold 0.1, fixed with a lens; either
+/// alone as it says.
+#[test]
+fn the_default_sampler_is_adaptive_but_with_a_lens() {
+    let image = |fields: &str, lens: bool| {
+        let settings: crate::scene::ImageSettings = crate::scene::from_str(&format!("({fields})")).unwrap();
+        settings::image(&settings, lens).map(|i| (i.samples, i.adaptive))
+    };
+    assert_eq!(image("", false).unwrap(), (16, Some(0.1)));
+    assert_eq!(image("threshold: 0.2", false).unwrap(), (16, Some(0.2)));
+    assert_eq!(image("", true).unwrap(), (16, None));
+    assert_eq!(image("samples: 1", false).unwrap(), (1, None));
+    assert_eq!(image("samples: 4", false).unwrap(), (4, None));
+    assert_eq!(image("adaptive: true", false).unwrap(), (16, Some(0.1)));
+    assert_eq!(image("adaptive: false", false).unwrap(), (1, None));
+    assert_eq!(image("samples: 64, adaptive: true", false).unwrap(), (64, Some(0.1)));
+    let error = image("samples: 1, adaptive: true", false).unwrap_err();
+    assert!(error.to_string().contains("samples > 1"), "{error}");
+}

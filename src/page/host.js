@@ -272,31 +272,46 @@
     return listed;
   }
 
-  // An adaptive shader's second pass over `listed`, one invocation a
-  // sample in a grid data.refine_row wide: each listed pixel's value, the
-  // f32 sum of its samples in order times 1/samples, as render averages.
-  async function renderListed(kind, listed) {
-    const words = new Uint32Array(listed.length + 1);
+  // An adaptive shader's later pass (docs/semantics.md §3.1) over a batch:
+  // samples first .. first + count of each pixel of `listed`, one
+  // invocation a sample in a grid data.refine_row wide. Their linear RGBA,
+  // count a pixel in list order, alpha 1 + each sample's key (0 if cut).
+  async function renderBatch(kind, listed, first, count) {
+    const words = new Uint32Array(listed.length + 3);
     words[0] = listed.length;
-    words.set(listed, 1);
+    words[1] = first;
+    words[2] = count;
+    words.set(listed, 3);
     const row = state.data.refine_row;
-    const n = state.data.samples;
-    const invocations = listed.length * n;
+    const invocations = listed.length * count;
     const rect = { x: 0, y: 0, w: Math.min(row, invocations), h: Math.ceil(invocations / row) };
-    const samples = await renderRect(kind, rect, () => {}, words);
-    const inv = Math.fround(1 / n);
-    const values = new Float32Array(listed.length * 4);
-    for (let j = 0; j < listed.length; j++) {
-      let alpha = 1;
-      for (let c = 0; c < 3; c++) {
-        let sum = 0;
-        for (let i = 0; i < n; i++) sum = Math.fround(sum + samples[(j * n + i) * 4 + c]);
-        values[j * 4 + c] = Math.fround(sum * inv);
+    const values = await renderRect(kind, rect, () => {}, words);
+    return values.subarray(0, invocations * 4);
+  }
+
+  // Of the second pass's pixels `listed` with `run` samples each in
+  // `values`, those that take the rest (as src/adaptive.rs Plan::next):
+  // their samples' keys and their centre's are not all one, or their 8-bit
+  // levels span more than threshold·255 on some channel.
+  function disagreeing(first, listed, values, run, threshold, display, thresholds) {
+    const limit = threshold * 255;
+    return listed.filter((p, j) => {
+      const centre = Math.max(first[p * 4 + 3] - 1, 0);
+      const lo = [255, 255, 255];
+      const hi = [0, 0, 0];
+      let differs = false;
+      for (let i = 0; i < run; i++) {
+        const at = (j * run + i) * 4;
+        if (Math.max(values[at + 3] - 1, 0) !== centre) differs = true;
+        for (let c = 0; c < 3; c++) {
+          const l = level(values[at + c], display, thresholds);
+          lo[c] = Math.min(lo[c], l);
+          hi[c] = Math.max(hi[c], l);
+        }
       }
-      for (let i = 0; i < n; i++) if (samples[(j * n + i) * 4 + 3] === 0) alpha = 0;
-      values[j * 4 + 3] = alpha;
-    }
-    return values;
+      for (let c = 0; c < 3; c++) if (hi[c] - lo[c] > limit) differs = true;
+      return differs;
+    });
   }
 
   // Renders the colour picture of state.data onto the canvas, row by row,
@@ -332,15 +347,37 @@
     const threshold = data[kind].adaptive;
     if (threshold !== null && threshold !== undefined) {
       const listed = refineList(first, width, height, threshold, display, data.srgb);
+      const n = data.samples;
+      const run = data.first_run; // src/adaptive.rs first_run(n)
+      let rest = [];
       if (listed.length > 0) {
-        const values = await renderListed(kind, listed);
+        const second = await renderBatch(kind, listed, 0, run);
+        rest = run < n ? disagreeing(first, listed, second, run, threshold, display, data.srgb) : [];
+        const third = rest.length > 0 ? await renderBatch(kind, rest, run, n - run) : null;
+        // Each pixel's f32 sum of its samples in order times 1/(samples taken), as render averages.
+        let k = 0;
         listed.forEach((p, j) => {
-          for (let c = 0; c < 3; c++) image.data[p * 4 + c] = level(values[j * 4 + c], display, data.srgb);
-          if (values[j * 4 + 3] === 0) cut++;
+          const sum = [0, 0, 0];
+          let taken = 0;
+          let cutHere = false;
+          const add = (values, from, count) => {
+            for (let i = from; i < from + count; i++) {
+              for (let c = 0; c < 3; c++) sum[c] = Math.fround(sum[c] + values[i * 4 + c]);
+              if (values[i * 4 + 3] === 0) cutHere = true;
+            }
+            taken += count;
+          };
+          add(second, j * run, run);
+          if (k < rest.length && rest[k] === p) add(third, k++ * (n - run), n - run);
+          const inv = Math.fround(1 / taken);
+          for (let c = 0; c < 3; c++) image.data[p * 4 + c] = level(Math.fround(sum[c] * inv), display, data.srgb);
+          if (cutHere) cut++;
         });
         context2d.putImageData(image, 0, 0);
       }
-      samples = "adaptive: 1 sample, " + samples + " at " + listed.length + " refined pixels";
+      samples = run < n
+        ? "adaptive: 1 sample, " + run + " at " + listed.length + " refined pixels, all " + n + " at " + rest.length + " of them"
+        : "adaptive: 1 sample, " + samples + " at " + listed.length + " refined pixels";
     }
     const ms = performance.now() - started;
     if (data !== state.data) throw new Superseded();

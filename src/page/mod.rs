@@ -119,8 +119,11 @@ pub struct PageData {
     /// shaders at `/events`.
     pub watch: bool,
     /// [`crate::abi::REFINE_ROW`]: the width of an adaptive shader's
-    /// second-pass grid.
+    /// later passes' grid.
     pub refine_row: u32,
+    /// [`crate::adaptive::first_run`] of `samples`: the samples an
+    /// adaptive picture's second pass gives a refined pixel.
+    pub first_run: u32,
 }
 
 impl PageData {
@@ -139,6 +142,7 @@ impl PageData {
             version: 0,
             watch: false,
             refine_row: crate::abi::REFINE_ROW,
+            first_run: crate::adaptive::first_run(colour.abi.samples),
         }
     }
 }

@@ -540,7 +540,7 @@ mod tests {
         lights: [Point(position: (0.0, 5.0, 5.0), color: (1.0, 1.0, 1.0))],
         materials: { "m": (mirror: 0.9) },
         objects: [(name: "a", material: "m", shape: [Sphere(center: (0.0, 0.0, 0.0), radius: 1.0)])])"#;
-    const GLASS: &str = r#"Scene(camera: (eye: (0.0, 0.0, 5.0), look_at: (0.0, 0.0, 0.0)),
+    const GLASS: &str = r#"Scene(camera: (eye: (0.0, 0.0, 5.0), look_at: (0.0, 0.0, 0.0)), image: (samples: 1),
         materials: { "g": (ior: Some(1.5)) },
         objects: [(name: "a", material: "g", shape: [Sphere(center: (0.0, 0.0, 0.0), radius: 1.0)])])"#;
 
@@ -609,7 +609,7 @@ mod first_picture_tests {
             .collect();
         let source = format!(
             r#"Scene(camera: (eye: ({eye}, 0.0, 5.0), look_at: ({eye}, 0.0, 0.0)), max_bounces: 1,
-            image: (width: 640, height: 480), materials: {{ "g": (ior: Some(1.5)) }}, objects: [{}])"#,
+            image: (samples: 1, width: 640, height: 480), materials: {{ "g": (ior: Some(1.5)) }}, objects: [{}])"#,
             objects.join(", ")
         );
         crate::lower::lower(&crate::scene::parse(&source, "t.ron").unwrap()).unwrap()

@@ -123,7 +123,7 @@ mod tests {
 
     fn module(eye: DVec3, look_at: DVec3) -> ir::Module {
         let source = format!(
-            "Scene(camera: (eye: ({}, {}, {}), look_at: ({}, {}, {})), image: (width: 640, height: 480))",
+            "Scene(camera: (eye: ({}, {}, {}), look_at: ({}, {}, {})), image: (samples: 1, width: 640, height: 480))",
             eye.x, eye.y, eye.z, look_at.x, look_at.y, look_at.z
         );
         crate::lower::lower(&crate::scene::parse(&source, "t.ron").unwrap()).unwrap()

@@ -15,6 +15,7 @@ pub use shade::{
     square_box, surface_color, through,
 };
 
+use crate::adaptive::{Batch, Passes, Plan, Refined, Traced};
 use crate::image_io::FloatImage;
 use crate::ir;
 use glam::DVec3;
@@ -45,7 +46,7 @@ impl Default for ReferenceOptions {
 /// use quadray::reference::{ReferenceOptions, render};
 /// let source = r#"Scene(
 ///     camera: (eye: (0.0, 0.0, 5.0), look_at: (0.0, 0.0, 0.0)),
-///     image: (width: 8, height: 8),
+///     image: (samples: 1, width: 8, height: 8),
 ///     ambient: (0.5, 0.5, 0.5),
 ///     background: (0.0, 0.0, 1.0),
 ///     materials: { "white": () },
@@ -62,39 +63,67 @@ pub fn render(module: &ir::Module, options: &ReferenceOptions) -> FloatImage {
 
 /// [`render`], and for an adaptive image (§3.1) how many pixels were
 /// refined: a first pass traces each pixel's centre with its key, then the
-/// pixels [`crate::adaptive::refine_mask`] picks take the image's samples.
-pub fn render_counted(module: &ir::Module, options: &ReferenceOptions) -> (FloatImage, Option<usize>) {
-    let (image, camera) = (module.image, &module.camera);
+/// passes [`crate::adaptive::Plan`] picks, as on the GPU.
+pub fn render_counted(module: &ir::Module, options: &ReferenceOptions) -> (FloatImage, Option<Refined>) {
+    let (image, camera) = (&module.image, &module.camera);
     let samples = image.samples.max(1);
     let cone = Cone { start: image.cone_start(camera, samples), spread: image.cone_spread(camera, samples) };
-    let pattern = |px, py, out: &mut Vec<Sample>| {
-        out.extend((0..samples).map(|i| Sample {
-            offset: image.sample_offset(px, py, i),
-            lens: image.lens_offset(px, py, i),
-            light: image.light_jitter(px, py, i),
-        }))
+    let sample = |px, py, i| Sample {
+        offset: image.sample_offset(px, py, i),
+        lens: image.lens_offset(px, py, i),
+        light: image.light_jitter(px, py, i),
     };
-    let Some(threshold) = image.adaptive else {
+    let Some(plan) = Plan::of(image) else {
+        let pattern = |px, py, out: &mut Vec<Sample>| out.extend((0..samples).map(|i| sample(px, py, i)));
         return (render_offsets(module, options, cone, &pattern), None);
     };
     let one = Cone { start: image.cone_start(camera, 1), spread: image.cone_spread(camera, 1) };
     let centre = |_, _, out: &mut Vec<Sample>| out.push(Sample::CENTRE);
-    let (mut first, keys) = render_keyed(module, options, one, &centre);
-    let mask = crate::adaptive::refine_mask(image.width, image.height, &first.pixels, &keys, threshold, &image.display);
-    let refined = mask.iter().filter(|&&m| m).count();
-    let width = image.width as usize;
-    let again = |px: u32, py: u32, out: &mut Vec<Sample>| {
-        if mask[py as usize * width + px as usize] {
-            pattern(px, py, out);
-        }
-    };
-    let (second, _) = render_keyed(module, options, cone, &again);
-    for (i, pixel) in first.pixels.chunks_exact_mut(4).enumerate() {
-        if mask[i] {
-            pixel.copy_from_slice(&second.pixels[i * 4..i * 4 + 4]);
-        }
+    let (first, keys) = render_keyed(module, options, one, &centre);
+    let mut first = first.pixels;
+    for (pixel, key) in first.chunks_exact_mut(4).zip(keys) {
+        pixel[3] = 1.0 + key as f32;
     }
-    (first, Some(refined))
+    let mut traced = Vec::new();
+    while let Some(batch) = plan.next(&first, &traced) {
+        let values = trace_batch(module, cone, &sample, &batch);
+        traced.push(Traced { batch, values });
+    }
+    let passes = Passes { first, traced };
+    let refined = plan.refined(&passes);
+    (FloatImage { width: image.width, height: image.height, pixels: plan.picture(passes) }, Some(refined))
+}
+
+/// The samples of a batch (§3.1), as an adaptive shader's later pass
+/// writes them: linear RGBA, alpha 1 + each sample's key.
+fn trace_batch(
+    module: &ir::Module,
+    cone: Cone,
+    sample: &(dyn Fn(u32, u32, u32) -> Sample + Sync),
+    batch: &Batch,
+) -> Vec<f32> {
+    let width = module.image.width;
+    let module = &module.centred_on_eye();
+    let tracer = Tracer { module, origin: module.origin, spread: cone.spread, jitter: (0.5, 0.5) };
+    let pixels: Vec<Vec<f32>> = batch
+        .pixels
+        .par_iter()
+        .map(|&index| {
+            let (px, py) = (index % width, index / width);
+            let samples = batch.first..batch.first + batch.count;
+            samples
+                .flat_map(|i| {
+                    let sample = sample(px, py, i);
+                    let ray = primary_ray(&module.camera, &module.image, px, py, &sample);
+                    let mut key = 0;
+                    let c = Tracer { jitter: sample.light, ..tracer }.trace(&ray, 0, DVec3::ONE, cone.start, &mut key);
+                    key &= (1 << ir::KEY_BITS) - 1;
+                    [c.x as f32, c.y as f32, c.z as f32, 1.0 + key as f32]
+                })
+                .collect()
+        })
+        .collect();
+    pixels.concat()
 }
 
 /// The colour image with `strata` × `strata` jittered samples per pixel,
@@ -108,11 +137,85 @@ pub fn render_counted(module: &ir::Module, options: &ReferenceOptions) -> (Float
 /// per pixel so that pixel and lens strata pair at random; an area light's
 /// jitter likewise.
 pub fn render_converged(module: &ir::Module, strata: u32, options: &ReferenceOptions) -> FloatImage {
+    render_offsets(module, options, Cone::POINT, &|px, py, out| converged_pattern(module, strata, 0, px, py, out))
+}
+
+/// [`render_converged`] to an error it estimates: `strata` × `strata`
+/// (even) everywhere, then each pixel whose estimated error passes `bound`
+/// 8-bit levels of its displayed colour on some channel again with `fine`
+/// × `fine` strata of a stream of their own, which replace it. A pixel's
+/// estimate is the standard error of the mean of its four interleaved
+/// (strata/2)² jittered sub-patterns (the strata of one parity each way),
+/// an overestimate for the stratified whole. Returns the picture and how
+/// many pixels took the fine strata.
+pub fn render_converged_refined(
+    module: &ir::Module,
+    strata: u32,
+    fine: u32,
+    bound: f64,
+    options: &ReferenceOptions,
+) -> (FloatImage, usize) {
+    let k = (strata.max(2) / 2) * 2;
+    let quarter = |group: u32| {
+        let pattern = move |px, py, out: &mut Vec<Sample>| {
+            let start = out.len();
+            converged_pattern(module, k, 0, px, py, out);
+            let mut s = 0;
+            out.retain(|_| {
+                let keep = s < start || ((s - start) as u32 % k % 2 + (s - start) as u32 / k % 2 * 2) == group;
+                s += 1;
+                keep
+            });
+        };
+        render_offsets(module, options, Cone::POINT, &pattern)
+    };
+    let groups: Vec<FloatImage> = (0..4).map(quarter).collect();
+    let display = &module.image.display;
+    let level = |v: f32| {
+        let v = f64::from(display.map(v).clamp(0.0, 1.0));
+        255.0 * if v <= 0.0031308 { 12.92 * v } else { 1.055 * v.powf(1.0 / 2.4) - 0.055 }
+    };
+    let count = (module.image.width * module.image.height) as usize;
+    let mut pixels = vec![0.0f32; count * 4];
+    let mut refine = vec![false; count];
+    for i in 0..count {
+        let mut worst: f64 = 0.0;
+        for c in 0..3 {
+            let means: Vec<f64> = groups.iter().map(|g| f64::from(g.pixels[i * 4 + c])).collect();
+            let mean = means.iter().sum::<f64>() / 4.0;
+            let spread = (means.iter().map(|m| (m - mean).powi(2)).sum::<f64>() / 3.0).sqrt() / 2.0;
+            worst = worst
+                .max(level((mean + spread) as f32) - level(mean as f32))
+                .max(level(mean as f32) - level((mean - spread) as f32));
+            pixels[i * 4 + c] = mean as f32;
+        }
+        pixels[i * 4 + 3] = 1.0;
+        refine[i] = worst > bound;
+    }
+    let width = module.image.width as usize;
+    let again = |px: u32, py: u32, out: &mut Vec<Sample>| {
+        if refine[py as usize * width + px as usize] {
+            converged_pattern(module, fine, 1, px, py, out);
+        }
+    };
+    let finer = render_offsets(module, options, Cone::POINT, &again);
+    for i in (0..count).filter(|&i| refine[i]) {
+        pixels[i * 4..i * 4 + 3].copy_from_slice(&finer.pixels[i * 4..i * 4 + 3]);
+    }
+    let refined = refine.iter().filter(|&&r| r).count();
+    (FloatImage { width: module.image.width, height: module.image.height, pixels }, refined)
+}
+
+/// The samples of [`render_converged`]'s pattern at pixel (px, py) with
+/// `strata` × `strata` strata, from the SplitMix64 stream `stream` of the
+/// pixel.
+fn converged_pattern(module: &ir::Module, strata: u32, stream: u64, px: u32, py: u32, out: &mut Vec<Sample>) {
     let k = strata.max(1);
     let lens = module.camera.lens.is_some();
     let cells = module.lights.iter().any(|l| matches!(l, ir::Light::Cell { .. }));
-    render_offsets(module, options, Cone::POINT, &|px, py, out| {
-        let mut state = (u64::from(py) << 32 | u64::from(px)) ^ 0x5EED;
+    {
+        // Pixel coordinates fill bits 0–13 and 32–45; the stream starts apart above them.
+        let mut state = (u64::from(py) << 32 | u64::from(px)) ^ 0x5EED ^ (stream << 56);
         let kf = f64::from(k);
         let start = out.len();
         out.extend((0..k * k).map(|s| {
@@ -140,7 +243,7 @@ pub fn render_converged(module: &ir::Module, strata: u32, options: &ReferenceOpt
                 sample.light = point;
             }
         }
-    })
+    }
 }
 
 /// One sample of a pixel: its offset in the pixel and its point on the

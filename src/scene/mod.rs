@@ -208,7 +208,7 @@ fn default_up() -> Vec3 {
 ///
 /// ```
 /// let i: quadray::scene::ImageSettings = quadray::scene::from_str("(width: 320, samples: 4)").unwrap();
-/// assert_eq!((i.width, i.height, i.samples), (320, 480, 4));
+/// assert_eq!((i.width, i.height, i.samples), (320, 480, Some(4)));
 /// ```
 #[derive(Debug, Clone, Copy, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -220,9 +220,12 @@ pub struct ImageSettings {
     #[serde(default = "default_height")]
     pub height: u32,
     /// Samples per pixel, in 1..=256: the pixel centre for 1, else the R2
-    /// sequence shifted per pixel (docs/semantics.md §3). Default 1.
-    #[serde(default = "default_samples")]
-    pub samples: u32,
+    /// sequence shifted per pixel (docs/semantics.md §3). Absent, with
+    /// `adaptive` absent too: [`DEFAULT_SAMPLES`] adaptive ones (fixed with
+    /// a lens); with `adaptive: true`, [`DEFAULT_SAMPLES`]; with `adaptive:
+    /// false`, 1.
+    #[serde(default)]
+    pub samples: Option<u32>,
     /// How procedural textures are sampled: `Box`, filtered over each
     /// sample's footprint so that a far checker does not alias, or
     /// `Point`, at the hit point alone (docs/semantics.md §5). Default Box.
@@ -231,12 +234,13 @@ pub struct ImageSettings {
     /// Adaptive anti-aliasing: a first pass at one sample (the centre)
     /// per pixel, then `samples` only where a pixel differs from a
     /// neighbour, in what its rays hit or in colour by more than
-    /// `threshold` (docs/semantics.md §3.1). Default false: every pixel
-    /// takes `samples`.
+    /// `threshold` (docs/semantics.md §3.1). Absent: adaptive when
+    /// `samples` is absent too (and no lens asks for fixed samples), else
+    /// every pixel takes `samples`.
     #[serde(default)]
-    pub adaptive: bool,
+    pub adaptive: Option<bool>,
     /// The colour difference, in [0, 1] units of 8-bit sRGB on any channel,
-    /// past which an adaptive pixel is refined. Default 0.05.
+    /// past which an adaptive pixel is refined. Default 0.1.
     #[serde(default = "default_threshold")]
     pub threshold: f64,
     /// Stops the picture is brightened by (negative: darkened) before its
@@ -264,7 +268,7 @@ pub enum ToneMap {
 }
 
 fn default_threshold() -> f64 {
-    0.05
+    0.1
 }
 
 /// How a procedural texture is sampled at a hit (docs/semantics.md §5).
@@ -282,9 +286,9 @@ impl Default for ImageSettings {
         Self {
             width: default_width(),
             height: default_height(),
-            samples: default_samples(),
+            samples: None,
             texture_filter: TextureFilter::Box,
-            adaptive: false,
+            adaptive: None,
             threshold: default_threshold(),
             exposure: 0.0,
             tone_map: ToneMap::None,
@@ -298,9 +302,10 @@ fn default_width() -> u32 {
 fn default_height() -> u32 {
     480
 }
-fn default_samples() -> u32 {
-    1
-}
+/// The samples of a pixel when the scene names none: refined adaptively
+/// where the picture needs them (docs/semantics.md §3.1), at every pixel
+/// with a lens.
+pub const DEFAULT_SAMPLES: u32 = 16;
 
 /// A light source. No falloff with distance.
 ///

@@ -249,7 +249,7 @@ pub fn valid_scene() -> impl Strategy<Value = Scene> {
                     },
                     ..Default::default()
                 },
-                image: scene::ImageSettings { width: 64, height: 48, samples: 4, ..Default::default() },
+                image: scene::ImageSettings { width: 64, height: 48, samples: Some(4), ..Default::default() },
                 max_bounces,
                 min_weight: scene::DEFAULT_MIN_WEIGHT,
                 ambient,

@@ -239,7 +239,7 @@ fn gpu_output(image: quadray::image_io::FloatImage, aov: Option<Aov>, abi: &quad
 fn report(
     output: &Path,
     abi: &quadray::abi::Abi,
-    refined: Option<usize>,
+    refined: Option<quadray::adaptive::Refined>,
     device: &str,
     compile: std::time::Duration,
     render: std::time::Duration,
@@ -254,14 +254,20 @@ fn report(
 }
 
 /// What one pixel traced, for the summary line: an AOV traces one primary
-/// ray; an adaptive render says how many of its `pixels` it refined.
-fn rays(aov: Option<Aov>, samples: u32, refined: Option<usize>, pixels: u32) -> String {
+/// ray; an adaptive render says how many of its `pixels` it refined, and
+/// how many of those took all the samples (§3.1).
+fn rays(aov: Option<Aov>, samples: u32, refined: Option<quadray::adaptive::Refined>, pixels: u32) -> String {
+    let share = |n: usize| format!("{n} ({:.1}%)", 100.0 * n as f64 / f64::from(pixels.max(1)));
     match (aov, refined) {
         (Some(_), _) => "one primary ray per pixel".to_string(),
-        (None, Some(n)) => format!(
-            "adaptive: 1 sample, {samples} at {n} refined pixels ({:.1}%)",
-            100.0 * n as f64 / f64::from(pixels.max(1))
-        ),
+        (None, Some(r)) => match quadray::adaptive::first_run(samples) {
+            run if run == samples => format!("adaptive: 1 sample, {samples} at {} refined pixels", share(r.pixels)),
+            run => format!(
+                "adaptive: 1 sample, {run} at {} refined pixels, all {samples} at {} of them",
+                share(r.pixels),
+                share(r.all)
+            ),
+        },
         (None, None) => format!("{samples} sample(s)"),
     }
 }
