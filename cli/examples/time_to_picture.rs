@@ -3,7 +3,7 @@
 //! new shader) and warm (the same command again), against `--device cpu`
 //! (the f64 reference). Prints the table of docs/performance.md.
 //!
-//! `cargo build --release && cargo run --release --example time_to_picture [-- SCENES...]`
+//! `cargo build --release && cargo run --release --example time_to_picture [-- [--no-cpu] SCENES...]`
 //!
 //! Each cell is the median of `RUNS` runs; the cold runs each get a fresh
 //! cache directory.
@@ -17,7 +17,10 @@ use std::time::Instant;
 const RUNS: usize = 3;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let args: Vec<String> = std::env::args().skip(1).collect();
+    let mut args: Vec<String> = std::env::args().skip(1).collect();
+    // `--no-cpu`: leave out the `--device cpu` column (minutes for a large adaptive scene).
+    let cpu_column = !args.iter().any(|a| a == "--no-cpu");
+    args.retain(|a| a != "--no-cpu");
     let scenes: Vec<String> = if args.is_empty() {
         let anchors = ["30", "100", "300", "1000"].map(|n| format!("../shared/anchors/scenes/spheres_{n}.ron"));
         std::iter::once("scenes/showcase.ron".to_string()).chain(anchors).collect()
@@ -42,14 +45,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             std::fs::create_dir_all(&cache)?;
             cold.push(render(&quadray, scene, &scratch, &cache, &[])?);
             warm.push(render(&quadray, scene, &scratch, &cache, &[])?);
-            cpu.push(render(&quadray, scene, &scratch, &cache, &["--device", "cpu"])?);
+            if cpu_column {
+                cpu.push(render(&quadray, scene, &scratch, &cache, &["--device", "cpu"])?);
+            }
         }
-        println!(
-            "| {name} | {kernel} | {:.2} | {:.2} | {:.2} |",
-            support::median(cold),
-            support::median(warm),
-            support::median(cpu)
-        );
+        let cpu = if cpu_column { format!("{:.2}", support::median(cpu)) } else { "-".to_string() };
+        println!("| {name} | {kernel} | {:.2} | {:.2} | {cpu} |", support::median(cold), support::median(warm));
     }
     let _ = std::fs::remove_dir_all(&scratch);
     Ok(())

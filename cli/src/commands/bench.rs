@@ -181,7 +181,8 @@ fn header(gpu: &Gpu, options: BenchOptions) -> String {
         "{}\nCPUs: {cpus}\nquadray {} (git {revision})\ndate: {}\n\
          image: {}×{}; GPU time: median of {} frames after {} warm-up frame(s)\n\
          pipelines: built in an empty Mesa shader cache (cold) unless a row's shader repeats an earlier row's (warm)\n\
-         error: against the f64 CPU reference at 12 bounces and 16×16 jittered strata (256 samples), rays below weight 1e-4 not traced; \
+         error: against the f64 CPU reference at 12 bounces and 16×16 jittered strata (256 samples), 64×64 (4,096) where a pixel's \
+         estimated error passes 0.1 levels, rays below weight 1e-4 not traced; \
          id mismatch n/a for --generic (no id AOV)\n",
         adapter_line(gpu),
         env!("CARGO_PKG_VERSION"),
