@@ -117,15 +117,16 @@ fn the_converged_reference_splits_the_cut_wall_exactly() {
 }
 
 /// The refined converged reference (the bench's) retraces exactly the
-/// pixels whose sub-patterns disagree: with the wall's edge a quarter into
-/// the middle column, 4 × 4 strata give its parity groups means 1/2 and 0,
-/// so that column alone takes 16 × 16 strata, of which 4 columns are lit:
-/// 1/4 exactly. With the edge on the column's centre line every group
-/// holds 1/2 and nothing is retraced.
+/// pixels whose sub-patterns disagree: with the wall's edge three quarters
+/// into the middle column (the cut on the eye's side, so that its face is
+/// out of sight), 4 × 4 strata give its parity groups means 1 and 1/2, so
+/// that column alone takes 16 × 16 strata, of which 12 columns are lit:
+/// 3/4 exactly. With the edge on the column's centre line every group holds
+/// 1/2 and nothing is retraced.
 #[test]
 fn the_refined_reference_retraces_the_pixels_its_estimate_doubts() {
     let pixel = 2.0 * 5.0 * 25f64.to_radians().tan() / f64::from(H);
-    for (cut, want, retraced) in [(-0.25 * pixel, 0.25, H as usize), (0.0, 0.5, 0)] {
+    for (cut, want, retraced) in [(0.25 * pixel, 0.75, H as usize), (0.0, 0.5, 0)] {
         let source = common::cut_wall(cut, &format!("width: {W}, height: {H}, samples: 1"));
         let compiled = quadray::compile_source(&source, "wall.ron", &CompileOptions::default()).unwrap();
         let (image, refined) =
