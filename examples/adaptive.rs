@@ -6,7 +6,7 @@
 //! on the CPU) and the share of pixels refined (and of those that took all
 //! the samples, from 32 up).
 //!
-//! `cargo run --release --example adaptive -- [WIDTH HEIGHT K] [SCENES...]`
+//! `cargo run --release --example adaptive -- [--no-64] [WIDTH HEIGHT K] [SCENES...]`
 //! (default 320 240 16 showcase.ron glass.ron mirrors.ron textured.ron crowd.ron)
 
 use quadray::image_io::FloatImage;
@@ -16,7 +16,10 @@ fn rmse(a: &FloatImage, b: &FloatImage) -> f64 {
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let args: Vec<String> = std::env::args().skip(1).collect();
+    let mut args: Vec<String> = std::env::args().skip(1).collect();
+    // `--no-64`: leave out fixed 64 and adaptive 64 (the slowest pictures).
+    let with_64 = !args.iter().any(|a| a == "--no-64");
+    args.retain(|a| a != "--no-64");
     let numbers: Vec<u32> = args.iter().map_while(|a| a.parse().ok()).collect();
     let (width, height, k) = match numbers[..] {
         [w, h, k, ..] => (w, h, k),
@@ -37,9 +40,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let module = quadray::compile_source(&source, &name, &base).map_err(|e| e.report())?.ir;
             quadray::reference::render_converged(&module, k, &Default::default())
         };
-        let mut settings: Vec<(String, u32, Option<f64>)> =
-            [1, 4, 16, 64].map(|n| (format!("fixed {n}"), n, None)).to_vec();
+        let mut settings: Vec<(String, u32, Option<f64>)> = [1, 4, 16, 64]
+            .into_iter()
+            .filter(|&n| with_64 || n < 64)
+            .map(|n| (format!("fixed {n}"), n, None))
+            .collect();
         for (n, t) in [(16, 0.02), (16, 0.05), (16, 0.1), (16, 0.2), (16, 1.0), (64, 0.05), (64, 0.1)] {
+            if n == 64 && !with_64 {
+                continue;
+            }
             settings.push((format!("adaptive {n}, threshold {t}"), n, Some(t)));
         }
         for (label, samples, adaptive) in settings {
