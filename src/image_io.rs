@@ -73,11 +73,14 @@ pub fn srgb8_thresholds() -> &'static [f32; 255] {
 /// f32 bit patterns per bucket: 2^15 of them, so [0, 1] takes 32,513 buckets.
 const BUCKET_SHIFT: u32 = 15;
 
+/// §9's encode of a linear value in [0, 1], in 8-bit levels before rounding.
+pub fn srgb_level(v: f64) -> f64 {
+    255.0 * if v <= 0.0031308 { 12.92 * v } else { 1.055 * v.powf(1.0 / 2.4) - 0.055 }
+}
+
 /// §9's formula, evaluated directly.
 fn srgb8_formula(v: f32) -> u8 {
-    let v = f64::from(v);
-    let encoded = if v <= 0.0031308 { 12.92 * v } else { 1.055 * v.powf(1.0 / 2.4) - 0.055 };
-    (encoded * 255.0).round() as u8
+    srgb_level(f64::from(v)).round() as u8
 }
 
 /// For k = 1..=255, the smallest f32 in [0, 1] the formula maps to k or

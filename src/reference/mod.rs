@@ -171,10 +171,7 @@ pub fn render_converged_refined(
     };
     let groups: Vec<FloatImage> = (0..4).map(quarter).collect();
     let display = &module.image.display;
-    let level = |v: f32| {
-        let v = f64::from(display.map(v).clamp(0.0, 1.0));
-        255.0 * if v <= 0.0031308 { 12.92 * v } else { 1.055 * v.powf(1.0 / 2.4) - 0.055 }
-    };
+    let level = |v: f32| crate::image_io::srgb_level(f64::from(display.map(v).clamp(0.0, 1.0)));
     let count = (module.image.width * module.image.height) as usize;
     let mut pixels = vec![0.0f32; count * 4];
     let mut refine = vec![false; count];
