@@ -45,7 +45,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .filter(|&n| with_64 || n < 64)
             .map(|n| (format!("fixed {n}"), n, None))
             .collect();
-        for (n, t) in [(16, 0.02), (16, 0.05), (16, 0.1), (16, 0.2), (16, 1.0), (64, 0.05), (64, 0.1)] {
+        for (n, t) in [(16, 0.01), (16, 0.02), (16, 0.05), (16, 0.1), (16, 0.2), (16, 1.0), (64, 0.05), (64, 0.1)] {
             if n == 64 && !with_64 {
                 continue;
             }

@@ -206,8 +206,17 @@ fn key(p: &[f32]) -> u32 {
 /// Which pixels an adaptive render refines, from the first pass's linear
 /// RGBA `colours` and discontinuity `keys` (ir::key_step), row-major: those
 /// whose key differs from a 4-neighbour's, or whose 8-bit sRGB colour, as
-/// `display` shows it, differs from one's by more than `threshold` (in
-/// [0, 1] units of 8-bit levels) on some channel.
+/// `display` shows it, bends by more than `threshold` (in [0, 1] units of
+/// 8-bit levels) on some channel along its row or its column: the second
+/// difference |c(x−1) − 2c(x) + c(x+1)|. A pixel on the image's border
+/// takes its inward neighbour's (on an axis two pixels long, their
+/// difference).
+///
+/// A centre sample is its pixel's box average wherever the colour is
+/// linear across the pixel, and misses it by about a 24th of the second
+/// difference where it bends: a gradient is left alone, and a step, a line
+/// or a highlight's rim (a second difference the size of the step) is
+/// refined on both its sides.
 pub fn refine_mask(
     width: u32,
     height: u32,
@@ -220,16 +229,23 @@ pub fn refine_mask(
     let levels: Vec<[i32; 3]> =
         colours.chunks_exact(4).map(|p| [0, 1, 2].map(|c| i32::from(srgb8(display.map(p[c]))))).collect();
     let limit = threshold * 255.0;
-    let differs = |a: usize, b: usize| {
-        keys[a] != keys[b] || (0..3).any(|c| f64::from((levels[a][c] - levels[b][c]).abs()) > limit)
+    // Whether the colour bends past the limit at coordinate t of an axis n
+    // pixels long whose pixel s is image index at(s).
+    let bends = |t: usize, n: usize, at: &dyn Fn(usize) -> usize| {
+        let m = if n >= 3 { t.clamp(1, n - 2) } else { t };
+        let (a, b, c) = (at(m.saturating_sub(1)), at(m), at((m + 1).min(n - 1)));
+        (0..3).any(|k| f64::from((levels[a][k] - 2 * levels[b][k] + levels[c][k]).abs()) > limit)
     };
     (0..w * h)
         .map(|i| {
             let (x, y) = (i % w, i / w);
-            (x > 0 && differs(i, i - 1))
-                || (x + 1 < w && differs(i, i + 1))
-                || (y > 0 && differs(i, i - w))
-                || (y + 1 < h && differs(i, i + w))
+            let differs = |j: usize| keys[j] != keys[i];
+            (x > 0 && differs(i - 1))
+                || (x + 1 < w && differs(i + 1))
+                || (y > 0 && differs(i - w))
+                || (y + 1 < h && differs(i + w))
+                || bends(x, w, &|s| y * w + s)
+                || bends(y, h, &|s| s * w + x)
         })
         .collect()
 }
@@ -244,6 +260,36 @@ mod tests {
 
     fn samples(values: &[[f32; 4]]) -> Vec<f32> {
         values.concat()
+    }
+
+    /// The linear value whose 8-bit sRGB level is `level` (§9's decode).
+    fn linear(level: u8) -> [f32; 4] {
+        let v = f64::from(level) / 255.0;
+        let l = if v <= 0.04045 { v / 12.92 } else { ((v + 0.055) / 1.055).powf(2.4) };
+        assert_eq!(srgb8(l as f32), level);
+        [l as f32, l as f32, l as f32, 1.0]
+    }
+
+    fn row(levels: &[u8], threshold: f64) -> Vec<bool> {
+        let colours = samples(&levels.iter().map(|&l| linear(l)).collect::<Vec<_>>());
+        refine_mask(levels.len() as u32, 1, &colours, &vec![0; levels.len()], threshold, &Display::default())
+    }
+
+    /// At 0.1 (25.5 levels): a gradient of 40 levels a pixel is left alone,
+    /// border pixels included; a step of 30 is refined on both its sides;
+    /// a bend of 20 is not, and is at 0.05.
+    #[test]
+    fn the_colour_test_refines_where_the_colour_bends() {
+        assert_eq!(row(&[0, 40, 80, 120, 160, 200, 240], 0.1), [false; 7]);
+        assert_eq!(row(&[100, 100, 100, 130, 130, 130, 130], 0.1), [false, false, true, true, false, false, false]);
+        assert_eq!(row(&[100, 130, 130, 130], 0.1), [true, true, false, false], "at the border");
+        assert_eq!(row(&[0, 40, 100, 160, 220], 0.1), [false; 5], "a bend of 20");
+        assert_eq!(
+            row(&[0, 40, 100, 160, 220], 0.05),
+            [true, true, false, false, false],
+            "the bend at 1, and 0 takes it"
+        );
+        assert_eq!(row(&[100, 130], 0.1), [true, true], "two pixels: their difference");
     }
 
     /// A 3×1 picture at 32 samples whose middle pixel differs: the second

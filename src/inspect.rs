@@ -252,8 +252,8 @@ fn sampler(image: &crate::ir::Image, textured: bool) -> String {
                 String::new()
             };
             format!(
-                "adaptive: each pixel's centre, then {run} samples where its key (objects hit, lights blocked) or its \
-                 8-bit colour (by more than {:.1} levels) differs from a neighbour's{rest}",
+                "adaptive: each pixel's centre, then {run} samples where its key (objects hit, lights blocked) differs \
+                 from a neighbour's or its 8-bit colour bends by more than {:.1} levels along its row or column{rest}",
                 t * 255.0
             )
         }

@@ -246,8 +246,10 @@
   }
 
   // The pixels an adaptive picture refines (docs/semantics.md §3.1, as
-  // src/adaptive.rs): those whose key (the first pass's alpha − 1) or 8-bit
-  // colour differs from a 4-neighbour's, by more than threshold·255 levels.
+  // src/adaptive.rs refine_mask): those whose key (the first pass's
+  // alpha − 1) differs from a 4-neighbour's, or whose 8-bit colour bends by
+  // more than threshold·255 levels along its row or column (the second
+  // difference; a border pixel takes its inward neighbour's).
   function refineList(values, width, height, threshold, display, thresholds) {
     const n = width * height;
     const keys = new Uint32Array(n);
@@ -257,17 +259,24 @@
       for (let c = 0; c < 3; c++) levels[i * 3 + c] = level(values[i * 4 + c], display, thresholds);
     }
     const limit = threshold * 255;
-    const differs = (a, b) => {
-      if (keys[a] !== keys[b]) return true;
-      for (let c = 0; c < 3; c++) if (Math.abs(levels[a * 3 + c] - levels[b * 3 + c]) > limit) return true;
+    // Whether the colour bends past the limit at t of an axis len pixels
+    // long whose pixel s is image index at(s).
+    const bends = (t, len, at) => {
+      const m = len >= 3 ? Math.min(Math.max(t, 1), len - 2) : t;
+      const a = at(Math.max(m - 1, 0)), b = at(m), c = at(Math.min(m + 1, len - 1));
+      for (let k = 0; k < 3; k++) {
+        if (Math.abs(levels[a * 3 + k] - 2 * levels[b * 3 + k] + levels[c * 3 + k]) > limit) return true;
+      }
       return false;
     };
     const listed = [];
     for (let i = 0; i < n; i++) {
       const x = i % width;
       const y = (i - x) / width;
-      if ((x > 0 && differs(i, i - 1)) || (x + 1 < width && differs(i, i + 1)) ||
-          (y > 0 && differs(i, i - width)) || (y + 1 < height && differs(i, i + width))) listed.push(i);
+      const differs = (j) => keys[j] !== keys[i];
+      if ((x > 0 && differs(i - 1)) || (x + 1 < width && differs(i + 1)) ||
+          (y > 0 && differs(i - width)) || (y + 1 < height && differs(i + width)) ||
+          bends(x, width, (s) => y * width + s) || bends(y, height, (s) => s * width + x)) listed.push(i);
     }
     return listed;
   }

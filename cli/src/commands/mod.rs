@@ -55,8 +55,9 @@ pub struct SceneOverrides {
     #[arg(long, allow_negative_numbers = true, value_parser = parse_samples)]
     pub samples: Option<u32>,
     /// Adaptive anti-aliasing: one sample per pixel, then `samples` where a
-    /// pixel differs from a neighbour in what its rays met or in colour by
-    /// more than T (a share of 8-bit levels, 0..=1; docs/semantics.md §3.1).
+    /// pixel differs from a neighbour in what its rays met or its colour
+    /// bends (second difference) by more than T (a share of 8-bit levels,
+    /// 0..=1; docs/semantics.md §3.1).
     #[arg(long, value_name = "T")]
     pub adaptive: Option<f64>,
     /// How textures are sampled: box-filtered over each sample's ray cone,
