@@ -144,7 +144,7 @@ impl<'a> Plan<'a> {
     }
 
     fn levels(&self, p: &[f32]) -> [i32; 3] {
-        [0, 1, 2].map(|c| i32::from(srgb8(self.display.map(p[c]))))
+        levels(self.display, p)
     }
 
     /// How many pixels the later passes of `passes` traced.
@@ -198,6 +198,11 @@ impl<'a> Plan<'a> {
     }
 }
 
+/// A linear RGBA value's 8-bit sRGB levels as `display` shows it.
+fn levels(display: &Display, p: &[f32]) -> [i32; 3] {
+    [0, 1, 2].map(|c| i32::from(srgb8(display.map(p[c]))))
+}
+
 /// The key in a value's alpha (1 + key; 0 if cut).
 fn key(p: &[f32]) -> u32 {
     (p[3] - 1.0).max(0.0) as u32
@@ -226,13 +231,13 @@ pub fn refine_mask(
     display: &Display,
 ) -> Vec<bool> {
     let (w, h) = (width as usize, height as usize);
-    let levels: Vec<[i32; 3]> =
-        colours.chunks_exact(4).map(|p| [0, 1, 2].map(|c| i32::from(srgb8(display.map(p[c]))))).collect();
+    let levels: Vec<[i32; 3]> = colours.chunks_exact(4).map(|p| levels(display, p)).collect();
     let limit = threshold * 255.0;
     // Whether the colour bends past the limit at coordinate t of an axis n
-    // pixels long whose pixel s is image index at(s).
-    let bends = |t: usize, n: usize, at: &dyn Fn(usize) -> usize| {
+    // pixels long whose pixel s is image index start + s·stride.
+    let bends = |t: usize, n: usize, start: usize, stride: usize| {
         let m = if n >= 3 { t.clamp(1, n - 2) } else { t };
+        let at = |s: usize| start + s * stride;
         let (a, b, c) = (at(m.saturating_sub(1)), at(m), at((m + 1).min(n - 1)));
         (0..3).any(|k| f64::from((levels[a][k] - 2 * levels[b][k] + levels[c][k]).abs()) > limit)
     };
@@ -244,8 +249,8 @@ pub fn refine_mask(
                 || (x + 1 < w && differs(i + 1))
                 || (y > 0 && differs(i - w))
                 || (y + 1 < h && differs(i + w))
-                || bends(x, w, &|s| y * w + s)
-                || bends(y, h, &|s| s * w + x)
+                || bends(x, w, y * w, 1)
+                || bends(y, h, x, w)
         })
         .collect()
 }

@@ -260,9 +260,10 @@
     }
     const limit = threshold * 255;
     // Whether the colour bends past the limit at t of an axis len pixels
-    // long whose pixel s is image index at(s).
-    const bends = (t, len, at) => {
+    // long whose pixel s is image index start + s·stride.
+    const bends = (t, len, start, stride) => {
       const m = len >= 3 ? Math.min(Math.max(t, 1), len - 2) : t;
+      const at = (s) => start + s * stride;
       const a = at(Math.max(m - 1, 0)), b = at(m), c = at(Math.min(m + 1, len - 1));
       for (let k = 0; k < 3; k++) {
         if (Math.abs(levels[a * 3 + k] - 2 * levels[b * 3 + k] + levels[c * 3 + k]) > limit) return true;
@@ -276,7 +277,7 @@
       const differs = (j) => keys[j] !== keys[i];
       if ((x > 0 && differs(i - 1)) || (x + 1 < width && differs(i + 1)) ||
           (y > 0 && differs(i - width)) || (y + 1 < height && differs(i + width)) ||
-          bends(x, width, (s) => y * width + s) || bends(y, height, (s) => s * width + x)) listed.push(i);
+          bends(x, width, y * width, 1) || bends(y, height, x, width)) listed.push(i);
     }
     return listed;
   }
