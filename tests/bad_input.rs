@@ -7,6 +7,7 @@ mod common;
 
 use common::random::valid_scene;
 use proptest::prelude::*;
+use proptest::test_runner::RngSeed;
 use quadray::scene;
 
 /// Every file in tests/bad/: `compile_source` fails, the input is to blame,
@@ -96,7 +97,7 @@ fn an_empty_scene_compiles() {
 // ---- Random valid scenes compile ----------------------------------------
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 64, failure_persistence: None, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 64, failure_persistence: None, rng_seed: RngSeed::Fixed(0x7661_6c69_64), ..ProptestConfig::default() })]
 
     /// compile() validates the WGSL with naga, so Ok means valid WGSL. An
     /// object warned to be empty must have no point inside among many samples.
@@ -184,7 +185,7 @@ fn apply(mut bytes: Vec<u8>, edits: &[Edit]) -> Vec<u8> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 256, failure_persistence: None, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 256, failure_persistence: None, rng_seed: RngSeed::Fixed(0x6279_7465_73), ..ProptestConfig::default() })]
 
     /// Whatever the bytes, parsing and compiling return (Ok or Err) and the
     /// report renders; nothing panics.

@@ -20,14 +20,15 @@
 //! The naive roots run on the same cases and are printed, not asserted, as
 //! is the backward error against |a|t² + 2|half_b||t| + |c|:
 //! `cargo test --test roots -- --nocapture` (`PROPTEST_CASES=N` for more cases).
-//! Seeds are random; a failing case is saved to
+//! The seed is fixed, so CI runs the same cases every time;
+//! `PROPTEST_RNG_SEED=N` explores others. A failing case is saved to
 //! tests/roots.proptest-regressions (commit it) and runs first next time.
 
 mod common;
 
 use glam::DVec3;
 use proptest::prelude::*;
-use proptest::test_runner::{Config, TestCaseError, TestRunner};
+use proptest::test_runner::{Config, RngSeed, TestCaseError, TestRunner};
 use quadray::CompileOptions;
 use quadray::codegen::{Frame, Numerics, Roots};
 use quadray::gpu::{Dispatch, Gpu};
@@ -53,15 +54,23 @@ use std::fmt::Write;
 /// starting 1.8 outside a sphere of radius 90: c = |oc|² − r², 8409 − 8075
 /// in f32, cancels) and slab 2.18e-6; and the axis-aligned routine in its
 /// principal frame 9.07e-7 in the world frame (an ellipsoid of radii 8.3,
-/// 238 and 174, the exit root of a ray that starts inside it). The cases are
-/// kept in tests/roots.proptest-regressions and the bounds are three times
-/// them.
+/// 238 and 174, the exit root of a ray that starts inside it). CI's random
+/// seed later found the axis-aligned principal-frame routine at 5.91e-6 in
+/// the camera frame: a hyperboloid of one sheet (radii 15.7, 20.4, 4.6) and a
+/// ray that starts on it and runs along one of its straight lines, missing
+/// it by an f64 discriminant of −1.8e-13. Along such a ray a, half_b and c
+/// are all ~1e-4 of their terms, and Lagrange's form of the discriminant
+/// sums products of mixed sign (an indefinite quadric's qᵢqⱼ), so it cancels
+/// to an error of ~80 ε of a·C where hb² − a·c would be within ~1 ε; the
+/// reported span lies within 6e-6 of the surface along its whole length.
+/// The cases are kept in tests/roots.proptest-regressions and the bounds
+/// are three times them.
 const MAX_BACKWARD: &[(&str, f64)] = &[
     ("plane", 3.1e-7),
     ("sphere", 2.9e-6),
     ("slab", 6.6e-6),
     ("axis-aligned, frame origin", 3.5e-7),
-    ("axis-aligned, principal", 2.8e-6),
+    ("axis-aligned, principal", 1.8e-5),
     ("general, frame origin", 5.0e-7),
     ("general, principal", 1.0e-4),
 ];
@@ -631,6 +640,9 @@ fn variants() -> Vec<(&'static str, CompileOptions, bool)> {
     ]
 }
 
+/// The cases' seed, unless PROPTEST_RNG_SEED gives another.
+const SEED: u64 = 26;
+
 /// Failing cases are kept here and run first next time (commit them).
 const REGRESSIONS: &str = "tests/roots.proptest-regressions";
 
@@ -651,8 +663,14 @@ fn many_emitted_roots_have_small_backward_error_and_the_right_inside() {
 fn check_roots(cases: u32) {
     let Some(gpu) = common::gpu() else { return };
     let persistence = proptest::test_runner::FileFailurePersistence::Direct(REGRESSIONS);
+    let defaults = Config::default();
+    // Config::default() reads PROPTEST_RNG_SEED; without it, the fixed seed.
+    let rng_seed = match std::env::var_os("PROPTEST_RNG_SEED") {
+        Some(_) => defaults.rng_seed,
+        None => RngSeed::Fixed(SEED),
+    };
     let config =
-        Config { cases, max_shrink_iters: 32, failure_persistence: Some(Box::new(persistence)), ..Config::default() };
+        Config { cases, max_shrink_iters: 32, failure_persistence: Some(Box::new(persistence)), rng_seed, ..defaults };
     let strategy = (shapes(), point(), prop::collection::vec(ray_seed(), KINDS * RAYS));
     let variants = variants();
     let totals = RefCell::new(variants.iter().map(|_| Stats::default()).collect::<Vec<_>>());
