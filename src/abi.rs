@@ -69,6 +69,12 @@ pub const AOV: &str = "QR_AOV";
 /// f32 and multiplies by 1/n for the n it took, as the fixed-sample shader
 /// does ([`crate::adaptive::Plan::picture`]).
 pub const ADAPTIVE: &str = "QR_ADAPTIVE";
+/// Optional, with [`ADAPTIVE`]: `true` where the first pass writes two
+/// values a pixel, at 2i and 2i + 1 of its tile: its colour with alpha as
+/// above, then its flat picture (the colour with every filtered texture at
+/// its mean, docs/semantics.md §3.1), which the colour test reads. Later
+/// passes write one value a sample as above.
+pub const FLAT: &str = "QR_FLAT";
 /// Optional: the `f32` exposure in stops the renderer shows the picture
 /// with (docs/semantics.md §9.1); absent means 0.
 pub const EXPOSURE: &str = "QR_EXPOSURE";
@@ -153,6 +159,8 @@ pub struct Abi {
     pub table: Option<Vec<u32>>,
     /// The threshold of an adaptive shader, from [`ADAPTIVE`].
     pub adaptive: Option<f32>,
+    /// Its first pass writes the flat picture too, from [`FLAT`].
+    pub flat: bool,
     /// How the picture is shown in 8 bits, from [`EXPOSURE`] and [`TONE_MAP`].
     pub display: crate::display::Display,
 }
@@ -166,7 +174,7 @@ pub enum AbiError {
     /// A constant is not a literal of its type in the accepted range.
     #[error(
         "the constant `{0}` has a value the renderer does not accept (sizes: u32 1..=16384; QR_AOV: u32 0..=4; \
-         QR_ADAPTIVE: f32 0..=1; QR_EXPOSURE: f32 within ±32; QR_TONE_MAP: u32 0..=2)"
+         QR_ADAPTIVE: f32 0..=1; QR_FLAT: bool, with QR_ADAPTIVE; QR_EXPOSURE: f32 within ±32; QR_TONE_MAP: u32 0..=2)"
     )]
     BadConstant(&'static str),
     /// The module has no compute entry point.
@@ -249,6 +257,11 @@ fn read_table_from(module: &Module, given: Option<Vec<u32>>) -> Result<Abi, AbiE
         None => None,
         Some(Expression::Literal(Literal::F32(v))) if (0.0..=1.0).contains(v) => Some(*v),
         Some(_) => return Err(AbiError::BadConstant(ADAPTIVE)),
+    };
+    let flat = match find(FLAT).map(|(_, c)| &module.global_expressions[c.init]) {
+        None => false,
+        Some(Expression::Literal(Literal::Bool(v))) if adaptive.is_some() => *v,
+        Some(_) => return Err(AbiError::BadConstant(FLAT)),
     };
     let exposure = match find(EXPOSURE).map(|(_, c)| &module.global_expressions[c.init]) {
         None => 0.0,
@@ -339,6 +352,7 @@ fn read_table_from(module: &Module, given: Option<Vec<u32>>) -> Result<Abi, AbiE
         aov,
         table,
         adaptive,
+        flat,
         display,
     })
 }

@@ -108,8 +108,11 @@ impl<'a> Plan<'a> {
         })
     }
 
-    /// The batch the next pass traces, from the first pass's pixels and
-    /// the passes traced since; None when the picture is done.
+    /// The batch the next pass traces, from the first pass's pixels as
+    /// the colour test reads them (linear RGBA, alpha 1 + key: the flat
+    /// picture where the scene has one, [`crate::ir::Module::tests_flat_colour`],
+    /// else the picture) and the passes traced since; None when the
+    /// picture is done.
     pub fn next(&self, first: &[f32], traced: &[Traced]) -> Option<Batch> {
         let run = first_run(self.samples);
         let batch = match traced {
@@ -209,7 +212,8 @@ fn key(p: &[f32]) -> u32 {
 }
 
 /// Which pixels an adaptive render refines, from the first pass's linear
-/// RGBA `colours` and discontinuity `keys` (ir::key_step), row-major: those
+/// RGBA `colours` as the colour test reads them (its flat picture where it
+/// has one, §3.1) and discontinuity `keys` (ir::key_step), row-major: those
 /// whose key differs from a 4-neighbour's, or whose 8-bit sRGB colour, as
 /// `display` shows it, bends by more than `threshold` (in [0, 1] units of
 /// 8-bit levels) on some channel along its row or its column: the second

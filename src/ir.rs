@@ -432,6 +432,16 @@ pub enum TextureSpace {
 }
 
 impl Surface {
+    /// The colour averaged over the whole texture: a checker's or stripes'
+    /// two colours half and half (§5). What the colour test of an adaptive
+    /// picture takes for a filtered texture (§3.1).
+    pub fn mean(&self) -> DVec3 {
+        match *self {
+            Surface::Solid(c) => c,
+            Surface::Checker { a, b, .. } | Surface::Stripes { a, b, .. } => 0.5 * (a + b),
+        }
+    }
+
     /// Whether this surface's texture lies in its object's own space.
     pub fn in_object_space(&self) -> bool {
         matches!(
@@ -791,6 +801,14 @@ impl Module {
     /// material has one, and the image's filter is Box.
     pub fn filters_textures(&self) -> bool {
         self.image.texture_filter == TextureFilter::Box && self.has_textures()
+    }
+
+    /// Whether the colour test of this adaptive picture reads its flat
+    /// picture (§3.1): the first pass's colour with every filtered texture
+    /// at its mean. A filtered texture's steps are already averaged over
+    /// the pixel, so samples spent on them buy nothing.
+    pub fn tests_flat_colour(&self) -> bool {
+        self.image.adaptive.is_some() && self.filters_textures()
     }
 
     /// The shadow casters whose material is a dielectric, which dim a shadow

@@ -151,9 +151,24 @@ fn qr_main(@builtin(global_invocation_id) gid: vec3u) {
         qr_jitter = light_jitter(light_seed(lens_seed(sample_seed(pixel))), i);
 {% endif %}
     }
+{% if flat %}
+    qr_first = !refine;
+{% endif %}
     let color = {{ trace }}({{ ray("pixel", "s") }}{% if cone %}, vec2f({{ cone_start_adaptive }}, select({{ cone_one }}, {{ cone }}, refine)){% endif %});
     let key = f32(qr_key & {{ key_mask }}u) + 1.0;
+{% if flat %}
+    let alpha = {{ "select(key, 0.0, qr_cut)" if cuts else "key" }};
+    let at = gid.y * qr_tile.size.x + gid.x;
+    if refine {
+        qr_output[at] = vec4f(color, alpha);
+    } else {
+        // The colour, then the flat picture the colour test reads (QR_FLAT).
+        qr_output[2u * at] = vec4f(color, alpha);
+        qr_output[2u * at + 1u] = vec4f(color + qr_flat, alpha);
+    }
+{% else %}
     qr_output[gid.y * qr_tile.size.x + gid.x] = vec4f(color, {{ "select(key, 0.0, qr_cut)" if cuts else "key" }});
+{% endif %}
 }
 {% else %}
 {% if samples == 1 %}

@@ -18,6 +18,12 @@ const QR_SAMPLES: u32 = {{ samples }};
 // Adaptive (docs/semantics.md §3.1): a pixel whose key or colour differs
 // from a neighbour's by more than this is refined with QR_SAMPLES samples.
 const QR_ADAPTIVE: f32 = {{ adaptive }};
+{% if flat %}
+// The first pass writes two values a pixel, at 2i and 2i + 1: its colour,
+// then its flat picture, the colour with every filtered texture at its
+// mean, which the colour test reads.
+const QR_FLAT: bool = true;
+{% endif %}
 {% endif %}
 // What qr_output holds: 0 colour, 1 object id, 2 depth, 3 normal, 4 shadow.
 const QR_AOV: u32 = {{ aov_code }};
@@ -58,6 +64,16 @@ var<private> qr_cut: bool = false;
 // What this invocation's rays met (docs/semantics.md §3.1): each hit's
 // object, then the lights found blocked there, in the order traced.
 var<private> qr_key: u32 = 0u;
+{% if flat %}
+
+// In the first pass (qr_first), what the pixel's flat picture adds to its
+// colour: each hit's light with its texture at its mean, less its light, at
+// the weight the hit reaches the pixel with; qr_flat_light is the direct
+// light's part at the hit being shaded.
+var<private> qr_first: bool = false;
+var<private> qr_flat: vec3f = vec3f(0.0);
+var<private> qr_flat_light: vec3f = vec3f(0.0);
+{% endif %}
 
 // qr_key after meeting an object id, or a blocked light's index + 2³¹.
 fn key_step(value: u32) {

@@ -47,6 +47,10 @@ fn offset_origin(p: vec3f, o: vec3f, n: vec3f) -> vec3f {
 // What a hit sees of its material.
 struct Surface {
     color: vec3f,
+{% if flat %}
+    // The texture's mean colour (color where there is none).
+    mean: vec3f,
+{% endif %}
 {% for field in surface_fields %}
 {% if field.note %}
     // {{ field.note }}
@@ -141,6 +145,14 @@ fn light_term(light: LightSample, n: vec3f, d: vec3f, s: Surface) -> vec3f {
     return light.color * (s.diffuse * s.color * n_dot_l);
 {% endif %}
 }
+{% if flat %}
+
+// What a texture at its mean changes of an unblocked light's term: its
+// diffuse part, the one the colour scales.
+fn flat_term(light: LightSample, n: vec3f, s: Surface) -> vec3f {
+    return light.color * (s.diffuse * (s.mean - s.color) * dot(n, light.l));
+}
+{% endif %}
 {% if glass %}
 
 // What a shadow ray crossing a hit of this surface case needs (§4.4): the
@@ -237,6 +249,9 @@ fn shadow_through(o: vec3f, d: vec3f, t_max: f32) -> vec4f {
 fn direct_light(p: vec3f, o: vec3f, n: vec3f, d: vec3f, s: Surface) -> vec3f {
     let origin = offset_origin(p, o, n);
     var sum = vec3f(0.0);
+{% if flat %}
+    qr_flat_light = vec3f(0.0);
+{% endif %}
     for (var i = 0u; i < {{ light_count }}u; i++) {
         let light = light_sample(i, p);
 {% if glass %}
@@ -250,6 +265,11 @@ fn direct_light(p: vec3f, o: vec3f, n: vec3f, d: vec3f, s: Surface) -> vec3f {
                     key_step(i | 0xC0000000u); // through glass
                 }
                 sum += shadow.xyz * light_term(light, n, d, s);
+{% if flat %}
+                if qr_first {
+                    qr_flat_light += shadow.xyz * flat_term(light, n, s);
+                }
+{% endif %}
             }
 {% else %}
             if shadow.w >= 0.0 {
@@ -263,6 +283,11 @@ fn direct_light(p: vec3f, o: vec3f, n: vec3f, d: vec3f, s: Surface) -> vec3f {
                 key_step(i | 0x80000000u);
             } else {
                 sum += light_term(light, n, d, s);
+{% if flat %}
+                if qr_first {
+                    qr_flat_light += flat_term(light, n, s);
+                }
+{% endif %}
             }
         }
 {% else %}

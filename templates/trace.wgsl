@@ -1,5 +1,7 @@
 {# The light a hit sends back before its children: ambient, and every light. #}
 {% macro local() %}{% if ambient and direct %}{{ ambient }} * s.color + direct_light(p, o, n, d, s){% elif ambient %}{{ ambient }} * s.color{% elif direct %}direct_light(p, o, n, d, s){% else %}vec3f(0.0){% endif %}{% endmacro %}
+{# What the hit's texture at its mean changes of its local light (after local()). #}
+{% macro flat_local() %}{% if ambient and direct %}{{ ambient }} * (s.mean - s.color) + qr_flat_light{% elif ambient %}{{ ambient }} * (s.mean - s.color){% elif direct %}qr_flat_light{% else %}vec3f(0.0){% endif %}{% endmacro %}
 
 {% if level == 0 and not last %}
 // A reflected or refracted ray is traced while its path weight is positive
@@ -47,6 +49,12 @@ fn trace_{{ level }}(o: vec3f, d: vec3f, w: {{ "vec3f" if tinted else "f32" }}{%
 {% if not last %}
     let wk = w * kept;
 {% endif %}
+{% endif %}
+{% if flat %}
+    if qr_first {
+        // The flat picture (§3.1), at the weight this hit reaches the pixel with.
+        qr_flat += {% if not (level == 0 and last) %}w * {% endif %}{% if absorbing %}kept * {% endif %}({{ flat_local() }});
+    }
 {% endif %}
 {% if not last and dielectric %}
     // The two branches of the ray tree, reflected and refracted, through

@@ -1,5 +1,13 @@
 {# The light a hit sends back before its children: ambient, and every light. #}
 {% macro local() %}{% if ambient and direct %}{{ ambient }} * s.color + direct_light(p, o, n, d, s){% elif ambient %}{{ ambient }} * s.color{% elif direct %}direct_light(p, o, n, d, s){% else %}vec3f(0.0){% endif %}{% endmacro %}
+{# What the hit's texture at its mean changes of its local light (after local()). #}
+{% macro flat_local() %}{% if ambient and direct %}{{ ambient }} * (s.mean - s.color) + qr_flat_light{% elif ambient %}{{ ambient }} * (s.mean - s.color){% elif direct %}qr_flat_light{% else %}vec3f(0.0){% endif %}{% endmacro %}
+{# The flat picture (§3.1): what a term changes, at the ray's weight, in the first pass. #}
+{% macro add_flat(term) %}
+            if qr_first {
+                qr_flat += ray.w * ({{ term }});
+            }
+{% endmacro %}
 {# Whether path weight w is traced on (§7). #}
 {% macro kept_on(w) %}{% if tinted %}largest({{ w }}) > 0.0 && largest({{ w }}) >= MIN_WEIGHT{% else %}{{ w }} > 0.0 && {{ w }} >= MIN_WEIGHT{% endif %}{% endmacro %}
 {% macro surface() %}
@@ -219,6 +227,8 @@ fn trace(o0: vec3f, d0: vec3f) -> vec3f {
 {% endif %}
             if hit.object == 0u {
                 color += ray.w * {{ "through * " if glass }}light_term(sample, shade.n, shade.d, shade.s);
+{% if flat %}
+{{ add_flat(("through * " if glass else "") ~ "flat_term(sample, shade.n, shade.s)") }}{% endif %}
 {% if adaptive and glass %}
                 if past >= 0.0 {
                     key_step(light | 0xC0000000u); // through glass
@@ -256,6 +266,8 @@ fn trace(o0: vec3f, d0: vec3f) -> vec3f {
         } else {
 {{ surface() }}{% if ambient %}
             color += ray.w * ({{ ambient }} * s.color);
+{% if flat %}
+{{ add_flat(ambient ~ " * (s.mean - s.color)") }}{% endif %}
 {% endif %}
             shade = Shading(p, o, d, n, offset_origin(p, o, n), entering, s{{ ", width" if filtered }}{{ ", hit.object" if nested }});
             light = 0u;
@@ -270,6 +282,8 @@ fn trace(o0: vec3f, d0: vec3f) -> vec3f {
             color += ray.w * {{ background }};
         } else {
 {{ surface() }}            color += ray.w * ({{ local() }});
+{% if flat %}
+{{ add_flat(flat_local()) }}{% endif %}
 {% if dielectric or mirror or metal %}
 {{ children("hit.object") }}{% endif %}
         }

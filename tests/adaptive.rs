@@ -141,3 +141,120 @@ fn adaptive_pixels_are_the_fixed_picture_its_first_quarter_or_the_centre() {
         assert_eq!(mixed, 0, "{kernel:?}: pixels that are neither the 32-, the 8- nor the one-sample value");
     }
 }
+
+/// A checkered floor with a specular, mirroring finish and a striped ball,
+/// both seen directly and in a chrome ball; `image` the image's fields,
+/// `checker` and `stripes` the two textured materials' colour fields.
+fn textured(image: &str, checker: &str, stripes: &str) -> String {
+    format!(
+        r#"Scene(
+    camera: (eye: (0.0, 2.0, 6.0), look_at: (0.0, 0.7, 0.0), fov_y: 50.0),
+    image: (width: 40, height: 30, {image}),
+    ambient: (0.1, 0.1, 0.1),
+    lights: [Point(position: (3.0, 6.0, 4.0), color: (0.9, 0.9, 0.9))],
+    materials: {{
+        "floor": ({checker}, diffuse: 0.8, specular: 0.3, shininess: 20.0, mirror: 0.2),
+        "striped": ({stripes}, diffuse: 0.9),
+        "chrome": (color: (0.9, 0.9, 0.9), diffuse: 0.1, specular: 0.8, shininess: 100.0, mirror: 0.7),
+    }},
+    objects: [
+        (name: "floor", material: "floor", shape: [Plane(normal: (0.0, 1.0, 0.0), offset: 0.0)]),
+        (name: "chrome", material: "chrome", shape: [Sphere(center: (-0.8, 1.0, 0.0), radius: 1.0)]),
+        (name: "striped", material: "striped", shape: [Sphere(center: (1.4, 0.6, 1.0), radius: 0.6)]),
+    ],
+)"#
+    )
+}
+
+/// The flat picture the colour test reads (docs/semantics.md §3.1) is the
+/// picture with every filtered texture at its mean: the first pass's flat
+/// values equal the one-sample picture of the same scene with each texture
+/// replaced by its mean colour (worked out by hand below), directly, in
+/// the mirror and in the floor's own reflection, in the reference, both
+/// compiled kernel forms and the generic shader.
+#[test]
+fn the_flat_picture_is_the_picture_with_each_texture_at_its_mean() {
+    let checker = "texture: Checker(a: (0.9, 0.8, 0.7), b: (0.1, 0.2, 0.3), size: 0.5)";
+    let stripes = "texture: Stripes(a: (0.8, 0.3, 0.1), b: (0.2, 0.5, 0.7), width: 0.2, axis: Y)";
+    // Half of each texture's two colours.
+    let (checker_mean, stripes_mean) = ("color: (0.5, 0.5, 0.5)", "color: (0.5, 0.4, 0.4)");
+    let adaptive_source = textured("samples: 16, adaptive: true", checker, stripes);
+    let means_source = textured("samples: 1", checker_mean, stripes_mean);
+    let (adaptive, means) = (compile(&adaptive_source), compile(&means_source));
+    // The largest difference of a channel over the pixels.
+    let worst = |a: &[f32], b: &[f32]| {
+        let apart = |(p, q): (&[f32], &[f32])| (0..3).map(|c| (p[c] - q[c]).abs()).fold(0.0, f32::max);
+        a.chunks_exact(4).zip(b.chunks_exact(4)).map(apart).fold(0.0, f32::max)
+    };
+
+    let first = quadray::reference::first_pass(&adaptive.ir, &Default::default());
+    let tested = first.tested.expect("the scene filters its textures: the colour test reads a flat picture");
+    let want = quadray::reference::render(&means.ir, &Default::default());
+    assert!(worst(&tested, &want.pixels) <= 1e-6, "reference: {}", worst(&tested, &want.pixels));
+    // The textures show: the picture itself is not flat.
+    assert!(worst(&first.colours, &want.pixels) > 0.1, "the textures vary the picture");
+
+    let Some(gpu) = common::gpu() else { return };
+    let settings = Default::default();
+    for kernel in [KernelChoice::Unrolled, KernelChoice::Looped] {
+        let options = CompileOptions { passes: PassOptions { kernel, ..Default::default() }, ..Default::default() };
+        let form = |source: &str| {
+            quadray::compile_source(source, "textured.ron", &options).unwrap_or_else(|e| panic!("{}", e.report()))
+        };
+        let (adaptive, means) = (form(&adaptive_source), form(&means_source));
+        assert!(adaptive.abi.flat, "{kernel:?}: the shader writes no flat picture");
+        let want = quadray::render(gpu, &means, settings).unwrap();
+        let mut seen = Vec::new();
+        let mut next = |tested: &[f32], _: &[quadray::adaptive::Traced]| {
+            seen = tested.to_vec();
+            None
+        };
+        let (module, abi) = (&adaptive.validated.module, &adaptive.abi);
+        quadray::gpu::render_adaptive(gpu, module, abi, settings, &mut next).unwrap();
+        assert!(worst(&seen, &want.pixels) <= 2e-5, "{kernel:?}: {}", worst(&seen, &want.pixels));
+    }
+    let module = quadray::generic::generic_module(&adaptive.ir).unwrap();
+    let pipeline = quadray::gpu::GenericPipeline::new(gpu, module).unwrap();
+    let mut seen = Vec::new();
+    let mut next = |tested: &[f32], _: &[quadray::adaptive::Traced]| {
+        seen = tested.to_vec();
+        None
+    };
+    let packed = quadray::generic::pack(&adaptive.ir);
+    pipeline.render_adaptive(gpu, &packed.scene(), settings, &mut next).unwrap();
+    let want = quadray::render(gpu, &compile(&means_source), settings).unwrap();
+    assert!(worst(&seen, &want.pixels) <= 2e-5, "generic: {}", worst(&seen, &want.pixels));
+}
+
+/// A checkered wall filling the view, lit evenly: one object, no shadow,
+/// so every key is one, and its flat picture is one colour. With the
+/// texture filtered, no pixel is refined; point sampled, the colour test
+/// reads the cells' steps and refines the pixels beside them, the same
+/// ones on the GPU and in the reference.
+#[test]
+fn a_filtered_textures_steps_are_not_refined() {
+    let source = |filter: &str| {
+        format!(
+            r#"Scene(
+    camera: (eye: (0.0, 0.0, 5.0), look_at: (0.0, 0.0, 0.0), fov_y: 40.0),
+    image: (width: 32, height: 24, samples: 16, adaptive: true, texture_filter: {filter}),
+    ambient: (0.2, 0.2, 0.2),
+    lights: [Directional(direction: (0.0, 0.0, -1.0), color: (0.8, 0.8, 0.8))],
+    materials: {{ "wall": (texture: Checker(a: (0.9, 0.9, 0.9), b: (0.1, 0.1, 0.1), size: 0.3), diffuse: 0.9) }},
+    objects: [(name: "wall", material: "wall", shape: [Plane(normal: (0.0, 0.0, 1.0), offset: 0.0)])],
+)"#
+        )
+    };
+    let (filtered, point) = (compile(&source("Box")), compile(&source("Point")));
+    let refined = |c: &quadray::Compiled| quadray::reference::render_counted(&c.ir, &Default::default()).1.unwrap();
+    assert_eq!(refined(&filtered).pixels, 0, "the reference refines the filtered wall");
+    let stepped = refined(&point);
+    // The wall spans 3.64 units, 12 cells across and 9 down: most pixels lie beside a step.
+    assert!(stepped.pixels > 32 * 24 / 4, "the reference refines {} pixels of the point-sampled wall", stepped.pixels);
+    let Some(gpu) = common::gpu() else { return };
+    let counted = |c: &quadray::Compiled| {
+        quadray::render_counted(gpu, &c.validated.module, &c.abi, Default::default()).unwrap().refined.unwrap()
+    };
+    assert_eq!(counted(&filtered).pixels, 0, "the GPU refines the filtered wall");
+    assert_eq!(counted(&point), stepped, "the GPU and the reference refine the point-sampled wall alike");
+}

@@ -158,7 +158,8 @@ struct Light {
 @group(0) @binding(6) var<storage, read> lights: array<Light>;
 // The lines from a "solids: begin" to its "solids: end" are only in the
 // module for scenes with a difference, union or merge (§2.3), those from
-// an "adaptive: begin" to its "adaptive: end" only for adaptive pictures.
+// an "adaptive: begin" to its "adaptive: end" only for adaptive pictures,
+// and those of "flat" only for adaptive pictures with filtered textures.
 // solids: begin
 // A solid's part: (its body's quadrics, the quadrics it keeps, its first
 // cut's index here, its cuts), each set a mask of the object's quadrics
@@ -183,6 +184,19 @@ fn key_step(value: u32) {
     qr_key = (qr_key ^ value) * 16777619u;
 }
 // adaptive: end
+// flat: begin
+// The first pass writes two values a pixel, at 2i and 2i + 1: its colour,
+// then its flat picture, the colour with every filtered texture at its
+// mean, which the colour test reads (docs/semantics.md §3.1).
+const QR_FLAT: bool = true;
+// In the first pass (qr_first), what the pixel's flat picture adds to its
+// colour: each hit's light with its texture at its mean, less its light, at
+// the weight the hit reaches the pixel with; qr_flat_light is the direct
+// light's part at the hit being shaded.
+var<private> qr_first: bool = false;
+var<private> qr_flat: vec3f = vec3f(0.0);
+var<private> qr_flat_light: vec3f = vec3f(0.0);
+// flat: end
 
 const T_FAR: f32 = 1e30f;
 
@@ -530,6 +544,10 @@ fn offset_origin(p: vec3f, o: vec3f, n: vec3f) -> vec3f {
 // What a hit sees of its material.
 struct Surface {
     color: vec3f,
+// flat: begin
+    // The texture's mean colour (color where there is none).
+    mean: vec3f,
+// flat: end
     // surface terms
     // The index just outside the object at the hit point.
     ior_outside: f32,
@@ -563,6 +581,9 @@ fn surface_at(k: u32, p: vec3f, n_out: vec3f, fp: Footprint, bounce: bool) -> Su
     }
     var s: Surface;
     s.color = color;
+// flat: begin
+    s.mean = select(color, 0.5 * (m.color_a + m.color_b), m.pattern != PATTERN_SOLID);
+// flat: end
     // copy the terms
     s.ior_outside = ior_outside;
     return s;
@@ -677,6 +698,12 @@ fn light_term(i: u32, p: vec3f, origin: vec3f, n: vec3f, d: vec3f, s: Surface) -
                 highlight = select(0.0, s.specular * pow(max(n_dot_h, 0.0), s.shininess), n_dot_h > 0.0);
             }
             term = kept * light.color * (s.diffuse * s.color * n_dot_l + vec3f(highlight));
+// flat: begin
+            if qr_first {
+                // What the texture at its mean changes: the diffuse part.
+                qr_flat_light += kept * light.color * (s.diffuse * (s.mean - s.color) * n_dot_l);
+            }
+// flat: end
         }
     }
     return term;
@@ -685,6 +712,9 @@ fn light_term(i: u32, p: vec3f, origin: vec3f, n: vec3f, d: vec3f, s: Surface) -
 // Ambient-free direct light from every light not blocked, Phong-Blinn.
 fn direct_light(p: vec3f, o: vec3f, n: vec3f, d: vec3f, s: Surface) -> vec3f {
     let origin = offset_origin(p, o, n);
+// flat: begin
+    qr_flat_light = vec3f(0.0);
+// flat: end
     if ONE_LIGHT {
         return light_term(0u, p, origin, n, d, s);
     }
@@ -724,7 +754,13 @@ fn trace_once(o: vec3f, d: vec3f) -> vec3f {
     if header.light_count > 0u {
         color += direct_light(h.p, o, h.n, d, s);
     }
-    return color * kept(hit.object - 1u, h.p, hit.t, h.entering, s);
+    let k = kept(hit.object - 1u, h.p, hit.t, h.entering, s);
+// flat: begin
+    if qr_first {
+        qr_flat += k * (header.ambient * (s.mean - s.color) + qr_flat_light);
+    }
+// flat: end
+    return color * k;
 }
 
 // The radiance of a primary ray: the ray tree walked depth-first.
@@ -760,6 +796,12 @@ fn trace(eye: vec3f, dir: vec3f) -> vec3f {
                 color += direct_light(p, ray.o, n, ray.d, s);
             }
             total += ray.weight * color;
+// flat: begin
+            if qr_first {
+                // The flat picture, at the weight this hit reaches the pixel with.
+                qr_flat += ray.weight * (header.ambient * (s.mean - s.color) + qr_flat_light);
+            }
+// flat: end
             if bounce {
                 // Weights of the reflected (per channel) and refracted children.
                 var reflected = vec3f(s.mirror);
@@ -904,9 +946,21 @@ fn qr_main(@builtin(global_invocation_id) gid: vec3u) {
         qr_cone_start = header.cone_start;
     }
     let first = primary(pixel, s, vec2f(0.5));
+// flat: begin
+    qr_first = listed == 0u;
+// flat: end
     let color = trace(first.o, first.d);
     let key = f32(qr_key & KEY_MASK) + 1.0;
-    qr_output[gid.y * qr_tile.size.x + gid.x] = vec4f(color, select(key, 0.0, qr_cut));
+    let at = gid.y * qr_tile.size.x + gid.x;
+// flat: begin
+    if listed == 0u {
+        // The colour, then the flat picture the colour test reads (QR_FLAT).
+        qr_output[2u * at] = vec4f(color, select(key, 0.0, qr_cut));
+        qr_output[2u * at + 1u] = vec4f(color + qr_flat, select(key, 0.0, qr_cut));
+        return;
+    }
+// flat: end
+    qr_output[at] = vec4f(color, select(key, 0.0, qr_cut));
     return;
 // adaptive: end
     // The pixel's samples, the R2 sequence shifted per pixel (docs/semantics.md

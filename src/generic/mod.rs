@@ -558,7 +558,7 @@ pub fn validate_generic() -> Result<Validated, ValidateError> {
 ///   there instead of in storage buffers: lavapipe reads storage one lane
 ///   and one component at a time (the lens scene: 1,361 → 497 ms).
 pub fn generic_module(module: &ir::Module) -> Result<&'static naga::Module, ValidateError> {
-    static MODULES: [OnceLock<Result<naga::Module, ValidateError>>; 256] = [const { OnceLock::new() }; 256];
+    static MODULES: [OnceLock<Result<naga::Module, ValidateError>>; 512] = [const { OnceLock::new() }; 512];
     let tree = module.max_bounces > 0 && module.materials.iter().any(|m| m.terms.ior.is_some());
     let many = module.image.samples > 1;
     let bounces = module.max_bounces > 0 && module.materials.iter().any(ir::Material::reflects);
@@ -567,7 +567,9 @@ pub fn generic_module(module: &ir::Module) -> Result<&'static naga::Module, Vali
     let absorbs = module.materials.iter().any(|m| m.terms.uses(crate::terms::Term::Absorption));
     let solids = module.objects.iter().any(|o| o.solid.is_some());
     let adaptive = module.image.adaptive.is_some();
+    let flat = module.tests_flat_colour();
     let key = usize::from(tree)
+        | usize::from(flat) << 8
         | usize::from(solids) << 6
         | usize::from(adaptive) << 7
         | usize::from(absorbs) << 5
@@ -585,6 +587,9 @@ pub fn generic_module(module: &ir::Module) -> Result<&'static naga::Module, Vali
         }
         if !adaptive {
             source = without(&source, "adaptive");
+        }
+        if !flat {
+            source = without(&source, "flat");
         }
         for (name, on) in FLAGS.iter().zip([many, bounces, one_light, absorbs]) {
             source = source.replace(&flag_line(name, !on), &flag_line(name, on));

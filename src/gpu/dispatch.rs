@@ -45,8 +45,9 @@ pub fn render(gpu: &Gpu, module: &naga::Module, abi: &Abi, settings: RenderSetti
 }
 
 /// Picks the batch an adaptive shader's next pass traces from the first
-/// pass's pixels and the passes traced since ([`crate::adaptive::Plan::next`]);
-/// None when the picture is done.
+/// pass's pixels as the colour test reads them (its flat picture where it
+/// writes one, [`crate::abi::FLAT`]) and the passes traced since
+/// ([`crate::adaptive::Plan::next`]); None when the picture is done.
 pub type Next<'a> = &'a mut dyn FnMut(&[f32], &[Traced]) -> Option<Batch>;
 
 /// Renders an adaptive shader ([`crate::abi::ADAPTIVE`]) in its passes
@@ -84,6 +85,9 @@ pub struct PassShape {
     /// The list's binding: [`crate::abi::REFINE_BINDING`] in a compiled
     /// shader, 8 in the generic one.
     pub refine_binding: u32,
+    /// The first pass writes each pixel's flat picture after its colour
+    /// ([`crate::abi::FLAT`]), which the colour test reads.
+    pub flat: bool,
 }
 
 impl PassShape {
@@ -94,6 +98,7 @@ impl PassShape {
             width: abi.width,
             height: abi.height,
             refine_binding: crate::abi::REFINE_BINDING.1,
+            flat: abi.flat,
         }
     }
 }
@@ -129,22 +134,31 @@ pub(super) fn adaptive_passes(
     }
     let ns = |frame: &Frame| frame.device_ns.map(|ns| ns * 1e-9);
     let none = list(&Batch::FIRST_PASS);
-    let first = run_tiles(
+    let planes = if shape.flat { 2 } else { 1 };
+    let first = run_tiles_of(
         gpu,
         pipeline,
         shape.workgroup,
-        shape.width,
-        shape.height,
+        (shape.width, shape.height, planes),
         settings,
         &with_list(base, shape.refine_binding, &none),
         timer,
     )?;
     let mut device_s = ns(&first);
+    // The colours, and what the colour test reads: the flat picture where
+    // the first pass writes it, else the colours.
+    let (colours, flat): (Vec<f32>, Option<Vec<f32>>) = if shape.flat {
+        let pairs = first.pixels.chunks_exact(8);
+        (pairs.clone().flat_map(|p| &p[..4]).copied().collect(), Some(pairs.flat_map(|p| &p[4..]).copied().collect()))
+    } else {
+        (first.pixels, None)
+    };
+    let test: &[f32] = flat.as_deref().unwrap_or(&colours);
     let mut mark_s = 0.0;
     let mut traced: Vec<Traced> = Vec::new();
     loop {
         let started = Instant::now();
-        let batch = next(&first.pixels, &traced);
+        let batch = next(test, &traced);
         mark_s += started.elapsed().as_secs_f64();
         let Some(batch) = batch.filter(|b| b.invocations() > 0) else { break };
         let buffer = list(&batch.words());
@@ -166,7 +180,7 @@ pub(super) fn adaptive_passes(
         values.truncate(invocations as usize * 4);
         traced.push(Traced { batch, values });
     }
-    Ok((AdaptivePasses { first: first.pixels, traced }, PassTimes { device_s, mark_s }))
+    Ok((AdaptivePasses { first: colours, traced }, PassTimes { device_s, mark_s }))
 }
 
 /// Times an adaptive shader: pipeline creation, then `warmup` + `runs`
@@ -291,10 +305,26 @@ pub(crate) fn run_tiles(
     extra: &[wgpu::BindGroupEntry],
     timer: Option<&TileTimer>,
 ) -> Result<Frame, GpuError> {
+    run_tiles_of(gpu, pipeline, workgroup, (width, height, 1), settings, extra, timer)
+}
+
+/// [`run_tiles`] of a shader that writes `planes` values a pixel (the
+/// adaptive first pass of [`crate::abi::FLAT`] writes two): the frame's
+/// pixels hold 4 · planes floats each, a pixel's values together.
+fn run_tiles_of(
+    gpu: &Gpu,
+    pipeline: &wgpu::ComputePipeline,
+    workgroup: [u32; 3],
+    (width, height, planes): (u32, u32, u32),
+    settings: RenderSettings,
+    extra: &[wgpu::BindGroupEntry],
+    timer: Option<&TileTimer>,
+) -> Result<Frame, GpuError> {
     let device = &gpu.device;
     let limits = device.limits();
-    // A tile's output (16 bytes a pixel) must fit one storage binding.
-    let largest = ((limits.max_storage_buffer_binding_size as f64 / 16.0).sqrt() as u32).max(1);
+    let value_bytes = 16 * u64::from(planes);
+    // A tile's output (16 bytes a value) must fit one storage binding.
+    let largest = ((limits.max_storage_buffer_binding_size as f64 / value_bytes as f64).sqrt() as u32).max(1);
     let tile = settings.tile.unwrap_or_else(|| default_tile(&gpu.info)).clamp(1, largest);
     let uniform_stride = u64::from(limits.min_uniform_buffer_offset_alignment).max(16);
     let storage_align = u64::from(limits.min_storage_buffer_offset_alignment).max(16);
@@ -304,7 +334,7 @@ pub(crate) fn run_tiles(
             tiles.push([x, y, tile.min(width - x), tile.min(height - y)]);
         }
     }
-    let out_bytes = |t: &[u32; 4]| u64::from(t[2]) * u64::from(t[3]) * 16;
+    let out_bytes = |t: &[u32; 4]| u64::from(t[2]) * u64::from(t[3]) * value_bytes;
     let mut batches: Vec<Vec<[u32; 4]>> = Vec::new();
     let mut batch_bytes = 0;
     for t in tiles {
@@ -322,7 +352,8 @@ pub(crate) fn run_tiles(
     }
 
     let (w_px, h_px) = (width as usize, height as usize);
-    let mut pixels = vec![0.0f32; w_px * h_px * 4];
+    let floats_a_pixel = 4 * planes as usize;
+    let mut pixels = vec![0.0f32; w_px * h_px * floats_a_pixel];
     let mut device_ns = timer.map(|_| 0.0);
     for batch in &batches {
         let [x, y, w, h] = batch[0];
@@ -415,9 +446,10 @@ pub(crate) fn run_tiles(
         for (t, offset) in batch.iter().zip(&offsets) {
             let [x, y, w, h] = *t;
             let base = (*offset / 4) as usize;
+            let row_floats = w as usize * floats_a_pixel;
             for row in 0..h as usize {
-                let src = &floats[base + row * w as usize * 4..base + (row + 1) * w as usize * 4];
-                let start = ((y as usize + row) * w_px + x as usize) * 4;
+                let src = &floats[base + row * row_floats..base + (row + 1) * row_floats];
+                let start = ((y as usize + row) * w_px + x as usize) * floats_a_pixel;
                 pixels[start..start + src.len()].copy_from_slice(src);
             }
         }

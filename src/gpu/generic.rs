@@ -48,6 +48,8 @@ pub struct GenericPipeline {
     /// The module makes an adaptive picture in two passes (binding 8, the
     /// pixels to refine).
     adaptive: bool,
+    /// Its first pass writes the flat picture too ([`crate::abi::FLAT`]).
+    flat: bool,
 }
 
 /// The scene's buffers on the device, in binding order 2..=7.
@@ -117,6 +119,7 @@ impl GenericPipeline {
             aov: None,
             table: None,
             adaptive: None,
+            flat: false,
             display: Default::default(),
         };
         let pipeline = create_pipeline(gpu, module, &abi)?;
@@ -127,7 +130,8 @@ impl GenericPipeline {
         let binds =
             |n: u32| module.global_variables.iter().any(|(_, g)| g.binding.as_ref().is_some_and(|b| b.binding == n));
         let (solids, adaptive) = (binds(7), binds(REFINE_BINDING));
-        Ok(Self { pipeline, workgroup: entry.workgroup_size, uniform, solids, adaptive })
+        let flat = module.constants.iter().any(|(_, c)| c.name.as_deref() == Some(crate::abi::FLAT));
+        Ok(Self { pipeline, workgroup: entry.workgroup_size, uniform, solids, adaptive, flat })
     }
 
     /// Whether the module makes an adaptive picture ([`Self::render_adaptive`]).
@@ -151,6 +155,7 @@ impl GenericPipeline {
             width: scene.width,
             height: scene.height,
             refine_binding: REFINE_BINDING,
+            flat: self.flat,
         };
         Ok(adaptive_passes(gpu, &self.pipeline, shape, &buffers.entries(self.solids), settings, next, None)?.0)
     }

@@ -101,6 +101,7 @@ impl Prepared {
             aov: None,
             table: None,
             adaptive: None,
+            flat: false,
             display: Default::default(),
         };
         let pipeline = create_pipeline(gpu, module, &abi)?;

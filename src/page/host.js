@@ -172,8 +172,10 @@
   // submission; onRows(rows done, linear RGBA of the rect) after each.
   // Stops with Superseded when a newer shader arrives.
   // An adaptive shader's refine list (docs/semantics.md §3.1) is bound at
-  // 4: `list`, or none listed (its first pass).
-  async function renderRect(kind, rect, onRows, list) {
+  // 4: `list`, or none listed (its first pass). The shader writes `planes`
+  // values a pixel (2: an adaptive first pass with its flat picture), which
+  // stay together in the result.
+  async function renderRect(kind, rect, onRows, list, planes = 1) {
     const generation = state.generation;
     const prog = await program(kind);
     const device = await getDevice();
@@ -185,7 +187,8 @@
       device.queue.writeBuffer(refine, 0, words);
     }
     const workgroup = state.data[kind].workgroup;
-    const out = new Float32Array(rect.w * rect.h * 4);
+    const floats = 4 * planes; // a pixel's floats
+    const out = new Float32Array(rect.w * rect.h * floats);
     for (let ty = 0; ty < rect.h; ty += TILE) {
       if (generation !== state.generation) throw new Superseded();
       const th = Math.min(TILE, rect.h - ty);
@@ -199,7 +202,7 @@
       let total = 0;
       for (const t of tiles) {
         offsets.push(total);
-        total += Math.ceil((t[2] * t[3] * 16) / SLOT) * SLOT;
+        total += Math.ceil((t[2] * t[3] * 4 * floats) / SLOT) * SLOT;
       }
       const output = device.createBuffer({ size: total, usage: GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_SRC });
       const readback = device.createBuffer({ size: total, usage: GPUBufferUsage.MAP_READ | GPUBufferUsage.COPY_DST });
@@ -210,7 +213,7 @@
       tiles.forEach((t, i) => {
         const entries = [
           { binding: 0, resource: { buffer: uniform, offset: i * SLOT, size: 16 } },
-          { binding: 1, resource: { buffer: output, offset: offsets[i], size: t[2] * t[3] * 16 } },
+          { binding: 1, resource: { buffer: output, offset: offsets[i], size: t[2] * t[3] * 4 * floats } },
         ];
         if (prog.table) {
           const resource = prog.table instanceof GPUTexture ? prog.table.createView() : { buffer: prog.table };
@@ -233,8 +236,8 @@
       tiles.forEach((t, i) => {
         const base = offsets[i] / 4;
         for (let y = 0; y < t[3]; y++) {
-          const from = base + y * t[2] * 4;
-          out.set(values.subarray(from, from + t[2] * 4), ((ty + y) * rect.w + (t[0] - rect.x)) * 4);
+          const from = base + y * t[2] * floats;
+          out.set(values.subarray(from, from + t[2] * floats), ((ty + y) * rect.w + (t[0] - rect.x)) * floats);
         }
       });
       readback.unmap();
@@ -249,7 +252,8 @@
   // src/adaptive.rs refine_mask): those whose key (the first pass's
   // alpha − 1) differs from a 4-neighbour's, or whose 8-bit colour bends by
   // more than threshold·255 levels along its row or column (the second
-  // difference; a border pixel takes its inward neighbour's).
+  // difference; a border pixel takes its inward neighbour's). `values` are
+  // the first pass's flat picture where it writes one, else its colours.
   function refineList(values, width, height, threshold, display, thresholds) {
     const n = width * height;
     const keys = new Uint32Array(n);
@@ -343,20 +347,32 @@
     const started = performance.now();
     let drawn = 0;
     let cut = 0;
-    const first = await renderRect(kind, { x: 0, y: 0, w: width, h: height }, (rows, values) => {
+    // An adaptive first pass with a flat picture (QR_FLAT) writes it after
+    // each colour: the colour test reads it (docs/semantics.md §3.1).
+    const planes = data[kind].flat ? 2 : 1;
+    const f = 4 * planes;
+    const written = await renderRect(kind, { x: 0, y: 0, w: width, h: height }, (rows, values) => {
       for (let i = drawn * width; i < rows * width; i++) {
-        for (let c = 0; c < 3; c++) image.data[i * 4 + c] = level(values[i * 4 + c], display, data.srgb);
+        for (let c = 0; c < 3; c++) image.data[i * 4 + c] = level(values[i * f + c], display, data.srgb);
         image.data[i * 4 + 3] = 255;
-        if (values[i * 4 + 3] === 0) cut++;
+        if (values[i * f + 3] === 0) cut++;
       }
       drawn = rows;
       context2d.putImageData(image, 0, 0);
       setStatus("rendering: " + rows + " of " + height + " rows");
-    });
+    }, undefined, planes);
+    const plane = (k) => {
+      if (planes === 1) return written;
+      const values = new Float32Array(width * height * 4);
+      for (let i = 0; i < width * height; i++) values.set(written.subarray(i * f + 4 * k, i * f + 4 * k + 4), i * 4);
+      return values;
+    };
+    const first = plane(0);
+    const tested = planes === 2 ? plane(1) : first;
     let samples = data.samples + (data.samples === 1 ? " sample" : " samples");
     const threshold = data[kind].adaptive;
     if (threshold !== null && threshold !== undefined) {
-      const listed = refineList(first, width, height, threshold, display, data.srgb);
+      const listed = refineList(tested, width, height, threshold, display, data.srgb);
       const n = data.samples;
       const run = data.first_run; // src/adaptive.rs first_run(n)
       let rest = [];

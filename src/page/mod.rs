@@ -45,6 +45,9 @@ pub struct PageShader {
     /// An adaptive shader's threshold ([`crate::abi::ADAPTIVE`]): the page
     /// runs its two passes and refines as `render` does.
     pub adaptive: Option<f32>,
+    /// The adaptive first pass writes the flat picture after each colour
+    /// ([`crate::abi::FLAT`]), which the colour test reads.
+    pub flat: bool,
     /// How the page shows the picture (docs/semantics.md §9.1); None: as
     /// it is.
     pub display: Option<PageDisplay>,
@@ -78,6 +81,7 @@ impl PageShader {
             table_width: crate::abi::TABLE_TEXTURE_WIDTH,
             values: (!values.is_empty()).then(|| encode(&mut values.iter().flatten().map(|x| x.to_bits()))),
             adaptive: compiled.abi.adaptive,
+            flat: compiled.abi.flat,
             display: {
                 let d = compiled.abi.display;
                 (!d.is_identity()).then(|| PageDisplay { scale: d.scale(), tone_map: d.tone_map })

@@ -138,6 +138,9 @@ pub struct Kernel {
     /// The colour shader refines adaptively (§3.1) past this threshold:
     /// one entry for both passes, keying each primary ray's tree.
     pub adaptive: Option<f64>,
+    /// The adaptive first pass also writes each pixel's flat picture,
+    /// which the colour test reads ([`ir::Module::tests_flat_colour`]).
+    pub flat: bool,
 }
 
 /// Time to the first picture, predicted: the compiled shader with its
@@ -442,6 +445,7 @@ pub(super) fn decide(
         loop_budget,
         ray_cost,
         adaptive: module.image.adaptive.filter(|_| aov.is_none()),
+        flat: module.tests_flat_colour() && aov.is_none(),
     }
 }
 

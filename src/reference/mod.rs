@@ -11,8 +11,8 @@ mod tests;
 pub use aov::{Aov, AovImage, render_aov};
 pub use intersect::{Hit, Inside, Ray, contains_point, inside_along_ray, intersect, nearest, object_hit};
 pub use shade::{
-    Footprint, LightAt, ORIGIN_OFFSET, Shadow, Tracer, fresnel, light_at, offset_origin, outside_ior, outside_medium,
-    square_box, surface_color, through,
+    Footprint, LightAt, Marks, ORIGIN_OFFSET, Shadow, Tracer, fresnel, light_at, offset_origin, outside_ior,
+    outside_medium, square_box, surface_color, through,
 };
 
 use crate::adaptive::{Batch, Passes, Plan, Refined, Traced};
@@ -77,21 +77,45 @@ pub fn render_counted(module: &ir::Module, options: &ReferenceOptions) -> (Float
         let pattern = |px, py, out: &mut Vec<Sample>| out.extend((0..samples).map(|i| sample(px, py, i)));
         return (render_offsets(module, options, cone, &pattern), None);
     };
-    let one = Cone { start: image.cone_start(camera, 1), spread: image.cone_spread(camera, 1) };
-    let centre = |_, _, out: &mut Vec<Sample>| out.push(Sample::CENTRE);
-    let (first, keys) = render_keyed(module, options, one, &centre);
-    let mut first = first.pixels;
-    for (pixel, key) in first.chunks_exact_mut(4).zip(keys) {
-        pixel[3] = 1.0 + key as f32;
-    }
+    let FirstPass { colours: first, tested } = first_pass(module, options);
     let mut traced = Vec::new();
-    while let Some(batch) = plan.next(&first, &traced) {
+    while let Some(batch) = plan.next(tested.as_deref().unwrap_or(&first), &traced) {
         let values = trace_batch(module, cone, &sample, &batch);
         traced.push(Traced { batch, values });
     }
     let passes = Passes { first, traced };
     let refined = plan.refined(&passes);
     (FloatImage { width: image.width, height: image.height, pixels: plan.picture(passes) }, Some(refined))
+}
+
+/// The first pass of an adaptive picture (§3.1), as an adaptive shader's
+/// writes it: linear RGBA, alpha 1 + each pixel's key.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FirstPass {
+    /// Each pixel's centre.
+    pub colours: Vec<f32>,
+    /// Its flat picture (every filtered texture at its mean), which the
+    /// colour test reads where the scene has one
+    /// ([`ir::Module::tests_flat_colour`]).
+    pub tested: Option<Vec<f32>>,
+}
+
+/// The first pass of an adaptive picture: each pixel's centre with its
+/// key, and where the scene filters its textures, its flat picture.
+pub fn first_pass(module: &ir::Module, options: &ReferenceOptions) -> FirstPass {
+    let (image, camera) = (&module.image, &module.camera);
+    let one = Cone { start: image.cone_start(camera, 1), spread: image.cone_spread(camera, 1) };
+    let centre = |_, _, out: &mut Vec<Sample>| out.push(Sample::CENTRE);
+    let (first, marks) = render_keyed(module, options, one, &centre);
+    let mut colours = first.pixels;
+    let mut flat = Vec::with_capacity(colours.len());
+    for (pixel, marks) in colours.chunks_exact_mut(4).zip(marks) {
+        pixel[3] = 1.0 + marks.key as f32;
+        let added = marks.flat.to_array();
+        flat.extend((0..3).map(|c| (f64::from(pixel[c]) + added[c]) as f32));
+        flat.push(pixel[3]);
+    }
+    FirstPass { colours, tested: module.tests_flat_colour().then_some(flat) }
 }
 
 /// The samples of a batch (§3.1), as an adaptive shader's later pass
@@ -115,9 +139,10 @@ fn trace_batch(
                 .flat_map(|i| {
                     let sample = sample(px, py, i);
                     let ray = primary_ray(&module.camera, &module.image, px, py, &sample);
-                    let mut key = 0;
-                    let c = Tracer { jitter: sample.light, ..tracer }.trace(&ray, 0, DVec3::ONE, cone.start, &mut key);
-                    key &= (1 << ir::KEY_BITS) - 1;
+                    let mut marks = Marks::default();
+                    let c =
+                        Tracer { jitter: sample.light, ..tracer }.trace(&ray, 0, DVec3::ONE, cone.start, &mut marks);
+                    let key = marks.key & ((1 << ir::KEY_BITS) - 1);
                     [c.x as f32, c.y as f32, c.z as f32, 1.0 + key as f32]
                 })
                 .collect()
@@ -298,17 +323,18 @@ pub fn render_offsets(
     render_keyed(module, options, cone, offsets).0
 }
 
-/// [`render_offsets`], and each pixel's discontinuity key (§3.1) over all
-/// its rays in order, kept to [`ir::KEY_BITS`].
+/// [`render_offsets`], and each pixel's marks (§3.1): its discontinuity
+/// key over all its rays in order, kept to [`ir::KEY_BITS`], and what its
+/// flat picture adds to it, averaged over its rays.
 fn render_keyed(
     module: &ir::Module,
     options: &ReferenceOptions,
     cone: Cone,
     offsets: &(dyn Fn(u32, u32, &mut Vec<Sample>) + Sync),
-) -> (FloatImage, Vec<u32>) {
+) -> (FloatImage, Vec<Marks>) {
     let ir::Image { width, height, .. } = module.image;
     let mut pixels = vec![0.0f32; width as usize * height as usize * 4];
-    let mut keys = vec![0u32; width as usize * height as usize];
+    let mut keys = vec![Marks::default(); width as usize * height as usize];
     if width == 0 || height == 0 {
         return (FloatImage { width, height, pixels }, keys);
     }
@@ -318,16 +344,17 @@ fn render_keyed(
     let rows = pixels.par_chunks_mut(width as usize * 4).zip(keys.par_chunks_mut(width as usize));
     rows.enumerate().for_each(|(py, (row, row_keys))| {
         let mut points = Vec::new();
-        for (px, (out, key)) in row.chunks_exact_mut(4).zip(row_keys).enumerate() {
+        for (px, (out, marks)) in row.chunks_exact_mut(4).zip(row_keys).enumerate() {
             points.clear();
             offsets(px as u32, py as u32, &mut points);
             let mut sum = DVec3::ZERO;
             for sample in &points {
                 let ray = primary_ray(&module.camera, &module.image, px as u32, py as u32, sample);
                 let tracer = Tracer { jitter: sample.light, ..tracer };
-                sum += tracer.trace(&ray, 0, DVec3::ONE, cone.start, key);
+                sum += tracer.trace(&ray, 0, DVec3::ONE, cone.start, marks);
             }
-            *key &= (1 << ir::KEY_BITS) - 1;
+            marks.key &= (1 << ir::KEY_BITS) - 1;
+            marks.flat /= points.len().max(1) as f64;
             let c = sum / points.len().max(1) as f64;
             out.copy_from_slice(&[c.x as f32, c.y as f32, c.z as f32, 1.0]);
         }

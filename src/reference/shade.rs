@@ -266,10 +266,9 @@ impl Tracer<'_> {
     /// trace(ray, depth) of §4; `weight` is the product of the reflection,
     /// Fresnel and absorption factors on the path from the primary ray (1
     /// there), channel by channel; its largest channel prunes (§7). `width`
-    /// its cone's width at the ray's origin (0 at the eye, §5); `key` the
-    /// primary ray's discontinuity key so far (§3.1), stepped by each hit
-    /// and each light found blocked there.
-    pub fn trace(&self, ray: &Ray, depth: u32, weight: DVec3, width: f64, key: &mut u32) -> DVec3 {
+    /// its cone's width at the ray's origin (0 at the eye, §5); `marks`
+    /// what the primary ray's tree has recorded so far (§3.1).
+    pub fn trace(&self, ray: &Ray, depth: u32, weight: DVec3, width: f64, marks: &mut Marks) -> DVec3 {
         let module = self.module;
         let Some(hit) = intersect(module, ray, 0.0) else {
             return module.background;
@@ -277,7 +276,7 @@ impl Tracer<'_> {
         let Some(material) = module.objects.get(hit.object).and_then(|o| module.materials.get(o.material)) else {
             return DVec3::ZERO; // not valid IR: every object names a material
         };
-        *key = crate::ir::key_step(*key, hit.object as u32 + 1);
+        marks.key = crate::ir::key_step(marks.key, hit.object as u32 + 1);
         let d = ray.dir;
         let p = ray.at(hit.t);
         let n_out = hit.normal;
@@ -297,11 +296,15 @@ impl Tracer<'_> {
             ),
             None => surface_color(&material.surface, world, n_out, &footprint),
         };
-        let mut radiance = module.ambient * color + self.direct(material, color, p, n, d, key);
+        let direct = self.direct(material, color, p, n, d, marks);
+        let mut radiance = module.ambient * color + direct.light;
         // What the medium this ray crossed lets through (§4.3).
         let absorption = segment_absorption(module, hit.object, material, p, entering);
         let kept = if absorption == DVec3::ZERO { DVec3::ONE } else { (-absorption * hit.t).exp() };
         let weight = weight * kept;
+        // The flat picture (§3.1): this hit's light with its texture at its
+        // mean, less its light, at the weight it reaches the pixel with.
+        marks.flat += weight * (module.ambient + direct.diffuse) * (material.surface.mean() - color);
 
         if depth >= module.max_bounces {
             return kept * radiance; // children would have depth > max_bounces
@@ -328,37 +331,38 @@ impl Tracer<'_> {
         if reflect_weight.max_element() > 0.0 {
             let dir = (d - 2.0 * d.dot(n) * n).normalize_or_zero();
             let child = Ray { origin: offset_origin(p, n), dir };
-            radiance += reflect_weight * self.child(&child, depth, weight * reflect_weight, width, key);
+            radiance += reflect_weight * self.child(&child, depth, weight * reflect_weight, width, marks);
         }
         match refracted {
             Some((w, child)) if w > 0.0 => {
-                radiance += w * self.child(&child, depth, weight * w, width, key);
+                radiance += w * self.child(&child, depth, weight * w, width, marks);
             }
             _ => {}
         }
         kept * radiance
     }
 
-    fn child(&self, ray: &Ray, depth: u32, weight: DVec3, width: f64, key: &mut u32) -> DVec3 {
+    fn child(&self, ray: &Ray, depth: u32, weight: DVec3, width: f64, marks: &mut Marks) -> DVec3 {
         if weight.max_element() < self.module.min_weight {
             return DVec3::ZERO;
         }
-        self.trace(ray, depth + 1, weight, width, key)
+        self.trace(ray, depth + 1, weight, width, marks)
     }
 
     /// Σ over visible lights of light ⊙ (diffuse·C·N·L + specular·(N·H)^shininess).
-    fn direct(&self, material: &Material, color: DVec3, p: DVec3, n: DVec3, d: DVec3, key: &mut u32) -> DVec3 {
+    fn direct(&self, material: &Material, color: DVec3, p: DVec3, n: DVec3, d: DVec3, marks: &mut Marks) -> Direct {
         let mut sum = DVec3::ZERO;
+        let mut diffuse = DVec3::ZERO;
         for (i, light) in self.module.lights.iter().enumerate() {
             let (l, n_dot_l, light_color) = match light_at(self.module, light, p, n, self.jitter) {
                 LightAt::Reaches(l, n_dot_l, color, crossed) => {
                     if crossed {
-                        *key = crate::ir::key_step(*key, i as u32 | 3 << 30);
+                        marks.key = crate::ir::key_step(marks.key, i as u32 | 3 << 30);
                     }
                     (l, n_dot_l, color)
                 }
                 LightAt::Blocked => {
-                    *key = crate::ir::key_step(*key, i as u32 | 1 << 31);
+                    marks.key = crate::ir::key_step(marks.key, i as u32 | 1 << 31);
                     continue;
                 }
                 LightAt::Behind => continue,
@@ -367,7 +371,27 @@ impl Tracer<'_> {
             let highlight =
                 if n_dot_h > 0.0 { material.terms.specular * n_dot_h.powf(material.terms.shininess) } else { 0.0 };
             sum += light_color * (material.terms.diffuse * n_dot_l * color + DVec3::splat(highlight));
+            diffuse += light_color * (material.terms.diffuse * n_dot_l);
         }
-        sum
+        Direct { light: sum, diffuse }
     }
+}
+
+/// What a primary ray's tree records besides its colour (§3.1).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Marks {
+    /// Its discontinuity key so far, stepped by each hit and each light
+    /// found blocked there.
+    pub key: u32,
+    /// What its flat picture (every texture at its mean) adds to its
+    /// colour.
+    pub flat: DVec3,
+}
+
+/// A hit's direct light, and the part of it a texture's colour scales.
+struct Direct {
+    /// Σ light ⊙ (diffuse·C·N·L + highlight).
+    light: DVec3,
+    /// Σ light · diffuse·N·L: `light`'s factor of C.
+    diffuse: DVec3,
 }

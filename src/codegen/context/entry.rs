@@ -46,6 +46,8 @@ struct EntryCtx {
     cone_start_adaptive: String,
     /// Adaptive (§3.1): the first pass's one-sample cone spread, the key's mask.
     adaptive: bool,
+    /// The first pass writes the flat picture after each colour (QR_FLAT).
+    flat: bool,
     cone_one: Option<String>,
     key_mask: String,
     refine_row: u32,
@@ -120,6 +122,7 @@ pub(super) fn entry(
             _ => format!("select({}, {}, refine)", start(1), start(samples)),
         },
         adaptive: spec.kernel.adaptive.is_some(),
+        flat: spec.kernel.flat,
         cone_one: (spec.features.filtered_textures && spec.kernel.adaptive.is_some())
             .then(|| live.scalar(module.image.cone_spread(cam, 1))),
         key_mask: format!("0x{:X}", (1u32 << ir::KEY_BITS) - 1),

@@ -32,6 +32,8 @@ struct PreludeCtx {
     values: usize,
     /// The adaptive threshold, when the shader refines.
     adaptive: Option<String>,
+    /// The first pass writes each pixel's flat picture after its colour.
+    flat: bool,
     key_prime: u32,
     /// The exposure and tone-map code, unless the picture is shown as it is.
     display: Option<(String, String)>,
@@ -63,6 +65,7 @@ pub(super) fn prelude(
         aov_code: u32_literal(options.aov.map_or(0, |a| a.code())),
         values,
         adaptive: spec.kernel.adaptive.map(super::super::literal::f32_literal),
+        flat: spec.kernel.flat,
         key_prime: ir::KEY_PRIME,
         display: {
             let d = module.image.display;

@@ -73,6 +73,9 @@ struct ShadingCtx {
     filtered: bool,
     /// Blocked lights step the pixel's discontinuity key (§3.1).
     adaptive: bool,
+    /// `Surface` has its texture's mean, and `direct_light` adds up what
+    /// it changes of the light (§3.1).
+    flat: bool,
     /// The material terms with code of their own here.
     specular: bool,
     dielectric: bool,
@@ -156,6 +159,7 @@ pub(super) fn shading(
         stripes: features.stripes,
         filtered: features.filtered_textures,
         adaptive: spec.kernel.adaptive.is_some(),
+        flat: spec.kernel.flat,
         specular: features.has(Term::Specular),
         dielectric: features.has(Term::Dielectric),
         mirror: features.has(Term::Mirror),
@@ -167,7 +171,7 @@ pub(super) fn shading(
         cases: cases.chunks(MAX_SWITCH_CASES).map(<[CaseCtx]>::to_vec).collect(),
         max_cases: MAX_SWITCH_CASES,
         surface_fields: surface_fields(features),
-        empty_surface: empty_surface(features),
+        empty_surface: empty_surface(features, spec.kernel.flat),
         nested,
         nested_ior: spec.nested_ior(),
         absorbing,
@@ -232,10 +236,11 @@ fn surface_fields(features: &crate::passes::Features) -> Vec<SurfaceFieldCtx> {
 }
 
 /// `Surface(...)` arguments for a scene with no objects.
-fn empty_surface(features: &crate::passes::Features) -> String {
+fn empty_surface(features: &crate::passes::Features, flat: bool) -> String {
     let zero = |kind: Kind| if kind == Kind::Colour { "vec3f(0.0)" } else { "0.0" };
     let fields = (features.terms.iter()).flat_map(|t| t.fields()).map(|f| zero(f.kind));
-    std::iter::once("vec3f(0.0)").chain(fields).collect::<Vec<_>>().join(", ")
+    let colours = if flat { 2 } else { 1 };
+    std::iter::repeat_n("vec3f(0.0)", colours).chain(fields).collect::<Vec<_>>().join(", ")
 }
 
 /// A term's field value as WGSL: a watch draft's live fields read the
@@ -311,6 +316,9 @@ fn surface_cases(module: &ir::Module, spec: &Specialization, names: &Names, live
             }
             let objects = objects.join(", ");
             let mut fields = vec![color_expr(case.colour, features.filtered_textures, live)];
+            if spec.kernel.flat {
+                fields.push(live.vec3(m.surface.mean()));
+            }
             for &term in &features.terms {
                 let values = m.terms.values(term).into_iter();
                 fields.extend(term.fields().iter().zip(values).map(|(field, value)| term_value(field, value, live)));

@@ -34,6 +34,8 @@ struct TraceCommon {
     filtered: bool,
     /// Each hit steps the pixel's discontinuity key (§3.1).
     adaptive: bool,
+    /// The first pass adds up the pixel's flat picture (§3.1).
+    flat: bool,
     /// Some light is a spot, which may not shine at a point (§4.1).
     spots: bool,
     /// Shadow rays cross glass (§4.4).
@@ -85,6 +87,7 @@ pub(super) fn trace(module: &ir::Module, spec: &Specialization, options: &Codege
         nested: spec.nested_ior(),
         filtered: features.filtered_textures,
         adaptive: spec.kernel.adaptive.is_some(),
+        flat: spec.kernel.flat,
         spots: spec.features.spots,
         glass: spec.glass_shadows(),
     };
