@@ -66,10 +66,11 @@ var<private> qr_cut: bool = false;
 var<private> qr_key: u32 = 0u;
 {% if flat %}
 
-// In the first pass (qr_first), what the pixel's flat picture adds to its
-// colour: each hit's light with its texture at its mean, less its light, at
-// the weight the hit reaches the pixel with; qr_flat_light is the direct
-// light's part at the hit being shaded.
+// In the first pass, until its primary hit is shaded (qr_first), what the
+// pixel's flat picture adds to its colour: the primary hit's light with its
+// texture at its mean, less its light; qr_flat_light is the direct light's
+// part. A texture seen in a mirror or through glass keeps its colour: the
+// cone a reflected ray carries does not follow the surface's curvature.
 var<private> qr_first: bool = false;
 var<private> qr_flat: vec3f = vec3f(0.0);
 var<private> qr_flat_light: vec3f = vec3f(0.0);

@@ -50,10 +50,11 @@ fn trace_{{ level }}(o: vec3f, d: vec3f, w: {{ "vec3f" if tinted else "f32" }}{%
     let wk = w * kept;
 {% endif %}
 {% endif %}
-{% if flat %}
+{% if flat and level == 0 %}
     if qr_first {
-        // The flat picture (§3.1), at the weight this hit reaches the pixel with.
-        qr_flat += {% if not (level == 0 and last) %}w * {% endif %}{% if absorbing %}kept * {% endif %}({{ flat_local() }});
+        // The flat picture (§3.1): the primary hit's texture at its mean.
+        qr_flat = {% if absorbing %}kept * {% endif %}({{ flat_local() }});
+        qr_first = false;
     }
 {% endif %}
 {% if not last and dielectric %}

@@ -2,9 +2,9 @@
 {% macro local() %}{% if ambient and direct %}{{ ambient }} * s.color + direct_light(p, o, n, d, s){% elif ambient %}{{ ambient }} * s.color{% elif direct %}direct_light(p, o, n, d, s){% else %}vec3f(0.0){% endif %}{% endmacro %}
 {# What the hit's texture at its mean changes of its local light (after local()). #}
 {% macro flat_local() %}{% if ambient and direct %}{{ ambient }} * (s.mean - s.color) + qr_flat_light{% elif ambient %}{{ ambient }} * (s.mean - s.color){% elif direct %}qr_flat_light{% else %}vec3f(0.0){% endif %}{% endmacro %}
-{# The flat picture (§3.1): what a term changes, at the ray's weight, in the first pass. #}
+{# The flat picture (§3.1): what a term of the primary hit changes, in the first pass. #}
 {% macro add_flat(term) %}
-            if qr_first {
+            if qr_first && ray.depth == 0u {
                 qr_flat += ray.w * ({{ term }});
             }
 {% endmacro %}

@@ -142,9 +142,9 @@ fn adaptive_pixels_are_the_fixed_picture_its_first_quarter_or_the_centre() {
     }
 }
 
-/// A checkered floor with a specular, mirroring finish and a striped ball,
-/// both seen directly and in a chrome ball; `image` the image's fields,
-/// `checker` and `stripes` the two textured materials' colour fields.
+/// A checkered floor and a striped ball, lit and shadowed, beside a chrome
+/// ball that reflects them; `image` the image's fields, `checker` and
+/// `stripes` the two textured materials' colour fields.
 fn textured(image: &str, checker: &str, stripes: &str) -> String {
     format!(
         r#"Scene(
@@ -153,7 +153,7 @@ fn textured(image: &str, checker: &str, stripes: &str) -> String {
     ambient: (0.1, 0.1, 0.1),
     lights: [Point(position: (3.0, 6.0, 4.0), color: (0.9, 0.9, 0.9))],
     materials: {{
-        "floor": ({checker}, diffuse: 0.8, specular: 0.3, shininess: 20.0, mirror: 0.2),
+        "floor": ({checker}, diffuse: 0.8, specular: 0.3, shininess: 20.0),
         "striped": ({stripes}, diffuse: 0.9),
         "chrome": (color: (0.9, 0.9, 0.9), diffuse: 0.1, specular: 0.8, shininess: 100.0, mirror: 0.7),
     }},
@@ -166,14 +166,15 @@ fn textured(image: &str, checker: &str, stripes: &str) -> String {
     )
 }
 
-/// The flat picture the colour test reads (docs/semantics.md §3.1) is the
-/// picture with every filtered texture at its mean: the first pass's flat
-/// values equal the one-sample picture of the same scene with each texture
-/// replaced by its mean colour (worked out by hand below), directly, in
-/// the mirror and in the floor's own reflection, in the reference, both
-/// compiled kernel forms and the generic shader.
+/// The flat picture the colour test reads (docs/semantics.md §3.1) has
+/// each primary hit's filtered texture at its mean: where the primary ray
+/// meets the floor or the striped ball, it is the one-sample picture of
+/// the scene with each texture replaced by its mean colour (worked out by
+/// hand below); on the chrome ball, whose reflection keeps its textures,
+/// it is the picture itself. In the reference, both compiled kernel forms
+/// and the generic shader.
 #[test]
-fn the_flat_picture_is_the_picture_with_each_texture_at_its_mean() {
+fn the_flat_picture_has_each_primary_hits_texture_at_its_mean() {
     let checker = "texture: Checker(a: (0.9, 0.8, 0.7), b: (0.1, 0.2, 0.3), size: 0.5)";
     let stripes = "texture: Stripes(a: (0.8, 0.3, 0.1), b: (0.2, 0.5, 0.7), width: 0.2, axis: Y)";
     // Half of each texture's two colours.
@@ -181,21 +182,38 @@ fn the_flat_picture_is_the_picture_with_each_texture_at_its_mean() {
     let adaptive_source = textured("samples: 16, adaptive: true", checker, stripes);
     let means_source = textured("samples: 1", checker_mean, stripes_mean);
     let (adaptive, means) = (compile(&adaptive_source), compile(&means_source));
-    // The largest difference of a channel over the pixels.
-    let worst = |a: &[f32], b: &[f32]| {
-        let apart = |(p, q): (&[f32], &[f32])| (0..3).map(|c| (p[c] - q[c]).abs()).fold(0.0, f32::max);
-        a.chunks_exact(4).zip(b.chunks_exact(4)).map(apart).fold(0.0, f32::max)
+    // Object 2, the chrome ball, by the primary hit's id.
+    let ids = quadray::reference::render_aov(&adaptive.ir, quadray::Aov::Id).data;
+    let chrome: Vec<bool> = ids.iter().map(|&id| id == 2.0).collect();
+    assert!(chrome.iter().filter(|&&c| c).count() > 50, "the chrome ball fills part of the view");
+    // The largest difference of a channel from the expected picture.
+    let worst = |tested: &[f32], colours: &[f32], means: &[f32]| {
+        let pixels = tested.chunks_exact(4).zip(colours.chunks_exact(4)).zip(means.chunks_exact(4)).zip(&chrome);
+        let apart = |(((t, c), m), &on_chrome): (((&[f32], &[f32]), &[f32]), &bool)| {
+            let want = if on_chrome { c } else { m };
+            (0..3).map(|k| (t[k] - want[k]).abs()).fold(0.0, f32::max)
+        };
+        pixels.map(apart).fold(0.0, f32::max)
     };
 
     let first = quadray::reference::first_pass(&adaptive.ir, &Default::default());
     let tested = first.tested.expect("the scene filters its textures: the colour test reads a flat picture");
-    let want = quadray::reference::render(&means.ir, &Default::default());
-    assert!(worst(&tested, &want.pixels) <= 1e-6, "reference: {}", worst(&tested, &want.pixels));
-    // The textures show: the picture itself is not flat.
-    assert!(worst(&first.colours, &want.pixels) > 0.1, "the textures vary the picture");
+    let want = quadray::reference::render(&means.ir, &Default::default()).pixels;
+    assert!(worst(&tested, &first.colours, &want) <= 1e-6, "reference: {}", worst(&tested, &first.colours, &want));
+    // The textures show, directly and in the mirror: the picture is not the means'.
+    let unlike = |a: &[f32], b: &[f32], on: bool| {
+        (a.chunks_exact(4).zip(b.chunks_exact(4)).zip(&chrome))
+            .any(|((p, q), &c)| c == on && (0..3).any(|k| (p[k] - q[k]).abs() > 0.05))
+    };
+    assert!(unlike(&first.colours, &want, false) && unlike(&first.colours, &want, true), "the textures vary");
 
     let Some(gpu) = common::gpu() else { return };
     let settings = Default::default();
+    let seen = std::cell::RefCell::new(Vec::new());
+    let mut next = |tested: &[f32], _: &[quadray::adaptive::Traced]| {
+        *seen.borrow_mut() = tested.to_vec();
+        None
+    };
     for kernel in [KernelChoice::Unrolled, KernelChoice::Looped] {
         let options = CompileOptions { passes: PassOptions { kernel, ..Default::default() }, ..Default::default() };
         let form = |source: &str| {
@@ -203,27 +221,19 @@ fn the_flat_picture_is_the_picture_with_each_texture_at_its_mean() {
         };
         let (adaptive, means) = (form(&adaptive_source), form(&means_source));
         assert!(adaptive.abi.flat, "{kernel:?}: the shader writes no flat picture");
-        let want = quadray::render(gpu, &means, settings).unwrap();
-        let mut seen = Vec::new();
-        let mut next = |tested: &[f32], _: &[quadray::adaptive::Traced]| {
-            seen = tested.to_vec();
-            None
-        };
+        let want = quadray::render(gpu, &means, settings).unwrap().pixels;
         let (module, abi) = (&adaptive.validated.module, &adaptive.abi);
-        quadray::gpu::render_adaptive(gpu, module, abi, settings, &mut next).unwrap();
-        assert!(worst(&seen, &want.pixels) <= 2e-5, "{kernel:?}: {}", worst(&seen, &want.pixels));
+        let passes = quadray::gpu::render_adaptive(gpu, module, abi, settings, &mut next).unwrap();
+        let error = worst(&seen.borrow(), &passes.first, &want);
+        assert!(error <= 2e-5, "{kernel:?}: {error}");
     }
     let module = quadray::generic::generic_module(&adaptive.ir).unwrap();
     let pipeline = quadray::gpu::GenericPipeline::new(gpu, module).unwrap();
-    let mut seen = Vec::new();
-    let mut next = |tested: &[f32], _: &[quadray::adaptive::Traced]| {
-        seen = tested.to_vec();
-        None
-    };
     let packed = quadray::generic::pack(&adaptive.ir);
-    pipeline.render_adaptive(gpu, &packed.scene(), settings, &mut next).unwrap();
-    let want = quadray::render(gpu, &compile(&means_source), settings).unwrap();
-    assert!(worst(&seen, &want.pixels) <= 2e-5, "generic: {}", worst(&seen, &want.pixels));
+    let passes = pipeline.render_adaptive(gpu, &packed.scene(), settings, &mut next).unwrap();
+    let want = quadray::render(gpu, &means, settings).unwrap().pixels;
+    let error = worst(&seen.borrow(), &passes.first, &want);
+    assert!(error <= 2e-5, "generic: {error}");
 }
 
 /// A checkered wall filling the view, lit evenly: one object, no shadow,

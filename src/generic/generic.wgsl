@@ -189,10 +189,11 @@ fn key_step(value: u32) {
 // then its flat picture, the colour with every filtered texture at its
 // mean, which the colour test reads (docs/semantics.md §3.1).
 const QR_FLAT: bool = true;
-// In the first pass (qr_first), what the pixel's flat picture adds to its
-// colour: each hit's light with its texture at its mean, less its light, at
-// the weight the hit reaches the pixel with; qr_flat_light is the direct
-// light's part at the hit being shaded.
+// In the first pass, until its primary hit is shaded (qr_first), what the
+// pixel's flat picture adds to its colour: the primary hit's light with its
+// texture at its mean, less its light; qr_flat_light is the direct light's
+// part. A texture seen in a mirror or through glass keeps its colour: the
+// cone a reflected ray carries does not follow the surface's curvature.
 var<private> qr_first: bool = false;
 var<private> qr_flat: vec3f = vec3f(0.0);
 var<private> qr_flat_light: vec3f = vec3f(0.0);
@@ -757,7 +758,7 @@ fn trace_once(o: vec3f, d: vec3f) -> vec3f {
     let k = kept(hit.object - 1u, h.p, hit.t, h.entering, s);
 // flat: begin
     if qr_first {
-        qr_flat += k * (header.ambient * (s.mean - s.color) + qr_flat_light);
+        qr_flat = k * (header.ambient * (s.mean - s.color) + qr_flat_light);
     }
 // flat: end
     return color * k;
@@ -798,8 +799,9 @@ fn trace(eye: vec3f, dir: vec3f) -> vec3f {
             total += ray.weight * color;
 // flat: begin
             if qr_first {
-                // The flat picture, at the weight this hit reaches the pixel with.
-                qr_flat += ray.weight * (header.ambient * (s.mean - s.color) + qr_flat_light);
+                // The flat picture: the primary hit's texture at its mean.
+                qr_flat = ray.weight * (header.ambient * (s.mean - s.color) + qr_flat_light);
+                qr_first = false;
             }
 // flat: end
             if bounce {

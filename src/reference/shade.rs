@@ -302,9 +302,13 @@ impl Tracer<'_> {
         let absorption = segment_absorption(module, hit.object, material, p, entering);
         let kept = if absorption == DVec3::ZERO { DVec3::ONE } else { (-absorption * hit.t).exp() };
         let weight = weight * kept;
-        // The flat picture (§3.1): this hit's light with its texture at its
-        // mean, less its light, at the weight it reaches the pixel with.
-        marks.flat += weight * (module.ambient + direct.diffuse) * (material.surface.mean() - color);
+        // The flat picture (§3.1): a primary hit's light with its texture at
+        // its mean, less its light. A texture seen in a mirror or through
+        // glass keeps its colour: a child's cone does not follow the
+        // surface's curvature, so its filter is not trusted to average it.
+        if depth == 0 {
+            marks.flat += weight * (module.ambient + direct.diffuse) * (material.surface.mean() - color);
+        }
 
         if depth >= module.max_bounces {
             return kept * radiance; // children would have depth > max_bounces
@@ -383,8 +387,8 @@ pub struct Marks {
     /// Its discontinuity key so far, stepped by each hit and each light
     /// found blocked there.
     pub key: u32,
-    /// What its flat picture (every texture at its mean) adds to its
-    /// colour.
+    /// What its flat picture (its primary hit's texture at its mean) adds
+    /// to its colour.
     pub flat: DVec3,
 }
 
