@@ -251,9 +251,16 @@ fn sampler(image: &crate::ir::Image, textured: bool) -> String {
             } else {
                 String::new()
             };
+            // The colour test's picture (§3.1): filtered textures at their means.
+            let flat = if textured && image.texture_filter == crate::ir::TextureFilter::Box {
+                " (its primary hit's texture at its mean)"
+            } else {
+                ""
+            };
             format!(
                 "adaptive: each pixel's centre, then {run} samples where its key (objects hit, lights blocked) differs \
-                 from a neighbour's or its 8-bit colour bends by more than {:.1} levels along its row or column{rest}",
+                 from a neighbour's or its 8-bit colour{flat} bends by more than {:.1} levels along its row or \
+                 column{rest}",
                 t * 255.0
             )
         }

@@ -56,8 +56,9 @@ pub struct SceneOverrides {
     pub samples: Option<u32>,
     /// Adaptive anti-aliasing: one sample per pixel, then `samples` where a
     /// pixel differs from a neighbour in what its rays met or its colour
-    /// bends (second difference) by more than T (a share of 8-bit levels,
-    /// 0..=1; docs/semantics.md §3.1).
+    /// (its primary hit's filtered texture at its mean) bends (second
+    /// difference) by more than T (a share of 8-bit levels, 0..=1;
+    /// docs/semantics.md §3.1).
     #[arg(long, value_name = "T")]
     pub adaptive: Option<f64>,
     /// How textures are sampled: box-filtered over each sample's ray cone,
