@@ -166,6 +166,14 @@ pub fn key_step(key: u32, value: u32) -> u32 {
 /// ray (§5.1); library.wgsl's `footprint` writes it as 8.0.
 pub const MAX_TEXTURE_TAPS: u32 = 8;
 
+/// The most samples of an adaptive picture whose colour test reads the flat
+/// picture (§3.1). Measured at 320×240 (docs/performance.md): at 16 samples
+/// one filtered sample is nearer a textured pixel's average than 16 narrow
+/// ones (textured.ron 1.47 against 1.65/255 for fixed 16), at 64 it is not
+/// (adaptive 64 on the flat picture 1.30, on the colour 0.76, fixed 64
+/// 0.65); counts between are not measured, so they read the colour.
+pub const FLAT_MAX_SAMPLES: u32 = 16;
+
 /// How a procedural texture is sampled at a hit (§5).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
 pub enum TextureFilter {
@@ -804,11 +812,12 @@ impl Module {
     }
 
     /// Whether the colour test of this adaptive picture reads its flat
-    /// picture (§3.1): the first pass's colour with every filtered texture
-    /// at its mean. A filtered texture's steps are already averaged over
-    /// the pixel, so samples spent on them buy nothing.
+    /// picture (§3.1): the first pass's colour with its primary hit's
+    /// filtered texture at its mean, up to [`FLAT_MAX_SAMPLES`] samples. A
+    /// filtered texture's steps are already averaged over the pixel, so
+    /// samples spent on them buy nothing.
     pub fn tests_flat_colour(&self) -> bool {
-        self.image.adaptive.is_some() && self.filters_textures()
+        self.image.adaptive.is_some() && self.filters_textures() && self.image.samples <= FLAT_MAX_SAMPLES
     }
 
     /// The shadow casters whose material is a dielectric, which dim a shadow

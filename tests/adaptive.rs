@@ -196,6 +196,10 @@ fn the_flat_picture_has_each_primary_hits_texture_at_its_mean() {
         pixels.map(apart).fold(0.0, f32::max)
     };
 
+    // Above 16 samples the colour test reads the colour (ir::FLAT_MAX_SAMPLES).
+    let many = compile(&textured("samples: 64, adaptive: true", checker, stripes));
+    assert!(!many.abi.flat, "at 64 samples the shader writes a flat picture");
+    assert_eq!(quadray::reference::first_pass(&many.ir, &Default::default()).tested, None);
     let first = quadray::reference::first_pass(&adaptive.ir, &Default::default());
     let tested = first.tested.expect("the scene filters its textures: the colour test reads a flat picture");
     let want = quadray::reference::render(&means.ir, &Default::default()).pixels;
