@@ -71,8 +71,8 @@ pub const AOV: &str = "QR_AOV";
 pub const ADAPTIVE: &str = "QR_ADAPTIVE";
 /// Optional, with [`ADAPTIVE`]: `true` where the first pass writes two
 /// values a pixel, at 2i and 2i + 1 of its tile: its colour with alpha as
-/// above, then its flat picture (the colour with every filtered texture at
-/// its mean, docs/semantics.md §3.1), which the colour test reads. Later
+/// above, then its flat picture (the colour with its primary hit's filtered
+/// texture at its mean, docs/semantics.md §3.1), which the colour test reads. Later
 /// passes write one value a sample as above.
 pub const FLAT: &str = "QR_FLAT";
 /// Optional: the `f32` exposure in stops the renderer shows the picture

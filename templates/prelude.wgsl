@@ -20,8 +20,8 @@ const QR_SAMPLES: u32 = {{ samples }};
 const QR_ADAPTIVE: f32 = {{ adaptive }};
 {% if flat %}
 // The first pass writes two values a pixel, at 2i and 2i + 1: its colour,
-// then its flat picture, the colour with every filtered texture at its
-// mean, which the colour test reads.
+// then its flat picture, the colour with its primary hit's filtered
+// texture at its mean, which the colour test reads.
 const QR_FLAT: bool = true;
 {% endif %}
 {% endif %}

@@ -1,7 +1,5 @@
 {# The light a hit sends back before its children: ambient, and every light. #}
 {% macro local() %}{% if ambient and direct %}{{ ambient }} * s.color + direct_light(p, o, n, d, s){% elif ambient %}{{ ambient }} * s.color{% elif direct %}direct_light(p, o, n, d, s){% else %}vec3f(0.0){% endif %}{% endmacro %}
-{# What the hit's texture at its mean changes of its local light (after local()). #}
-{% macro flat_local() %}{% if ambient and direct %}{{ ambient }} * (s.mean - s.color) + qr_flat_light{% elif ambient %}{{ ambient }} * (s.mean - s.color){% elif direct %}qr_flat_light{% else %}vec3f(0.0){% endif %}{% endmacro %}
 
 {% if level == 0 and not last %}
 // A reflected or refracted ray is traced while its path weight is positive
@@ -53,7 +51,7 @@ fn trace_{{ level }}(o: vec3f, d: vec3f, w: {{ "vec3f" if tinted else "f32" }}{%
 {% if flat and level == 0 %}
     if qr_first {
         // The flat picture (§3.1): the primary hit's texture at its mean.
-        qr_flat = {% if absorbing %}kept * {% endif %}({{ flat_local() }});
+        qr_flat = {% if absorbing %}kept * {% endif %}({{ flat_local }});
         qr_first = false;
     }
 {% endif %}

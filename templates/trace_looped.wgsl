@@ -1,7 +1,5 @@
 {# The light a hit sends back before its children: ambient, and every light. #}
 {% macro local() %}{% if ambient and direct %}{{ ambient }} * s.color + direct_light(p, o, n, d, s){% elif ambient %}{{ ambient }} * s.color{% elif direct %}direct_light(p, o, n, d, s){% else %}vec3f(0.0){% endif %}{% endmacro %}
-{# What the hit's texture at its mean changes of its local light (after local()). #}
-{% macro flat_local() %}{% if ambient and direct %}{{ ambient }} * (s.mean - s.color) + qr_flat_light{% elif ambient %}{{ ambient }} * (s.mean - s.color){% elif direct %}qr_flat_light{% else %}vec3f(0.0){% endif %}{% endmacro %}
 {# The flat picture (§3.1): what a term of the primary hit changes, in the first pass. #}
 {% macro add_flat(term) %}
             if qr_first && ray.depth == 0u {
@@ -283,7 +281,8 @@ fn trace(o0: vec3f, d0: vec3f) -> vec3f {
         } else {
 {{ surface() }}            color += ray.w * ({{ local() }});
 {% if flat %}
-{{ add_flat(flat_local()) }}{% endif %}
+{{ add_flat(flat_local) }}            qr_first = false; // the primary hit is shaded
+{% endif %}
 {% if dielectric or mirror or metal %}
 {{ children("hit.object") }}{% endif %}
         }

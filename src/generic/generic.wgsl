@@ -186,8 +186,8 @@ fn key_step(value: u32) {
 // adaptive: end
 // flat: begin
 // The first pass writes two values a pixel, at 2i and 2i + 1: its colour,
-// then its flat picture, the colour with every filtered texture at its
-// mean, which the colour test reads (docs/semantics.md §3.1).
+// then its flat picture, the colour with its primary hit's filtered
+// texture at its mean, which the colour test reads (docs/semantics.md §3.1).
 const QR_FLAT: bool = true;
 // In the first pass, until its primary hit is shaded (qr_first), what the
 // pixel's flat picture adds to its colour: the primary hit's light with its

@@ -94,8 +94,8 @@ pub fn render_counted(module: &ir::Module, options: &ReferenceOptions) -> (Float
 pub struct FirstPass {
     /// Each pixel's centre.
     pub colours: Vec<f32>,
-    /// Its flat picture (every filtered texture at its mean), which the
-    /// colour test reads where the scene has one
+    /// Its flat picture (the primary hit's filtered texture at its mean),
+    /// which the colour test reads where the scene has one
     /// ([`ir::Module::tests_flat_colour`]).
     pub tested: Option<Vec<f32>>,
 }
@@ -108,14 +108,15 @@ pub fn first_pass(module: &ir::Module, options: &ReferenceOptions) -> FirstPass 
     let centre = |_, _, out: &mut Vec<Sample>| out.push(Sample::CENTRE);
     let (first, marks) = render_keyed(module, options, one, &centre);
     let mut colours = first.pixels;
-    let mut flat = Vec::with_capacity(colours.len());
-    for (pixel, marks) in colours.chunks_exact_mut(4).zip(marks) {
+    for (pixel, marks) in colours.chunks_exact_mut(4).zip(&marks) {
         pixel[3] = 1.0 + marks.key as f32;
-        let added = marks.flat.to_array();
-        flat.extend((0..3).map(|c| (f64::from(pixel[c]) + added[c]) as f32));
-        flat.push(pixel[3]);
     }
-    FirstPass { colours, tested: module.tests_flat_colour().then_some(flat) }
+    let flat = |(pixel, marks): (&[f32], &Marks)| {
+        let added = marks.flat.to_array();
+        [0, 1, 2].map(|c| (f64::from(pixel[c]) + added[c]) as f32).into_iter().chain([pixel[3]])
+    };
+    let tested = module.tests_flat_colour().then(|| colours.chunks_exact(4).zip(&marks).flat_map(flat).collect());
+    FirstPass { colours, tested }
 }
 
 /// The samples of a batch (§3.1), as an adaptive shader's later pass

@@ -7,7 +7,7 @@ use super::{Live, Names, tabulated};
 use crate::ir;
 use crate::limits::MAX_SWITCH_CASES;
 use crate::passes::{CaseColour, Specialization};
-use crate::terms::{self, Field, Kind, Term, Value as TermValue};
+use crate::terms::{self, Field, Term, Value as TermValue};
 use minijinja::Value;
 use serde::Serialize;
 
@@ -94,7 +94,6 @@ struct ShadingCtx {
     max_cases: usize,
     /// The `Surface` struct's fields beside its colour.
     surface_fields: Vec<SurfaceFieldCtx>,
-    empty_surface: String,
     /// The dielectrics the index outside another tests, last first.
     nested: Vec<NestedCtx>,
     /// Whether the index outside depends on position (§6), and whether
@@ -171,7 +170,6 @@ pub(super) fn shading(
         cases: cases.chunks(MAX_SWITCH_CASES).map(<[CaseCtx]>::to_vec).collect(),
         max_cases: MAX_SWITCH_CASES,
         surface_fields: surface_fields(features),
-        empty_surface: empty_surface(features, spec.kernel.flat),
         nested,
         nested_ior: spec.nested_ior(),
         absorbing,
@@ -233,14 +231,6 @@ fn surface_fields(features: &crate::passes::Features) -> Vec<SurfaceFieldCtx> {
         .flat_map(|t| t.fields())
         .map(|f| SurfaceFieldCtx { name: f.name, ty: f.kind.wgsl(), note: f.note })
         .collect()
-}
-
-/// `Surface(...)` arguments for a scene with no objects.
-fn empty_surface(features: &crate::passes::Features, flat: bool) -> String {
-    let zero = |kind: Kind| if kind == Kind::Colour { "vec3f(0.0)" } else { "0.0" };
-    let fields = (features.terms.iter()).flat_map(|t| t.fields()).map(|f| zero(f.kind));
-    let colours = if flat { 2 } else { 1 };
-    std::iter::repeat_n("vec3f(0.0)", colours).chain(fields).collect::<Vec<_>>().join(", ")
 }
 
 /// A term's field value as WGSL: a watch draft's live fields read the

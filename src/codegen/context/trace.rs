@@ -34,8 +34,10 @@ struct TraceCommon {
     filtered: bool,
     /// Each hit steps the pixel's discontinuity key (§3.1).
     adaptive: bool,
-    /// The first pass adds up the pixel's flat picture (§3.1).
+    /// The first pass adds up the pixel's flat picture (§3.1); what the
+    /// primary hit's texture at its mean changes of its local light.
     flat: bool,
+    flat_local: String,
     /// Some light is a spot, which may not shine at a point (§4.1).
     spots: bool,
     /// Shadow rays cross glass (§4.4).
@@ -71,10 +73,11 @@ pub(super) fn trace(module: &ir::Module, spec: &Specialization, options: &Codege
         return Plan::new();
     }
     let features = &spec.features;
+    let ambient = (module.ambient != glam::DVec3::ZERO).then(|| live.vec3(module.ambient));
     let common = TraceCommon {
         cast: spec.kernel.casts,
         lights: module.lights.len(),
-        ambient: (module.ambient != glam::DVec3::ZERO).then(|| live.vec3(module.ambient)),
+        ambient: ambient.clone(),
         direct: features.shadows,
         min_weight: f32_literal(module.min_weight),
         objects: !module.objects.is_empty(),
@@ -88,6 +91,7 @@ pub(super) fn trace(module: &ir::Module, spec: &Specialization, options: &Codege
         filtered: features.filtered_textures,
         adaptive: spec.kernel.adaptive.is_some(),
         flat: spec.kernel.flat,
+        flat_local: flat_local(ambient.as_deref(), features.shadows),
         spots: spec.features.spots,
         glass: spec.glass_shadows(),
     };
@@ -108,5 +112,16 @@ pub(super) fn trace(module: &ir::Module, spec: &Specialization, options: &Codege
                 ("trace.wgsl", None, Value::from_serialize(&ctx))
             })
             .collect(),
+    }
+}
+
+/// What a hit's texture at its mean changes of its local light (§3.1): the
+/// ambient part and, with lights, `qr_flat_light` (direct_light's part).
+fn flat_local(ambient: Option<&str>, direct: bool) -> String {
+    match (ambient, direct) {
+        (Some(a), true) => format!("{a} * (s.mean - s.color) + qr_flat_light"),
+        (Some(a), false) => format!("{a} * (s.mean - s.color)"),
+        (None, true) => "qr_flat_light".to_string(),
+        (None, false) => "vec3f(0.0)".to_string(),
     }
 }
