@@ -103,6 +103,12 @@ pub const TABLE: &str = "QR_TABLE";
 /// not the constant: naga's SPIR-V back end copies a constant array indexed
 /// at run time into every invocation.
 pub const TABLE_BINDING: (u32, u32) = (0, 2);
+/// The constant `array<vec4f, N>` of the live values' rows
+/// (docs/semantics.md §10), which the renderer uploads to `qr_values`.
+pub const VALUES: &str = "QR_VALUES";
+/// (group, binding) of `var<uniform> qr_values: array<vec4f, N>`, present
+/// exactly when [`VALUES`] is.
+pub const VALUES_BINDING: (u32, u32) = (0, 3);
 pub use crate::limits::UNIFORM_BINDING_BYTES;
 /// Rows a table may have in a uniform buffer.
 pub const TABLE_UNIFORM_ROWS: usize = UNIFORM_BINDING_BYTES / 16;
@@ -157,6 +163,9 @@ pub struct Abi {
     pub aov: Option<Aov>,
     /// The rows of [`TABLE`] as f32 bits, four a row; None without a table.
     pub table: Option<Vec<u32>>,
+    /// The rows of [`VALUES`] as f32 bits, four a row: the live values the
+    /// renderer binds at [`VALUES_BINDING`]; None when every value is baked.
+    pub values: Option<Vec<u32>>,
     /// The threshold of an adaptive shader, from [`ADAPTIVE`].
     pub adaptive: Option<f32>,
     /// Its first pass writes the flat picture too, from [`FLAT`].
@@ -203,6 +212,13 @@ pub enum AbiError {
          compile its scene again)"
     )]
     BadTable,
+    /// QR_VALUES is not an array of vec4f built from f32 constants, or it
+    /// and the qr_values binding do not come together.
+    #[error(
+        "`QR_VALUES` must be a constant `array<vec4f, N>` of numbers, N up to {TABLE_UNIFORM_ROWS}, and the shader must \
+         declare it exactly when it binds `var<uniform> qr_values: array<vec4f, N>` at group 0, binding 3"
+    )]
+    BadValues,
 }
 
 /// Reads the ABI of a validated module.
@@ -230,16 +246,54 @@ pub enum AbiError {
 /// assert_eq!(abi.aov, None); // no QR_AOV: colour
 /// ```
 pub fn read(module: &Module) -> Result<Abi, AbiError> {
-    read_table_from(module, None)
+    read_rows_from(module, None, None)
 }
 
-/// Reads the ABI of a module validated without its QR_TABLE rows, which
-/// the caller has as `rows` (f32 bits, four a row) already.
-pub fn read_with_table(module: &Module, rows: Vec<u32>) -> Result<Abi, AbiError> {
-    read_table_from(module, Some(rows))
+/// Reads the ABI of a module validated without its QR_TABLE and QR_VALUES
+/// rows, which the caller has already (f32 bits, four a row; empty: the
+/// shader has none).
+pub fn read_with_rows(module: &Module, table: Vec<u32>, values: Vec<u32>) -> Result<Abi, AbiError> {
+    let given = |rows: Vec<u32>| if rows.is_empty() { Given::None } else { Given::Rows(rows) };
+    read_rows_from(module, Some(given(table)), Some(given(values)))
 }
 
-fn read_table_from(module: &Module, given: Option<Vec<u32>>) -> Result<Abi, AbiError> {
+/// Rows a caller already has for a constant the text leaves blank.
+enum Given {
+    None,
+    Rows(Vec<u32>),
+}
+
+/// The rows of the constant `name`, an `array<vec4f, N>` of numbers, as
+/// f32 bits; None where the module has no such constant.
+fn const_rows(module: &Module, name: &str) -> Result<Option<Vec<u32>>, ()> {
+    let Some((_, c)) = module.constants.iter().find(|(_, c)| c.name.as_deref() == Some(name)) else {
+        return Ok(None);
+    };
+    let mut values = Vec::new();
+    flatten(module, c.init, &mut values).ok_or(())?;
+    let rows = match module.types[c.ty].inner {
+        naga::TypeInner::Array { base, size: naga::ArraySize::Constant(n), .. }
+            if module.types[base].inner
+                == (naga::TypeInner::Vector { size: naga::VectorSize::Quad, scalar: naga::Scalar::F32 }) =>
+        {
+            n.get() as usize
+        }
+        _ => return Err(()),
+    };
+    if values.len() != 4 * rows {
+        return Err(());
+    }
+    Ok(Some(values.into_iter().map(f32::to_bits).collect()))
+}
+
+/// The global bound at (group, binding), if any.
+fn bound_at(module: &Module, at: (u32, u32)) -> Option<&naga::GlobalVariable> {
+    (module.global_variables.iter())
+        .find(|(_, g)| g.binding.as_ref().is_some_and(|b| (b.group, b.binding) == at))
+        .map(|(_, g)| g)
+}
+
+fn read_rows_from(module: &Module, table: Option<Given>, values: Option<Given>) -> Result<Abi, AbiError> {
     let find = |name: &'static str| module.constants.iter().find(|(_, c)| c.name.as_deref() == Some(name));
     let constant = |name: &'static str| -> Result<u32, AbiError> {
         let (_, c) = find(name).ok_or(AbiError::MissingConstant(name))?;
@@ -313,35 +367,23 @@ fn read_table_from(module: &Module, given: Option<Vec<u32>>) -> Result<Abi, AbiE
             return Err(AbiError::OutputNotBuffer);
         }
     }
-    let table = match find(TABLE) {
-        _ if given.is_some() => given,
-        Some((_, c)) => {
-            let mut values = Vec::new();
-            flatten(module, c.init, &mut values).ok_or(AbiError::BadTable)?;
-            let rows = match module.types[c.ty].inner {
-                naga::TypeInner::Array { base, size: naga::ArraySize::Constant(n), .. }
-                    if module.types[base].inner
-                        == (naga::TypeInner::Vector { size: naga::VectorSize::Quad, scalar: naga::Scalar::F32 }) =>
-                {
-                    n.get() as usize
-                }
-                _ => return Err(AbiError::BadTable),
-            };
-            if values.len() != 4 * rows {
-                return Err(AbiError::BadTable);
-            }
-            Some(values.into_iter().map(f32::to_bits).collect())
-        }
-        None => None,
+    let rows = |given: Option<Given>, name: &str| match given {
+        Some(Given::None) => Ok(None),
+        Some(Given::Rows(rows)) => Ok(Some(rows)),
+        None => const_rows(module, name),
     };
-    let bound = module
-        .global_variables
-        .iter()
-        .find(|(_, g)| g.binding.as_ref().is_some_and(|b| (b.group, b.binding) == TABLE_BINDING));
-    match (bound, &table) {
+    let table = rows(table, TABLE).map_err(|()| AbiError::BadTable)?;
+    match (bound_at(module, TABLE_BINDING), &table) {
         (None, None) => {}
-        (Some((_, g)), Some(rows)) if declares(module, g, TableMemory::for_rows(rows.len() / 4), rows.len() / 4) => {}
+        (Some(g), Some(rows)) if declares(module, g, TableMemory::for_rows(rows.len() / 4), rows.len() / 4) => {}
         _ => return Err(AbiError::BadTable),
+    }
+    let values = rows(values, VALUES).map_err(|()| AbiError::BadValues)?;
+    match (bound_at(module, VALUES_BINDING), &values) {
+        (None, None) => {}
+        (Some(g), Some(rows))
+            if rows.len() / 4 <= TABLE_UNIFORM_ROWS && declares(module, g, TableMemory::Uniform, rows.len() / 4) => {}
+        _ => return Err(AbiError::BadValues),
     }
     Ok(Abi {
         width,
@@ -351,6 +393,7 @@ fn read_table_from(module: &Module, given: Option<Vec<u32>>) -> Result<Abi, AbiE
         workgroup: entry.workgroup_size,
         aov,
         table,
+        values,
         adaptive,
         flat,
         display,

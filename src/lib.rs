@@ -45,6 +45,6 @@ pub mod validate;
 pub use abi::Aov;
 pub use error::Error;
 pub use pipeline::{
-    CompileOptions, Compiled, Rendered, adaptive_rendered, compile, compile_source, load_shader, plan,
-    refuse_cut_trees, render, render_counted, render_module, time_rendered,
+    CompileOptions, Compiled, Frame, Rendered, adaptive_rendered, compile, compile_source, load_shader, plan,
+    refuse_cut_trees, render, render_counted, render_module, render_on, time_rendered,
 };

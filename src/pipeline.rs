@@ -37,11 +37,6 @@ pub struct CompileOptions {
     pub passes: passes::PassOptions,
     /// Root solving, ray offsets and the tracing frame.
     pub numerics: codegen::Numerics,
-    /// Read colours, material factors, lights and the camera's axes from
-    /// the `qr_values` uniform ([`codegen::CodegenOptions::live_values`]).
-    /// Only `quadray watch` sets it, for its draft pipeline; the renderer
-    /// binds no such uniform.
-    pub live_values: bool,
 }
 
 impl Default for CompileOptions {
@@ -61,7 +56,6 @@ impl Default for CompileOptions {
             aov: None,
             passes: passes::PassOptions::default(),
             numerics: codegen::Numerics::default(),
-            live_values: false,
         }
     }
 }
@@ -169,6 +163,18 @@ pub fn compile_source(source: &str, path: &str, options: &CompileOptions) -> Res
 
 /// Compiles a scene to validated WGSL.
 pub fn compile(scene: &scene::Scene, options: &CompileOptions) -> Result<Compiled, Error> {
+    finish(generate(scene, options)?, options)
+}
+
+/// A compile up to its text: what [`compile`] has before naga reads it.
+struct Generated {
+    ir: ir::Module,
+    spec: passes::Specialization,
+    shader: codegen::Shader,
+    warnings: Vec<lower::Warning>,
+}
+
+fn generate(scene: &scene::Scene, options: &CompileOptions) -> Result<Generated, Error> {
     let scene = options.apply(scene);
     let mut warnings = lower::warnings(&scene);
     let ir = lower::lower(&scene)?;
@@ -185,7 +191,6 @@ pub fn compile(scene: &scene::Scene, options: &CompileOptions) -> Result<Compile
         scene_name: options.scene_name.clone(),
         aov: options.aov,
         numerics: options.numerics,
-        live_values: options.live_values,
         ..Default::default()
     };
     let spec = passes::run(&traced, passes::PassOptions { aov: options.aov, ..options.passes }, options.numerics);
@@ -193,21 +198,76 @@ pub fn compile(scene: &scene::Scene, options: &CompileOptions) -> Result<Compile
         return Err(Error::Kernel(why));
     }
     let shader = codegen::generate(&traced, &spec, &codegen_options)?;
-    // The built-in templates' QR_TABLE rows go to the buffer as codegen
-    // computed them, without naga reading them again (tests/table.rs checks
-    // that the text spells the same values); a user's templates are
-    // validated whole.
-    let builtin = !options.templates.user && !shader.table.is_empty();
+    Ok(Generated { ir, spec, shader, warnings })
+}
+
+/// Validates a generated shader and reads its ABI.
+fn finish(generated: Generated, options: &CompileOptions) -> Result<Compiled, Error> {
+    let Generated { ir, spec, shader, warnings } = generated;
+    // The built-in templates' QR_TABLE and QR_VALUES rows go to their
+    // buffers as codegen computed them, without naga reading them again
+    // (tests/table.rs checks that the text spells the same values); a
+    // user's templates are validated whole.
+    let builtin = !options.templates.user && !(shader.table.is_empty() && shader.values.is_empty());
     let text = if builtin { shader.without_table_rows() } else { std::borrow::Cow::Borrowed(shader.wgsl.as_str()) };
     let validated = validate::validate(&text, "generated.wgsl")
         .map_err(|error| Error::generated(error, &shader, options.templates.user))?;
     let abi = if builtin {
-        abi::read_with_table(&validated.module, shader.table.iter().flatten().map(|x| x.to_bits()).collect())
+        abi::read_with_rows(&validated.module, bits(&shader.table), bits(&shader.values))
     } else {
         abi::read(&validated.module)
     }
     .map_err(|error| Error::Abi { error, user: options.templates.user })?;
     Ok(Compiled { ir, spec, shader, validated, abi, warnings })
+}
+
+/// Another frame of a compiled shader's job: the scene as that frame has it
+/// (another eye, say), compiled by the same options.
+#[derive(Debug)]
+pub enum Frame {
+    /// Its code is the compiled shader's: only its rows differ, formed in
+    /// f64 by the same lowering and passes, so it runs on the compiled
+    /// shader's pipeline with this ABI (the compiled one's, with the
+    /// frame's rows).
+    Rows {
+        /// The compiled shader's ABI with this frame's table and values.
+        abi: abi::Abi,
+        /// The frame's scene, lowered (what the reference renders).
+        ir: ir::Module,
+    },
+    /// Its code differs (a decision of the passes changed, or a baked value
+    /// did): a shader of its own.
+    Compiled(Box<Compiled>),
+}
+
+impl Compiled {
+    /// The shader's code: its text without the rows of QR_TABLE and
+    /// QR_VALUES. Two shaders with the same code share a pipeline.
+    pub fn code(&self) -> std::borrow::Cow<'_, str> {
+        self.shader.without_table_rows()
+    }
+
+    /// `scene` compiled by `options` as another frame of this shader: its
+    /// rows alone when its code is this shader's (the values that differ
+    /// are live), else a compile of its own. `options` should be the ones
+    /// this shader was compiled with.
+    pub fn frame(&self, scene: &scene::Scene, options: &CompileOptions) -> Result<Frame, Error> {
+        let generated = generate(scene, options)?;
+        if !options.templates.user && generated.shader.without_table_rows() == self.code() {
+            let abi = abi::Abi {
+                table: (!generated.shader.table.is_empty()).then(|| bits(&generated.shader.table)),
+                values: (!generated.shader.values.is_empty()).then(|| bits(&generated.shader.values)),
+                ..self.abi.clone()
+            };
+            return Ok(Frame::Rows { abi, ir: generated.ir });
+        }
+        Ok(Frame::Compiled(Box::new(finish(generated, options)?)))
+    }
+}
+
+/// Rows of vec4f as f32 bits, four a row.
+fn bits(rows: &[[f32; 4]]) -> Vec<u32> {
+    rows.iter().flatten().map(|x| x.to_bits()).collect()
 }
 
 /// A shader file (as `compile` wrote it, perhaps edited): validated, ABI read.
@@ -254,13 +314,24 @@ pub fn render_counted(
     abi: &abi::Abi,
     settings: gpu::RenderSettings,
 ) -> Result<Rendered, Error> {
+    render_on(gpu, &gpu::Pipeline::new(gpu, module, abi)?, abi, settings)
+}
+
+/// [`render_counted`] on a pipeline already built for the same code (a
+/// frame's [`Frame::Rows`] on its first frame's pipeline), with `abi`'s rows.
+pub fn render_on(
+    gpu: &gpu::Gpu,
+    pipeline: &gpu::Pipeline,
+    abi: &abi::Abi,
+    settings: gpu::RenderSettings,
+) -> Result<Rendered, Error> {
     let Some(plan) = plan(abi) else {
-        let pixels = gpu::render(gpu, module, abi, settings)?;
+        let pixels = gpu::render_on(gpu, pipeline, abi, settings)?;
         refuse_cut_trees(&pixels)?;
         let image = image_io::FloatImage { width: abi.width, height: abi.height, pixels };
         return Ok(Rendered { image, refined: None });
     };
-    let passes = gpu::render_adaptive(gpu, module, abi, settings, &mut |first, traced| plan.next(first, traced))?;
+    let passes = gpu::render_adaptive_on(gpu, pipeline, abi, settings, &mut |first, traced| plan.next(first, traced))?;
     adaptive_rendered(&plan, passes)
 }
 

@@ -3,7 +3,6 @@
 {% if camera == "pinhole" %}
 
 // The primary ray through sample offset s of pixel px (docs/semantics.md).
-{% if components %}
 // Each component is written about a pixel where it vanishes (the horizon,
 // the middle column), so that the differences are exact and a small
 // component keeps its digits.
@@ -13,13 +12,6 @@ fn primary_direction(px: vec2u, s: vec2f) -> vec3f {
     let z = {{ components[2] }};
     return normalize(vec3f(x, y, z));
 }
-{% else %}
-fn primary_direction(px: vec2u, s: vec2f) -> vec3f {
-    let x = (f32(px.x) + s.x) * {{ x_scale }} - 1.0;
-    let y = 1.0 - (f32(px.y) + s.y) * {{ y_scale }};
-    return normalize({{ forward }} + x * {{ right }} + y * {{ up }});
-}
-{% endif %}
 {% elif camera == "orthographic" %}
 
 // An orthographic camera (docs/semantics.md §3.2): every primary ray runs

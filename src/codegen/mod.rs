@@ -29,12 +29,6 @@ pub struct CodegenOptions {
     pub workgroup: [u32; 2],
     /// Emit a shader that writes this AOV instead of colour.
     pub aov: Option<crate::abi::Aov>,
-    /// Read the values an edit most often changes (colours, material
-    /// factors, lights, ambient, background, the camera's axes) from the
-    /// `qr_values` uniform instead of baking them ([`Shader::values`]):
-    /// `quadray watch` draws an edit of only those values with the
-    /// pipeline it has. Off for everything `compile` and `render` emit.
-    pub live_values: bool,
 }
 
 impl Default for CodegenOptions {
@@ -45,7 +39,6 @@ impl Default for CodegenOptions {
             numerics: Numerics::default(),
             workgroup: [8, 8],
             aov: None,
-            live_values: false,
         }
     }
 }
@@ -60,9 +53,12 @@ pub struct Shader {
     /// The rows of its QR_TABLE, exactly the values the text spells (empty
     /// without a table).
     pub table: Vec<[f32; 4]>,
-    /// The rows of the `qr_values` uniform (group 0, binding 3), with
-    /// [`CodegenOptions::live_values`]; empty otherwise.
+    /// The rows of the `qr_values` uniform (group 0, binding 3): the values
+    /// the binding pass made live ([`crate::passes::binding`]), exactly as
+    /// the text's QR_VALUES spells them; empty when every value is baked.
     pub values: Vec<[f32; 4]>,
+    /// The kind of value each row of [`Shader::values`] holds.
+    pub value_kinds: Vec<crate::passes::ValueKind>,
 }
 
 /// A run of generated lines rendered by one template.
@@ -77,17 +73,21 @@ pub struct Section {
 }
 
 impl Shader {
-    /// The text with the lines of QR_TABLE's rows blank (so every other line
-    /// keeps its number), for a caller that takes the rows from
-    /// [`Shader::table`] instead of parsing them again: naga spends most of
-    /// a large scene's compile reading such numbers.
+    /// The text with the lines of QR_TABLE's and QR_VALUES's rows blank (so
+    /// every other line keeps its number), for a caller that takes the rows
+    /// from [`Shader::table`] and [`Shader::values`] instead of parsing
+    /// them again: naga spends most of a large scene's compile reading such
+    /// numbers. It is the shader's code without its data: two shaders with
+    /// the same code run on one pipeline, each with its own rows.
     pub fn without_table_rows(&self) -> std::borrow::Cow<'_, str> {
-        let Some(rows) = self.sections.iter().find(|s| s.template == "table_rows.wgsl") else {
+        let rows: Vec<&Section> =
+            self.sections.iter().filter(|s| matches!(s.template, "table_rows.wgsl" | "values_rows.wgsl")).collect();
+        if rows.is_empty() {
             return std::borrow::Cow::Borrowed(&self.wgsl);
-        };
+        }
         let mut out = String::with_capacity(self.wgsl.len() / 2);
         for (i, line) in self.wgsl.split_inclusive('\n').enumerate() {
-            if rows.lines.contains(&(i + 1)) {
+            if rows.iter().any(|r| r.lines.contains(&(i + 1))) {
                 out.push('\n');
             } else {
                 out.push_str(line);
@@ -141,13 +141,14 @@ pub fn generate(module: &ir::Module, spec: &Specialization, options: &CodegenOpt
         user: options.templates.user,
     })?;
     let rows = crate::passes::table_rows(module, spec);
-    let (plan, values) = context::plan(module, spec, options, &rows);
+    let (plan, values, value_kinds) = context::plan(module, spec, options, &rows);
     let mut out =
         Writer { wgsl: String::new(), lines: 1, sections: Vec::new(), env: &env, user: options.templates.user };
     for (template, subject, ctx) in plan {
         out.render(template, subject, ctx)?;
     }
-    Ok(Shader { wgsl: out.wgsl, sections: out.sections, table: rows.into_iter().map(|r| r.values).collect(), values })
+    let table = rows.into_iter().map(|r| r.values).collect();
+    Ok(Shader { wgsl: out.wgsl, sections: out.sections, table, values, value_kinds })
 }
 
 fn source_name(err: &minijinja::Error) -> &'static str {

@@ -3,8 +3,9 @@
 use std::path::Path;
 
 /// Every template, in the order its sections appear in a shader.
-pub const NAMES: [&str; 10] = [
+pub const NAMES: [&str; 11] = [
     "prelude.wgsl",
+    "values_rows.wgsl",
     "quadric.wgsl",
     "object.wgsl",
     "table_rows.wgsl",
@@ -16,8 +17,9 @@ pub const NAMES: [&str; 10] = [
     "entry.wgsl",
 ];
 
-const BUILTIN: [&str; 10] = [
+const BUILTIN: [&str; 11] = [
     include_str!("../../templates/prelude.wgsl"),
+    include_str!("../../templates/values_rows.wgsl"),
     include_str!("../../templates/quadric.wgsl"),
     include_str!("../../templates/object.wgsl"),
     include_str!("../../templates/table_rows.wgsl"),

@@ -37,10 +37,28 @@ pub fn default_tile(info: &wgpu::AdapterInfo) -> u32 {
 
 /// Renders a validated module: the full image as linear RGBA f32, row-major.
 pub fn render(gpu: &Gpu, module: &naga::Module, abi: &Abi, settings: RenderSettings) -> Result<Vec<f32>, GpuError> {
-    let pipeline = create_pipeline(gpu, module, abi)?;
-    let table = table_resource(gpu, abi);
-    let extra = table_entry(table.as_ref());
-    let frame = run_tiles(gpu, &pipeline, abi.workgroup, abi.width, abi.height, settings, &extra, None)?;
+    render_on(gpu, &Pipeline::new(gpu, module, abi)?, abi, settings)
+}
+
+/// A quadray shader's compute pipeline, built once: every frame of the same
+/// code (the text without its rows, [`crate::codegen::Shader::without_table_rows`])
+/// runs on it, each with its own rows ([`Abi::table`], [`Abi::values`]).
+pub struct Pipeline {
+    pipeline: wgpu::ComputePipeline,
+}
+
+impl Pipeline {
+    /// Builds the pipeline of a validated module.
+    pub fn new(gpu: &Gpu, module: &naga::Module, abi: &Abi) -> Result<Self, GpuError> {
+        Ok(Self { pipeline: create_pipeline(gpu, module, abi)? })
+    }
+}
+
+/// Renders on a pipeline built for the same code, with `abi`'s rows.
+pub fn render_on(gpu: &Gpu, pipeline: &Pipeline, abi: &Abi, settings: RenderSettings) -> Result<Vec<f32>, GpuError> {
+    let rows = Rows::upload(gpu, abi);
+    let extra = rows.entries();
+    let frame = run_tiles(gpu, &pipeline.pipeline, abi.workgroup, abi.width, abi.height, settings, &extra, None)?;
     Ok(frame.pixels)
 }
 
@@ -60,9 +78,19 @@ pub fn render_adaptive(
     settings: RenderSettings,
     next: Next<'_>,
 ) -> Result<AdaptivePasses, GpuError> {
-    let pipeline = create_pipeline(gpu, module, abi)?;
-    let table = table_resource(gpu, abi);
-    Ok(adaptive_passes(gpu, &pipeline, PassShape::of(abi), &table_entry(table.as_ref()), settings, next, None)?.0)
+    render_adaptive_on(gpu, &Pipeline::new(gpu, module, abi)?, abi, settings, next)
+}
+
+/// [`render_adaptive`] on a pipeline built for the same code, with `abi`'s rows.
+pub fn render_adaptive_on(
+    gpu: &Gpu,
+    pipeline: &Pipeline,
+    abi: &Abi,
+    settings: RenderSettings,
+    next: Next<'_>,
+) -> Result<AdaptivePasses, GpuError> {
+    let rows = Rows::upload(gpu, abi);
+    Ok(adaptive_passes(gpu, &pipeline.pipeline, PassShape::of(abi), &rows.entries(), settings, next, None)?.0)
 }
 
 /// Device time of all the passes (with a timer), and wall time of the
@@ -196,7 +224,7 @@ pub fn time_render_adaptive(
 ) -> Result<(Timing, AdaptivePasses), GpuError> {
     let started = Instant::now();
     let pipeline = create_pipeline(gpu, module, abi)?;
-    let table = table_resource(gpu, abi);
+    let rows = Rows::upload(gpu, abi);
     let pipeline_seconds = started.elapsed().as_secs_f64();
     let timer = TileTimer::new(gpu);
     let source = if timer.is_some() { TimeSource::Timestamps } else { TimeSource::SubmitToCompletion };
@@ -204,7 +232,7 @@ pub fn time_render_adaptive(
     let mut last = None;
     for i in 0..warmup + runs.max(1) {
         let started = Instant::now();
-        let base = table_entry(table.as_ref());
+        let base = rows.entries();
         let (frame, times) =
             adaptive_passes(gpu, &pipeline, PassShape::of(abi), &base, settings, next, timer.as_ref())?;
         let seconds = times.device_s.map_or_else(|| started.elapsed().as_secs_f64(), |s| s + times.mark_s);
@@ -261,18 +289,39 @@ fn table_resource(gpu: &Gpu, abi: &Abi) -> Option<TableResource> {
     })
 }
 
-/// The bind group entry of the table, if any.
-fn table_entry(table: Option<&TableResource>) -> Vec<wgpu::BindGroupEntry<'_>> {
-    table
-        .map(|t| wgpu::BindGroupEntry {
+/// A shader's rows on the device: its table and its live values.
+struct Rows {
+    table: Option<TableResource>,
+    values: Option<wgpu::Buffer>,
+}
+
+impl Rows {
+    /// Uploads the rows `abi` carries.
+    fn upload(gpu: &Gpu, abi: &Abi) -> Self {
+        use wgpu::util::DeviceExt;
+        let values = abi.values.as_ref().map(|rows| {
+            gpu.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("qr_values"),
+                contents: bytemuck::cast_slice(rows),
+                usage: wgpu::BufferUsages::UNIFORM,
+            })
+        });
+        Self { table: table_resource(gpu, abi), values }
+    }
+
+    /// Their bind group entries.
+    fn entries(&self) -> Vec<wgpu::BindGroupEntry<'_>> {
+        let table = self.table.as_ref().map(|t| wgpu::BindGroupEntry {
             binding: crate::abi::TABLE_BINDING.1,
             resource: match t {
                 TableResource::Buffer(b) => b.as_entire_binding(),
                 TableResource::Texture(v) => wgpu::BindingResource::TextureView(v),
             },
-        })
-        .into_iter()
-        .collect()
+        });
+        let values = (self.values.as_ref())
+            .map(|b| wgpu::BindGroupEntry { binding: crate::abi::VALUES_BINDING.1, resource: b.as_entire_binding() });
+        table.into_iter().chain(values).collect()
+    }
 }
 
 /// One rendered frame and the device time it took.
@@ -537,8 +586,8 @@ pub fn time_render(
 ) -> Result<TimedRender, GpuError> {
     let started = Instant::now();
     let pipeline = create_pipeline(gpu, module, abi)?;
-    let table = table_resource(gpu, abi);
-    let extra = table_entry(table.as_ref());
+    let rows = Rows::upload(gpu, abi);
+    let extra = rows.entries();
     run_tiles(gpu, &pipeline, abi.workgroup, 1, 1, settings, &extra, None)?;
     let pipeline_seconds = started.elapsed().as_secs_f64();
     time_tiles(

@@ -118,6 +118,7 @@ impl GenericPipeline {
             workgroup: entry.workgroup_size,
             aov: None,
             table: None,
+            values: None,
             adaptive: None,
             flat: false,
             display: Default::default(),

@@ -100,6 +100,7 @@ impl Prepared {
             workgroup,
             aov: None,
             table: None,
+            values: None,
             adaptive: None,
             flat: false,
             display: Default::default(),

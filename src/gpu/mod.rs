@@ -12,8 +12,8 @@ mod timing;
 
 pub use device::{AdapterChoice, Gpu, GpuError};
 pub use dispatch::{
-    Frame, GPU_TILE, Next, RenderSettings, TimedRender, Timing, default_tile, render, render_adaptive, time_render,
-    time_render_adaptive,
+    Frame, GPU_TILE, Next, Pipeline, RenderSettings, TimedRender, Timing, default_tile, render, render_adaptive,
+    render_adaptive_on, render_on, time_render, time_render_adaptive,
 };
 pub use generic::{GenericPipeline, GenericScene};
 pub use kernel::{Dispatch, run_kernel, time_dispatch};

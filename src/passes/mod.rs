@@ -4,6 +4,7 @@
 //! [`PassOptions::none`] gives the unspecialised form: the general routine
 //! for every quadric, no bounds, every feature present.
 
+pub mod binding;
 mod bounds;
 pub mod bvh;
 mod classify;
@@ -21,6 +22,7 @@ mod table_layout;
 mod view;
 
 pub use crate::limits::{LANES, LOOP_ITERATIONS};
+pub use binding::{Binding, Job, ValueKind};
 pub use bounds::{Aabb, object_box, world_box};
 pub use classify::Form;
 pub use kernel::{
@@ -54,6 +56,8 @@ pub struct PassOptions {
     /// What the shader writes: the colour (None) or the primary ray's AOV,
     /// which traces no bounce and casts no shadow pass.
     pub aov: Option<crate::abi::Aov>,
+    /// What the render varies: which values are live ([`binding`]).
+    pub job: Job,
 }
 
 impl Default for PassOptions {
@@ -65,6 +69,7 @@ impl Default for PassOptions {
             kernel: KernelChoice::Auto,
             table: TableChoice::Auto,
             aov: None,
+            job: Job::Still,
         }
     }
 }
@@ -79,6 +84,7 @@ impl PassOptions {
             kernel: KernelChoice::Auto,
             table: TableChoice::Never,
             aov: None,
+            job: Job::Still,
         }
     }
 }
@@ -117,6 +123,8 @@ pub struct Specialization {
     pub primary: PrimaryRay,
     /// Where the primary rays start: the eye, the view's plane or the lens.
     pub rays: Rays,
+    /// Which values are baked and which are read from `qr_values`.
+    pub binding: Binding,
 }
 
 /// The span helpers a shader's routines call, by the forms the passes
@@ -170,7 +178,7 @@ impl Specialization {
 /// One line of a pass's log.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct PassEntry {
-    /// The pass's name: `classify`, `bounds`, `prune`, `routines`, `shading`, `table`, `kernel` or `primary`.
+    /// The pass's name: `binding`, `classify`, `bounds`, `prune`, `routines`, `shading`, `table`, `kernel` or `primary`.
     pub pass: &'static str,
     /// What it decided about: a quadric, an object or a feature.
     pub subject: String,
@@ -185,6 +193,7 @@ pub struct PassEntry {
 /// routine, no box, every feature) and logs nothing.
 pub fn run(module: &ir::Module, options: PassOptions, numerics: Numerics) -> Specialization {
     let mut log = Vec::new();
+    let binding = binding::decide(options.job, &mut log);
     let forms = classify::classify(module, options.classify, &mut log);
     let bounds = bounds::bound(module, options.bounds, &mut log);
     let solids = solid::decide(module, &mut log);
@@ -232,5 +241,6 @@ pub fn run(module: &ir::Module, options: PassOptions, numerics: Numerics) -> Spe
         solids,
         primary,
         rays,
+        binding,
     }
 }

@@ -45,7 +45,7 @@ fn is_page(path: &Path) -> bool {
 /// The page's data for a scene: compiled for colour and for the id view.
 pub(super) fn page_data(scene: &Path, overrides: &SceneOverrides) -> Result<quadray::page::PageData, Failure> {
     let colour = compile_scene(scene, overrides, None)?;
-    let id = compile_scene_with(scene, overrides, Some(quadray::Aov::Id), false, false)?;
+    let id = compile_scene_with(scene, overrides, Some(quadray::Aov::Id), false, overrides.live.into())?;
     let name = scene.file_name().map_or_else(|| scene.display().to_string(), |n| n.to_string_lossy().into_owned());
     Ok(quadray::page::PageData::new(&name, &colour, &id))
 }

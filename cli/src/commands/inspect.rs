@@ -56,7 +56,7 @@ pub fn run(args: InspectArgs) -> Result<(), Failure> {
         let unspecialized =
             // The same scene again: its warnings were printed once already.
             (!args.overrides.no_specialize)
-                .then(|| compile_scene_with(&args.scene, &general, None, false, false))
+                .then(|| compile_scene_with(&args.scene, &general, None, false, general.live.into()))
                 .transpose()?;
         let mut report = quadray::inspect::report(&compiled, unspecialized.as_ref(), &args.scene.display().to_string());
         if args.measure {

@@ -110,6 +110,31 @@ pub struct SceneOverrides {
     /// not traced (the scene's min_weight; 0 traces the whole tree).
     #[arg(long, value_name = "W")]
     pub min_weight: Option<f64>,
+    /// Which values the shader reads from its qr_values rows instead of
+    /// baking them (docs/semantics.md §10): none (still), those an edit
+    /// most often changes (draft), or the camera and every position
+    /// measured from the eye (camera), so that another eye renders with
+    /// the same pipeline.
+    #[arg(long, value_enum, value_name = "JOB", default_value_t = LiveArg::Still)]
+    pub live: LiveArg,
+}
+
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, clap::ValueEnum)]
+pub enum LiveArg {
+    #[default]
+    Still,
+    Draft,
+    Camera,
+}
+
+impl From<LiveArg> for quadray::passes::Job {
+    fn from(l: LiveArg) -> Self {
+        match l {
+            LiveArg::Still => Self::Still,
+            LiveArg::Draft => Self::Draft,
+            LiveArg::Camera => Self::Camera,
+        }
+    }
 }
 
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, clap::ValueEnum)]
@@ -398,18 +423,18 @@ fn compile_scene(
     overrides: &SceneOverrides,
     aov: Option<quadray::Aov>,
 ) -> Result<quadray::Compiled, Failure> {
-    compile_scene_with(path, overrides, aov, true, false)
+    compile_scene_with(path, overrides, aov, true, overrides.live.into())
 }
 
 /// [`compile_scene`], printing the scene's warnings only when asked (a
-/// second compile of the same scene, for another AOV, does not), with the
-/// live values of `watch`'s draft shader when asked.
+/// second compile of the same scene, for another AOV, does not), for `job`
+/// (the values it keeps live: `watch`'s draft, say).
 fn compile_scene_with(
     path: &Path,
     overrides: &SceneOverrides,
     aov: Option<quadray::Aov>,
     print_warnings: bool,
-    live_values: bool,
+    job: quadray::passes::Job,
 ) -> Result<quadray::Compiled, Failure> {
     let source = read_input(path)?;
     let templates = match &overrides.templates {
@@ -439,11 +464,11 @@ fn compile_scene_with(
                 kernel: overrides.kernel.into(),
                 // --no-specialize tabulates nothing unless asked to.
                 table: if overrides.table == TableArg::Auto { base.table } else { overrides.table.into() },
+                job,
                 ..base
             }
         },
         numerics: overrides.numerics(),
-        live_values,
     };
     let compiled = quadray::compile_source(&source, &path.display().to_string(), &options)?;
     for w in compiled.warnings.iter().filter(|_| print_warnings) {

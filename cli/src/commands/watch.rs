@@ -181,7 +181,7 @@ fn compiled_event(args: &WatchArgs, version: u64) -> Result<(String, String), Fa
     data.version = version;
     data.watch = true;
     if !args.no_draft {
-        let draft = compile_scene_with(&args.scene, &args.overrides, None, false, true)?;
+        let draft = compile_scene_with(&args.scene, &args.overrides, None, false, quadray::passes::Job::Draft)?;
         if draft.shader.values.len() <= MAX_VALUES {
             data.draft = Some(quadray::page::PageShader::new(&draft));
         }

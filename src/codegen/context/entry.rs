@@ -4,6 +4,7 @@ use super::super::CodegenOptions;
 use super::super::literal::{f32_literal, vec3_literal};
 use super::Live;
 use crate::ir;
+use crate::passes::ValueKind;
 use crate::passes::{KernelForm, Rays, Specialization};
 use minijinja::Value;
 use serde::Serialize;
@@ -14,9 +15,8 @@ struct EntryCtx {
     /// The primary direction's scale per pixel (the plain form).
     x_scale: String,
     y_scale: String,
-    /// Each component about its zero line (passes::primary), or None for
-    /// the plain form a draft keeps.
-    components: Option<[String; 3]>,
+    /// Each component about its zero line (passes::primary), baked or live.
+    components: [String; 3],
     forward: String,
     right: String,
     up: String,
@@ -88,16 +88,22 @@ pub(super) fn entry(
         0.0 => "0.0".to_string(),
         v => f32_literal(v),
     };
+    // The eye is the tracing frame's origin, zero in the eye's frame; in the
+    // world frame it is a position like any other.
+    let eye =
+        if cam.eye == glam::DVec3::ZERO { vec3_literal(cam.eye) } else { live.vec3(ValueKind::Placement, cam.eye) };
     let ctx = EntryCtx {
         x_scale: f32_literal(2.0 / w),
         y_scale: f32_literal(2.0 / h),
-        // A draft's camera is live: it keeps the form of forward, right and up.
-        components: (!live.on).then(|| spec.primary.components.map(|c| component_expr(&c))),
-        forward: live.vec3(cam.forward),
-        right: live.vec3(right),
-        up: live.vec3(up),
-        eye: vec3_literal(cam.eye),
-        eye_plus: if cam.eye == glam::DVec3::ZERO { String::new() } else { format!("{} + ", vec3_literal(cam.eye)) },
+        components: match (rays, live.on(ValueKind::CameraAxes)) {
+            (Rays::Pinhole, true) => spec.primary.components.map(|c| live_component_expr(live, &c)),
+            _ => spec.primary.components.map(|c| component_expr(&c)),
+        },
+        forward: live.vec3(ValueKind::CameraAxes, cam.forward),
+        right: live.vec3(ValueKind::CameraAxes, right),
+        up: live.vec3(ValueKind::CameraAxes, up),
+        eye: eye.clone(),
+        eye_plus: if eye == "vec3f(0.0f, 0.0f, 0.0f)" { String::new() } else { format!("{eye} + ") },
         camera: match rays {
             Rays::Orthographic => "orthographic",
             Rays::Lens => "lens",
@@ -105,17 +111,17 @@ pub(super) fn entry(
         },
         lens_radius: f32_literal(radius),
         focal_distance: f32_literal(focus),
-        lens_right: vec3_literal(cam.right * radius),
-        lens_up: vec3_literal(cam.up * radius),
-        focal_forward: vec3_literal(cam.forward * focus),
-        focal_right: vec3_literal(right * focus),
-        focal_up: vec3_literal(up * focus),
+        lens_right: lens_axis(live, lens.is_some(), cam.right * radius),
+        lens_up: lens_axis(live, lens.is_some(), cam.up * radius),
+        focal_forward: lens_axis(live, lens.is_some(), cam.forward * focus),
+        focal_right: lens_axis(live, lens.is_some(), right * focus),
+        focal_up: lens_axis(live, lens.is_some(), up * focus),
         trace: if looped { "trace" } else { "trace_0" },
         alpha: if spec.kernel.marks_cuts { "select(1.0, 0.0, qr_cut)" } else { "1.0" },
         samples,
         inv_samples: f32_literal(1.0 / f64::from(samples)),
         cone: (spec.features.filtered_textures && options.aov.is_none())
-            .then(|| live.scalar(module.image.cone_spread(cam, samples))),
+            .then(|| live.scalar(ValueKind::CameraAxes, module.image.cone_spread(cam, samples))),
         cone_start: start(samples),
         cone_start_adaptive: match module.image.cone_start(cam, 1) {
             0.0 => "0.0".to_string(),
@@ -124,7 +130,7 @@ pub(super) fn entry(
         adaptive: spec.kernel.adaptive.is_some(),
         flat: spec.kernel.flat,
         cone_one: (spec.features.filtered_textures && spec.kernel.adaptive.is_some())
-            .then(|| live.scalar(module.image.cone_spread(cam, 1))),
+            .then(|| live.scalar(ValueKind::CameraAxes, module.image.cone_spread(cam, 1))),
         key_mask: format!("0x{:X}", (1u32 << ir::KEY_BITS) - 1),
         refine_row: crate::abi::REFINE_ROW,
         cuts: spec.kernel.marks_cuts,
@@ -141,6 +147,25 @@ pub(super) fn entry(
         scene_lights: f32_literal(module.lights.iter().map(ir::Light::share).sum::<f64>().round()),
     };
     ("entry.wgsl", None, Value::from_serialize(&ctx))
+}
+
+/// A lens's axis, or the plane in focus's: baked with the camera, live with
+/// it. Only a lens's rays read them, so only they take rows.
+fn lens_axis(live: &mut Live, lens: bool, v: glam::DVec3) -> String {
+    if lens { live.vec3(ValueKind::CameraAxes, v) } else { vec3_literal(v) }
+}
+
+/// [`component_expr`] with its numbers live: every term kept (a zero
+/// coefficient of one eye is not zero at the next), its slopes and value
+/// in one row, (α, β, value, 0), and its zero line's point in the next,
+/// (X₀ whole, X₀ fraction, Y₀ whole, Y₀ fraction).
+fn live_component_expr(live: &mut Live, c: &crate::passes::Component) -> String {
+    let slope = live.row4(ValueKind::CameraAxes, [c.alpha, c.beta, c.value, 0.0]);
+    let zero = live.row4(ValueKind::CameraAxes, [c.x0.0, c.x0.1, c.y0.0, c.y0.1]);
+    format!(
+        "qr_values[{slope}].x * ((f32(px.x) - qr_values[{zero}].x) + (s.x - qr_values[{zero}].y)) + \
+         qr_values[{slope}].y * ((f32(px.y) - qr_values[{zero}].z) + (s.y - qr_values[{zero}].w)) + qr_values[{slope}].z"
+    )
 }
 
 /// One component of the primary direction, about its zero line

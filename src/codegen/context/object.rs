@@ -1,10 +1,9 @@
 //! object.wgsl: each object's nearest crossing and its inside test.
 
-use super::super::literal::vec3_literal;
-use super::{Names, Plan, tabulated};
+use super::{Live, Names, Plan, tabulated};
 use crate::ir;
-use crate::passes::Specialization;
 use crate::passes::solid::Cond;
+use crate::passes::{Specialization, ValueKind};
 use minijinja::Value;
 use serde::Serialize;
 
@@ -32,7 +31,7 @@ struct ObjectCtx {
 }
 
 /// One section per object: its nearest crossing, and its inside test if needed.
-pub(super) fn objects(module: &ir::Module, spec: &Specialization, names: &Names) -> Plan {
+pub(super) fn objects(module: &ir::Module, spec: &Specialization, names: &Names, live: &mut Live) -> Plan {
     let mut plan = Plan::new();
     for ((oi, object), ids) in module.objects.iter().enumerate().zip(module.quadric_ids()) {
         let ids: Vec<usize> = ids.collect();
@@ -75,7 +74,7 @@ pub(super) fn objects(module: &ir::Module, spec: &Specialization, names: &Names)
             quadrics: ids,
             kind,
             bounds: spec.bounds[oi]
-                .map(|b| [vec3_literal(glam::DVec3::from_array(b.min)), vec3_literal(glam::DVec3::from_array(b.max))]),
+                .map(|b| [b.min, b.max].map(|corner| live.vec3(ValueKind::Placement, glam::DVec3::from_array(corner)))),
         };
         plan.push(("object.wgsl", Some(object.name.clone()), Value::from_serialize(&ctx)));
     }

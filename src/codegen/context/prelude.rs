@@ -15,6 +15,10 @@ struct PreludeCtx {
     scene: String,
     /// The eye's world position when the shader traces in its frame.
     eye: Option<String>,
+    /// The eye moves (its position is a live value): the header names none.
+    moving_eye: bool,
+    /// The kinds of value read from qr_values, in words (empty: none).
+    live: String,
     width: String,
     height: String,
     samples: String,
@@ -51,6 +55,12 @@ pub(super) fn prelude(
         version: env!("CARGO_PKG_VERSION"),
         scene: comment_text(&options.scene_name),
         eye: (o != glam::DVec3::ZERO).then(|| format!("({}, {}, {})", o.x, o.y, o.z)),
+        moving_eye: spec.binding.is_live(crate::passes::ValueKind::Placement),
+        live: if values == 0 {
+            String::new()
+        } else {
+            spec.binding.live_kinds().map(|k| k.name()).collect::<Vec<_>>().join(", ")
+        },
         width: u32_literal(module.image.width),
         height: u32_literal(module.image.height),
         samples: u32_literal(module.image.samples),

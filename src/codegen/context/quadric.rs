@@ -2,9 +2,9 @@
 
 use super::super::CodegenOptions;
 use super::super::literal::{f32_literal, linear_combination, vec3_literal};
-use super::{Names, Plan, tabulated};
+use super::{Live, Names, Plan, plus, tabulated};
 use crate::ir::{self, Coeffs};
-use crate::passes::{Form, Principal, Specialization};
+use crate::passes::{Form, Principal, Specialization, ValueKind};
 use minijinja::Value;
 use serde::Serialize;
 
@@ -48,7 +48,13 @@ struct QuadricCtx {
 }
 
 /// One section per quadric, numbered across the scene.
-pub(super) fn quadrics(module: &ir::Module, spec: &Specialization, options: &CodegenOptions, names: &Names) -> Plan {
+pub(super) fn quadrics(
+    module: &ir::Module,
+    spec: &Specialization,
+    options: &CodegenOptions,
+    names: &Names,
+    live: &mut Live,
+) -> Plan {
     let mut plan = Plan::new();
     for ((oi, object), ids) in module.objects.iter().enumerate().zip(module.quadric_ids()) {
         if tabulated(spec, oi) {
@@ -57,7 +63,8 @@ pub(super) fn quadrics(module: &ir::Module, spec: &Specialization, options: &Cod
         for ((si, q), id) in object.quadrics.iter().enumerate().zip(ids) {
             let form = &spec.forms[oi][si];
             let with_value = spec.inside_tests[oi] || spec.refined.contains(&id);
-            let ctx = quadric_ctx(id, &names.objects[oi], si + 1, q, form, with_value, spec.principal[oi][si].as_ref());
+            let principal = spec.principal[oi][si].as_ref();
+            let ctx = quadric_ctx(id, &names.objects[oi], si + 1, q, form, with_value, principal, live);
             let ctx = QuadricCtx { naive_roots: options.numerics.roots == crate::passes::Roots::Naive, ..ctx };
             plan.push(("quadric.wgsl", Some(object.name.clone()), Value::from_serialize(&ctx)));
         }
@@ -73,14 +80,28 @@ fn quadric_ctx(
     form: &Form,
     with_value: bool,
     principal: Option<&Principal>,
+    live: &mut Live,
 ) -> QuadricCtx {
     let Coeffs { xx, yy, zz, xy, xz, yz, x, y, z, c } = q.coeffs;
     let l = glam::DVec3::new(x, y, z) / 2.0;
+    // What a move of the eye changes: the linear part and the constant (the
+    // quadratic part stays), one row each when positions are live.
+    let moved = live.on(ValueKind::Placement);
+    let uses_l = principal.is_none()
+        && (matches!(form, Form::Plane | Form::AxisAligned) || (*form == Form::General && with_value));
+    let (live_l, live_c) = if moved && uses_l {
+        (live.components(ValueKind::Placement, l), Some(live.scalar(ValueKind::Placement, c)))
+    } else {
+        (None, None)
+    };
     // f(p) = p·(g + l) + c with g = Q p + l.
-    let value = |p: &str| {
-        let g_plus_l = if l == glam::DVec3::ZERO { "g".to_string() } else { format!("g + {}", vec3_literal(l)) };
-        let dot = format!("dot({g_plus_l}, {p})");
-        linear_combination(&[(1.0, &dot), (c, "")])
+    let value = |p: &str| match (&live_l, &live_c) {
+        (Some(l), Some(c)) => format!("dot(g + vec3f({}), {p}) + {c}", l.join(", ")),
+        _ => {
+            let g_plus_l = if l == glam::DVec3::ZERO { "g".to_string() } else { format!("g + {}", vec3_literal(l)) };
+            let dot = format!("dot({g_plus_l}, {p})");
+            linear_combination(&[(1.0, &dot), (c, "")])
+        }
     };
     let mut ctx = QuadricCtx {
         id,
@@ -96,10 +117,10 @@ fn quadric_ctx(
     };
     if let (Form::AxisAligned | Form::General, Some(pr)) = (form, principal) {
         ctx.form = "centred";
-        ctx.centre = vec3_literal(pr.centre);
+        ctx.centre = live.vec3(ValueKind::Placement, pr.centre);
         ctx.scales = vec3_literal(pr.scales);
-        ctx.linear = vec3_literal(pr.linear);
-        ctx.constant = f32_literal(pr.constant);
+        ctx.linear = live.vec3(ValueKind::Placement, pr.linear);
+        ctx.constant = live.scalar(ValueKind::Placement, pr.constant);
         if *form == Form::General {
             let mat = |m: glam::DMat3| {
                 format!("mat3x3f({}, {}, {})", vec3_literal(m.x_axis), vec3_literal(m.y_axis), vec3_literal(m.z_axis))
@@ -113,15 +134,19 @@ fn quadric_ctx(
     match *form {
         Form::Sphere { center, radius_sq, .. } => {
             ctx.form = "sphere";
-            ctx.center = vec3_literal(glam::DVec3::from_array(center));
+            ctx.center = live.vec3(ValueKind::Placement, glam::DVec3::from_array(center));
             ctx.radius_sq = f32_literal(radius_sq);
         }
         Form::Slab { normal, middle, half } => {
             ctx.form = "slab";
             let n = glam::DVec3::from_array(normal);
+            let live_middle = moved.then(|| live.scalar(ValueKind::Placement, middle));
             let along = |v: &str| {
                 let (x, y, z) = (format!("{v}.x"), format!("{v}.y"), format!("{v}.z"));
-                linear_combination(&[(n.x, &x), (n.y, &y), (n.z, &z), (-middle, "")])
+                match &live_middle {
+                    Some(m) => format!("{} - {m}", linear_combination(&[(n.x, &x), (n.y, &y), (n.z, &z)])),
+                    None => linear_combination(&[(n.x, &x), (n.y, &y), (n.z, &z), (-middle, "")]),
+                }
             };
             ctx.normal = vec3_literal(n);
             ctx.along_d = linear_combination(&[(n.x, "d.x"), (n.y, "d.y"), (n.z, "d.z")]);
@@ -134,16 +159,19 @@ fn quadric_ctx(
             let m = q.coeffs.to_matrix();
             let cols: Vec<String> = (0..3).map(|i| vec3_literal(m.col(i).truncate())).collect();
             ctx.matrix = format!("mat3x3f({})", cols.join(", "));
-            ctx.linear = vec3_literal(l);
-            ctx.constant = f32_literal(c);
+            ctx.linear = live.vec3(ValueKind::Placement, l);
+            ctx.constant = live.scalar(ValueKind::Placement, c);
         }
         Form::Plane | Form::AxisAligned => {
             ctx.form = if *form == Form::Plane { "plane" } else { "axis_aligned" };
-            ctx.grad = [
-                linear_combination(&[(xx, "p.x"), (xy / 2.0, "p.y"), (xz / 2.0, "p.z"), (l.x, "")]),
-                linear_combination(&[(xy / 2.0, "p.x"), (yy, "p.y"), (yz / 2.0, "p.z"), (l.y, "")]),
-                linear_combination(&[(xz / 2.0, "p.x"), (yz / 2.0, "p.y"), (zz, "p.z"), (l.z, "")]),
-            ];
+            let rows = [[xx, xy / 2.0, xz / 2.0], [xy / 2.0, yy, yz / 2.0], [xz / 2.0, yz / 2.0, zz]];
+            ctx.grad = [0, 1, 2].map(|i| {
+                let [a, b, c] = rows[i];
+                match &live_l {
+                    Some(l) => plus(linear_combination(&[(a, "p.x"), (b, "p.y"), (c, "p.z")]), &l[i]),
+                    None => linear_combination(&[(a, "p.x"), (b, "p.y"), (c, "p.z"), (l[i], "")]),
+                }
+            });
             ctx.a = linear_combination(&[
                 (xx, "d.x * d.x"),
                 (yy, "d.y * d.y"),

@@ -6,7 +6,7 @@ use super::super::literal::{f32_literal, vec3_literal};
 use super::{Live, Names, tabulated};
 use crate::ir;
 use crate::limits::MAX_SWITCH_CASES;
-use crate::passes::{CaseColour, Specialization};
+use crate::passes::{CaseColour, Specialization, ValueKind};
 use crate::terms::{self, Field, Term, Value as TermValue};
 use minijinja::Value;
 use serde::Serialize;
@@ -185,6 +185,7 @@ pub(super) fn shading(
 }
 
 fn light_ctx(index: usize, light: &ir::Light, live: &mut Live) -> LightCtx {
+    use ValueKind::{LightColour as Tint, LightPlace as Place, LightPlace as Direction};
     let mut ctx = LightCtx {
         index,
         number: index + 1,
@@ -199,18 +200,19 @@ fn light_ctx(index: usize, light: &ir::Light, live: &mut Live) -> LightCtx {
     };
     match *light {
         ir::Light::Point { position, color } => {
-            (ctx.position, ctx.color) = (live.vec3(position), live.vec3(color));
+            (ctx.position, ctx.color) = (live.vec3(Place, position), live.vec3(Tint, color));
         }
         ir::Light::Directional { to_light, color } => {
-            (ctx.kind, ctx.to_light, ctx.color) = ("directional", live.vec3(to_light), live.vec3(color));
+            (ctx.kind, ctx.to_light, ctx.color) =
+                ("directional", live.vec3(Direction, to_light), live.vec3(Tint, color));
         }
         ir::Light::Spot { position, axis, cos_cone, cos_hotspot, color } => {
-            (ctx.kind, ctx.position, ctx.color) = ("spot", live.vec3(position), live.vec3(color));
+            (ctx.kind, ctx.position, ctx.color) = ("spot", live.vec3(Place, position), live.vec3(Tint, color));
             (ctx.axis, ctx.cos_cone, ctx.cos_hotspot) =
                 (vec3_literal(axis), f32_literal(cos_cone), f32_literal(cos_hotspot));
         }
         ir::Light::Cell { corner, edges, color, .. } => {
-            (ctx.kind, ctx.position, ctx.color) = ("cell", live.vec3(corner), live.vec3(color));
+            (ctx.kind, ctx.position, ctx.color) = ("cell", live.vec3(Place, corner), live.vec3(Tint, color));
             (ctx.axis, ctx.edge) = (vec3_literal(edges[0]), vec3_literal(edges[1]));
         }
     }
@@ -237,9 +239,9 @@ fn surface_fields(features: &crate::passes::Features) -> Vec<SurfaceFieldCtx> {
 /// uniform buffer, the rest are literals.
 fn term_value(field: &Field, value: TermValue, live: &mut Live) -> String {
     match (value, field.live) {
-        (TermValue::Scalar(x), terms::Live::Live) => live.scalar(x),
+        (TermValue::Scalar(x), terms::Live::Live) => live.scalar(ValueKind::Factor, x),
         (TermValue::Scalar(x), terms::Live::Literal) => f32_literal(x),
-        (TermValue::Colour(c), terms::Live::Live) => live.vec3(c),
+        (TermValue::Colour(c), terms::Live::Live) => live.vec3(ValueKind::Factor, c),
         (TermValue::Colour(c), terms::Live::Literal) => vec3_literal(c),
     }
 }
@@ -257,15 +259,15 @@ fn color_expr(colour: CaseColour, filtered: bool, live: &mut Live) -> String {
         None => "fp".to_string(),
     };
     match colour {
-        CaseColour::Solid(c) => live.vec3(c),
+        CaseColour::Solid(c) => live.vec3(ValueKind::Colour, c),
         CaseColour::Checker { linear, inset, size, phase, even, odd } => format!(
             "checker{}({}, {}, {}, {}, {}{})",
             if filtered { "_box" } else { "" },
             point(inset, linear),
             f32_literal(size),
-            vec3_literal(phase),
-            live.vec3(even),
-            live.vec3(odd),
+            live.vec3(ValueKind::Placement, phase),
+            live.texture_colour(even),
+            live.texture_colour(odd),
             if filtered { format!(", {}", footprint(linear)) } else { String::new() }
         ),
         CaseColour::Stripes { linear, inset, axis, width, phase, even, odd } => {
@@ -276,9 +278,9 @@ fn color_expr(colour: CaseColour, filtered: bool, live: &mut Live) -> String {
                 if filtered { "_box" } else { "" },
                 point(inset, linear),
                 f32_literal(width),
-                f32_literal(phase),
-                live.vec3(even),
-                live.vec3(odd),
+                live.scalar(ValueKind::Placement, phase),
+                live.texture_colour(even),
+                live.texture_colour(odd),
                 if filtered { format!(", {fp}.step.{axis}, {fp}.w.{axis}, fp.taps") } else { String::new() }
             )
         }
@@ -307,7 +309,7 @@ fn surface_cases(module: &ir::Module, spec: &Specialization, names: &Names, live
             let objects = objects.join(", ");
             let mut fields = vec![color_expr(case.colour, features.filtered_textures, live)];
             if spec.kernel.flat {
-                fields.push(live.vec3(m.surface.mean()));
+                fields.push(live.vec3(ValueKind::Colour, m.surface.mean()));
             }
             for &term in &features.terms {
                 let values = m.terms.values(term).into_iter();

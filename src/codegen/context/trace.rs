@@ -4,7 +4,7 @@ use super::super::CodegenOptions;
 use super::super::literal::{f32_literal, u32_literal};
 use super::{Live, Plan};
 use crate::ir;
-use crate::passes::{KernelForm, Specialization};
+use crate::passes::{KernelForm, Specialization, ValueKind};
 use crate::terms::Term;
 use minijinja::Value;
 use serde::Serialize;
@@ -73,7 +73,7 @@ pub(super) fn trace(module: &ir::Module, spec: &Specialization, options: &Codege
         return Plan::new();
     }
     let features = &spec.features;
-    let ambient = (module.ambient != glam::DVec3::ZERO).then(|| live.vec3(module.ambient));
+    let ambient = (module.ambient != glam::DVec3::ZERO).then(|| live.vec3(ValueKind::Sky, module.ambient));
     let common = TraceCommon {
         cast: spec.kernel.casts,
         lights: module.lights.len(),
@@ -81,7 +81,7 @@ pub(super) fn trace(module: &ir::Module, spec: &Specialization, options: &Codege
         direct: features.shadows,
         min_weight: f32_literal(module.min_weight),
         objects: !module.objects.is_empty(),
-        background: live.vec3(module.background),
+        background: live.vec3(ValueKind::Sky, module.background),
         mirror: features.has(Term::Mirror),
         dielectric: features.has(Term::Dielectric),
         metal: features.has(Term::Metal),
