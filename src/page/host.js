@@ -154,8 +154,8 @@
     if (state.programs.has(kind)) return state.programs.get(kind);
     const shader = data[kind];
     const device = await getDevice();
-    const reused = state.pipelines.has(shader.wgsl);
-    const { pipeline, ms } = await pipelineOf(device, shader.wgsl, shader.entry, data.scene + " (" + kind + ")");
+    const reused = state.pipelines.has(shader.code);
+    const { pipeline, ms } = await pipelineOf(device, shader.code, shader.entry, data.scene + " (" + kind + ")");
     if (data !== state.data) throw new Superseded();
     const made = {
       pipeline,
@@ -476,22 +476,24 @@
     $("wgsl").textContent = data.colour.wgsl;
     $("wgsl-lines").textContent = String(data.colour.wgsl.split("\n").length - 1);
     // Only the shaders of this data stay cached.
-    const keep = new Set([data.colour.wgsl, data.id.wgsl, data.draft && data.draft.wgsl]);
+    // Pipelines are keyed by code, the text without its rows: a draft
+    // after an edit of live values only has the code it had.
+    const keep = new Set([data.colour.code, data.id.code, data.draft && data.draft.code]);
     for (const wgsl of [...state.pipelines.keys()]) if (!keep.has(wgsl)) state.pipelines.delete(wgsl);
     try {
       // An edit of values only: the draft pipeline is there, the baked one
       // is not. Draw the draft first, then the baked picture.
-      if (data.draft && state.pipelines.has(data.draft.wgsl) && !state.pipelines.has(data.colour.wgsl)) {
+      if (data.draft && state.pipelines.has(data.draft.code) && !state.pipelines.has(data.colour.code)) {
         // The baked pipeline compiles while the draft draws.
         const device = await getDevice();
-        pipelineOf(device, data.colour.wgsl, data.colour.entry, data.scene + " (colour)").catch(() => {});
+        pipelineOf(device, data.colour.code, data.colour.entry, data.scene + " (colour)").catch(() => {});
         await renderColour("draft");
       }
       await renderColour("colour");
       // Ready for the next edit: the draft's pipeline, made while idle.
-      if (data.draft && !state.pipelines.has(data.draft.wgsl)) {
+      if (data.draft && !state.pipelines.has(data.draft.code)) {
         const device = await getDevice();
-        pipelineOf(device, data.draft.wgsl, data.draft.entry, data.scene + " (draft)").catch(() => {});
+        pipelineOf(device, data.draft.code, data.draft.entry, data.scene + " (draft)").catch(() => {});
       }
     } catch (e) {
       if (!(e instanceof Superseded)) fail(e.message);

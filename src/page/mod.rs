@@ -26,8 +26,12 @@ pub enum PageError {
 /// One shader as the page runs it.
 #[derive(Debug, Clone, Serialize)]
 pub struct PageShader {
-    /// The compiled WGSL, exactly as `compile` writes it.
+    /// The compiled WGSL, exactly as `compile` writes it (what the page shows).
     pub wgsl: String,
+    /// Its code, the text without the rows of QR_TABLE and QR_VALUES (which
+    /// come as `table` and `values`): what the page builds a pipeline from,
+    /// and keys it by, so that frames and edits of live values reuse it.
+    pub code: String,
     /// The compute entry point.
     pub entry: String,
     /// Its workgroup size.
@@ -74,6 +78,7 @@ impl PageShader {
         let values = &compiled.shader.values;
         Self {
             wgsl: compiled.shader.wgsl.clone(),
+            code: compiled.code().into_owned(),
             entry: compiled.abi.entry_point.clone(),
             workgroup: compiled.abi.workgroup,
             table: compiled.abi.table.as_ref().map(|rows| encode(&mut rows.iter().copied())),
