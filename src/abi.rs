@@ -246,21 +246,14 @@ pub enum AbiError {
 /// assert_eq!(abi.aov, None); // no QR_AOV: colour
 /// ```
 pub fn read(module: &Module) -> Result<Abi, AbiError> {
-    read_rows_from(module, None, None)
+    read_rows_from(module, None)
 }
 
 /// Reads the ABI of a module validated without its QR_TABLE and QR_VALUES
 /// rows, which the caller has already (f32 bits, four a row; empty: the
 /// shader has none).
 pub fn read_with_rows(module: &Module, table: Vec<u32>, values: Vec<u32>) -> Result<Abi, AbiError> {
-    let given = |rows: Vec<u32>| if rows.is_empty() { Given::None } else { Given::Rows(rows) };
-    read_rows_from(module, Some(given(table)), Some(given(values)))
-}
-
-/// Rows a caller already has for a constant the text leaves blank.
-enum Given {
-    None,
-    Rows(Vec<u32>),
+    read_rows_from(module, Some([table, values]))
 }
 
 /// The rows of the constant `name`, an `array<vec4f, N>` of numbers, as
@@ -293,7 +286,9 @@ fn bound_at(module: &Module, at: (u32, u32)) -> Option<&naga::GlobalVariable> {
         .map(|(_, g)| g)
 }
 
-fn read_rows_from(module: &Module, table: Option<Given>, values: Option<Given>) -> Result<Abi, AbiError> {
+/// `given`: QR_TABLE's and QR_VALUES's rows as the caller has them (empty:
+/// none), or None to read them from the module.
+fn read_rows_from(module: &Module, given: Option<[Vec<u32>; 2]>) -> Result<Abi, AbiError> {
     let find = |name: &'static str| module.constants.iter().find(|(_, c)| c.name.as_deref() == Some(name));
     let constant = |name: &'static str| -> Result<u32, AbiError> {
         let (_, c) = find(name).ok_or(AbiError::MissingConstant(name))?;
@@ -367,9 +362,9 @@ fn read_rows_from(module: &Module, table: Option<Given>, values: Option<Given>) 
             return Err(AbiError::OutputNotBuffer);
         }
     }
-    let rows = |given: Option<Given>, name: &str| match given {
-        Some(Given::None) => Ok(None),
-        Some(Given::Rows(rows)) => Ok(Some(rows)),
+    let [table, values] = given.map_or([None, None], |rows| rows.map(Some));
+    let rows = |given: Option<Vec<u32>>, name: &str| match given {
+        Some(rows) => Ok((!rows.is_empty()).then_some(rows)),
         None => const_rows(module, name),
     };
     let table = rows(table, TABLE).map_err(|()| AbiError::BadTable)?;

@@ -156,7 +156,7 @@ fn run_povray(dir: &Path, pov: &str, scene: &quadray::scene::Scene, frames: usiz
     let output = std::process::Command::new("povray")
         .current_dir(dir)
         .args(["+Iorbit.pov", "+Oorbit.png", &format!("+W{w}"), &format!("+H{h}"), "-D", "-P", "-V", "+WT2"])
-        .args([format!("+KFI0"), format!("+KFF{last}"), "+KI0".into(), format!("+KF{}", last as f64 / frames as f64)])
+        .args(["+KFI0".into(), format!("+KFF{last}"), "+KI0".into(), format!("+KF{}", last as f64 / frames as f64)])
         .output()
         .map_err(|e| e.to_string())?;
     if !output.status.success() {

@@ -37,17 +37,6 @@ pub enum Job {
     Camera,
 }
 
-impl Job {
-    /// The name `inspect` prints.
-    pub fn name(self) -> &'static str {
-        match self {
-            Job::Still => "still",
-            Job::Draft => "draft",
-            Job::Camera => "camera",
-        }
-    }
-}
-
 /// A kind of value the shader reads: the unit of the binding decision.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, serde::Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -59,9 +48,11 @@ pub enum ValueKind {
     Factor,
     /// A light's colour.
     LightColour,
-    /// Where a light is and where it points: a position, a direction to it,
-    /// a cell's corner.
+    /// Where a light is: a position, a cell's corner (measured from the eye).
     LightPlace,
+    /// The direction to a directional light, which a move of the eye leaves
+    /// alone.
+    LightDirection,
     /// The ambient light and the background.
     Sky,
     /// The camera's forward, right and up axes, scaled to the view, and the
@@ -76,11 +67,12 @@ pub enum ValueKind {
 
 impl ValueKind {
     /// Every kind, in the order `inspect` lists them.
-    pub const ALL: [ValueKind; 7] = [
+    pub const ALL: [ValueKind; 8] = [
         ValueKind::Colour,
         ValueKind::Factor,
         ValueKind::LightColour,
         ValueKind::LightPlace,
+        ValueKind::LightDirection,
         ValueKind::Sky,
         ValueKind::CameraAxes,
         ValueKind::Placement,
@@ -92,7 +84,8 @@ impl ValueKind {
             ValueKind::Colour => "material colours",
             ValueKind::Factor => "material factors",
             ValueKind::LightColour => "light colours",
-            ValueKind::LightPlace => "light positions and directions",
+            ValueKind::LightPlace => "light positions",
+            ValueKind::LightDirection => "light directions",
             ValueKind::Sky => "ambient and background",
             ValueKind::CameraAxes => "camera axes and cone spread",
             ValueKind::Placement => "positions from the eye",
@@ -104,7 +97,7 @@ impl ValueKind {
         use ValueKind::*;
         match (job, self) {
             (Job::Still, _) => (false, "a still render bakes every value"),
-            (Job::Draft, Colour | Factor | LightColour | LightPlace | Sky | CameraAxes) => {
+            (Job::Draft, Colour | Factor | LightColour | LightPlace | LightDirection | Sky | CameraAxes) => {
                 (true, "the draft takes an edit of it without a compile")
             }
             (Job::Draft, Placement) => (false, "an edit of geometry recompiles the draft"),
@@ -112,17 +105,16 @@ impl ValueKind {
             (Job::Camera, LightPlace | Placement) => {
                 (true, "the eye moves, and positions are measured from it (the tracing frame's origin)")
             }
-            (Job::Camera, Colour | Factor | LightColour | Sky) => (false, "a moving camera leaves it alone"),
+            (Job::Camera, Colour | Factor | LightColour | LightDirection | Sky) => {
+                (false, "a moving camera leaves it alone")
+            }
         }
     }
 }
 
-/// What the binding pass decided: the job, and per kind of value whether
-/// it is live.
+/// What the binding pass decided: per kind of value whether it is live.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
 pub struct Binding {
-    /// The job it was decided for.
-    pub job: Job,
     /// Per [`ValueKind::ALL`], whether that kind is live.
     live: [bool; ValueKind::ALL.len()],
 }
@@ -146,7 +138,7 @@ impl Binding {
 
 /// Decides each kind's binding for `job`, logging each decision.
 pub(super) fn decide(job: Job, log: &mut Vec<PassEntry>) -> Binding {
-    let mut binding = Binding { job, live: [false; ValueKind::ALL.len()] };
+    let mut binding = Binding { live: [false; ValueKind::ALL.len()] };
     if job == Job::Still {
         let (_, why) = ValueKind::Colour.decide(job);
         log.push(PassEntry { pass: "binding", subject: "every value".into(), decision: format!("baked: {why}") });

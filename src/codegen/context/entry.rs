@@ -4,8 +4,7 @@ use super::super::CodegenOptions;
 use super::super::literal::{f32_literal, vec3_literal};
 use super::Live;
 use crate::ir;
-use crate::passes::ValueKind;
-use crate::passes::{KernelForm, Rays, Specialization};
+use crate::passes::{KernelForm, Rays, Specialization, ValueKind};
 use minijinja::Value;
 use serde::Serialize;
 
@@ -90,8 +89,8 @@ pub(super) fn entry(
     };
     // The eye is the tracing frame's origin, zero in the eye's frame; in the
     // world frame it is a position like any other.
-    let eye =
-        if cam.eye == glam::DVec3::ZERO { vec3_literal(cam.eye) } else { live.vec3(ValueKind::Placement, cam.eye) };
+    let at_origin = cam.eye == glam::DVec3::ZERO;
+    let eye = if at_origin { vec3_literal(cam.eye) } else { live.vec3(ValueKind::Placement, cam.eye) };
     let ctx = EntryCtx {
         x_scale: f32_literal(2.0 / w),
         y_scale: f32_literal(2.0 / h),
@@ -103,7 +102,7 @@ pub(super) fn entry(
         right: live.vec3(ValueKind::CameraAxes, right),
         up: live.vec3(ValueKind::CameraAxes, up),
         eye: eye.clone(),
-        eye_plus: if eye == "vec3f(0.0f, 0.0f, 0.0f)" { String::new() } else { format!("{eye} + ") },
+        eye_plus: if at_origin { String::new() } else { format!("{eye} + ") },
         camera: match rays {
             Rays::Orthographic => "orthographic",
             Rays::Lens => "lens",

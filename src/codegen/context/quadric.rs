@@ -166,10 +166,11 @@ fn quadric_ctx(
             ctx.form = if *form == Form::Plane { "plane" } else { "axis_aligned" };
             let rows = [[xx, xy / 2.0, xz / 2.0], [xy / 2.0, yy, yz / 2.0], [xz / 2.0, yz / 2.0, zz]];
             ctx.grad = [0, 1, 2].map(|i| {
-                let [a, b, c] = rows[i];
+                let [qx, qy, qz] = rows[i];
+                let quadratic = [(qx, "p.x"), (qy, "p.y"), (qz, "p.z")];
                 match &live_l {
-                    Some(l) => plus(linear_combination(&[(a, "p.x"), (b, "p.y"), (c, "p.z")]), &l[i]),
-                    None => linear_combination(&[(a, "p.x"), (b, "p.y"), (c, "p.z"), (l[i], "")]),
+                    Some(l) => plus(linear_combination(&quadratic), &l[i]),
+                    None => linear_combination(&[quadratic[0], quadratic[1], quadratic[2], (l[i], "")]),
                 }
             });
             ctx.a = linear_combination(&[

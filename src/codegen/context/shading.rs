@@ -185,7 +185,7 @@ pub(super) fn shading(
 }
 
 fn light_ctx(index: usize, light: &ir::Light, live: &mut Live) -> LightCtx {
-    use ValueKind::{LightColour as Tint, LightPlace as Place, LightPlace as Direction};
+    use ValueKind::{LightColour as Tint, LightDirection as Direction, LightPlace as Place};
     let mut ctx = LightCtx {
         index,
         number: index + 1,
