@@ -43,7 +43,8 @@ fn main() -> Result<(), String> {
         })
         .collect::<Result<_, String>>()?;
     let quadray = support::quadray_binary()?;
-    let pov = common::povray::available().then(|| animated_pov(&scene));
+    // POV-Ray's writer covers what the anchors' sphere scenes use and panics on the rest.
+    let pov = common::povray::available().then(|| std::panic::catch_unwind(|| animated_pov(&scene)).ok()).flatten();
     let (mut baked, mut live, mut povray) = (Vec::new(), Vec::new(), Vec::new());
     for round in 0..rounds {
         let started = Instant::now();
