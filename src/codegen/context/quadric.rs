@@ -84,23 +84,25 @@ fn quadric_ctx(
 ) -> QuadricCtx {
     let Coeffs { xx, yy, zz, xy, xz, yz, x, y, z, c } = q.coeffs;
     let l = glam::DVec3::new(x, y, z) / 2.0;
-    // What a move of the eye changes: the linear part and the constant (the
-    // quadratic part stays), one row each when positions are live.
+    // What a move of the eye by t changes: f(p + t) = pᵀQp + 2(Qt + l)·p + f(t),
+    // so the constant, and the linear part unless Q is zero (a plane), one
+    // row each when positions are live.
     let moved = live.on(ValueKind::Placement);
     let uses_l = principal.is_none()
         && (matches!(form, Form::Plane | Form::AxisAligned) || (*form == Form::General && with_value));
-    let (live_l, live_c) = if moved && uses_l {
-        (live.components(ValueKind::Placement, l), Some(live.scalar(ValueKind::Placement, c)))
-    } else {
-        (None, None)
+    let live_l = (moved && uses_l && *form != Form::Plane).then(|| live.components(ValueKind::Placement, l)).flatten();
+    let live_c = (moved && uses_l).then(|| live.scalar(ValueKind::Placement, c));
+    let l_text = |l_live: &Option<[String; 3]>| match l_live {
+        Some(l) => Some(format!("vec3f({})", l.join(", "))),
+        None => (l != glam::DVec3::ZERO).then(|| vec3_literal(l)),
     };
     // f(p) = p·(g + l) + c with g = Q p + l.
-    let value = |p: &str| match (&live_l, &live_c) {
-        (Some(l), Some(c)) => format!("dot(g + vec3f({}), {p}) + {c}", l.join(", ")),
-        _ => {
-            let g_plus_l = if l == glam::DVec3::ZERO { "g".to_string() } else { format!("g + {}", vec3_literal(l)) };
-            let dot = format!("dot({g_plus_l}, {p})");
-            linear_combination(&[(1.0, &dot), (c, "")])
+    let value = |p: &str| {
+        let g_plus_l = l_text(&live_l).map_or_else(|| "g".to_string(), |l| format!("g + {l}"));
+        let dot = format!("dot({g_plus_l}, {p})");
+        match &live_c {
+            Some(c) => format!("{dot} + {c}"),
+            None => linear_combination(&[(1.0, &dot), (c, "")]),
         }
     };
     let mut ctx = QuadricCtx {
